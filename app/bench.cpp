@@ -80,6 +80,8 @@ struct Variant {
     uint32_t refsPerIter = 0;
     uint32_t macroShift = 2;
     bool inlineTris = true;
+    int flatLoop = -1;     // -1 = default, 0 nested, 1 flat
+    bool refineFlip = false;  // adaptive: refinement below K the other way than the device default
 };
 
 // Each variant switches one mechanism off (or to its alternative) against "default"; the
@@ -105,6 +107,11 @@ std::vector<Variant> variants() {
         add("adaptive-shared-flip", [](Variant& x) { x.adaptive = true; x.shared = 2; });
         add("adaptive-tree", [](Variant& x) { x.adaptive = true; x.treeLookup = true; });
         add("no-inline", [](Variant& x) { x.inlineTris = false; });
+        add("flat", [](Variant& x) { x.flatLoop = 1; });
+        add("nested", [](Variant& x) { x.flatLoop = 0; });
+        add("adaptive-flat", [](Variant& x) { x.adaptive = true; x.flatLoop = 1; });
+        add("adaptive-nested", [](Variant& x) { x.adaptive = true; x.flatLoop = 0; });
+        add("adaptive-refine-flip", [](Variant& x) { x.adaptive = true; x.refineFlip = true; });
         if (!shadows) {
             add("lambda4", [](Variant& x) { x.lambda = 4; });
             add("lambda8", [](Variant& x) { x.lambda = 8; });
@@ -113,6 +120,9 @@ std::vector<Variant> variants() {
             add("refs2", [](Variant& x) { x.refsPerIter = 2; });
             add("refs4", [](Variant& x) { x.refsPerIter = 4; });
             add("shift3", [](Variant& x) { x.macroShift = 3; });
+            add("flat-refs2", [](Variant& x) { x.flatLoop = 1; x.refsPerIter = 2; });
+            add("flat-lambda16", [](Variant& x) { x.flatLoop = 1; x.lambda = 16; });
+            add("adaptive-flat-refs2", [](Variant& x) { x.adaptive = true; x.flatLoop = 1; x.refsPerIter = 2; });
         }
     }
     return v;
@@ -151,7 +161,8 @@ int runBench(const BenchArgs& a) {
         const UniformGrid exact = buildUniformGrid(scene, go);
         go.exactInsertion = false;
         std::unique_ptr<UniformGrid> bbox;
-        std::unique_ptr<AdaptiveGrid> adaptive;
+        std::unique_ptr<AdaptiveGrid> adaptive, adaptiveFlip;
+        std::unique_ptr<Renderer> rAdaptiveFlip;
         std::unique_ptr<Renderer> rExact = std::make_unique<Renderer>(ctx, scene, exact), rBbox, rAdaptive, rLambda;
         std::unique_ptr<UniformGrid> lambdaGrid;
         for (const Variant& v : variants()) {
@@ -163,9 +174,19 @@ int runBench(const BenchArgs& a) {
                 bbox = std::make_unique<UniformGrid>(buildUniformGrid(scene, go));
                 rBbox = std::make_unique<Renderer>(ctx, scene, *bbox);
             }
+            if (v.adaptive && v.refineFlip && !adaptiveFlip) {
+                AdaptiveBuildOptions ao;
+                ao.maxMapSubVoxels = kMapSubVoxels;
+                ao.refineStepCost = defaultRefineCost(ctx) > 0 ? 0.0 : 0.5;
+                adaptiveFlip = std::make_unique<AdaptiveGrid>(buildAdaptiveGrid(scene, ao));
+                rAdaptiveFlip = std::make_unique<Renderer>(ctx, scene, *adaptiveFlip);
+                std::printf("| %s | %s | adaptive grid, refine cost %.2g: %u voxels, build %.1f ms |\n", c.scene.c_str(),
+                            c.view.c_str(), ao.refineStepCost, adaptiveFlip->stats.voxels, adaptiveFlip->stats.buildMs);
+            }
             if (v.adaptive && !adaptive) {
                 AdaptiveBuildOptions ao;
                 ao.maxMapSubVoxels = kMapSubVoxels;
+                ao.refineStepCost = defaultRefineCost(ctx);
                 adaptive = std::make_unique<AdaptiveGrid>(buildAdaptiveGrid(scene, ao));
                 rAdaptive = std::make_unique<Renderer>(ctx, scene, *adaptive);
                 std::printf("| %s | %s | adaptive grid: %u voxels, %.1f MiB (tree %.2f, map %.2f), max %u per voxel, "
@@ -183,23 +204,25 @@ int runBench(const BenchArgs& a) {
                 lambdaGrid = std::make_unique<UniformGrid>(buildUniformGrid(scene, lo));
                 rLambda = std::make_unique<Renderer>(ctx, scene, *lambdaGrid);
             }
-            Renderer& r = v.lambda > 0 ? *rLambda : v.adaptive ? *rAdaptive : v.exact ? *rExact : *rBbox;
+            Renderer& r = v.lambda > 0 ? *rLambda : v.adaptive ? (v.refineFlip ? *rAdaptiveFlip : *rAdaptive) : v.exact ? *rExact : *rBbox;
             const UniformGrid* ug = v.lambda > 0 ? lambdaGrid.get() : v.exact ? &exact : bbox.get();
-            const double buildMs = v.adaptive ? adaptive->stats.buildMs : ug->stats.buildMs;
-            const uint64_t gridBytes = v.adaptive ? adaptive->stats.bytesVoxels + adaptive->stats.bytesRefs +
-                                                        ((v.treeLookup || !adaptive->hasMap()) ? adaptive->stats.bytesTree : adaptive->stats.bytesMap)
+            const AdaptiveGrid* ag = v.refineFlip ? adaptiveFlip.get() : adaptive.get();
+            const double buildMs = v.adaptive ? ag->stats.buildMs : ug->stats.buildMs;
+            const uint64_t gridBytes = v.adaptive ? ag->stats.bytesVoxels + ag->stats.bytesRefs +
+                                                        ((v.treeLookup || !ag->hasMap()) ? ag->stats.bytesTree : ag->stats.bytesMap)
                                                   : ug->stats.bytes;
             TraceOptions o;
             o.width = c.w;
             o.height = c.h;
             o.shadows = v.shadows;
-            const bool persistentDefault = defaultPersistent(ctx, v.shadows);
+            const bool persistentDefault = defaultPersistent(ctx, v.shadows, v.adaptive);
             o.persistent = v.persistent == -1 ? persistentDefault : v.persistent == 2 ? !persistentDefault : v.persistent == 1;
             o.sharedCache = v.shared == -1 ? sharedDefault : v.shared == 2 ? !sharedDefault : v.shared == 1;
             o.blockSkip = v.blockSkip ? 1 : 0;
             o.refsPerIter = v.refsPerIter;
             o.macroShift = v.macroShift;
             o.inlineTriangles = v.inlineTris;
+            o.flatLoop = v.flatLoop;
             o.treeLookup = v.treeLookup;
             FrameTimes t;
             gpu::TraceCounters k{};
@@ -233,11 +256,12 @@ int runBench(const BenchArgs& a) {
                                {"tree_lookup", v.treeLookup}, {"persistent_actual", r.options().persistent},
                                {"groups", std::to_string(r.groupsX()) + "x" + std::to_string(r.groupsY())},
                                {"lambda", v.lambda > 0 ? v.lambda : lambda}, {"refs_per_iter", v.refsPerIter},
-                               {"macro_shift", v.macroShift}, {"inline_triangles", v.inlineTris}, {"grid_bytes", gridBytes}, {"build_ms", buildMs},
+                               {"macro_shift", v.macroShift}, {"inline_triangles", v.inlineTris}, {"flat_loop", v.flatLoop}, {"grid_bytes", gridBytes}, {"build_ms", buildMs},
                                {"frame_ms_median", t.median}, {"frame_ms", t.ms}, {"mrays_pixels", pixMrays},
                                {"rays", k.rays}, {"primary_hits", k.hits}, {"mrays_total", totalMrays},
                                {"cells_per_ray", double(k.cellsVisited) / std::max(1u, k.rays)},
-                               {"tris_per_ray", double(k.trisTested) / std::max(1u, k.rays)}});
+                               {"tris_per_ray", double(k.trisTested) / std::max(1u, k.rays)},
+                               {"pipeline_stats", r.pipelineStats()}});
         }
     }
     if (!a.json.empty()) {

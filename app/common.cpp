@@ -104,9 +104,13 @@ void checkOutputPath(const std::string& flag, const std::string& path) {
     if (::access(folder.c_str(), W_OK) != 0) throw Error(flag + " " + path + ": folder " + folder + " is not writable");
 }
 
-bool defaultPersistent(const vk::Context& ctx, bool shadows) { return ctx.isCpu() && shadows; }
+bool defaultPersistent(const vk::Context& ctx, bool shadows, bool adaptive) {
+    return ctx.isCpu() && shadows && !adaptive;
+}
 bool defaultSharedCache(const vk::Context&) { return false; }
 double defaultLambda(const vk::Context& ctx) { return ctx.isCpu() ? 4.0 : 8.0; }
+
+double defaultRefineCost(const vk::Context& ctx) { return ctx.isCpu() ? 0.5 : 0.0; }
 
 FrameTimes timeFrames(Renderer& renderer, const Camera& cam, int frames) {
     // Warm-up: at least 2 frames and 0.3 s of rendering, so a GPU has left its idle clocks

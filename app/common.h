@@ -35,14 +35,17 @@ CLI::Validator numberIn(double lo, double hi, bool loOpen, bool hiOpen);
 void checkOutputPath(const std::string& flag, const std::string& path);
 
 // Tile schedule measured fastest on each kind of device (README "Benchmarks"): on a CPU driver
-// (llvmpipe) persistent interleaved workgroups when shadow rays are traced, one workgroup per
-// tile for primary rays alone; one workgroup per tile on a GPU.
-bool defaultPersistent(const vk::Context& ctx, bool shadows);
+// (llvmpipe) persistent interleaved workgroups for the uniform grid when shadow rays are
+// traced, one workgroup per tile for primary rays alone and for the adaptive grid (whose walk
+// llvmpipe runs slower inside the persistent loop); one workgroup per tile on a GPU.
+bool defaultPersistent(const vk::Context& ctx, bool shadows, bool adaptive);
 // Shared-memory cache: measured neutral on the H200 (one workgroup per tile reloads it per
 // tile) and slower on llvmpipe, so off by default on both; --shared-cache on enables it.
 bool defaultSharedCache(const vk::Context& ctx);
 // Uniform-grid density: lambda 8 was fastest on the H200 (Sponza, bunny); 4 on llvmpipe.
 double defaultLambda(const vk::Context& ctx);
+// Adaptive grid refinement below K (AdaptiveBuildOptions::refineStepCost), measured per device.
+double defaultRefineCost(const vk::Context& ctx);
 
 // Adaptive grids get a per-sub-voxel map up to this many sub-voxels (32 MiB): map lookups
 // beat tree descents on the H200 and spare llvmpipe's loop budget.

@@ -40,6 +40,7 @@ struct RenderArgs {
     int frames = 5;
     double lambda = 0;  // 0 = device default
     uint32_t maxPerVoxel = 6;
+    double refineCost = -1;  // -1 = device default
     double latticeLambda = 8.0;
     std::string lookup = "auto";
     bool bboxInsertion = false;
@@ -51,6 +52,7 @@ struct RenderArgs {
     uint32_t macroShift = 2;
     std::string blockSkip = "auto";
     uint32_t refsPerIter = 0;
+    std::string loop = "auto";
     std::string device;
     bool validation = false;
     bool stats = false;
@@ -101,6 +103,7 @@ int runRender(const RenderArgs& a) {
     go.exactInsertion = !a.bboxInsertion;
     AdaptiveBuildOptions ao;
     ao.maxPerVoxel = a.maxPerVoxel;
+    ao.refineStepCost = a.refineCost >= 0 ? a.refineCost : defaultRefineCost(ctx);
     ao.latticeLambda = a.latticeLambda;
     ao.maxMapSubVoxels = kMapSubVoxels;
     std::unique_ptr<UniformGrid> ugrid;
@@ -116,12 +119,13 @@ int runRender(const RenderArgs& a) {
     opt.width = width;
     opt.height = height;
     opt.shadows = !a.noShadows;
-    opt.persistent = a.schedule == "auto" ? defaultPersistent(ctx, opt.shadows) : a.schedule == "persistent";
+    opt.persistent = a.schedule == "auto" ? defaultPersistent(ctx, opt.shadows, adaptive) : a.schedule == "persistent";
     opt.sharedCache = a.sharedCache == "auto" ? defaultSharedCache(ctx) : a.sharedCache == "on";
     opt.sharedBytes = a.sharedKb * 1024;
     opt.macroShift = a.macroShift;
     opt.blockSkip = a.blockSkip == "auto" ? -1 : a.blockSkip == "on";
     opt.refsPerIter = a.refsPerIter;
+    opt.flatLoop = a.loop == "auto" ? -1 : a.loop == "flat";
     opt.dumpHits = !a.dumpHits.empty();
     opt.treeLookup = a.lookup == "tree";  // auto and map: the map where the build made one
     if (!a.groups.empty()) {
@@ -143,6 +147,7 @@ int runRender(const RenderArgs& a) {
         std::printf("grid: uniform (%s insertion, lambda %.3g)\n%s", go.exactInsertion ? "exact" : "bounding-box",
                     go.lambda, ugrid->stats.summary().c_str());
     std::printf("%s\n", renderer.describe().c_str());
+    if (const std::string ps = renderer.pipelineStats(); !ps.empty()) std::printf("pipeline: %s\n", ps.c_str());
 
     // Warm-up, then the median of `frames` timed frames.
     const FrameTimes times = timeFrames(renderer, cam, a.frames);
@@ -206,6 +211,10 @@ int main(int argc, char** argv) {
         ->capture_default_str();
     render->add_option("--grid", ra.grid, "acceleration grid: uniform | adaptive")
         ->check(CLI::IsMember({"uniform", "adaptive"}))->capture_default_str();
+    render->add_option("--refine-cost", ra.refineCost,
+                       "adaptive grid: also split voxels of <= K triangles where the surface-area cost drops, a step "
+                       "costing C triangle tests (0 = off; default: device's)")
+        ->check(CLI::Range(0.0, 1000.0));
     render->add_option("--max-per-voxel", ra.maxPerVoxel, "adaptive grid: split voxels until at most K triangles, K in [0, 100000]")
         ->check(CLI::Range(0, 100000))->capture_default_str();
     render->add_option("--lattice-lambda", ra.latticeLambda, "adaptive grid: at least lambda x triangles sub-voxels, (0, 1000]")
@@ -238,6 +247,8 @@ int main(int argc, char** argv) {
         ->check(CLI::IsMember({"auto", "on", "off"}))->capture_default_str();
     render->add_option("--refs-per-iter", ra.refsPerIter, "triangle references per loop iteration, 1..4 (0 = device default)")
         ->check(CLI::Range(0, 4));
+    render->add_option("--loop", ra.loop, "uniform grid loop shape: auto | nested (while-while) | flat (if-if)")
+        ->check(CLI::IsMember({"auto", "nested", "flat"}))->capture_default_str();
     render->add_option("--schedule", ra.schedule,
                        "tile schedule: auto (measured default: persistent on CPU drivers with shadows, else per tile) | "
                        "persistent (interleaved) | tile (one workgroup per tile)")

@@ -159,3 +159,83 @@ bool traceUniform(vec3 o, vec3 d, float tMin, float tMax, bool anyHit, uint skip
     }
     return hitPrim != kMissPrim;
 }
+
+// The same walk as one loop whose iterations either test one reference of the current cell or
+// step to the next cell ("if-if" rather than "while-while", Aila & Laine 2009): a lane whose
+// cell is done steps on while its neighbours still test, instead of idling until the
+// most-populated cell of the subgroup is done. Same cells, same tests, same answers.
+bool traceUniformFlat(vec3 o, vec3 d, float tMin, float tMax, bool anyHit, uint skipPrim,
+                      inout float hitT, inout uint hitPrim, inout vec2 hitBary, inout TraceStats st) {
+    vec3 gmin = frame.gridMin.xyz;
+    ivec3 res = ivec3(frame.gridRes.xyz);
+    bvec3 zeroD = equal(d, vec3(0.0));
+    vec3 invD = 1.0 / d;
+
+    float tEnter, tLeave;
+    if (!clipToGrid(o, invD, zeroD, tMin, tMax, tEnter, tLeave)) return false;
+
+    vec3 p = o + d * tEnter;
+    ivec3 cell = clamp(ivec3(floor((p - gmin) * frame.invCellSize.xyz)), ivec3(0), res - 1);
+    bvec3 pos = greaterThan(d, vec3(0.0));
+    ivec3 stp = ivec3(pos) - ivec3(lessThan(d, vec3(0.0)));
+    vec3 cs = frame.cellSize.xyz;
+    vec3 tNext = mix((gmin + vec3(cell + ivec3(pos)) * cs - o) * invD, vec3(1.0 / 0.0), zeroD);
+
+    RayShear sh = makeShear(o, d);
+    vec3 invCell = frame.invCellSize.xyz;
+    uint shift = frame.occupancy.w;
+    int stepsLeft = res.x + res.y + res.z + 3;
+    uint k = 0u, e = 0u;   // references of the current cell still to test
+    bool inCell = false;   // [k, e) and tExit belong to `cell`
+    float tExit = 0.0;
+    for (;;) {
+        LOOP_TICK();
+        if (k < e) {
+            testRef(k, e, sh, tMin, tMax, skipPrim, hitT, hitPrim, hitBary, st);
+            if (REFS_PER_ITER > 1u) testRef(k + 1u, e, sh, tMin, tMax, skipPrim, hitT, hitPrim, hitBary, st);
+            if (REFS_PER_ITER > 2u) testRef(k + 2u, e, sh, tMin, tMax, skipPrim, hitT, hitPrim, hitBary, st);
+            if (REFS_PER_ITER > 3u) testRef(k + 3u, e, sh, tMin, tMax, skipPrim, hitT, hitPrim, hitBary, st);
+            k += REFS_PER_ITER;
+            if (anyHit && hitPrim != kMissPrim) break;
+            continue;
+        }
+        if (inCell) {
+            // The cell's references are done: accept, leave, or step across its nearest face.
+            if (hitPrim != kMissPrim && (anyHit || hitT <= tExit)) break;
+            if (tExit >= tLeave) break;
+            bvec3 m = exitAxis(tNext);
+            cell += ivec3(m) * stp;
+            if (any(lessThan(cell, ivec3(0))) || any(greaterThanEqual(cell, res))) break;
+            tNext = mix(tNext, (gmin + vec3(cell + ivec3(pos)) * cs - o) * invD, m);
+            inCell = false;
+        }
+        if (--stepsLeft < 0) break;
+        if (COUNT_STATS) st.cells++;
+        uvec3 block = uvec3(cell) >> shift;
+        if (BLOCK_SKIP && !blockOccupied(block)) {
+            ivec3 blo = ivec3(block << shift);
+            ivec3 bhi = min(blo + ivec3(1 << shift), res);
+            vec3 tb = mix((gmin + vec3(mix(blo, bhi, pos)) * cs - o) * invD, vec3(1.0 / 0.0), zeroD);
+            float tOut = min(min(tb.x, tb.y), tb.z);
+            if (tOut >= tLeave) break;
+            bvec3 m = exitAxis(tb);
+            ivec3 next = clamp(ivec3(floor((o + tOut * d - gmin) * invCell)), blo, bhi - 1);
+            next = mix(min(next, cell), max(next, cell), pos);
+            next = mix(next, mix(blo - 1, bhi, pos), m);
+            if (any(lessThan(next, ivec3(0))) || any(greaterThanEqual(next, res))) break;
+            cell = next;
+            tNext = mix((gmin + vec3(cell + ivec3(pos)) * cs - o) * invD, vec3(1.0 / 0.0), zeroD);
+            continue;
+        }
+        tExit = min(min(tNext.x, tNext.y), tNext.z);
+        uint ci = uint(cell.x) + uint(res.x) * (uint(cell.y) + uint(res.y) * uint(cell.z));
+        k = 0u;
+        e = 0u;
+        if (BLOCK_SKIP || !SHARED_CACHE || blockOccupied(block)) {
+            k = cellStart[ci];
+            e = cellStart[ci + 1u];
+        }
+        inCell = true;
+    }
+    return hitPrim != kMissPrim;
+}

@@ -48,6 +48,7 @@ struct BuildNode {
     uint32_t id = 0;     // creation order (the priority queue's tie rule)
     uint32_t depth = 0;  // root = 0
     uint32_t axis = kLeafAxis, plane = 0;
+    bool final = false;  // a refinement split was tried and rejected: stays a leaf
     BuildNode* left = nullptr;
     BuildNode* right = nullptr;
 };
@@ -61,8 +62,9 @@ struct SplitScratch {
 // Split axis and plane choice and the children's lists (header comment).
 class Splitter {
 public:
-    Splitter(const Scene& scene, const AdaptiveGrid& g, uint32_t maxPerVoxel, uint32_t maxDepth)
-        : scene_(scene), origin_(g.box.lo), sub_(g.subSize), eps_(g.enlarge), k_(maxPerVoxel), maxDepth_(maxDepth) {
+    Splitter(const Scene& scene, const AdaptiveGrid& g, uint32_t maxPerVoxel, uint32_t maxDepth, double refineStepCost)
+        : scene_(scene), origin_(g.box.lo), sub_(g.subSize), eps_(g.enlarge), k_(maxPerVoxel), maxDepth_(maxDepth),
+          refine_(refineStepCost) {
         const size_t n = scene.triangleCount();
         blo_.resize(n);
         bhi_.resize(n);
@@ -92,12 +94,17 @@ public:
         return axis;
     }
 
+    // Smallest count the build still splits: K + 1, or 2 with refinement.
+    uint32_t splitFloor() const { return refine_ > 0.0 ? std::min(2u, k_ + 1u) : k_ + 1u; }
+
     bool wantsSplit(const BuildNode& n) const {
-        return n.count > k_ && n.depth < maxDepth_ && splitAxis(n.lo, n.hi) >= 0;
+        return n.count >= splitFloor() && !n.final && n.depth < maxDepth_ && splitAxis(n.lo, n.hi) >= 0;
     }
 
     // Splits n (which wantsSplit) into l and r: boxes, lists, counts; sets n's axis and plane.
-    void split(BuildNode& n, BuildNode& l, BuildNode& r, SplitScratch& s) const {
+    // A refinement split (n holds <= K) that does not lower the surface-area cost is undone:
+    // n stays a leaf (final) with its list, and false is returned.
+    bool split(BuildNode& n, BuildNode& l, BuildNode& r, SplitScratch& s) const {
         const int axis = splitAxis(n.lo, n.hi);
         const uint32_t plane = choosePlane(n, axis, s);
         n.axis = uint32_t(axis);
@@ -134,10 +141,28 @@ public:
         }
         l.count = uint32_t(l.tris.size());
         r.count = uint32_t(r.tris.size());
+        if (n.count <= k_ && !lowersCost(n, l, r)) {
+            n.axis = kLeafAxis;
+            n.plane = 0;
+            n.final = true;
+            return false;
+        }
         std::vector<uint32_t>().swap(n.tris);
+        return true;
     }
 
 private:
+    double area(const glm::uvec3& lo, const glm::uvec3& hi) const {
+        const double x = double(hi.x - lo.x) * sub_.x, y = double(hi.y - lo.y) * sub_.y, z = double(hi.z - lo.z) * sub_.z;
+        return x * y + y * z + z * x;
+    }
+
+    bool lowersCost(const BuildNode& n, const BuildNode& l, const BuildNode& r) const {
+        const double a = area(n.lo, n.hi);
+        if (!(a > 0.0)) return false;
+        return refine_ + (area(l.lo, l.hi) * l.count + area(r.lo, r.hi) * r.count) / a < double(n.count);
+    }
+
     void boxOf(const glm::uvec3& lo, const glm::uvec3& hi, glm::dvec3& centre, glm::dvec3& half) const {
         for (int k = 0; k < 3; ++k) {
             const double a = coord(k, lo[k]), b = coord(k, hi[k]);
@@ -196,6 +221,7 @@ private:
     const Scene& scene_;
     glm::dvec3 origin_, sub_, eps_;
     uint32_t k_, maxDepth_;
+    double refine_;
     std::vector<glm::vec3> blo_, bhi_;
 };
 
@@ -246,7 +272,12 @@ bool buildParallel(const Splitter& sp, BuildNode* root, unsigned threads, uint32
                     BuildNode* l = &mine.back();
                     mine.emplace_back();
                     BuildNode* r = &mine.back();
-                    sp.split(*n, *l, *r, scratch);
+                    if (!sp.split(*n, *l, *r, scratch)) {  // refinement rejected: n stays a leaf
+                        mine.pop_back();
+                        mine.pop_back();
+                        splits.fetch_sub(1, std::memory_order_relaxed);
+                        break;
+                    }
                     n->left = l;
                     n->right = r;
                     if (waitingHint.load(std::memory_order_relaxed) != 0) {
@@ -277,7 +308,7 @@ bool buildParallel(const Splitter& sp, BuildNode* root, unsigned threads, uint32
 
 // The sequential rule: a max-priority queue on the triangle count (equal counts: the earlier
 // created voxel first); every split adds one voxel, so the budget is checked there.
-void buildPriority(const Splitter& sp, BuildNode* root, uint32_t maxPerVoxel, uint32_t maxVoxels,
+void buildPriority(const Splitter& sp, BuildNode* root, uint32_t maxVoxels,
                    std::deque<BuildNode>& store) {
     auto key = [](uint32_t count, uint32_t id) { return (uint64_t(count) << 32) | uint32_t(~id); };
     std::vector<BuildNode*> byId{root};
@@ -287,7 +318,7 @@ void buildPriority(const Splitter& sp, BuildNode* root, uint32_t maxPerVoxel, ui
     SplitScratch scratch;
     while (!queue.empty()) {
         BuildNode* n = byId[~uint32_t(queue.top())];
-        if (n->count <= maxPerVoxel) break;  // the rest hold no more: all leaves
+        if (n->count < sp.splitFloor()) break;  // the rest hold fewer: all leaves
         queue.pop();
         if (!sp.wantsSplit(*n)) continue;     // one sub-voxel (or the depth limit): stays a leaf
         if (numVoxels >= maxVoxels) break;    // budget spent: the rest stay leaves
@@ -297,7 +328,11 @@ void buildPriority(const Splitter& sp, BuildNode* root, uint32_t maxPerVoxel, ui
         BuildNode* r = &store.back();
         l->id = uint32_t(byId.size());
         r->id = l->id + 1;
-        sp.split(*n, *l, *r, scratch);
+        if (!sp.split(*n, *l, *r, scratch)) {  // refinement rejected: n stays a leaf
+            store.pop_back();
+            store.pop_back();
+            continue;
+        }
         n->left = l;
         n->right = r;
         byId.push_back(l);
@@ -388,7 +423,7 @@ AdaptiveGrid buildAdaptiveGrid(const Scene& scene, const AdaptiveBuildOptions& o
         g.enlarge[k] = std::max(kSubVoxelEpsilon * double(g.subSize[k]), kUlpsOfMagnitude * 0x1p-23 * magnitude);
 
     // Split phase. The root lists every triangle (all lie inside the padded box).
-    const Splitter sp(scene, g, options.maxPerVoxel, options.maxTreeDepth);
+    const Splitter sp(scene, g, options.maxPerVoxel, options.maxTreeDepth, options.refineStepCost);
     const uint32_t maxVoxels = std::max<uint32_t>(1, options.maxVoxels);
     const unsigned threads = resolveThreads(options.threads);
     auto makeRoot = [&] {
@@ -405,7 +440,7 @@ AdaptiveGrid buildAdaptiveGrid(const Scene& scene, const AdaptiveBuildOptions& o
     if (!buildParallel(sp, &root, threads, maxVoxels, store)) {
         store.assign(1, {});
         root = makeRoot();
-        buildPriority(sp, &root, options.maxPerVoxel, maxVoxels, store[0]);
+        buildPriority(sp, &root, maxVoxels, store[0]);
     }
 
     // Flatten the tree depth first (left subtree right after its parent, the right child's

@@ -111,6 +111,11 @@ namespace gt {
 
 struct AdaptiveBuildOptions {
     uint32_t maxPerVoxel = 6;          // K
+    // Refinement below K (0 = off): a voxel holding 2..K triangles is split too where the split
+    // lowers its surface-area cost, i.e. refineStepCost + (A_L·n_L + A_R·n_R) / A < n (A: box
+    // surface areas, n: triangle counts, the step priced in triangle tests). Splits that only
+    // repeat the same triangles in both halves never pass, so dense knots do not explode.
+    double refineStepCost = 0.0;
     // Lattice (see adaptiveLatticeResolution): at least the uniform-grid heuristic for
     // latticeLambda · N sub-voxels, and fine enough that subVoxelsPerTriangle sub-voxels span a
     // triangle of the triangleSizeQuantile-quantile size (0.5: a sub-voxel spans two); at most

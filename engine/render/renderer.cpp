@@ -248,6 +248,7 @@ void Renderer::rebuild() {
     spec.set(gpu::kSpecRefsPerIter, opt_.refsPerIter ? std::clamp(opt_.refsPerIter, 1u, 4u) : 1u);
     spec.set(gpu::kSpecInlineTris, opt_.inlineTriangles && refTrisAvailable_);
     spec.set(gpu::kSpecBlockSkip, opt_.blockSkip != 0);
+    spec.set(gpu::kSpecFlatLoop, opt_.flatLoop == 1);
     spec.set(gpu::kSpecTreeLookup, adaptive_ && (opt_.treeLookup || !adaptive_->hasMap()));
     pipeline_ = vk::createComputePipeline(ctx_, pipelineLayout_.get(), module_.get(), spec);
 

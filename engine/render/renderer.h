@@ -28,6 +28,7 @@ struct TraceOptions {
     int blockSkip = -1;          // cross empty blocks in one step: 1 on, 0 off, -1 default (on: faster on lavapipe and the GPU)
     uint32_t refsPerIter = 0;    // triangle refs per loop iteration (1..4); 0 = default (1, measured)
     bool inlineTriangles = true; // each reference carries a copy of its triangle (where it fits)
+    int flatLoop = -1;           // one loop for tests and steps: 1 on, 0 off (nested), -1 default
     bool dumpHits = false;       // keep per-pixel t and triangle index
     bool countStats = false;     // count rays, cells visited, triangles tested
     bool treeLookup = false;     // adaptive grid: descend the split tree, else the per-sub-voxel map where
@@ -63,6 +64,8 @@ public:
     uint32_t sharedWords() const { return sharedWords_; }
     uint32_t occupancyShift() const { return occ_.shift; }
     std::string describe() const;
+    // The driver compiler's statistics of the trace pipeline (registers, ...), where offered.
+    std::string pipelineStats() const { return vk::pipelineStatistics(ctx_, pipeline_.get()); }
 
 private:
     Renderer(const vk::Context& ctx, const Scene& scene, const UniformGrid* uniform, const AdaptiveGrid* adaptive);

@@ -218,6 +218,20 @@ Context::Context(const ContextOptions& options) {
     VkDeviceCreateInfo dci{VK_STRUCTURE_TYPE_DEVICE_CREATE_INFO};
     dci.queueCreateInfoCount = 1;
     dci.pQueueCreateInfos = &qci;
+    // Pipeline statistics where the driver offers them (NVIDIA, RADV): bench prints registers etc.
+    VkPhysicalDevicePipelineExecutablePropertiesFeaturesKHR pef{
+        VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_PIPELINE_EXECUTABLE_PROPERTIES_FEATURES_KHR};
+    if (hasDeviceExtension(physical_, VK_KHR_PIPELINE_EXECUTABLE_PROPERTIES_EXTENSION_NAME)) {
+        VkPhysicalDeviceFeatures2 f2{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_FEATURES_2};
+        f2.pNext = &pef;
+        vkGetPhysicalDeviceFeatures2(physical_, &f2);
+        if (pef.pipelineExecutableInfo) {
+            devExts.push_back(VK_KHR_PIPELINE_EXECUTABLE_PROPERTIES_EXTENSION_NAME);
+            pef.pNext = nullptr;
+            dci.pNext = &pef;
+            pipelineStats_ = true;
+        }
+    }
     dci.enabledExtensionCount = uint32_t(devExts.size());
     dci.ppEnabledExtensionNames = devExts.data();
     VK_CHECK(vkCreateDevice(physical_, &dci, nullptr, &device_));

@@ -56,6 +56,8 @@ public:
     // (VK_NV_shader_sm_builtins); for a CPU device the number of hardware threads; else 0.
     uint32_t computeUnits() const { return computeUnits_; }
     uint32_t warpsPerUnit() const { return warpsPerUnit_; }
+    // VK_KHR_pipeline_executable_properties enabled: compilers' statistics (registers, ...).
+    bool pipelineStatsSupported() const { return pipelineStats_; }
     bool timestampsSupported() const { return timestampValidBits_ > 0; }
     uint32_t timestampValidBits() const { return timestampValidBits_; }
     bool validationEnabled() const { return validation_; }
@@ -90,6 +92,7 @@ private:
     DeviceInfo info_;
     uint32_t computeUnits_ = 0;
     uint32_t warpsPerUnit_ = 0;
+    bool pipelineStats_ = false;
     uint32_t timestampValidBits_ = 0;
     bool validation_ = false;
     std::atomic<uint32_t> validationErrors_{0};

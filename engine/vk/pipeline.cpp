@@ -40,9 +40,48 @@ UniquePipeline createComputePipeline(const Context& ctx, VkPipelineLayout layout
     ci.stage.pName = "main";
     ci.stage.pSpecializationInfo = &si;
     ci.layout = layout;
+    if (ctx.pipelineStatsSupported()) ci.flags |= VK_PIPELINE_CREATE_CAPTURE_STATISTICS_BIT_KHR;
     VkPipeline p;
     VK_CHECK(vkCreateComputePipelines(ctx.device(), VK_NULL_HANDLE, 1, &ci, nullptr, &p));
     return UniquePipeline(ctx.device(), p);
+}
+
+std::string pipelineStatistics(const Context& ctx, VkPipeline pipeline) {
+    if (!ctx.pipelineStatsSupported()) return {};
+    auto getProps = reinterpret_cast<PFN_vkGetPipelineExecutablePropertiesKHR>(
+        vkGetDeviceProcAddr(ctx.device(), "vkGetPipelineExecutablePropertiesKHR"));
+    auto getStats = reinterpret_cast<PFN_vkGetPipelineExecutableStatisticsKHR>(
+        vkGetDeviceProcAddr(ctx.device(), "vkGetPipelineExecutableStatisticsKHR"));
+    if (!getProps || !getStats) return {};
+    VkPipelineInfoKHR pi{VK_STRUCTURE_TYPE_PIPELINE_INFO_KHR};
+    pi.pipeline = pipeline;
+    uint32_t n = 0;
+    if (getProps(ctx.device(), &pi, &n, nullptr) != VK_SUCCESS) return {};
+    std::vector<VkPipelineExecutablePropertiesKHR> props(n, {VK_STRUCTURE_TYPE_PIPELINE_EXECUTABLE_PROPERTIES_KHR});
+    getProps(ctx.device(), &pi, &n, props.data());
+    std::string out;
+    for (uint32_t e = 0; e < n; ++e) {
+        VkPipelineExecutableInfoKHR ei{VK_STRUCTURE_TYPE_PIPELINE_EXECUTABLE_INFO_KHR};
+        ei.pipeline = pipeline;
+        ei.executableIndex = e;
+        uint32_t m = 0;
+        if (getStats(ctx.device(), &ei, &m, nullptr) != VK_SUCCESS) continue;
+        std::vector<VkPipelineExecutableStatisticKHR> st(m, {VK_STRUCTURE_TYPE_PIPELINE_EXECUTABLE_STATISTIC_KHR});
+        getStats(ctx.device(), &ei, &m, st.data());
+        for (const auto& s : st) {
+            std::string name = s.name, value;
+            for (char& c : name) if (c == ' ') c = '_';
+            switch (s.format) {
+            case VK_PIPELINE_EXECUTABLE_STATISTIC_FORMAT_BOOL32_KHR: value = s.value.b32 ? "true" : "false"; break;
+            case VK_PIPELINE_EXECUTABLE_STATISTIC_FORMAT_INT64_KHR: value = std::to_string(s.value.i64); break;
+            case VK_PIPELINE_EXECUTABLE_STATISTIC_FORMAT_UINT64_KHR: value = std::to_string(s.value.u64); break;
+            case VK_PIPELINE_EXECUTABLE_STATISTIC_FORMAT_FLOAT64_KHR: value = std::to_string(s.value.f64); break;
+            default: continue;
+            }
+            out += (out.empty() ? "" : " ") + name + "=" + value;
+        }
+    }
+    return out;
 }
 
 GpuTimer::GpuTimer(const Context& ctx) : ctx_(&ctx) {

@@ -1,6 +1,7 @@
 #pragma once
 // Compute pipelines from embedded SPIR-V with specialization constants, and a GPU timer.
 #include <cstdint>
+#include <string>
 #include <vector>
 
 #include "vk/context.h"
@@ -22,6 +23,10 @@ private:
 UniqueShaderModule createShaderModule(const Context& ctx, const uint32_t* code, size_t bytes);
 UniquePipeline createComputePipeline(const Context& ctx, VkPipelineLayout layout, VkShaderModule module,
                                      const SpecConstants& spec);
+
+// The compiler's statistics of a pipeline's executables ("name=value ..."), e.g. NVIDIA's
+// register count; empty where VK_KHR_pipeline_executable_properties is not enabled.
+std::string pipelineStatistics(const Context& ctx, VkPipeline pipeline);
 
 // Two timestamps around a span of commands; milliseconds once the submission has completed.
 class GpuTimer {

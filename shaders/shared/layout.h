@@ -57,6 +57,7 @@ GT_CONST kSpecTreeLookup = 8;   // bool: adaptive lookups descend the split tree
 GT_CONST kSpecRefsPerIter = 9;  // uint 1..4: triangle references tested per loop iteration
 GT_CONST kSpecBlockSkip = 10;   // bool: uniform grid crosses empty occupancy blocks in one step
 GT_CONST kSpecInlineTris = 11;  // bool: read triangles from kBindingRefTris (no reference indirection)
+GT_CONST kSpecFlatLoop = 12;    // bool: one loop for tests and steps (if-if) instead of nested loops
 
 GT_CONST kGridUniform = 0;
 GT_CONST kGridAdaptive = 1;

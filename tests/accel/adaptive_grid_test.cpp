@@ -354,7 +354,9 @@ void checkSplitLimits(const AdaptiveGrid& g, const AdaptiveBuildOptions& opt) {
         } else {
             const std::vector<uint32_t>&l = nodeTris[n + 1], &r = nodeTris[nd.right];
             std::set_union(l.begin(), l.end(), r.begin(), r.end(), std::back_inserter(out));
-            EXPECT_GT(out.size(), opt.maxPerVoxel) << "node " << n << " was split needlessly";
+            // With refinement below K a node of 2..K triangles may be split (where it paid).
+            const uint32_t floor = opt.refineStepCost > 0 ? std::min(1u, opt.maxPerVoxel) : opt.maxPerVoxel;
+            EXPECT_GT(out.size(), floor) << "node " << n << " was split needlessly";
         }
     }
 }
@@ -733,6 +735,33 @@ TEST(AdaptiveGrid, HitsEqualFloatBruteForce) {
         opt.maxPerVoxel = 1;
         opt.latticeLambda = 30.0;
         checkHits(s, buildAdaptiveGrid(s, opt), 2000, 17, 500);
+    }
+}
+
+TEST(AdaptiveGrid, RefinementBelowK) {
+    // Surface-area refinement below K: more, smaller voxels on an evenly filled scene, the same
+    // invariants, exact hits, thread-independent output, and no explosion where triangles
+    // crowd below the sub-voxel size (the stadium's knot).
+    for (int scene = 0; scene < 2; ++scene) {
+        const Scene s = scene == 0 ? randomScene(2000, 31) : stadiumScene(3000, 6);
+        SCOPED_TRACE(scene == 0 ? "random scene" : "stadium scene");
+        AdaptiveBuildOptions plain, opt;
+        opt.refineStepCost = 0.5;
+        opt.threads = 1;
+        const AdaptiveGrid a = buildAdaptiveGrid(s, plain);
+        const AdaptiveGrid g = buildAdaptiveGrid(s, opt);
+        checkAll(g, s, opt);
+        EXPECT_GT(g.voxels.size(), a.voxels.size());
+        // Bounded growth (the plain rule at K = 4 makes 0.86 M voxels of the 13 k on the
+        // procedural teapot-stadium: see adaptive_grid.h).
+        EXPECT_LT(g.voxels.size(), 8 * a.voxels.size()) << g.voxels.size() << " refined, " << a.voxels.size() << " plain";
+        EXPECT_LT(g.stats.meanPerNonEmptyVoxel, a.stats.meanPerNonEmptyVoxel);
+        opt.threads = 3;
+        const AdaptiveGrid h = buildAdaptiveGrid(s, opt);
+        EXPECT_EQ(g.refs, h.refs);
+        ASSERT_EQ(g.tree.size(), h.tree.size());
+        for (size_t n = 0; n < g.tree.size(); ++n) ASSERT_EQ(g.tree[n].axisPlane, h.tree[n].axisPlane);
+        checkHits(s, g, 2000, 41, 500);
     }
 }
 

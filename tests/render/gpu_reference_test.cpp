@@ -160,10 +160,12 @@ TEST(GpuVariants, AllVariantsAgreeExactly) {
     bbox.exactInsertion = false;
     const UniformGrid loose = buildUniformGrid(scene, bbox);
     const GpuFrame ref = renderOnGpu(scene, exact, cam, base);
-    for (int variant = 0; variant < 8; ++variant) {
+    for (int variant = 0; variant < 10; ++variant) {
         TraceOptions o = base;
         if (variant == 6) o.inlineTriangles = false;
         if (variant == 7) o.refsPerIter = 3;
+        if (variant >= 8) o.flatLoop = 1;      // one loop for tests and steps
+        if (variant == 9) o.refsPerIter = 2;
         o.persistent = variant & 1;
         o.sharedCache = variant & 2;
         if (variant == 5) o.groupsX = 3, o.groupsY = 2;
@@ -186,17 +188,22 @@ TEST(GpuVariants, AdaptiveVariantsAgreeExactly) {
     base.width = 64;
     base.height = 48;
     const AdaptiveGrid grid = buildAdaptiveGrid(scene, {});
+    AdaptiveBuildOptions refined;
+    refined.refineStepCost = 0.5;
+    const AdaptiveGrid refinedGrid = buildAdaptiveGrid(scene, refined);
+    EXPECT_GT(refinedGrid.stats.voxels, grid.stats.voxels) << "refinement below K should split some voxels";
     const GpuFrame ref = renderOnGpu(scene, buildUniformGrid(scene, {}), cam, base);
     size_t hits = 0;
     for (uint32_t p : ref.prim) hits += p != 0xFFFFFFFFu;
     EXPECT_GT(hits, ref.prim.size() / 10) << "camera should see the knot";
-    for (int variant = 0; variant < 8; ++variant) {
+    for (int variant = 0; variant < 16; ++variant) {
         TraceOptions o = base;
         o.treeLookup = variant & 1;
         o.sharedCache = variant & 2;
         o.persistent = variant & 4;
+        o.flatLoop = (variant & 8) ? 1 : 0;
         if (!o.treeLookup && !grid.hasMap()) continue;
-        const GpuFrame g = renderOnGpu(scene, grid, cam, o);
+        const GpuFrame g = renderOnGpu(scene, (variant & 8) && (variant & 1) ? refinedGrid : grid, cam, o);
         size_t diff = 0;
         for (size_t i = 0; i < ref.prim.size(); ++i) diff += (g.prim[i] != ref.prim[i]) || (g.t[i] != ref.t[i]);
         EXPECT_EQ(diff, 0u) << "variant " << variant << " differs from the uniform grid";
