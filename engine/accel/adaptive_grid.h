@@ -32,6 +32,14 @@
 // teapot-stadium (the knot's triangles are smaller than its sub-voxels, so voxels on it can
 // only stop at one sub-voxel: 0.86 M voxels at K = 4 against 13 k at K = 6).
 //
+// Refinement below K (refineStepCost C > 0; the app's default on CPU drivers, C = 0.5): a voxel
+// of 2..K triangles is split as well (same axis and plane rule) and the split kept only where
+// C + (A_L·n_L + A_R·n_R) / A < n (box surface areas A, triangle counts n), else the voxel
+// stays a leaf. Splits whose halves repeat the parent's triangles never pass, which is what
+// keeps teapot-stadium at 17 k voxels where plain K = 4 makes 0.86 M. Measured (lavapipe,
+// 2026-12-16): random 10k 6.3 instead of 10.0 triangles tested per ray for 2.8 instead of 2.2
+// voxels; frame time -7 % (random) to -29 % (teapot.obj) with shadow rays.
+//
 // Split rule: split the voxel with the most triangles first (a priority queue, so a voxel
 // budget stops the build gracefully; a voxel at depth maxTreeDepth is not split either, so a
 // tree lookup reads at most maxTreeDepth + 1 nodes). Its split axis is its longest axis in
