@@ -28,38 +28,68 @@ uint lookupVoxel(ivec3 c) {
 ivec3 voxelLo(AdaptiveVoxel v) { return ivec3(v.loXY & 0xFFFFu, v.loXY >> 16, v.loZhiX & 0xFFFFu); }
 ivec3 voxelHi(AdaptiveVoxel v) { return ivec3(v.loZhiX >> 16, v.hiYZ & 0xFFFFu, v.hiYZ >> 16) + 1; }
 
+// State of one ray's walk through the adaptive grid, shared by the nested and the flat loop.
+struct AdaptiveWalk {
+    vec3 o, d, invD;
+    bvec3 zeroD, pos;
+    ivec3 lat, c;        // lattice size, current lattice coordinate
+    ivec3 vlo, vhi;      // current voxel's lattice box
+    vec3 tFace;          // per-axis distance to its far faces
+    float tExit, tLeave;
+};
+
+// Clips the ray to the region and finds its entry sub-voxel; false if it misses the region.
+bool adaptiveBegin(vec3 o, vec3 d, float tMin, float tMax, out AdaptiveWalk w) {
+    w.o = o;
+    w.d = d;
+    w.lat = ivec3(frame.gridRes.xyz);
+    w.zeroD = equal(d, vec3(0.0));
+    w.invD = 1.0 / d;
+    float tEnter;
+    if (!clipToGrid(o, w.invD, w.zeroD, tMin, tMax, tEnter, w.tLeave)) return false;
+    w.pos = greaterThan(d, vec3(0.0));
+    w.c = clamp(ivec3(floor((o + d * tEnter - frame.gridMin.xyz) * frame.invCellSize.xyz)), ivec3(0), w.lat - 1);
+    return true;
+}
+
+// Enters the voxel containing the current coordinate: its box, exit distances and references.
+void adaptiveEnter(inout AdaptiveWalk w, out uint b, out uint e) {
+    AdaptiveVoxel v = voxels[lookupVoxel(w.c)];
+    w.vlo = voxelLo(v);
+    w.vhi = voxelHi(v);
+    w.tFace = mix((frame.gridMin.xyz + vec3(mix(w.vlo, w.vhi, w.pos)) * frame.cellSize.xyz - w.o) * w.invD,
+                  vec3(1.0 / 0.0), w.zeroD);
+    w.tExit = min(min(w.tFace.x, w.tFace.y), w.tFace.z);
+    b = v.refStart;
+    e = v.refStart + v.refCount;
+}
+
+// The neighbouring lattice coordinate across the exit face (integers, no nudging); false when
+// the walk leaves the lattice.
+bool adaptiveStep(inout AdaptiveWalk w) {
+    bvec3 m = exitAxis(w.tFace);
+    ivec3 next = clamp(ivec3(floor((w.o + w.d * w.tExit - frame.gridMin.xyz) * frame.invCellSize.xyz)), w.vlo, w.vhi - 1);
+    next = mix(next, mix(w.vlo - 1, w.vhi, w.pos), m);
+    if (outsideGrid(next, w.lat)) return false;
+    w.c = next;
+    return true;
+}
+
 bool traceAdaptive(vec3 o, vec3 d, float tMin, float tMax, bool anyHit, uint skipPrim,
                    inout float hitT, inout uint hitPrim, inout vec2 hitBary, inout TraceStats st) {
-    vec3 gmin = frame.gridMin.xyz;
-    ivec3 lat = ivec3(frame.gridRes.xyz);
-    bvec3 zeroD = equal(d, vec3(0.0));
-    vec3 invD = 1.0 / d;
-
-    float tEnter, tLeave;
-    if (!clipToGrid(o, invD, zeroD, tMin, tMax, tEnter, tLeave)) return false;
-
-    vec3 invSub = frame.invCellSize.xyz;
-    vec3 ss = frame.cellSize.xyz;
-    bvec3 pos = greaterThan(d, vec3(0.0));
-    ivec3 c = clamp(ivec3(floor((o + d * tEnter - gmin) * invSub)), ivec3(0), lat - 1);
+    AdaptiveWalk w;
+    if (!adaptiveBegin(o, d, tMin, tMax, w)) return false;
     RayShear sh = makeShear(o, d);
-    int maxSteps = lat.x + lat.y + lat.z + 3;
+    int maxSteps = w.lat.x + w.lat.y + w.lat.z + 3;
     for (int i = 0; i < maxSteps; ++i) {
         LOOP_TICK();
         if (COUNT_STATS) st.cells++;
-        AdaptiveVoxel v = voxels[lookupVoxel(c)];
-        ivec3 vlo = voxelLo(v), vhi = voxelHi(v);
-        vec3 tFace = mix((gmin + vec3(mix(vlo, vhi, pos)) * ss - o) * invD, vec3(1.0 / 0.0), zeroD);
-        float tExit = min(min(tFace.x, tFace.y), tFace.z);
-        uint e = v.refStart + v.refCount;
-        testRange(v.refStart, e, sh, tMin, tMax, anyHit, skipPrim, hitT, hitPrim, hitBary, st);
-        if (hitPrim != kMissPrim && (anyHit || hitT <= tExit)) break;
-        if (tExit >= tLeave) break;
-        bvec3 m = exitAxis(tFace);
-        ivec3 next = clamp(ivec3(floor((o + d * tExit - gmin) * invSub)), vlo, vhi - 1);
-        next = mix(next, mix(vlo - 1, vhi, pos), m);
-        if (any(lessThan(next, ivec3(0))) || any(greaterThanEqual(next, lat))) break;
-        c = next;
+        uint b, e;
+        adaptiveEnter(w, b, e);
+        testRange(b, e, sh, tMin, tMax, anyHit, skipPrim, hitT, hitPrim, hitBary, st);
+        if (hitPrim != kMissPrim && (anyHit || hitT <= w.tExit)) break;
+        if (w.tExit >= w.tLeave) break;
+        if (!adaptiveStep(w)) break;
     }
     return hitPrim != kMissPrim;
 }
@@ -68,54 +98,28 @@ bool traceAdaptive(vec3 o, vec3 d, float tMin, float tMax, bool anyHit, uint ski
 // or step to the next voxel (if-if, as traceUniformFlat). Same voxels, tests and answers.
 bool traceAdaptiveFlat(vec3 o, vec3 d, float tMin, float tMax, bool anyHit, uint skipPrim,
                        inout float hitT, inout uint hitPrim, inout vec2 hitBary, inout TraceStats st) {
-    vec3 gmin = frame.gridMin.xyz;
-    ivec3 lat = ivec3(frame.gridRes.xyz);
-    bvec3 zeroD = equal(d, vec3(0.0));
-    vec3 invD = 1.0 / d;
-
-    float tEnter, tLeave;
-    if (!clipToGrid(o, invD, zeroD, tMin, tMax, tEnter, tLeave)) return false;
-
-    vec3 invSub = frame.invCellSize.xyz;
-    vec3 ss = frame.cellSize.xyz;
-    bvec3 pos = greaterThan(d, vec3(0.0));
-    ivec3 c = clamp(ivec3(floor((o + d * tEnter - gmin) * invSub)), ivec3(0), lat - 1);
+    AdaptiveWalk w;
+    if (!adaptiveBegin(o, d, tMin, tMax, w)) return false;
     RayShear sh = makeShear(o, d);
-    int stepsLeft = lat.x + lat.y + lat.z + 3;
+    int stepsLeft = w.lat.x + w.lat.y + w.lat.z + 3;
     uint k = 0u, e = 0u;
     bool inVoxel = false;
-    float tExit = 0.0;
-    vec3 tFace = vec3(0.0);
-    ivec3 vlo = ivec3(0), vhi = ivec3(0);
     for (;;) {
         LOOP_TICK();
         if (k < e) {
-            testRef(k, e, sh, tMin, tMax, skipPrim, hitT, hitPrim, hitBary, st);
-            if (REFS_PER_ITER > 1u) testRef(k + 1u, e, sh, tMin, tMax, skipPrim, hitT, hitPrim, hitBary, st);
-            if (REFS_PER_ITER > 2u) testRef(k + 2u, e, sh, tMin, tMax, skipPrim, hitT, hitPrim, hitBary, st);
-            if (REFS_PER_ITER > 3u) testRef(k + 3u, e, sh, tMin, tMax, skipPrim, hitT, hitPrim, hitBary, st);
+            testRefs(k, e, sh, tMin, tMax, skipPrim, hitT, hitPrim, hitBary, st);
             k += REFS_PER_ITER;
             if (anyHit && hitPrim != kMissPrim) break;
             continue;
         }
         if (inVoxel) {
-            if (hitPrim != kMissPrim && (anyHit || hitT <= tExit)) break;
-            if (tExit >= tLeave) break;
-            bvec3 m = exitAxis(tFace);
-            ivec3 next = clamp(ivec3(floor((o + d * tExit - gmin) * invSub)), vlo, vhi - 1);
-            next = mix(next, mix(vlo - 1, vhi, pos), m);
-            if (any(lessThan(next, ivec3(0))) || any(greaterThanEqual(next, lat))) break;
-            c = next;
+            if (hitPrim != kMissPrim && (anyHit || hitT <= w.tExit)) break;
+            if (w.tExit >= w.tLeave) break;
+            if (!adaptiveStep(w)) break;
         }
         if (--stepsLeft < 0) break;
         if (COUNT_STATS) st.cells++;
-        AdaptiveVoxel v = voxels[lookupVoxel(c)];
-        vlo = voxelLo(v);
-        vhi = voxelHi(v);
-        tFace = mix((gmin + vec3(mix(vlo, vhi, pos)) * ss - o) * invD, vec3(1.0 / 0.0), zeroD);
-        tExit = min(min(tFace.x, tFace.y), tFace.z);
-        k = v.refStart;
-        e = v.refStart + v.refCount;
+        adaptiveEnter(w, k, e);
         inVoxel = true;
     }
     return hitPrim != kMissPrim;

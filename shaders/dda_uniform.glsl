@@ -81,81 +81,123 @@ void testRef(uint k, uint e, RayShear sh, float tMin, float tMax, uint skipPrim,
     }
 }
 
+// Tests references k .. k + REFS_PER_ITER - 1 (those below e).
+void testRefs(uint k, uint e, RayShear sh, float tMin, float tMax, uint skipPrim, inout float hitT,
+              inout uint hitPrim, inout vec2 hitBary, inout TraceStats st) {
+    testRef(k, e, sh, tMin, tMax, skipPrim, hitT, hitPrim, hitBary, st);
+    if (REFS_PER_ITER > 1u) testRef(k + 1u, e, sh, tMin, tMax, skipPrim, hitT, hitPrim, hitBary, st);
+    if (REFS_PER_ITER > 2u) testRef(k + 2u, e, sh, tMin, tMax, skipPrim, hitT, hitPrim, hitBary, st);
+    if (REFS_PER_ITER > 3u) testRef(k + 3u, e, sh, tMin, tMax, skipPrim, hitT, hitPrim, hitBary, st);
+}
+
 // Tests references [b, e), REFS_PER_ITER per loop iteration (one measured best on both the
 // H100/H200 and llvmpipe, which runs masked-off code too); an any-hit query stops at the first.
 void testRange(uint b, uint e, RayShear sh, float tMin, float tMax, bool anyHit, uint skipPrim, inout float hitT,
                inout uint hitPrim, inout vec2 hitBary, inout TraceStats st) {
     for (uint k = b; k < e; k += REFS_PER_ITER) {
         LOOP_TICK();
-        testRef(k, e, sh, tMin, tMax, skipPrim, hitT, hitPrim, hitBary, st);
-        if (REFS_PER_ITER > 1u) testRef(k + 1u, e, sh, tMin, tMax, skipPrim, hitT, hitPrim, hitBary, st);
-        if (REFS_PER_ITER > 2u) testRef(k + 2u, e, sh, tMin, tMax, skipPrim, hitT, hitPrim, hitBary, st);
-        if (REFS_PER_ITER > 3u) testRef(k + 3u, e, sh, tMin, tMax, skipPrim, hitT, hitPrim, hitBary, st);
+        testRefs(k, e, sh, tMin, tMax, skipPrim, hitT, hitPrim, hitBary, st);
         if (anyHit && hitPrim != kMissPrim) break;
     }
+}
+
+// State of one ray's walk through the uniform grid, shared by the nested and the flat loop.
+struct UniformWalk {
+    vec3 o, d, invD, tNext;  // tNext: per-axis distance to the current cell's far faces
+    vec3 gmin, cs, invCell;  // grid minimum, cell size and its inverse (loaded once)
+    bvec3 zeroD, pos;
+    ivec3 stp, res, cell;
+    float tLeave;
+};
+
+// Clips the ray to the grid and finds its entry cell; false if it misses the grid.
+bool uniformBegin(vec3 o, vec3 d, float tMin, float tMax, out UniformWalk w) {
+    w.o = o;
+    w.d = d;
+    w.res = ivec3(frame.gridRes.xyz);
+    w.zeroD = equal(d, vec3(0.0));
+    w.invD = 1.0 / d;  // +-inf where d is +-0, never used there
+    float tEnter;
+    if (!clipToGrid(o, w.invD, w.zeroD, tMin, tMax, tEnter, w.tLeave)) return false;
+    w.gmin = frame.gridMin.xyz;
+    w.cs = frame.cellSize.xyz;
+    w.invCell = frame.invCellSize.xyz;
+    vec3 p = o + d * tEnter;
+    w.cell = clamp(ivec3(floor((p - w.gmin) * w.invCell)), ivec3(0), w.res - 1);
+    w.pos = greaterThan(d, vec3(0.0));
+    w.stp = ivec3(w.pos) - ivec3(lessThan(d, vec3(0.0)));
+    w.tNext = mix((w.gmin + vec3(w.cell + ivec3(w.pos)) * w.cs - o) * w.invD, vec3(1.0 / 0.0), w.zeroD);
+    return true;
+}
+
+bool outsideGrid(ivec3 c, ivec3 res) { return any(lessThan(c, ivec3(0))) || any(greaterThanEqual(c, res)); }
+
+// Crosses the empty macro block holding the current cell in one step (header rules); false
+// when the walk ends there (segment end or grid boundary).
+bool uniformCrossBlock(uvec3 block, inout UniformWalk w) {
+    vec3 gmin = w.gmin, cs = w.cs;
+    uint shift = frame.occupancy.w;
+    ivec3 blo = ivec3(block << shift);
+    ivec3 bhi = min(blo + ivec3(1 << shift), w.res);
+    vec3 tb = mix((gmin + vec3(mix(blo, bhi, w.pos)) * cs - w.o) * w.invD, vec3(1.0 / 0.0), w.zeroD);
+    float tOut = min(min(tb.x, tb.y), tb.z);
+    if (tOut >= w.tLeave) return false;
+    bvec3 m = exitAxis(tb);
+    ivec3 next = clamp(ivec3(floor((w.o + tOut * w.d - gmin) * w.invCell)), blo, bhi - 1);
+    next = mix(min(next, w.cell), max(next, w.cell), w.pos);  // never behind the current cell
+    next = mix(next, mix(blo - 1, bhi, w.pos), m);
+    if (outsideGrid(next, w.res)) return false;
+    w.cell = next;
+    w.tNext = mix((gmin + vec3(w.cell + ivec3(w.pos)) * cs - w.o) * w.invD, vec3(1.0 / 0.0), w.zeroD);
+    return true;
+}
+
+// The current cell's reference range [b, e). Without block skipping, the shared-memory bits
+// still spare the loads of empty cells.
+void uniformCellRange(uvec3 block, ivec3 cell, ivec3 res, out uint b, out uint e) {
+    uint ci = uint(cell.x) + uint(res.x) * (uint(cell.y) + uint(res.y) * uint(cell.z));
+    b = 0u;
+    e = 0u;
+    if (BLOCK_SKIP || !SHARED_CACHE || blockOccupied(block)) {
+        b = cellStart[ci];
+        e = cellStart[ci + 1u];
+    }
+}
+
+// Steps across the nearest boundary; ties step the higher axis first. Component masks instead
+// of cell[axis]: dynamic indexing can push the vectors to local memory on a GPU. False when the
+// walk leaves the grid.
+bool uniformStep(inout UniformWalk w) {
+    bvec3 m = exitAxis(w.tNext);
+    w.cell += ivec3(m) * w.stp;
+    if (outsideGrid(w.cell, w.res)) return false;
+    w.tNext = mix(w.tNext, (w.gmin + vec3(w.cell + ivec3(w.pos)) * w.cs - w.o) * w.invD, m);
+    return true;
 }
 
 // Closest hit (anyHit = false) or any hit (shadow rays, anyHit = true) with tMin < t < tMax.
 // skipPrim is never reported (the surface a shadow ray leaves).
 bool traceUniform(vec3 o, vec3 d, float tMin, float tMax, bool anyHit, uint skipPrim,
                   inout float hitT, inout uint hitPrim, inout vec2 hitBary, inout TraceStats st) {
-    vec3 gmin = frame.gridMin.xyz;
-    ivec3 res = ivec3(frame.gridRes.xyz);
-    bvec3 zeroD = equal(d, vec3(0.0));
-    vec3 invD = 1.0 / d;  // +-inf where d is +-0, never used there
-
-    float tEnter, tLeave;
-    if (!clipToGrid(o, invD, zeroD, tMin, tMax, tEnter, tLeave)) return false;
-
-    // Entry cell and per-axis boundary distances.
-    vec3 p = o + d * tEnter;
-    ivec3 cell = clamp(ivec3(floor((p - gmin) * frame.invCellSize.xyz)), ivec3(0), res - 1);
-    bvec3 pos = greaterThan(d, vec3(0.0));
-    ivec3 stp = ivec3(pos) - ivec3(lessThan(d, vec3(0.0)));
-    vec3 cs = frame.cellSize.xyz;
-    vec3 tNext = mix((gmin + vec3(cell + ivec3(pos)) * cs - o) * invD, vec3(1.0 / 0.0), zeroD);
-
+    UniformWalk w;
+    if (!uniformBegin(o, d, tMin, tMax, w)) return false;
     RayShear sh = makeShear(o, d);
-    vec3 invCell = frame.invCellSize.xyz;
-    uint shift = frame.occupancy.w;
-    int maxSteps = res.x + res.y + res.z + 3;
+    int maxSteps = w.res.x + w.res.y + w.res.z + 3;
     for (int i = 0; i < maxSteps; ++i) {
         LOOP_TICK();
         if (COUNT_STATS) st.cells++;
-        uvec3 block = uvec3(cell) >> shift;
+        uvec3 block = uvec3(w.cell) >> frame.occupancy.w;
         if (BLOCK_SKIP && !blockOccupied(block)) {
-            // Cross the empty block in one step.
-            ivec3 blo = ivec3(block << shift);
-            ivec3 bhi = min(blo + ivec3(1 << shift), res);
-            vec3 tb = mix((gmin + vec3(mix(blo, bhi, pos)) * cs - o) * invD, vec3(1.0 / 0.0), zeroD);
-            float tOut = min(min(tb.x, tb.y), tb.z);
-            if (tOut >= tLeave) break;
-            bvec3 m = exitAxis(tb);
-            ivec3 next = clamp(ivec3(floor((o + tOut * d - gmin) * invCell)), blo, bhi - 1);
-            next = mix(min(next, cell), max(next, cell), pos);  // never behind the current cell
-            next = mix(next, mix(blo - 1, bhi, pos), m);
-            if (any(lessThan(next, ivec3(0))) || any(greaterThanEqual(next, res))) break;
-            cell = next;
-            tNext = mix((gmin + vec3(cell + ivec3(pos)) * cs - o) * invD, vec3(1.0 / 0.0), zeroD);
+            if (!uniformCrossBlock(block, w)) break;
             continue;
         }
-        float tExit = min(min(tNext.x, tNext.y), tNext.z);
-        uint ci = uint(cell.x) + uint(res.x) * (uint(cell.y) + uint(res.y) * uint(cell.z));
-        uint b = 0u, e = 0u;
-        // Without block skipping, the shared-memory bits still spare the loads of empty cells.
-        if (BLOCK_SKIP || !SHARED_CACHE || blockOccupied(block)) {
-            b = cellStart[ci];
-            e = cellStart[ci + 1u];
-        }
+        float tExit = min(min(w.tNext.x, w.tNext.y), w.tNext.z);
+        uint b, e;
+        uniformCellRange(block, w.cell, w.res, b, e);
         testRange(b, e, sh, tMin, tMax, anyHit, skipPrim, hitT, hitPrim, hitBary, st);
         if (hitPrim != kMissPrim && (anyHit || hitT <= tExit)) break;
-        if (tExit >= tLeave) break;
-        // Step across the nearest boundary; ties step the higher axis first. Component masks
-        // instead of cell[axis]: dynamic indexing can push the vectors to local memory on a GPU.
-        bvec3 m = exitAxis(tNext);
-        cell += ivec3(m) * stp;
-        if (any(lessThan(cell, ivec3(0))) || any(greaterThanEqual(cell, res))) break;
-        tNext = mix(tNext, (gmin + vec3(cell + ivec3(pos)) * cs - o) * invD, m);
+        if (tExit >= w.tLeave) break;
+        if (!uniformStep(w)) break;
     }
     return hitPrim != kMissPrim;
 }
@@ -166,35 +208,17 @@ bool traceUniform(vec3 o, vec3 d, float tMin, float tMax, bool anyHit, uint skip
 // most-populated cell of the subgroup is done. Same cells, same tests, same answers.
 bool traceUniformFlat(vec3 o, vec3 d, float tMin, float tMax, bool anyHit, uint skipPrim,
                       inout float hitT, inout uint hitPrim, inout vec2 hitBary, inout TraceStats st) {
-    vec3 gmin = frame.gridMin.xyz;
-    ivec3 res = ivec3(frame.gridRes.xyz);
-    bvec3 zeroD = equal(d, vec3(0.0));
-    vec3 invD = 1.0 / d;
-
-    float tEnter, tLeave;
-    if (!clipToGrid(o, invD, zeroD, tMin, tMax, tEnter, tLeave)) return false;
-
-    vec3 p = o + d * tEnter;
-    ivec3 cell = clamp(ivec3(floor((p - gmin) * frame.invCellSize.xyz)), ivec3(0), res - 1);
-    bvec3 pos = greaterThan(d, vec3(0.0));
-    ivec3 stp = ivec3(pos) - ivec3(lessThan(d, vec3(0.0)));
-    vec3 cs = frame.cellSize.xyz;
-    vec3 tNext = mix((gmin + vec3(cell + ivec3(pos)) * cs - o) * invD, vec3(1.0 / 0.0), zeroD);
-
+    UniformWalk w;
+    if (!uniformBegin(o, d, tMin, tMax, w)) return false;
     RayShear sh = makeShear(o, d);
-    vec3 invCell = frame.invCellSize.xyz;
-    uint shift = frame.occupancy.w;
-    int stepsLeft = res.x + res.y + res.z + 3;
+    int stepsLeft = w.res.x + w.res.y + w.res.z + 3;
     uint k = 0u, e = 0u;   // references of the current cell still to test
-    bool inCell = false;   // [k, e) and tExit belong to `cell`
+    bool inCell = false;   // [k, e) and tExit belong to the current cell
     float tExit = 0.0;
     for (;;) {
         LOOP_TICK();
         if (k < e) {
-            testRef(k, e, sh, tMin, tMax, skipPrim, hitT, hitPrim, hitBary, st);
-            if (REFS_PER_ITER > 1u) testRef(k + 1u, e, sh, tMin, tMax, skipPrim, hitT, hitPrim, hitBary, st);
-            if (REFS_PER_ITER > 2u) testRef(k + 2u, e, sh, tMin, tMax, skipPrim, hitT, hitPrim, hitBary, st);
-            if (REFS_PER_ITER > 3u) testRef(k + 3u, e, sh, tMin, tMax, skipPrim, hitT, hitPrim, hitBary, st);
+            testRefs(k, e, sh, tMin, tMax, skipPrim, hitT, hitPrim, hitBary, st);
             k += REFS_PER_ITER;
             if (anyHit && hitPrim != kMissPrim) break;
             continue;
@@ -202,39 +226,19 @@ bool traceUniformFlat(vec3 o, vec3 d, float tMin, float tMax, bool anyHit, uint 
         if (inCell) {
             // The cell's references are done: accept, leave, or step across its nearest face.
             if (hitPrim != kMissPrim && (anyHit || hitT <= tExit)) break;
-            if (tExit >= tLeave) break;
-            bvec3 m = exitAxis(tNext);
-            cell += ivec3(m) * stp;
-            if (any(lessThan(cell, ivec3(0))) || any(greaterThanEqual(cell, res))) break;
-            tNext = mix(tNext, (gmin + vec3(cell + ivec3(pos)) * cs - o) * invD, m);
+            if (tExit >= w.tLeave) break;
+            if (!uniformStep(w)) break;
             inCell = false;
         }
         if (--stepsLeft < 0) break;
         if (COUNT_STATS) st.cells++;
-        uvec3 block = uvec3(cell) >> shift;
+        uvec3 block = uvec3(w.cell) >> frame.occupancy.w;
         if (BLOCK_SKIP && !blockOccupied(block)) {
-            ivec3 blo = ivec3(block << shift);
-            ivec3 bhi = min(blo + ivec3(1 << shift), res);
-            vec3 tb = mix((gmin + vec3(mix(blo, bhi, pos)) * cs - o) * invD, vec3(1.0 / 0.0), zeroD);
-            float tOut = min(min(tb.x, tb.y), tb.z);
-            if (tOut >= tLeave) break;
-            bvec3 m = exitAxis(tb);
-            ivec3 next = clamp(ivec3(floor((o + tOut * d - gmin) * invCell)), blo, bhi - 1);
-            next = mix(min(next, cell), max(next, cell), pos);
-            next = mix(next, mix(blo - 1, bhi, pos), m);
-            if (any(lessThan(next, ivec3(0))) || any(greaterThanEqual(next, res))) break;
-            cell = next;
-            tNext = mix((gmin + vec3(cell + ivec3(pos)) * cs - o) * invD, vec3(1.0 / 0.0), zeroD);
+            if (!uniformCrossBlock(block, w)) break;
             continue;
         }
-        tExit = min(min(tNext.x, tNext.y), tNext.z);
-        uint ci = uint(cell.x) + uint(res.x) * (uint(cell.y) + uint(res.y) * uint(cell.z));
-        k = 0u;
-        e = 0u;
-        if (BLOCK_SKIP || !SHARED_CACHE || blockOccupied(block)) {
-            k = cellStart[ci];
-            e = cellStart[ci + 1u];
-        }
+        tExit = min(min(w.tNext.x, w.tNext.y), w.tNext.z);
+        uniformCellRange(block, w.cell, w.res, k, e);
         inCell = true;
     }
     return hitPrim != kMissPrim;
