@@ -174,20 +174,21 @@ int runBench(const BenchArgs& a) {
                 bbox = std::make_unique<UniformGrid>(buildUniformGrid(scene, go));
                 rBbox = std::make_unique<Renderer>(ctx, scene, *bbox);
             }
-            if (v.adaptive && v.refineFlip && !adaptiveFlip) {
+            auto buildAdaptive = [&](double refineCost) {
                 AdaptiveBuildOptions ao;
                 ao.maxMapSubVoxels = kMapSubVoxels;
-                ao.refineStepCost = defaultRefineCost(ctx) > 0 ? 0.0 : 0.5;
-                adaptiveFlip = std::make_unique<AdaptiveGrid>(buildAdaptiveGrid(scene, ao));
+                ao.refineStepCost = refineCost;
+                return std::make_unique<AdaptiveGrid>(buildAdaptiveGrid(scene, ao));
+            };
+            if (v.adaptive && v.refineFlip && !adaptiveFlip) {
+                const double flipped = defaultRefineCost(ctx) > 0 ? 0.0 : kRefineCost;
+                adaptiveFlip = buildAdaptive(flipped);
                 rAdaptiveFlip = std::make_unique<Renderer>(ctx, scene, *adaptiveFlip);
                 std::printf("| %s | %s | adaptive grid, refine cost %.2g: %u voxels, build %.1f ms |\n", c.scene.c_str(),
-                            c.view.c_str(), ao.refineStepCost, adaptiveFlip->stats.voxels, adaptiveFlip->stats.buildMs);
+                            c.view.c_str(), flipped, adaptiveFlip->stats.voxels, adaptiveFlip->stats.buildMs);
             }
             if (v.adaptive && !adaptive) {
-                AdaptiveBuildOptions ao;
-                ao.maxMapSubVoxels = kMapSubVoxels;
-                ao.refineStepCost = defaultRefineCost(ctx);
-                adaptive = std::make_unique<AdaptiveGrid>(buildAdaptiveGrid(scene, ao));
+                adaptive = buildAdaptive(defaultRefineCost(ctx));
                 rAdaptive = std::make_unique<Renderer>(ctx, scene, *adaptive);
                 std::printf("| %s | %s | adaptive grid: %u voxels, %.1f MiB (tree %.2f, map %.2f), max %u per voxel, "
                             "build %.1f ms; uniform %ux%ux%u, %.1f MiB, max %u per cell |\n",

@@ -44,7 +44,9 @@ bool defaultPersistent(const vk::Context& ctx, bool shadows, bool adaptive);
 bool defaultSharedCache(const vk::Context& ctx);
 // Uniform-grid density: lambda 8 was fastest on the H200 (Sponza, bunny); 4 on llvmpipe.
 double defaultLambda(const vk::Context& ctx);
-// Adaptive grid refinement below K (AdaptiveBuildOptions::refineStepCost), measured per device.
+// Adaptive grid refinement below K (AdaptiveBuildOptions::refineStepCost), measured per device:
+// kRefineCost on CPU drivers, off on GPUs (not measured there yet).
+inline constexpr double kRefineCost = 0.5;
 double defaultRefineCost(const vk::Context& ctx);
 
 // Adaptive grids get a per-sub-voxel map up to this many sub-voxels (32 MiB): map lookups
