@@ -82,6 +82,8 @@ struct Variant {
     bool inlineTris = true;
     int flatLoop = -1;     // -1 = default, 0 nested, 1 flat
     bool refineFlip = false;  // adaptive: refinement below K the other way than the device default
+    int mailbox = -1;      // -1 = device default, else 0, 4, 8
+    int eager = -1;        // -1 = device default, 2 = the opposite
 };
 
 // Each variant switches one mechanism off (or to its alternative) against "default"; the
@@ -112,6 +114,13 @@ std::vector<Variant> variants() {
         add("adaptive-flat", [](Variant& x) { x.adaptive = true; x.flatLoop = 1; });
         add("adaptive-nested", [](Variant& x) { x.adaptive = true; x.flatLoop = 0; });
         add("adaptive-refine-flip", [](Variant& x) { x.adaptive = true; x.refineFlip = true; });
+        add("mailbox0", [](Variant& x) { x.mailbox = 0; });
+        add("mailbox4", [](Variant& x) { x.mailbox = 4; });
+        add("mailbox8", [](Variant& x) { x.mailbox = 8; });
+        add("eager-flip", [](Variant& x) { x.eager = 2; });
+        add("adaptive-mailbox0", [](Variant& x) { x.adaptive = true; x.mailbox = 0; });
+        add("adaptive-mailbox4", [](Variant& x) { x.adaptive = true; x.mailbox = 4; });
+        add("adaptive-mailbox8", [](Variant& x) { x.adaptive = true; x.mailbox = 8; });
         if (!shadows) {
             add("lambda4", [](Variant& x) { x.lambda = 4; });
             add("lambda8", [](Variant& x) { x.lambda = 8; });
@@ -225,6 +234,8 @@ int runBench(const BenchArgs& a) {
             o.inlineTriangles = v.inlineTris;
             o.flatLoop = v.flatLoop;
             o.treeLookup = v.treeLookup;
+            o.mailbox = v.mailbox >= 0 ? uint32_t(v.mailbox) : defaultMailbox(ctx);
+            o.eagerCells = v.eager == 2 ? !defaultEagerCells(ctx) : defaultEagerCells(ctx);
             FrameTimes t;
             gpu::TraceCounters k{};
             try {
@@ -257,7 +268,8 @@ int runBench(const BenchArgs& a) {
                                {"tree_lookup", v.treeLookup}, {"persistent_actual", r.options().persistent},
                                {"groups", std::to_string(r.groupsX()) + "x" + std::to_string(r.groupsY())},
                                {"lambda", v.lambda > 0 ? v.lambda : lambda}, {"refs_per_iter", v.refsPerIter},
-                               {"macro_shift", v.macroShift}, {"inline_triangles", v.inlineTris}, {"flat_loop", v.flatLoop}, {"grid_bytes", gridBytes}, {"build_ms", buildMs},
+                               {"macro_shift", v.macroShift}, {"inline_triangles", v.inlineTris}, {"flat_loop", v.flatLoop},
+                               {"mailbox", o.mailbox}, {"eager_cells", o.eagerCells}, {"grid_bytes", gridBytes}, {"build_ms", buildMs},
                                {"frame_ms_median", t.median}, {"frame_ms", t.ms}, {"mrays_pixels", pixMrays},
                                {"rays", k.rays}, {"primary_hits", k.hits}, {"mrays_total", totalMrays},
                                {"cells_per_ray", double(k.cellsVisited) / std::max(1u, k.rays)},

@@ -53,6 +53,8 @@ struct RenderArgs {
     std::string blockSkip = "auto";
     uint32_t refsPerIter = 0;
     std::string loop = "auto";
+    int mailbox = -1;  // -1 = device default
+    std::string eagerCells = "auto";
     std::string device;
     bool validation = false;
     bool stats = false;
@@ -126,6 +128,8 @@ int runRender(const RenderArgs& a) {
     opt.blockSkip = a.blockSkip == "auto" ? -1 : a.blockSkip == "on";
     opt.refsPerIter = a.refsPerIter;
     opt.flatLoop = a.loop == "auto" ? -1 : a.loop == "flat";
+    opt.mailbox = a.mailbox >= 0 ? uint32_t(a.mailbox) : defaultMailbox(ctx);
+    opt.eagerCells = a.eagerCells == "auto" ? defaultEagerCells(ctx) : a.eagerCells == "on";
     opt.dumpHits = !a.dumpHits.empty();
     opt.treeLookup = a.lookup == "tree";  // auto and map: the map where the build made one
     if (!a.groups.empty()) {
@@ -249,6 +253,13 @@ int main(int argc, char** argv) {
         ->check(CLI::Range(0, 4));
     render->add_option("--loop", ra.loop, "uniform grid loop shape: auto | nested (while-while) | flat (if-if)")
         ->check(CLI::IsMember({"auto", "nested", "flat"}))->capture_default_str();
+    render->add_option("--mailbox", ra.mailbox,
+                       "triangles each ray remembers as tested so a triangle in several cells is tested once: 0 (off), 4 or 8 "
+                       "(default: the device's)")
+        ->check(CLI::IsMember({0, 4, 8}));
+    render->add_option("--eager-cells", ra.eagerCells,
+                       "uniform grid: load a cell's reference range together with its block's occupancy bit: auto|on|off")
+        ->check(CLI::IsMember({"auto", "on", "off"}))->capture_default_str();
     render->add_option("--schedule", ra.schedule,
                        "tile schedule: auto (measured default: persistent on CPU drivers with shadows, else per tile) | "
                        "persistent (interleaved) | tile (one workgroup per tile)")

@@ -128,6 +128,7 @@ bool traceAdaptiveFlat(vec3 o, vec3 d, float tMin, float tMax, bool anyHit, uint
 // The walk of the grid this pipeline was built for (a specialization constant).
 bool traceScene(vec3 o, vec3 d, float tMin, float tMax, bool anyHit, uint skipPrim,
                 inout float hitT, inout uint hitPrim, inout vec2 hitBary, inout TraceStats st) {
+    mailboxReset();
     if (GRID_KIND == kGridAdaptive && FLAT_LOOP) return traceAdaptiveFlat(o, d, tMin, tMax, anyHit, skipPrim, hitT, hitPrim, hitBary, st);
     if (GRID_KIND == kGridAdaptive) return traceAdaptive(o, d, tMin, tMax, anyHit, skipPrim, hitT, hitPrim, hitBary, st);
     if (FLAT_LOOP) return traceUniformFlat(o, d, tMin, tMax, anyHit, skipPrim, hitT, hitPrim, hitBary, st);

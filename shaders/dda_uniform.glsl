@@ -50,6 +50,27 @@ bool clipToGrid(vec3 o, vec3 invD, bvec3 zeroD, float tMin, float tMax, out floa
     return !any(bvec3(uvec3(zeroD) & outsideSlab)) && tEnter <= tLeave;
 }
 
+// Mailbox: the last MAILBOX triangles this ray tested (kMissPrim = empty), newest in .x of
+// gMail0. A triangle that overlaps several cells is tested once per ray: its first test already
+// merged its hit (if nearer) into the ray's candidate, and a repeat gives the same t, which the
+// strict t < hitT would not take, so skipping repeats never changes a result.
+uvec4 gMail0 = uvec4(kMissPrim), gMail1 = uvec4(kMissPrim);
+
+void mailboxReset() {
+    gMail0 = uvec4(kMissPrim);
+    gMail1 = uvec4(kMissPrim);
+}
+
+// True if tri was tested already; else remembers it (the oldest entry drops out).
+bool mailboxSeen(uint tri) {
+    if (MAILBOX == 0u) return false;
+    if (any(equal(gMail0, uvec4(tri)))) return true;
+    if (MAILBOX > 4u && any(equal(gMail1, uvec4(tri)))) return true;
+    if (MAILBOX > 4u) gMail1 = uvec4(gMail0.w, gMail1.xyz);
+    gMail0 = uvec4(tri, gMail0.xyz);
+    return false;
+}
+
 // Tests reference k (if k < e) and keeps the nearer hit. Refs within a cell ascend, so of
 // equal t the lower triangle index stays (the strict t < hitT below).
 void testRef(uint k, uint e, RayShear sh, float tMin, float tMax, uint skipPrim, inout float hitT,
@@ -61,16 +82,17 @@ void testRef(uint k, uint e, RayShear sh, float tMin, float tMax, uint skipPrim,
         // The reference's own copy of its triangle: one dependent load fewer.
         vec4 a = refTris[3u * k];
         tri = floatBitsToUint(a.w);
+        if (tri == skipPrim || mailboxSeen(tri)) return;
         v0 = a.xyz;
         v1 = refTris[3u * k + 1u].xyz;
         v2 = refTris[3u * k + 2u].xyz;
     } else {
         tri = refs[k];
+        if (tri == skipPrim || mailboxSeen(tri)) return;
         v0 = triVerts[3u * tri].xyz;
         v1 = triVerts[3u * tri + 1u].xyz;
         v2 = triVerts[3u * tri + 2u].xyz;
     }
-    if (tri == skipPrim) return;
     if (COUNT_STATS) st.tris++;
     float t;
     vec2 bary;
@@ -152,6 +174,15 @@ bool uniformCrossBlock(uvec3 block, inout UniformWalk w) {
     return true;
 }
 
+// The cell's reference range [b, e), loaded unconditionally (EAGER_CELLS: issued together with
+// the block's occupancy bit, one memory round trip instead of two in a row; wasted for cells of
+// empty blocks).
+void uniformCellLoad(ivec3 cell, ivec3 res, out uint b, out uint e) {
+    uint ci = uint(cell.x) + uint(res.x) * (uint(cell.y) + uint(res.y) * uint(cell.z));
+    b = cellStart[ci];
+    e = cellStart[ci + 1u];
+}
+
 // The current cell's reference range [b, e). Without block skipping, the shared-memory bits
 // still spare the loads of empty cells.
 void uniformCellRange(uvec3 block, ivec3 cell, ivec3 res, out uint b, out uint e) {
@@ -187,13 +218,14 @@ bool traceUniform(vec3 o, vec3 d, float tMin, float tMax, bool anyHit, uint skip
         LOOP_TICK();
         if (COUNT_STATS) st.cells++;
         uvec3 block = uvec3(w.cell) >> frame.occupancy.w;
+        uint b, e;
+        if (EAGER_CELLS) uniformCellLoad(w.cell, w.res, b, e);
         if (BLOCK_SKIP && !blockOccupied(block)) {
             if (!uniformCrossBlock(block, w)) break;
             continue;
         }
         float tExit = min(min(w.tNext.x, w.tNext.y), w.tNext.z);
-        uint b, e;
-        uniformCellRange(block, w.cell, w.res, b, e);
+        if (!EAGER_CELLS) uniformCellRange(block, w.cell, w.res, b, e);
         testRange(b, e, sh, tMin, tMax, anyHit, skipPrim, hitT, hitPrim, hitBary, st);
         if (hitPrim != kMissPrim && (anyHit || hitT <= tExit)) break;
         if (tExit >= w.tLeave) break;
@@ -233,12 +265,16 @@ bool traceUniformFlat(vec3 o, vec3 d, float tMin, float tMax, bool anyHit, uint 
         if (--stepsLeft < 0) break;
         if (COUNT_STATS) st.cells++;
         uvec3 block = uvec3(w.cell) >> frame.occupancy.w;
+        uint kb, ke;
+        if (EAGER_CELLS) uniformCellLoad(w.cell, w.res, kb, ke);
         if (BLOCK_SKIP && !blockOccupied(block)) {
             if (!uniformCrossBlock(block, w)) break;
             continue;
         }
         tExit = min(min(w.tNext.x, w.tNext.y), w.tNext.z);
-        uniformCellRange(block, w.cell, w.res, k, e);
+        if (!EAGER_CELLS) uniformCellRange(block, w.cell, w.res, kb, ke);
+        k = kb;
+        e = ke;
         inCell = true;
     }
     return hitPrim != kMissPrim;

@@ -249,6 +249,8 @@ void Renderer::rebuild() {
     spec.set(gpu::kSpecInlineTris, opt_.inlineTriangles && refTrisAvailable_);
     spec.set(gpu::kSpecBlockSkip, opt_.blockSkip != 0);
     spec.set(gpu::kSpecFlatLoop, opt_.flatLoop == 1);
+    spec.set(gpu::kSpecMailbox, opt_.mailbox == 0 ? 0u : opt_.mailbox <= 4 ? 4u : 8u);
+    spec.set(gpu::kSpecEagerCells, opt_.eagerCells);
     spec.set(gpu::kSpecTreeLookup, adaptive_ && (opt_.treeLookup || !adaptive_->hasMap()));
     pipeline_ = vk::createComputePipeline(ctx_, pipelineLayout_.get(), module_.get(), spec);
 

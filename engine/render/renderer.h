@@ -29,6 +29,8 @@ struct TraceOptions {
     uint32_t refsPerIter = 0;    // triangle refs per loop iteration (1..4); 0 = default (1, measured)
     bool inlineTriangles = true; // each reference carries a copy of its triangle (where it fits)
     int flatLoop = -1;           // one loop for tests and steps: 1 on, 0 off (nested), -1 default
+    uint32_t mailbox = 0;        // triangles a ray remembers as tested, 0 (off), 4 or 8
+    bool eagerCells = false;     // uniform grid: load each cell's range together with its block's bit
     bool dumpHits = false;       // keep per-pixel t and triangle index
     bool countStats = false;     // count rays, cells visited, triangles tested
     bool treeLookup = false;     // adaptive grid: descend the split tree, else the per-sub-voxel map where

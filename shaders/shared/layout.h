@@ -58,6 +58,8 @@ GT_CONST kSpecRefsPerIter = 9;  // uint 1..4: triangle references tested per loo
 GT_CONST kSpecBlockSkip = 10;   // bool: uniform grid crosses empty occupancy blocks in one step
 GT_CONST kSpecInlineTris = 11;  // bool: read triangles from kBindingRefTris (no reference indirection)
 GT_CONST kSpecFlatLoop = 12;    // bool: one loop for tests and steps (if-if) instead of nested loops
+GT_CONST kSpecMailbox = 13;     // uint 0, 4 or 8: triangles a ray remembers as tested (skips repeats)
+GT_CONST kSpecEagerCells = 14;  // bool: uniform grid loads a cell's reference range with its block's bit
 
 GT_CONST kGridUniform = 0;
 GT_CONST kGridAdaptive = 1;

@@ -160,11 +160,14 @@ TEST(GpuVariants, AllVariantsAgreeExactly) {
     bbox.exactInsertion = false;
     const UniformGrid loose = buildUniformGrid(scene, bbox);
     const GpuFrame ref = renderOnGpu(scene, exact, cam, base);
-    for (int variant = 0; variant < 10; ++variant) {
+    for (int variant = 0; variant < 13; ++variant) {
         TraceOptions o = base;
         if (variant == 6) o.inlineTriangles = false;
+        if (variant >= 10) o.eagerCells = true;  // cell ranges loaded with the block bits
+        if (variant >= 10) o.mailbox = variant == 10 ? 4 : 8;  // repeats of a triangle skipped
+        if (variant == 12) o.inlineTriangles = false;
         if (variant == 7) o.refsPerIter = 3;
-        if (variant >= 8) o.flatLoop = 1;      // one loop for tests and steps
+        if (variant >= 8 && variant != 10) o.flatLoop = 1;  // one loop for tests and steps
         if (variant == 9) o.refsPerIter = 2;
         o.persistent = variant & 1;
         o.sharedCache = variant & 2;
@@ -202,12 +205,43 @@ TEST(GpuVariants, AdaptiveVariantsAgreeExactly) {
         o.sharedCache = variant & 2;
         o.persistent = variant & 4;
         o.flatLoop = (variant & 8) ? 1 : 0;
+        o.mailbox = (variant % 3) * 4;  // 0, 4, 8: repeats of a triangle skipped
         if (!o.treeLookup && !grid.hasMap()) continue;
         const GpuFrame g = renderOnGpu(scene, (variant & 8) && (variant & 1) ? refinedGrid : grid, cam, o);
         size_t diff = 0;
         for (size_t i = 0; i < ref.prim.size(); ++i) diff += (g.prim[i] != ref.prim[i]) || (g.t[i] != ref.t[i]);
         EXPECT_EQ(diff, 0u) << "variant " << variant << " differs from the uniform grid";
     }
+}
+
+// The mailbox skips repeated tests of a triangle that lies in several cells: fewer tests
+// counted (4 entries fewer than none, 8 fewer still) and, above, the same hits.
+TEST(GpuVariants, MailboxSkipsRepeatedTests) {
+    const Scene scene = makeProceduralScene("sphereflake:2");
+    const Camera cam = Camera::defaultFor(scene.bounds(), 64, 64);
+    GridBuildOptions dense;
+    dense.lambda = 16;  // small cells: most triangles overlap several
+    const UniformGrid grid = buildUniformGrid(scene, dense);
+    Renderer r(gpu(), scene, grid);
+    uint64_t tested[3] = {};
+    uint32_t rays[3] = {};
+    for (int i = 0; i < 3; ++i) {
+        TraceOptions o;
+        o.width = 64;
+        o.height = 64;
+        o.countStats = true;
+        o.mailbox = 4u * i;
+        r.setOptions(o);
+        r.render(cam);
+        const gpu::TraceCounters k = r.readCounters();
+        tested[i] = k.trisTested;
+        rays[i] = k.rays;
+    }
+    expectNoNewValidationErrors();
+    EXPECT_EQ(rays[1], rays[0]);
+    EXPECT_EQ(rays[2], rays[0]);
+    EXPECT_LT(tested[1], tested[0]) << "mailbox 4 tested as many triangles as none";
+    EXPECT_LT(tested[2], tested[1]) << "mailbox 8 tested as many triangles as 4";
 }
 
 // Image sizes that are not multiples of the tile size, and one pixel.
