@@ -121,6 +121,15 @@ std::vector<Variant> variants() {
         add("adaptive-mailbox0", [](Variant& x) { x.adaptive = true; x.mailbox = 0; });
         add("adaptive-mailbox4", [](Variant& x) { x.adaptive = true; x.mailbox = 4; });
         add("adaptive-mailbox8", [](Variant& x) { x.adaptive = true; x.mailbox = 8; });
+        // Combinations: refinement below K and the mailbox together, in both loop shapes.
+        add("adaptive-refine-flip-mailbox8", [](Variant& x) { x.adaptive = true; x.refineFlip = true; x.mailbox = 8; });
+        add("adaptive-refine-flip-mailbox8-flat", [](Variant& x) {
+            x.adaptive = true;
+            x.refineFlip = true;
+            x.mailbox = 8;
+            x.flatLoop = 1;
+        });
+        add("mailbox8-flat", [](Variant& x) { x.mailbox = 8; x.flatLoop = 1; });
         if (!shadows) {
             add("lambda4", [](Variant& x) { x.lambda = 4; });
             add("lambda8", [](Variant& x) { x.lambda = 8; });
