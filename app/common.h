@@ -51,6 +51,8 @@ double defaultRefineCost(const vk::Context& ctx);
 // Mailbox size (TraceOptions::mailbox) and eager cell loads (TraceOptions::eagerCells), per device.
 uint32_t defaultMailbox(const vk::Context& ctx);
 bool defaultEagerCells(const vk::Context& ctx);
+// Empty-space radii per occupancy block (TraceOptions::emptyRadii), per device.
+bool defaultEmptyRadii(const vk::Context& ctx);
 
 // Adaptive grids get a per-sub-voxel map up to this many sub-voxels (32 MiB): map lookups
 // beat tree descents on the H200 and spare llvmpipe's loop budget.

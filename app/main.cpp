@@ -55,6 +55,7 @@ struct RenderArgs {
     std::string loop = "auto";
     int mailbox = -1;  // -1 = device default
     std::string eagerCells = "auto";
+    std::string emptyRadii = "auto";
     std::string device;
     bool validation = false;
     bool stats = false;
@@ -130,6 +131,7 @@ int runRender(const RenderArgs& a) {
     opt.flatLoop = a.loop == "auto" ? -1 : a.loop == "flat";
     opt.mailbox = a.mailbox >= 0 ? uint32_t(a.mailbox) : defaultMailbox(ctx);
     opt.eagerCells = a.eagerCells == "auto" ? defaultEagerCells(ctx) : a.eagerCells == "on";
+    opt.emptyRadii = a.emptyRadii == "auto" ? defaultEmptyRadii(ctx) : a.emptyRadii == "on";
     opt.dumpHits = !a.dumpHits.empty();
     opt.treeLookup = a.lookup == "tree";  // auto and map: the map where the build made one
     if (!a.groups.empty()) {
@@ -248,6 +250,10 @@ int main(int argc, char** argv) {
     render->add_option("--macro-shift", ra.macroShift, "empty blocks of 2^S cells per axis are crossed in one step, S in [0, 6]")
         ->check(CLI::Range(0, 6))->capture_default_str();
     render->add_option("--block-skip", ra.blockSkip, "uniform grid: cross empty occupancy blocks in one step: auto|on|off")
+        ->check(CLI::IsMember({"auto", "on", "off"}))->capture_default_str();
+    render->add_option("--empty-radii", ra.emptyRadii,
+                       "uniform grid: per block the distance to the nearest occupied block, so a ray crosses the whole "
+                       "cube of empty blocks around it in one step: auto|on|off")
         ->check(CLI::IsMember({"auto", "on", "off"}))->capture_default_str();
     render->add_option("--refs-per-iter", ra.refsPerIter, "triangle references per loop iteration, 1..4 (0 = device default)")
         ->check(CLI::Range(0, 4));

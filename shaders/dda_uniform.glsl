@@ -13,7 +13,9 @@
 // - Empty macro blocks (2^shift cells per axis, occupancy bit clear) are crossed in one step:
 //   from the block's exit distance and axis (same tie rule), the next cell is the neighbour
 //   across that face; on the other axes floor() of the exit point, clamped into the block and
-//   never behind the current cell, so progress is monotone on every axis.
+//   never behind the current cell, so progress is monotone on every axis. With empty radii
+//   (EMPTY_RADII) a block of radius D is crossed with the whole cube of blocks within
+//   Chebyshev distance D - 1 of it (all empty), by the same rule.
 // - The walk takes at most nx + ny + nz + 3 steps (each step advances one axis by >= 1 cell).
 
 struct TraceStats {
@@ -27,6 +29,14 @@ bool blockOccupied(uvec3 block) {
     uint bit = block.x + frame.occupancy.x * (block.y + frame.occupancy.y * block.z);
     uint word = SHARED_CACHE ? sOccupancy[bit >> 5] : occupancy[bit >> 5];
     return ((word >> (bit & 31u)) & 1u) != 0u;
+}
+
+// 0 for an occupied block; else how far the empty space around it reaches, in blocks: 1 for
+// the block alone, D for the cube of blocks within D - 1 of it (EMPTY_RADII).
+uint blockEmptyRadius(uvec3 block) {
+    if (!EMPTY_RADII) return blockOccupied(block) ? 0u : 1u;
+    uint i = block.x + frame.occupancy.x * (block.y + frame.occupancy.y * block.z);
+    return (occupancy[i >> 2] >> ((i & 3u) * 8u)) & 255u;
 }
 
 // The axis whose boundary is nearest, as a component mask; on ties the higher axis
@@ -154,13 +164,15 @@ bool uniformBegin(vec3 o, vec3 d, float tMin, float tMax, out UniformWalk w) {
 
 bool outsideGrid(ivec3 c, ivec3 res) { return any(lessThan(c, ivec3(0))) || any(greaterThanEqual(c, res)); }
 
-// Crosses the empty macro block holding the current cell in one step (header rules); false
-// when the walk ends there (segment end or grid boundary).
-bool uniformCrossBlock(uvec3 block, inout UniformWalk w) {
+// Crosses the empty space around the current cell in one step: its block, or the cube of blocks
+// within radius - 1 of it (header rules); false when the walk ends there (segment end or grid
+// boundary).
+bool uniformCrossBlock(uvec3 block, uint radius, inout UniformWalk w) {
     vec3 gmin = w.gmin, cs = w.cs;
-    uint shift = frame.occupancy.w;
-    ivec3 blo = ivec3(block << shift);
-    ivec3 bhi = min(blo + ivec3(1 << shift), w.res);
+    int shift = int(frame.occupancy.w);
+    int r = int(radius) - 1;
+    ivec3 blo = max(ivec3(block) - r, ivec3(0)) << shift;
+    ivec3 bhi = min((ivec3(block) + r + 1) << shift, w.res);
     vec3 tb = mix((gmin + vec3(mix(blo, bhi, w.pos)) * cs - w.o) * w.invD, vec3(1.0 / 0.0), w.zeroD);
     float tOut = min(min(tb.x, tb.y), tb.z);
     if (tOut >= w.tLeave) return false;
@@ -220,8 +232,9 @@ bool traceUniform(vec3 o, vec3 d, float tMin, float tMax, bool anyHit, uint skip
         uvec3 block = uvec3(w.cell) >> frame.occupancy.w;
         uint b, e;
         if (EAGER_CELLS) uniformCellLoad(w.cell, w.res, b, e);
-        if (BLOCK_SKIP && !blockOccupied(block)) {
-            if (!uniformCrossBlock(block, w)) break;
+        uint radius = BLOCK_SKIP ? blockEmptyRadius(block) : 0u;
+        if (radius != 0u) {
+            if (!uniformCrossBlock(block, radius, w)) break;
             continue;
         }
         float tExit = min(min(w.tNext.x, w.tNext.y), w.tNext.z);
@@ -267,8 +280,9 @@ bool traceUniformFlat(vec3 o, vec3 d, float tMin, float tMax, bool anyHit, uint 
         uvec3 block = uvec3(w.cell) >> frame.occupancy.w;
         uint kb, ke;
         if (EAGER_CELLS) uniformCellLoad(w.cell, w.res, kb, ke);
-        if (BLOCK_SKIP && !blockOccupied(block)) {
-            if (!uniformCrossBlock(block, w)) break;
+        uint radius = BLOCK_SKIP ? blockEmptyRadius(block) : 0u;
+        if (radius != 0u) {
+            if (!uniformCrossBlock(block, radius, w)) break;
             continue;
         }
         tExit = min(min(w.tNext.x, w.tNext.y), w.tNext.z);

@@ -240,6 +240,40 @@ std::string GridStats::summary() const {
     return buf;
 }
 
+void addEmptyRadii(Occupancy& occ) {
+    const glm::ivec3 n(occ.blocks);
+    const size_t total = size_t(n.x) * n.y * n.z;
+    std::vector<uint8_t> r(total, 255);
+    std::vector<uint32_t> queue;
+    queue.reserve(total);
+    for (size_t i = 0; i < total; ++i)
+        if ((occ.words[i >> 5] >> (i & 31)) & 1u) {
+            r[i] = 0;
+            queue.push_back(uint32_t(i));
+        }
+    // Multi-source breadth-first search: one step to any of the 26 neighbours changes each
+    // coordinate by at most one, so the step count is the Chebyshev distance. Radii stop at 255
+    // (a block left at 255 is at least that far from any occupied one, so 255 is still safe).
+    for (size_t head = 0; head < queue.size(); ++head) {
+        const uint32_t i = queue[head];
+        if (r[i] >= 254) continue;
+        const glm::ivec3 c(int(i % uint32_t(n.x)), int((i / uint32_t(n.x)) % uint32_t(n.y)),
+                           int(i / (uint32_t(n.x) * uint32_t(n.y))));
+        for (int dz = -1; dz <= 1; ++dz)
+            for (int dy = -1; dy <= 1; ++dy)
+                for (int dx = -1; dx <= 1; ++dx) {
+                    const glm::ivec3 q = c + glm::ivec3(dx, dy, dz);
+                    if (glm::any(glm::lessThan(q, glm::ivec3(0))) || glm::any(glm::greaterThanEqual(q, n))) continue;
+                    const size_t j = size_t(q.x) + size_t(n.x) * (size_t(q.y) + size_t(n.y) * q.z);
+                    if (r[j] != 255 || (occ.words[j >> 5] >> (j & 31)) & 1u) continue;
+                    r[j] = uint8_t(r[i] + 1);
+                    queue.push_back(uint32_t(j));
+                }
+    }
+    occ.radii.assign((total + 3) / 4, 0u);
+    for (size_t i = 0; i < total; ++i) occ.radii[i >> 2] |= uint32_t(r[i]) << ((i & 3) * 8);
+}
+
 Occupancy buildOccupancy(const UniformGrid& grid, uint32_t maxWords, uint32_t minShift) {
     // Blocks per axis and 32-bit words for a given shift.
     auto blocksFor = [&](uint32_t shift) {

@@ -58,7 +58,18 @@ struct Occupancy {
     uint32_t shift = 0;
     glm::uvec3 blocks{1};
     std::vector<uint32_t> words;
+    // Optional (addEmptyRadii): per block one byte, 4 per word in block order, low byte first:
+    // 0 for an occupied block, else its Chebyshev distance in blocks to the nearest occupied
+    // block, capped at 255. A block of radius D lies in a cube of (2D - 1)^3 empty blocks, which
+    // the walks cross in one step (empty-space skipping by distance, Cohen & Sheffer 1994).
+    std::vector<uint32_t> radii;
+    uint32_t radius(glm::uvec3 block) const {
+        const uint64_t i = block.x + uint64_t(blocks.x) * (block.y + uint64_t(blocks.y) * block.z);
+        return (radii[i >> 2] >> ((i & 3u) * 8u)) & 255u;
+    }
 };
 Occupancy buildOccupancy(const UniformGrid& grid, uint32_t maxWords, uint32_t minShift = 0);
+// Fills occ.radii from occ.words (a breadth-first search over the 26 neighbours of each block).
+void addEmptyRadii(Occupancy& occ);
 
 }  // namespace gt

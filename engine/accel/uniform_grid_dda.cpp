@@ -86,9 +86,12 @@ uint32_t walkUniformGrid(const UniformGrid& grid, const Occupancy& occ, const gl
     for (uint32_t i = 0; i < bound; ++i) {
         ++visited;
         if (!blockOccupied(cell)) {
-            // Cross the empty block in one step (see the shader for the rule).
-            const glm::ivec3 blo = (glm::ivec3(glm::uvec3(cell) >> shift)) << int(shift);
-            const glm::ivec3 bhi = glm::min(blo + glm::ivec3(1 << shift), res);
+            // Cross the empty block in one step (see the shader for the rule); with radii, the
+            // cube of empty blocks around it.
+            const glm::ivec3 block(glm::uvec3(cell) >> shift);
+            const int r = occ.radii.empty() ? 0 : int(occ.radius(glm::uvec3(block))) - 1;
+            const glm::ivec3 blo = glm::max(block - r, glm::ivec3(0)) << int(shift);
+            const glm::ivec3 bhi = glm::min((block + r + 1) << int(shift), res);
             glm::vec3 tb;
             for (int k = 0; k < 3; ++k) tb[k] = d[k] == 0.0f ? kInf : boundary(k, d[k] > 0.0f ? bhi[k] : blo[k]);
             const float tOut = std::min({tb.x, tb.y, tb.z});

@@ -15,7 +15,8 @@ namespace gt {
 
 // Calls visit(cell, tExit) for each non-empty-block cell the ray segment [tMin, tMax] passes,
 // in order, until visit returns true or the ray leaves the grid; empty occupancy blocks are
-// crossed in one step, as the shader does. Returns the number of steps taken (cells visited +
+// crossed in one step, as the shader does (with occ.radii, the cube of empty blocks around
+// the block). Returns the number of steps taken (cells visited +
 // blocks crossed), which never exceeds uniformGridStepBound().
 uint32_t walkUniformGrid(const UniformGrid& grid, const Occupancy& occ, const glm::vec3& o, const glm::vec3& d,
                          float tMin, float tMax,

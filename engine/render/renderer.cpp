@@ -171,7 +171,8 @@ void Renderer::rebuild() {
     if (opt_.sharedCache && sharedWords_ * 4 > limit)
         throw Error("shared-memory cache needs " + std::to_string(sharedWords_ * 4) +
                     " bytes, more than maxComputeSharedMemorySize (" + std::to_string(limit) + ")");
-    occupancy_ = vk::createStorageBuffer(ctx_, occ_.words.data(), occ_.words.size() * 4, "occupancy");
+    const std::vector<uint32_t>& lookup = occ_.radii.empty() ? occ_.words : occ_.radii;
+    occupancy_ = vk::createStorageBuffer(ctx_, lookup.data(), lookup.size() * 4, "occupancy");
 
     // Persistent workgroups: a few per compute unit, laid out in the tiles' aspect ratio.
     if (opt_.persistent) {
@@ -251,6 +252,7 @@ void Renderer::rebuild() {
     spec.set(gpu::kSpecFlatLoop, opt_.flatLoop == 1);
     spec.set(gpu::kSpecMailbox, opt_.mailbox == 0 ? 0u : opt_.mailbox <= 4 ? 4u : 8u);
     spec.set(gpu::kSpecEagerCells, opt_.eagerCells);
+    spec.set(gpu::kSpecEmptyRadii, !occ_.radii.empty());
     spec.set(gpu::kSpecTreeLookup, adaptive_ && (opt_.treeLookup || !adaptive_->hasMap()));
     pipeline_ = vk::createComputePipeline(ctx_, pipelineLayout_.get(), module_.get(), spec);
 
@@ -338,6 +340,7 @@ double Renderer::submitFrame(const Camera& camera) {
 void Renderer::buildLookupCache(uint32_t budgetWords) {
     if (uniform_) {
         occ_ = buildOccupancy(*uniform_, opt_.sharedCache ? budgetWords : 0u, opt_.macroShift);
+        if (opt_.emptyRadii && !opt_.sharedCache && opt_.blockSkip != 0) addEmptyRadii(occ_);
         return;
     }
     const AdaptiveGrid& g = *adaptive_;
@@ -397,7 +400,7 @@ std::string Renderer::describe() const {
     s << "schedule: " << (opt_.persistent ? "persistent interleaved " : "one workgroup per tile ") << groupsX_ << "x"
       << groupsY_ << " workgroups of 8x8 over " << (opt_.width + 7) / 8 << "x" << (opt_.height + 7) / 8 << " tiles; ";
     if (uniform_)
-        s << "occupancy blocks of " << (1u << occ_.shift) << "^3 cells";
+        s << "occupancy blocks of " << (1u << occ_.shift) << "^3 cells" << (occ_.radii.empty() ? "" : " with empty radii");
     else
         s << ((opt_.treeLookup || !adaptive_->hasMap()) ? "tree lookup from " : "map lookup; ") << occ_.blocks.x << "x"
           << occ_.blocks.y << "x" << occ_.blocks.z << " coarse start nodes";

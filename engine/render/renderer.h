@@ -31,6 +31,8 @@ struct TraceOptions {
     int flatLoop = -1;           // one loop for tests and steps: 1 on, 0 off (nested), -1 default
     uint32_t mailbox = 0;        // triangles a ray remembers as tested, 0 (off), 4 or 8
     bool eagerCells = false;     // uniform grid: load each cell's range together with its block's bit
+    bool emptyRadii = false;     // uniform grid: cross the cube of empty blocks around a block in one step
+                                 // (needs block skipping; not with the shared-memory cache, which holds bits)
     bool dumpHits = false;       // keep per-pixel t and triangle index
     bool countStats = false;     // count rays, cells visited, triangles tested
     bool treeLookup = false;     // adaptive grid: descend the split tree, else the per-sub-voxel map where
@@ -65,6 +67,7 @@ public:
     uint32_t groupsY() const { return groupsY_; }
     uint32_t sharedWords() const { return sharedWords_; }
     uint32_t occupancyShift() const { return occ_.shift; }
+    bool emptyRadiiInUse() const { return !occ_.radii.empty(); }
     std::string describe() const;
     // The driver compiler's statistics of the trace pipeline (registers, ...), where offered.
     std::string pipelineStats() const { return vk::pipelineStatistics(ctx_, pipeline_.get()); }

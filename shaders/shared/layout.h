@@ -29,7 +29,8 @@ GT_CONST kBindingTriangles = 1;  // vec4[3 * numTriangles]: v0 (w = material id 
 GT_CONST kBindingCellStart = 2;  // uint[numCells + 1]: refs of cell c are [start[c], start[c+1])
 GT_CONST kBindingRefs = 3;       // uint[]: triangle indices
 GT_CONST kBindingOccupancy = 4;  // uint[]: the lookup data every ray reads, cached in shared memory:
-                                 // uniform grid: one bit per block of 2^shift cells per axis;
+                                 // uniform grid: one bit per block of 2^shift cells per axis
+                                 // (kSpecEmptyRadii: one byte per block, gt::Occupancy::radii);
                                  // adaptive grid: per coarse cell of 2^shift sub-voxels per axis,
                                  // the deepest split-tree node containing it (descent start)
 GT_CONST kBindingMaterials = 5;  // Material[]
@@ -60,6 +61,7 @@ GT_CONST kSpecInlineTris = 11;  // bool: read triangles from kBindingRefTris (no
 GT_CONST kSpecFlatLoop = 12;    // bool: one loop for tests and steps (if-if) instead of nested loops
 GT_CONST kSpecMailbox = 13;     // uint 0, 4 or 8: triangles a ray remembers as tested (skips repeats)
 GT_CONST kSpecEagerCells = 14;  // bool: uniform grid loads a cell's reference range with its block's bit
+GT_CONST kSpecEmptyRadii = 15;  // bool: kBindingOccupancy holds per-block empty radii (bytes), not bits
 
 GT_CONST kGridUniform = 0;
 GT_CONST kGridAdaptive = 1;

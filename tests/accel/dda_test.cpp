@@ -55,8 +55,10 @@ glm::vec3 randomDir(Rng& r) {
 TEST(UniformGridDda, HitsEqualFloatBruteForce) {
     const Scene scene = randomScene(1500, 4);
     const UniformGrid grid = buildUniformGrid(scene, {});
-    for (uint32_t shift : {0u, 1u, 2u, 3u}) {
-    const Occupancy occ = buildOccupancy(grid, 0, shift);
+    for (uint32_t level = 0; level < 8; ++level) {
+    const uint32_t shift = level & 3;
+    Occupancy occ = buildOccupancy(grid, 0, shift);
+    if (level >= 4) addEmptyRadii(occ);  // the same walks crossing cubes of empty blocks
     Rng r(99);
     int hits = 0;
     for (int i = 0; i < 4000; ++i) {
@@ -107,13 +109,47 @@ void checkWalk(const UniformGrid& grid, const Occupancy& occ, const glm::vec3& o
     EXPECT_LE(n, uniformGridStepBound(grid)) << what;
 }
 
+// Each block's empty radius is its Chebyshev distance (in blocks) to the nearest occupied block,
+// capped at 255; 0 for occupied blocks; 255 everywhere when no block is occupied.
+TEST(UniformGridDda, EmptyRadiiAreChebyshevDistances) {
+    Occupancy occ;
+    occ.blocks = {23, 9, 14};
+    const uint32_t n = occ.blocks.x * occ.blocks.y * occ.blocks.z;
+    occ.words.assign((n + 31) / 32, 0u);
+    addEmptyRadii(occ);
+    for (uint32_t i = 0; i < n; ++i)
+        ASSERT_EQ(occ.radius({i % 23, (i / 23) % 9, i / (23 * 9)}), 255u) << "empty grid, block " << i;
+    Rng r(5);
+    std::vector<glm::ivec3> occupied;
+    for (int k = 0; k < 6; ++k) {
+        const glm::ivec3 b(r.next() % 23, r.next() % 9, r.next() % 14);
+        occupied.push_back(b);
+        const uint32_t i = b.x + 23 * (b.y + 9 * b.z);
+        occ.words[i >> 5] |= 1u << (i & 31);
+    }
+    addEmptyRadii(occ);
+    for (uint32_t z = 0; z < 14; ++z)
+        for (uint32_t y = 0; y < 9; ++y)
+            for (uint32_t x = 0; x < 23; ++x) {
+                int best = 255;
+                for (const glm::ivec3& b : occupied) {
+                    const glm::ivec3 dl = glm::abs(b - glm::ivec3(x, y, z));
+                    best = std::min(best, std::max({dl.x, dl.y, dl.z}));
+                }
+                ASSERT_EQ(occ.radius({x, y, z}), uint32_t(best)) << x << "," << y << "," << z;
+            }
+}
+
 TEST(UniformGridDda, WalkIsFaceConnectedAndBounded) {
     const Scene scene = randomScene(800, 5);
     const UniformGrid grid = buildUniformGrid(scene, {});
     // Every block marked occupied: the plain cell-by-cell walk, face-adjacent steps.
     Occupancy full = buildOccupancy(grid, 0, 0);
     std::fill(full.words.begin(), full.words.end(), ~0u);
-    for (const Occupancy& occ : {full, buildOccupancy(grid, 0, 0), buildOccupancy(grid, 0, 2)}) {
+    Occupancy radii0 = buildOccupancy(grid, 0, 0), radii2 = buildOccupancy(grid, 0, 2);
+    addEmptyRadii(radii0);
+    addEmptyRadii(radii2);
+    for (const Occupancy& occ : {full, buildOccupancy(grid, 0, 0), buildOccupancy(grid, 0, 2), radii0, radii2}) {
     Rng r(7);
     for (int i = 0; i < 2000; ++i) checkWalk(grid, occ, 3.0f * randomDir(r), -randomDir(r), "random");
     // Diagonals through lattice points and axis-parallel rays with +0 and -0 components.

@@ -160,12 +160,14 @@ TEST(GpuVariants, AllVariantsAgreeExactly) {
     bbox.exactInsertion = false;
     const UniformGrid loose = buildUniformGrid(scene, bbox);
     const GpuFrame ref = renderOnGpu(scene, exact, cam, base);
-    for (int variant = 0; variant < 13; ++variant) {
+    for (int variant = 0; variant < 15; ++variant) {
         TraceOptions o = base;
         if (variant == 6) o.inlineTriangles = false;
         if (variant >= 10) o.eagerCells = true;  // cell ranges loaded with the block bits
         if (variant >= 10) o.mailbox = variant == 10 ? 4 : 8;  // repeats of a triangle skipped
         if (variant == 12) o.inlineTriangles = false;
+        if (variant >= 13) o.emptyRadii = true;  // cubes of empty blocks crossed in one step
+        if (variant == 14) o.macroShift = 0, o.mailbox = 4;
         if (variant == 7) o.refsPerIter = 3;
         if (variant >= 8 && variant != 10) o.flatLoop = 1;  // one loop for tests and steps
         if (variant == 9) o.refsPerIter = 2;
@@ -173,6 +175,7 @@ TEST(GpuVariants, AllVariantsAgreeExactly) {
         o.sharedCache = variant & 2;
         if (variant == 5) o.groupsX = 3, o.groupsY = 2;
         if (variant == 4) o.sharedBytes = 64;  // forces a coarse occupancy level
+        if (variant >= 13) o.sharedCache = false;  // radii are not cached in shared memory
         const GpuFrame g = renderOnGpu(scene, variant == 3 ? loose : exact, cam, o);
         size_t diff = 0;
         for (size_t i = 0; i < ref.prim.size(); ++i) diff += (g.prim[i] != ref.prim[i]) || (g.t[i] != ref.t[i]);

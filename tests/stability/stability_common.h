@@ -139,7 +139,7 @@ inline Scene transformed(const Scene& in, double scale, glm::dvec3 offset) {
 // empty blocks crossed in one step); occFull: every block marked occupied, the plain walk.
 struct Grids {
     UniformGrid ug;
-    Occupancy occ, occFull;
+    Occupancy occ, occFull, occRadii;  // occRadii: occ with empty radii
     AdaptiveGrid ag;
 };
 
@@ -149,6 +149,8 @@ inline Grids buildGrids(const Scene& s, GridBuildOptions uo = {}, AdaptiveBuildO
     ao.threads = ao.threads ? ao.threads : 2;
     g.ug = buildUniformGrid(s, uo);
     g.occ = buildOccupancy(g.ug, 0, 2);
+    g.occRadii = g.occ;
+    addEmptyRadii(g.occRadii);
     g.occFull = buildOccupancy(g.ug, 0, 0);
     std::fill(g.occFull.words.begin(), g.occFull.words.end(), ~0u);
     g.ag = buildAdaptiveGrid(s, ao);

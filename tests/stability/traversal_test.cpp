@@ -531,6 +531,8 @@ TEST(Stability, LoopBoundNeverExceeded) {
         auto walk = [&](const glm::vec3& o, const glm::vec3& d) {
             const uint32_t nu = walkUniformGrid(g.ug, g.occFull, o, d, 0, kInfF, [](const glm::ivec3&, float) { return false; });
             const uint32_t nb = walkUniformGrid(g.ug, g.occ, o, d, 0, kInfF, [](const glm::ivec3&, float) { return false; });
+            const uint32_t nr = walkUniformGrid(g.ug, g.occRadii, o, d, 0, kInfF, [](const glm::ivec3&, float) { return false; });
+            EXPECT_LE(nr, nb) << "empty radii took more steps " << fmtRay(o, d);
             const uint32_t na = walkAdaptiveGrid(g.ag, o, d, 0, kInfF, [](uint32_t, float) { return false; });
             EXPECT_LE(nu, fullU) << fmtRay(o, d);
             EXPECT_LE(nb, fullU) << fmtRay(o, d);
