@@ -143,6 +143,9 @@ std::vector<Variant> variants() {
             add("shift3", [](Variant& x) { x.macroShift = 3; });
             add("flat-refs2", [](Variant& x) { x.flatLoop = 1; x.refsPerIter = 2; });
             add("flat-lambda16", [](Variant& x) { x.flatLoop = 1; x.lambda = 16; });
+            add("lambda12-mailbox8", [](Variant& x) { x.lambda = 12; x.mailbox = 8; });
+            add("lambda16-mailbox8", [](Variant& x) { x.lambda = 16; x.mailbox = 8; });
+            add("lambda16-mailbox8-radii-flip", [](Variant& x) { x.lambda = 16; x.mailbox = 8; x.radii = 2; });
             add("adaptive-flat-refs2", [](Variant& x) { x.adaptive = true; x.flatLoop = 1; x.refsPerIter = 2; });
         }
     }
