@@ -85,6 +85,7 @@ struct Variant {
     int mailbox = -1;      // -1 = device default, else 0, 4, 8
     int eager = -1;        // -1 = device default, 2 = the opposite
     int radii = -1;        // -1 = device default, 2 = the opposite
+    bool fusedShear = false;  // triangle test: sheared vertices may be fused
 };
 
 // Each variant switches one mechanism off (or to its alternative) against "default"; the
@@ -120,6 +121,14 @@ std::vector<Variant> variants() {
         add("mailbox8", [](Variant& x) { x.mailbox = 8; });
         add("eager-flip", [](Variant& x) { x.eager = 2; });
         add("radii-flip", [](Variant& x) { x.radii = 2; });
+        add("fused-shear", [](Variant& x) { x.fusedShear = true; });
+        add("fused-shear-mailbox8", [](Variant& x) { x.fusedShear = true; x.mailbox = 8; });
+        add("adaptive-fused-shear-refine-flip-mailbox8", [](Variant& x) {
+            x.adaptive = true;
+            x.fusedShear = true;
+            x.refineFlip = true;
+            x.mailbox = 8;
+        });
         add("radii-flip-mailbox8", [](Variant& x) { x.radii = 2; x.mailbox = 8; });
         add("adaptive-mailbox0", [](Variant& x) { x.adaptive = true; x.mailbox = 0; });
         add("adaptive-mailbox4", [](Variant& x) { x.adaptive = true; x.mailbox = 4; });
@@ -251,6 +260,7 @@ int runBench(const BenchArgs& a) {
             o.treeLookup = v.treeLookup;
             o.mailbox = v.mailbox >= 0 ? uint32_t(v.mailbox) : defaultMailbox(ctx);
             o.eagerCells = v.eager == 2 ? !defaultEagerCells(ctx) : defaultEagerCells(ctx);
+            o.preciseShear = !v.fusedShear;
             o.emptyRadii = v.radii == 2 ? !defaultEmptyRadii(ctx) : defaultEmptyRadii(ctx);
             FrameTimes t;
             gpu::TraceCounters k{};
@@ -285,7 +295,7 @@ int runBench(const BenchArgs& a) {
                                {"groups", std::to_string(r.groupsX()) + "x" + std::to_string(r.groupsY())},
                                {"lambda", v.lambda > 0 ? v.lambda : lambda}, {"refs_per_iter", v.refsPerIter},
                                {"macro_shift", v.macroShift}, {"inline_triangles", v.inlineTris}, {"flat_loop", v.flatLoop},
-                               {"mailbox", o.mailbox}, {"eager_cells", o.eagerCells},
+                               {"mailbox", o.mailbox}, {"eager_cells", o.eagerCells}, {"precise_shear", o.preciseShear},
                                {"empty_radii", r.emptyRadiiInUse()}, {"grid_bytes", gridBytes}, {"build_ms", buildMs},
                                {"frame_ms_median", t.median}, {"frame_ms", t.ms}, {"mrays_pixels", pixMrays},
                                {"rays", k.rays}, {"primary_hits", k.hits}, {"mrays_total", totalMrays},

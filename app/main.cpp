@@ -56,6 +56,7 @@ struct RenderArgs {
     int mailbox = -1;  // -1 = device default
     std::string eagerCells = "auto";
     std::string emptyRadii = "auto";
+    bool fusedShear = false;
     std::string device;
     bool validation = false;
     bool stats = false;
@@ -132,6 +133,7 @@ int runRender(const RenderArgs& a) {
     opt.mailbox = a.mailbox >= 0 ? uint32_t(a.mailbox) : defaultMailbox(ctx);
     opt.eagerCells = a.eagerCells == "auto" ? defaultEagerCells(ctx) : a.eagerCells == "on";
     opt.emptyRadii = a.emptyRadii == "auto" ? defaultEmptyRadii(ctx) : a.emptyRadii == "on";
+    opt.preciseShear = !a.fusedShear;
     opt.dumpHits = !a.dumpHits.empty();
     opt.treeLookup = a.lookup == "tree";  // auto and map: the map where the build made one
     if (!a.groups.empty()) {
@@ -255,6 +257,9 @@ int main(int argc, char** argv) {
                        "uniform grid: per block the distance to the nearest occupied block, so a ray crosses the whole "
                        "cube of empty blocks around it in one step: auto|on|off")
         ->check(CLI::IsMember({"auto", "on", "off"}))->capture_default_str();
+    render->add_flag("--fused-shear", ra.fusedShear,
+                     "triangle test: let the driver fuse the sheared vertex coordinates (fewer instructions; the edge "
+                     "functions stay unfused, so the test stays watertight)");
     render->add_option("--refs-per-iter", ra.refsPerIter, "triangle references per loop iteration, 1..4 (0 = device default)")
         ->check(CLI::Range(0, 4));
     render->add_option("--loop", ra.loop, "uniform grid loop shape: auto | nested (while-while) | flat (if-if)")

@@ -17,6 +17,7 @@ layout(constant_id = kSpecFlatLoop) const bool FLAT_LOOP = false;
 layout(constant_id = kSpecMailbox) const uint MAILBOX = 0;
 layout(constant_id = kSpecEagerCells) const bool EAGER_CELLS = false;
 layout(constant_id = kSpecEmptyRadii) const bool EMPTY_RADII = false;
+layout(constant_id = kSpecPreciseShear) const bool PRECISE_SHEAR = true;
 
 // Loop guard for Mesa's llvmpipe: it ends every loop of an invocation once the loops of that
 // invocation have run 65535 iterations in total (LP_MAX_TGSI_LOOP_ITERATIONS, shared by all

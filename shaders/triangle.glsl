@@ -35,9 +35,20 @@ RayShear makeShear(vec3 o, vec3 d) {
 bool intersectTriangle(RayShear s, vec3 v0, vec3 v1, vec3 v2, float tMin, float tMax,
                        out float t, out vec2 bary) {
     vec3 a = v0 - s.o, b = v1 - s.o, c = v2 - s.o;
-    precise float ax = dot(a, s.mx), ay = dot(a, s.my);
-    precise float bx = dot(b, s.mx), by = dot(b, s.my);
-    precise float cx = dot(c, s.mx), cy = dot(c, s.my);
+    // The sheared vertices. Fused or not, each is the same function of (vertex, ray) whichever
+    // triangle it belongs to, which is all watertightness needs; only the edge functions below
+    // must stay unfused. PRECISE_SHEAR keeps them unfused too (the CPU walk's arithmetic).
+    float ax, ay, bx, by, cx, cy;
+    if (PRECISE_SHEAR) {
+        precise float pax = dot(a, s.mx), pay = dot(a, s.my);
+        precise float pbx = dot(b, s.mx), pby = dot(b, s.my);
+        precise float pcx = dot(c, s.mx), pcy = dot(c, s.my);
+        ax = pax; ay = pay; bx = pbx; by = pby; cx = pcx; cy = pcy;
+    } else {
+        ax = dot(a, s.mx); ay = dot(a, s.my);
+        bx = dot(b, s.mx); by = dot(b, s.my);
+        cx = dot(c, s.mx); cy = dot(c, s.my);
+    }
     precise float u = cx * by - cy * bx;
     precise float v = ax * cy - ay * cx;
     precise float w = bx * ay - by * ax;

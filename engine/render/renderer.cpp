@@ -253,6 +253,7 @@ void Renderer::rebuild() {
     spec.set(gpu::kSpecMailbox, opt_.mailbox == 0 ? 0u : opt_.mailbox <= 4 ? 4u : 8u);
     spec.set(gpu::kSpecEagerCells, opt_.eagerCells);
     spec.set(gpu::kSpecEmptyRadii, !occ_.radii.empty());
+    spec.set(gpu::kSpecPreciseShear, opt_.preciseShear);
     spec.set(gpu::kSpecTreeLookup, adaptive_ && (opt_.treeLookup || !adaptive_->hasMap()));
     pipeline_ = vk::createComputePipeline(ctx_, pipelineLayout_.get(), module_.get(), spec);
 

@@ -31,6 +31,7 @@ struct TraceOptions {
     int flatLoop = -1;           // one loop for tests and steps: 1 on, 0 off (nested), -1 default
     uint32_t mailbox = 0;        // triangles a ray remembers as tested, 0 (off), 4 or 8
     bool eagerCells = false;     // uniform grid: load each cell's range together with its block's bit
+    bool preciseShear = true;    // triangle test: sheared vertices unfused (false: the driver may fuse them)
     bool emptyRadii = false;     // uniform grid: cross the cube of empty blocks around a block in one step
                                  // (needs block skipping; not with the shared-memory cache, which holds bits)
     bool dumpHits = false;       // keep per-pixel t and triangle index

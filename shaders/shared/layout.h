@@ -62,6 +62,7 @@ GT_CONST kSpecFlatLoop = 12;    // bool: one loop for tests and steps (if-if) in
 GT_CONST kSpecMailbox = 13;     // uint 0, 4 or 8: triangles a ray remembers as tested (skips repeats)
 GT_CONST kSpecEagerCells = 14;  // bool: uniform grid loads a cell's reference range with its block's bit
 GT_CONST kSpecEmptyRadii = 15;  // bool: kBindingOccupancy holds per-block empty radii (bytes), not bits
+GT_CONST kSpecPreciseShear = 16; // bool: sheared vertices computed unfused (else the driver may fuse)
 
 GT_CONST kGridUniform = 0;
 GT_CONST kGridAdaptive = 1;

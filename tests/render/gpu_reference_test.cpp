@@ -160,7 +160,7 @@ TEST(GpuVariants, AllVariantsAgreeExactly) {
     bbox.exactInsertion = false;
     const UniformGrid loose = buildUniformGrid(scene, bbox);
     const GpuFrame ref = renderOnGpu(scene, exact, cam, base);
-    for (int variant = 0; variant < 15; ++variant) {
+    for (int variant = 0; variant < 16; ++variant) {
         TraceOptions o = base;
         if (variant == 6) o.inlineTriangles = false;
         if (variant >= 10) o.eagerCells = true;  // cell ranges loaded with the block bits
@@ -168,6 +168,7 @@ TEST(GpuVariants, AllVariantsAgreeExactly) {
         if (variant == 12) o.inlineTriangles = false;
         if (variant >= 13) o.emptyRadii = true;  // cubes of empty blocks crossed in one step
         if (variant == 14) o.macroShift = 0, o.mailbox = 4;
+        if (variant == 15) o.preciseShear = false;  // lavapipe does not fuse them: same bits
         if (variant == 7) o.refsPerIter = 3;
         if (variant >= 8 && variant != 10) o.flatLoop = 1;  // one loop for tests and steps
         if (variant == 9) o.refsPerIter = 2;

@@ -495,8 +495,7 @@ inline glm::dvec3 pixelDir(const Camera::Basis& b, double x, double y, uint32_t 
 
 template <typename Grid>
 GpuStats gpuVsReference(const Scene& s, const Grid& grid, const Camera& cam, uint32_t w, uint32_t h, bool shadows = false,
-                        test::GpuFrame* out = nullptr) {
-    TraceOptions opt;
+                        test::GpuFrame* out = nullptr, TraceOptions opt = {}) {
     opt.width = w;
     opt.height = h;
     opt.shadows = shadows;
