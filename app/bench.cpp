@@ -85,7 +85,7 @@ struct Variant {
     int mailbox = -1;      // -1 = device default, else 0, 4, 8
     int eager = -1;        // -1 = device default, 2 = the opposite
     int radii = -1;        // -1 = device default, 2 = the opposite
-    bool fusedShear = false;  // triangle test: sheared vertices may be fused
+    int fusedShear = -1;   // triangle test: sheared vertices may be fused: -1 = base, 0 no, 1 yes
 };
 
 // Each variant switches one mechanism off (or to its alternative) against "default"; the
@@ -121,11 +121,12 @@ std::vector<Variant> variants() {
         add("mailbox8", [](Variant& x) { x.mailbox = 8; });
         add("eager-flip", [](Variant& x) { x.eager = 2; });
         add("radii-flip", [](Variant& x) { x.radii = 2; });
-        add("fused-shear", [](Variant& x) { x.fusedShear = true; });
-        add("fused-shear-mailbox8", [](Variant& x) { x.fusedShear = true; x.mailbox = 8; });
+        add("fused-shear", [](Variant& x) { x.fusedShear = 1; });
+        add("precise-shear", [](Variant& x) { x.fusedShear = 0; });
+        add("fused-shear-mailbox8", [](Variant& x) { x.fusedShear = 1; x.mailbox = 8; });
         add("adaptive-fused-shear-refine-flip-mailbox8", [](Variant& x) {
             x.adaptive = true;
-            x.fusedShear = true;
+            x.fusedShear = 1;
             x.refineFlip = true;
             x.mailbox = 8;
         });
@@ -168,12 +169,23 @@ int runBench(const BenchArgs& a) {
     co.device = a.device;
     vk::Context ctx(co);
     const bool sharedDefault = defaultSharedCache(ctx);
+    // Base configuration: the device's defaults unless the command line set them.
+    const uint32_t baseMailbox = a.mailbox >= 0 ? uint32_t(a.mailbox) : defaultMailbox(ctx);
+    const bool baseEager = a.eagerCells == "auto" ? defaultEagerCells(ctx) : a.eagerCells == "on";
+    const bool baseRadii = a.emptyRadii == "auto" ? defaultEmptyRadii(ctx) : a.emptyRadii == "on";
+    const int baseLoop = a.loop == "auto" ? -1 : a.loop == "flat";
+    const double baseRefine = a.refineCost >= 0 ? a.refineCost : defaultRefineCost(ctx);
+    std::printf("base: mailbox %u, eager cells %s, empty radii %s, loop %s, %s shear, refine cost %.2g\n", baseMailbox,
+                baseEager ? "on" : "off", baseRadii ? "on" : "off", a.loop.c_str(), a.fusedShear ? "fused" : "precise",
+                baseRefine);
     const double lambda = a.lambda > 0 ? a.lambda : defaultLambda(ctx);
     nlohmann::json results = nlohmann::json::array();
     std::printf("\n| scene | view | res | tris | variant | build ms | frame ms | Mrays/s (pixels) | total Mrays/s |\n");
     std::printf("|---|---|---|---:|---|---:|---:|---:|---:|\n");
     for (const BenchCase& c : suite(a.suite)) {
         if (!a.only.empty() && c.scene.find(a.only) == std::string::npos) continue;
+        if (!a.view.empty() && c.view != a.view) continue;
+        if (!a.res.empty() && a.res != std::to_string(c.w) + "x" + std::to_string(c.h)) continue;
         std::string path = c.scene;
         if (c.asset) {
             path = a.assets + "/" + c.scene;
@@ -214,14 +226,14 @@ int runBench(const BenchArgs& a) {
                 return std::make_unique<AdaptiveGrid>(buildAdaptiveGrid(scene, ao));
             };
             if (v.adaptive && v.refineFlip && !adaptiveFlip) {
-                const double flipped = defaultRefineCost(ctx) > 0 ? 0.0 : kRefineCost;
+                const double flipped = baseRefine > 0 ? 0.0 : kRefineCost;
                 adaptiveFlip = buildAdaptive(flipped);
                 rAdaptiveFlip = std::make_unique<Renderer>(ctx, scene, *adaptiveFlip);
                 std::printf("| %s | %s | adaptive grid, refine cost %.2g: %u voxels, build %.1f ms |\n", c.scene.c_str(),
                             c.view.c_str(), flipped, adaptiveFlip->stats.voxels, adaptiveFlip->stats.buildMs);
             }
             if (v.adaptive && !adaptive) {
-                adaptive = buildAdaptive(defaultRefineCost(ctx));
+                adaptive = buildAdaptive(baseRefine);
                 rAdaptive = std::make_unique<Renderer>(ctx, scene, *adaptive);
                 std::printf("| %s | %s | adaptive grid: %u voxels, %.1f MiB (tree %.2f, map %.2f), max %u per voxel, "
                             "build %.1f ms; uniform %ux%ux%u, %.1f MiB, max %u per cell |\n",
@@ -256,12 +268,12 @@ int runBench(const BenchArgs& a) {
             o.refsPerIter = v.refsPerIter;
             o.macroShift = v.macroShift;
             o.inlineTriangles = v.inlineTris;
-            o.flatLoop = v.flatLoop;
+            o.flatLoop = v.flatLoop == -1 ? baseLoop : v.flatLoop;
             o.treeLookup = v.treeLookup;
-            o.mailbox = v.mailbox >= 0 ? uint32_t(v.mailbox) : defaultMailbox(ctx);
-            o.eagerCells = v.eager == 2 ? !defaultEagerCells(ctx) : defaultEagerCells(ctx);
-            o.preciseShear = !v.fusedShear;
-            o.emptyRadii = v.radii == 2 ? !defaultEmptyRadii(ctx) : defaultEmptyRadii(ctx);
+            o.mailbox = v.mailbox >= 0 ? uint32_t(v.mailbox) : baseMailbox;
+            o.eagerCells = v.eager == 2 ? !baseEager : baseEager;
+            o.preciseShear = v.fusedShear == -1 ? !a.fusedShear : v.fusedShear == 0;
+            o.emptyRadii = v.radii == 2 ? !baseRadii : baseRadii;
             FrameTimes t;
             gpu::TraceCounters k{};
             try {
@@ -294,7 +306,7 @@ int runBench(const BenchArgs& a) {
                                {"tree_lookup", v.treeLookup}, {"persistent_actual", r.options().persistent},
                                {"groups", std::to_string(r.groupsX()) + "x" + std::to_string(r.groupsY())},
                                {"lambda", v.lambda > 0 ? v.lambda : lambda}, {"refs_per_iter", v.refsPerIter},
-                               {"macro_shift", v.macroShift}, {"inline_triangles", v.inlineTris}, {"flat_loop", v.flatLoop},
+                               {"macro_shift", v.macroShift}, {"inline_triangles", v.inlineTris}, {"flat_loop", o.flatLoop == 1},
                                {"mailbox", o.mailbox}, {"eager_cells", o.eagerCells}, {"precise_shear", o.preciseShear},
                                {"empty_radii", r.emptyRadiiInUse()}, {"grid_bytes", gridBytes}, {"build_ms", buildMs},
                                {"frame_ms_median", t.median}, {"frame_ms", t.ms}, {"mrays_pixels", pixMrays},

@@ -9,11 +9,18 @@ struct BenchArgs {
     std::string json;                // results file ('' = none)
     std::string device;
     std::string only;                // run only cases whose scene contains this
+    std::string view;                // ... and whose view label is this ('' = any)
+    std::string res;                 // ... and whose image size is this, WxH ('' = any)
     int frames = 7;
     double lambda = 0;               // 0 = device default
     bool variants = true;            // also the one-mechanism-off variants
     std::string grid = "both";       // uniform | adaptive | both
     std::string variantList;         // comma-separated variant names to run ('' = all)
+    // The base configuration the variants change one mechanism of (default: the device's).
+    int mailbox = -1;                // -1 = device default, else 0, 4, 8
+    std::string eagerCells = "auto", emptyRadii = "auto", loop = "auto";
+    bool fusedShear = false;
+    double refineCost = -1;          // -1 = device default
 };
 
 int runBench(const BenchArgs& args);

@@ -291,10 +291,23 @@ int main(int argc, char** argv) {
     bench->add_option("--grid", ba.grid, "grids to run: uniform | adaptive | both")
         ->check(CLI::IsMember({"uniform", "adaptive", "both"}))->capture_default_str();
     bench->add_option("--only", ba.only, "run only cases whose scene name contains this");
+    bench->add_option("--view", ba.view, "run only cases with this view label (e.g. hagrid, inside, +z)");
+    bench->add_option("--res", ba.res, "run only cases of this image size WxH");
     bench->add_option("--frames", ba.frames, "timed frames per run (median)")->check(CLI::Range(1, 10000))->capture_default_str();
     bench->add_option("--lambda", ba.lambda, "grid density (default: 8 on GPUs, 4 on CPU drivers)")
         ->check(numberIn(0.0, 1000.0, true, false));
     bench->add_option("--device", ba.device, "Vulkan device: index or name substring");
+    bench->add_option("--mailbox", ba.mailbox, "base configuration: mailbox 0, 4 or 8 (default: the device's)")
+        ->check(CLI::IsMember({0, 4, 8}));
+    bench->add_option("--eager-cells", ba.eagerCells, "base configuration: auto|on|off")
+        ->check(CLI::IsMember({"auto", "on", "off"}))->capture_default_str();
+    bench->add_option("--empty-radii", ba.emptyRadii, "base configuration: auto|on|off")
+        ->check(CLI::IsMember({"auto", "on", "off"}))->capture_default_str();
+    bench->add_option("--loop", ba.loop, "base configuration: auto|nested|flat")
+        ->check(CLI::IsMember({"auto", "nested", "flat"}))->capture_default_str();
+    bench->add_flag("--fused-shear", ba.fusedShear, "base configuration: fused sheared vertices in the triangle test");
+    bench->add_option("--refine-cost", ba.refineCost, "base configuration: adaptive refinement below K (0 = off)")
+        ->check(numberIn(0.0, 1000.0, false, false));
     bool noVariants = false;
     bench->add_flag("--no-variants", noVariants, "only the default configuration (primary and primary+shadow)");
 
