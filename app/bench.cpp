@@ -288,7 +288,7 @@ int runBench(const BenchArgs& a) {
             } catch (const Error& e) {
                 std::printf("| %s | %s | %ux%u | %zu | %s | failed: %s |\n", c.scene.c_str(), c.view.c_str(), c.w, c.h,
                             scene.triangles.size(), v.name.c_str(), e.what());
-                results.push_back({{"device", ctx.deviceName()}, {"scene", c.scene}, {"view", c.view}, {"width", c.w},
+                results.push_back({{"device", ctx.deviceName()}, {"driver", ctx.driver()}, {"scene", c.scene}, {"view", c.view}, {"width", c.w},
                                    {"height", c.h}, {"variant", v.name}, {"error", e.what()}});
                 continue;
             }
@@ -298,7 +298,7 @@ int runBench(const BenchArgs& a) {
                         c.view.c_str(), c.w, c.h, scene.triangles.size(), v.name.c_str(),
                         r.options().persistent ? "persistent" : "tile", o.sharedCache ? ", shared" : "", buildMs, t.median, pixMrays, totalMrays);
             std::fflush(stdout);
-            results.push_back({{"device", ctx.deviceName()}, {"scene", c.scene}, {"view", c.view},
+            results.push_back({{"device", ctx.deviceName()}, {"driver", ctx.driver()}, {"scene", c.scene}, {"view", c.view},
                                {"width", c.w}, {"height", c.h}, {"fov", c.fov}, {"tris", scene.triangles.size()},
                                {"variant", v.name}, {"shadows", o.shadows}, {"persistent", o.persistent},
                                {"shared_cache", o.sharedCache}, {"exact_insertion", v.exact},
@@ -321,7 +321,8 @@ int runBench(const BenchArgs& a) {
         writeFileAtomic(a.json, text.data(), text.size());
         std::printf("\nwrote %s\n", a.json.c_str());
     }
-    std::printf("device=%s suite=%s cases=%zu\n", noSpaces(ctx.deviceName()).c_str(), a.suite.c_str(), results.size());
+    std::printf("device=%s driver=%s suite=%s cases=%zu\n", noSpaces(ctx.deviceName()).c_str(),
+                noSpaces(ctx.driver()).c_str(), a.suite.c_str(), results.size());
     return 0;
 }
 

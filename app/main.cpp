@@ -201,10 +201,11 @@ int runRender(const RenderArgs& a) {
 
     const double mrays = double(width) * height / (median * 1e3);
     std::printf("device=%s scene=%s tris=%zu res=%ux%u grid=%s build_ms=%.3f frame_ms=%.4f mrays=%.3f "
-                "shadows=%d shared=%d schedule=%s groups=%ux%u%s\n",
+                "shadows=%d shared=%d schedule=%s groups=%ux%u driver=%s%s\n",
                 noSpaces(ctx.deviceName()).c_str(), noSpaces(scene.name).c_str(), scene.triangles.size(), width,
                 height, a.grid.c_str(), buildMs, median, mrays, int(opt.shadows), int(opt.sharedCache),
-                opt.persistent ? "persistent" : "tile", renderer.groupsX(), renderer.groupsY(), extra.c_str());
+                opt.persistent ? "persistent" : "tile", renderer.groupsX(), renderer.groupsY(),
+                ctx.driver().empty() ? "unknown" : noSpaces(ctx.driver()).c_str(), extra.c_str());
     return 0;
 }
 

@@ -181,6 +181,15 @@ Context::Context(const ContextOptions& options) {
     info_ = {uint32_t(chosen), props_.deviceName, props_.deviceType, props_.apiVersion, props_.driverVersion};
     vkGetPhysicalDeviceMemoryProperties(physical_, &memProps_);
 
+    // Driver name and version text (e.g. "llvmpipe Mesa 22.3.6 (LLVM 15.0.6)"), where reported.
+    if (hasDeviceExtension(physical_, VK_KHR_DRIVER_PROPERTIES_EXTENSION_NAME)) {
+        VkPhysicalDeviceDriverPropertiesKHR dp{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_DRIVER_PROPERTIES_KHR};
+        VkPhysicalDeviceProperties2 p2{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_PROPERTIES_2};
+        p2.pNext = &dp;
+        vkGetPhysicalDeviceProperties2(physical_, &p2);
+        driver_ = std::string(dp.driverName) + " " + dp.driverInfo;
+    }
+
     // Compute units: NVIDIA reports SMs; a CPU device runs one thread per core.
     std::vector<const char*> devExts = options.deviceExtensions;
     if (hasDeviceExtension(physical_, VK_NV_SHADER_SM_BUILTINS_EXTENSION_NAME)) {
@@ -245,9 +254,9 @@ Context::Context(const ContextOptions& options) {
     pool_ = UniqueCommandPool(device_, pool);
 
     if (!options.quiet) {
-        std::printf("device: %s (%s, Vulkan %u.%u.%u%s%s)\n", props_.deviceName, typeName(props_.deviceType),
+        std::printf("device: %s (%s, Vulkan %u.%u.%u%s%s%s)\n", props_.deviceName, typeName(props_.deviceType),
                     VK_API_VERSION_MAJOR(props_.apiVersion), VK_API_VERSION_MINOR(props_.apiVersion),
-                    VK_API_VERSION_PATCH(props_.apiVersion),
+                    VK_API_VERSION_PATCH(props_.apiVersion), driver_.empty() ? "" : (", driver " + driver_).c_str(),
                     computeUnits_ ? (", " + std::to_string(computeUnits_) + " compute units").c_str() : "",
                     validation_ ? ", validation on" : "");
     }

@@ -51,6 +51,8 @@ public:
     const VkPhysicalDeviceLimits& limits() const { return props_.limits; }
     const DeviceInfo& info() const { return info_; }
     std::string deviceName() const { return info_.name; }
+    // Driver name and version text where the driver reports them (VK_KHR_driver_properties), else "".
+    const std::string& driver() const { return driver_; }
     bool isCpu() const { return info_.type == VK_PHYSICAL_DEVICE_TYPE_CPU; }
     // Streaming multiprocessors / compute units where the device reports them
     // (VK_NV_shader_sm_builtins); for a CPU device the number of hardware threads; else 0.
@@ -87,6 +89,7 @@ private:
     VkDevice device_ = VK_NULL_HANDLE;
     VkQueue queue_ = VK_NULL_HANDLE;
     uint32_t queueFamily_ = 0;
+    std::string driver_;
     VkPhysicalDeviceProperties props_{};
     VkPhysicalDeviceMemoryProperties memProps_{};
     DeviceInfo info_;
