@@ -36,7 +36,7 @@ layout(std430, set = 0, binding = kBindingColor) writeonly buffer ColorBlock { u
 layout(std430, set = 0, binding = kBindingHitT) writeonly buffer HitTBlock { float outHitT[]; };
 layout(std430, set = 0, binding = kBindingHitPrim) writeonly buffer HitPrimBlock { uint outHitPrim[]; };
 layout(std430, set = 0, binding = kBindingCounters) buffer CounterBlock { TraceCounters counters; };
-layout(std430, set = 0, binding = kBindingVoxels) restrict readonly buffer VoxelBlock { AdaptiveVoxel voxels[]; };
+layout(std430, set = 0, binding = kBindingVoxels) restrict readonly buffer VoxelBlock { uvec4 voxels[]; };  // AdaptiveVoxel
 layout(std430, set = 0, binding = kBindingTree) restrict readonly buffer TreeBlock { uvec2 treeNodes[]; };
 layout(std430, set = 0, binding = kBindingVoxelMap) restrict readonly buffer VoxelMapBlock { uint voxelMap[]; };
 layout(std430, set = 0, binding = kBindingRefTris) restrict readonly buffer RefTriBlock { vec4 refTris[]; };

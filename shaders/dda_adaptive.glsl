@@ -25,8 +25,9 @@ uint lookupVoxel(ivec3 c) {
 }
 
 // The voxel's lattice box [lo, hi) from its 16-bit fields (shared/layout.h).
-ivec3 voxelLo(AdaptiveVoxel v) { return ivec3(v.loXY & 0xFFFFu, v.loXY >> 16, v.loZhiX & 0xFFFFu); }
-ivec3 voxelHi(AdaptiveVoxel v) { return ivec3(v.loZhiX >> 16, v.hiYZ & 0xFFFFu, v.hiYZ >> 16) + 1; }
+// v = (loXY, loZhiX, hiYZ, refStart), shared/layout.h AdaptiveVoxel.
+ivec3 voxelLo(uvec4 v) { return ivec3(v.x & 0xFFFFu, v.x >> 16, v.y & 0xFFFFu); }
+ivec3 voxelHi(uvec4 v) { return ivec3(v.y >> 16, v.z & 0xFFFFu, v.z >> 16) + 1; }
 
 // State of one ray's walk through the adaptive grid, shared by the nested and the flat loop.
 struct AdaptiveWalk {
@@ -54,14 +55,15 @@ bool adaptiveBegin(vec3 o, vec3 d, float tMin, float tMax, out AdaptiveWalk w) {
 
 // Enters the voxel containing the current coordinate: its box, exit distances and references.
 void adaptiveEnter(inout AdaptiveWalk w, out uint b, out uint e) {
-    AdaptiveVoxel v = voxels[lookupVoxel(w.c)];
+    uint vi = lookupVoxel(w.c);
+    uvec4 v = voxels[vi];
     w.vlo = voxelLo(v);
     w.vhi = voxelHi(v);
     w.tFace = mix((frame.gridMin.xyz + vec3(mix(w.vlo, w.vhi, w.pos)) * frame.cellSize.xyz - w.o) * w.invD,
                   vec3(1.0 / 0.0), w.zeroD);
     w.tExit = min(min(w.tFace.x, w.tFace.y), w.tFace.z);
-    b = v.refStart;
-    e = v.refStart + v.refCount;
+    b = v.w;
+    e = voxels[vi + 1u].w;  // the next voxel's start (a sentinel ends the array)
 }
 
 // The neighbouring lattice coordinate across the exit face (integers, no nudging); false when

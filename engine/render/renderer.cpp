@@ -62,10 +62,18 @@ Renderer::Renderer(const vk::Context& ctx, const Scene& scene, const UniformGrid
         cellStart_ = vk::createStorageBuffer(ctx, nullptr, 16, "grid cells (unused)");
         refs_ = vk::createStorageBuffer(ctx, adaptive_->refs.data(), adaptive_->refs.size() * 4, "voxel references");
         std::vector<gpu::AdaptiveVoxel> packed;
-        packed.reserve(adaptive_->voxels.size());
-        for (const AdaptiveVoxel& v : adaptive_->voxels)
+        packed.reserve(adaptive_->voxels.size() + 1);
+        // The GPU layout keeps only the start of each reference range, so the ranges must
+        // follow each other in voxel order (the build appends them so).
+        uint32_t next = 0;
+        for (const AdaptiveVoxel& v : adaptive_->voxels) {
+            if (v.refStart != next) throw Error("adaptive grid: voxel references are not stored in voxel order");
+            next += v.refCount;
             packed.push_back({v.lo.x | (v.lo.y << 16), v.lo.z | ((v.hi.x - 1) << 16), (v.hi.y - 1) | ((v.hi.z - 1) << 16),
-                              v.refStart, v.refCount});
+                              v.refStart});
+        }
+        if (next != adaptive_->refs.size()) throw Error("adaptive grid: references not covered by the voxels");
+        packed.push_back({0u, 0u, 0u, next});  // sentinel: the end of the last range
         voxels_ = vk::createStorageBuffer(ctx, packed.data(), packed.size() * sizeof(gpu::AdaptiveVoxel), "voxels");
         tree_ = vk::createStorageBuffer(ctx, adaptive_->tree.data(), adaptive_->tree.size() * sizeof(AdaptiveNode),
                                         "split tree");

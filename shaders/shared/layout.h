@@ -38,7 +38,7 @@ GT_CONST kBindingColor = 6;      // uint[width * height]: RGBA8, row 0 = top
 GT_CONST kBindingHitT = 7;       // float[width * height]: +inf for a miss
 GT_CONST kBindingHitPrim = 8;    // uint[width * height]: 0xFFFFFFFF for a miss
 GT_CONST kBindingCounters = 9;   // TraceCounters
-GT_CONST kBindingVoxels = 10;    // AdaptiveVoxel[]
+GT_CONST kBindingVoxels = 10;    // uvec4[voxels + 1]: AdaptiveVoxel, then a sentinel
 GT_CONST kBindingTree = 11;      // uvec2[]: split tree (see engine/accel/adaptive_grid.h)
 GT_CONST kBindingVoxelMap = 12;  // uint[]: voxel index per sub-voxel (map lookup)
 GT_CONST kBindingRefTris = 13;   // vec4[3 * refs]: each reference's triangle inline, in reference
@@ -96,15 +96,16 @@ struct FrameParams {
     uvec4 occupancy;   // xyz: blocks (coarse cells) per axis, w: log2 of their edge in cells
 };
 
-// One adaptive-grid voxel, packed to 20 bytes (fewer loads per step than gt::AdaptiveVoxel's
-// 32): lattice box [lo, hi) as 16-bit fields, lo and hi - 1 (lattice coordinates < 2^16), and
-// its reference range.
+// One adaptive-grid voxel in 16 bytes, read with one aligned 16-byte load (gt::AdaptiveVoxel
+// is 32): lattice box [lo, hi) as 16-bit fields, lo and hi - 1 (lattice coordinates < 2^16),
+// and the start of its references. References are stored in voxel order, so a voxel's end is
+// the next voxel's refStart; the array ends with one sentinel whose refStart is the number of
+// references.
 struct AdaptiveVoxel {
     uint loXY;      // lo.x | lo.y << 16
     uint loZhiX;    // lo.z | (hi.x - 1) << 16
     uint hiYZ;      // (hi.y - 1) | (hi.z - 1) << 16
-    uint refStart;
-    uint refCount;
+    uint refStart;  // references [refStart, next voxel's refStart)
 };
 
 struct Material {
@@ -128,7 +129,7 @@ static_assert(offsetof(FrameParams, light) == 9 * 16);
 static_assert(offsetof(FrameParams, image) == 11 * 16);
 static_assert(offsetof(FrameParams, occupancy) == 13 * 16);
 static_assert(sizeof(Material) == 16);
-static_assert(sizeof(AdaptiveVoxel) == 20);
+static_assert(sizeof(AdaptiveVoxel) == 16);
 static_assert(offsetof(AdaptiveVoxel, hiYZ) == 8);
 static_assert(offsetof(AdaptiveVoxel, refStart) == 12);
 static_assert(sizeof(TraceCounters) == 32);
