@@ -110,10 +110,10 @@ bool defaultPersistent(const vk::Context& ctx, bool shadows, bool adaptive) {
 bool defaultSharedCache(const vk::Context&) { return false; }
 double defaultLambda(const vk::Context& ctx) { return ctx.isCpu() ? 4.0 : 8.0; }
 
-double defaultRefineCost(const vk::Context& ctx) { return ctx.isCpu() ? kRefineCost : 0.0; }
+double defaultRefineCost(const vk::Context&) { return kRefineCost; }
 uint32_t defaultMailbox(const vk::Context&) { return 0; }
 bool defaultEagerCells(const vk::Context&) { return false; }
-bool defaultEmptyRadii(const vk::Context&) { return false; }
+bool defaultEmptyRadii(const vk::Context& ctx) { return !ctx.isCpu(); }
 
 FrameTimes timeFrames(Renderer& renderer, const Camera& cam, int frames) {
     // Warm-up: at least 2 frames and 0.3 s of rendering, so a GPU has left its idle clocks

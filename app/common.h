@@ -44,14 +44,18 @@ bool defaultPersistent(const vk::Context& ctx, bool shadows, bool adaptive);
 bool defaultSharedCache(const vk::Context& ctx);
 // Uniform-grid density: lambda 8 was fastest on the H200 (Sponza, bunny); 4 on llvmpipe.
 double defaultLambda(const vk::Context& ctx);
-// Adaptive grid refinement below K (AdaptiveBuildOptions::refineStepCost), measured per device:
-// kRefineCost on CPU drivers, off on GPUs (not measured there yet).
+// Adaptive grid refinement below K (AdaptiveBuildOptions::refineStepCost): kRefineCost on every
+// device (measured: llvmpipe with shadows 5-30 % faster; H100 primary +4 % geometric mean over
+// the GPU suite, Sponza at hagrid's camera 5,634 -> 6,511 Mrays/s).
 inline constexpr double kRefineCost = 0.5;
 double defaultRefineCost(const vk::Context& ctx);
-// Mailbox size (TraceOptions::mailbox) and eager cell loads (TraceOptions::eagerCells), per device.
+// Mailbox size (TraceOptions::mailbox) and eager cell loads (TraceOptions::eagerCells): off on
+// both kinds of device (the mailbox costs 8-13 % on llvmpipe and 10-15 % on the H100, where it
+// takes the shader from 56 to 64-72 registers; eager loads measured neutral on the H100).
 uint32_t defaultMailbox(const vk::Context& ctx);
 bool defaultEagerCells(const vk::Context& ctx);
-// Empty-space radii per occupancy block (TraceOptions::emptyRadii), per device.
+// Empty-space radii per occupancy block (TraceOptions::emptyRadii): on GPUs (H100 primary: +1 %
+// geometric mean over the GPU suite, bunny at hagrid's camera +12 %), off on CPU drivers (mixed).
 bool defaultEmptyRadii(const vk::Context& ctx);
 
 // Adaptive grids get a per-sub-voxel map up to this many sub-voxels (32 MiB): map lookups

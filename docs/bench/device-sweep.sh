@@ -1,5 +1,6 @@
 #!/usr/bin/env bash
-# The device-machine experiment prepared on 2026-12-16 (not yet run: no machine could be had).
+# The device-machine experiment prepared on 2026-12-16 (its compact form ran at 05:15 UTC:
+# docs/bench/2026-12-16-h100-*).
 # Bundle first, from the repository root (.bundle/ is listed in .git/info/exclude):
 #   ../shared/tools/device-bundle .bundle/gt build/gridtrace ../shared/assets
 #   ../shared/tools/device-bundle .bundle/gtt build/tests/render_tests build/tests/stability_tests
@@ -16,7 +17,7 @@ icd=$(mktemp /tmp/icd.XXXX.json)
 api=$(sed -n 's/.*"api_version" *: *"\([^"]*\)".*/\1/p' /usr/share/vulkan/icd.d/nvidia_icd.json 2>/dev/null)
 printf '{"file_format_version":"1.0.1","ICD":{"library_path":"libEGL_nvidia.so.0","api_version":"%s"}}\n' "${api:-1.3.0}" > $icd
 ( export VK_DRIVER_FILES=$icd VK_ICD_FILENAMES=$icd LD_LIBRARY_PATH=$T/lib VK_LAYER_PATH=$T/layers GT_VALIDATION=1
-  timeout 100 $T/render_tests --gtest_filter='GpuVsReference*:GpuVariants*' > $OUT/render_tests.log 2>&1; echo "render_tests rc=$?"
+  timeout 100 $T/render_tests --gtest_filter='*GpuVsReference*:GpuVariants*' > $OUT/render_tests.log 2>&1; echo "render_tests rc=$?"
   timeout 100 $T/stability_tests --gtest_filter='*Gpu*' > $OUT/stability_tests.log 2>&1; echo "stability_tests rc=$?" )
 grep -E "^\[gpu\]|PASSED|FAILED|rror" $OUT/render_tests.log $OUT/stability_tests.log | head -20; date
 sc=bunny.obj; $R bench --suite gpu --assets $B/assets --only $sc --view hagrid --res 1920x1080 --frames 10 --variants $PV,default,mailbox8,fused-shear-mailbox8,adaptive,adaptive-refine-flip-mailbox8,adaptive-fused-shear-refine-flip-mailbox8 --json $OUT/sweep-$sc.json > $OUT/sweep-$sc.log 2>&1; grep -v "adaptive grid" $OUT/sweep-$sc.log | grep "|" | cut -d'|' -f6,8-10; date
