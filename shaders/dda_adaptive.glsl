@@ -25,9 +25,14 @@ uint lookupVoxel(ivec3 c) {
 }
 
 // The voxel's lattice box [lo, hi) from its 16-bit fields (shared/layout.h).
-// v = (loXY, loZhiX, hiYZ, refStart), shared/layout.h AdaptiveVoxel.
-ivec3 voxelLo(uvec4 v) { return ivec3(v.x & 0xFFFFu, v.x >> 16, v.y & 0xFFFFu); }
-ivec3 voxelHi(uvec4 v) { return ivec3(v.y >> 16, v.z & 0xFFFFu, v.z >> 16) + 1; }
+// Voxel vi as shared/layout.h declares it, from one aligned 16-byte load (the constructor takes
+// the fields in the header's order; sizeof(AdaptiveVoxel) == 16 is asserted there).
+AdaptiveVoxel loadVoxel(uint vi) {
+    uvec4 v = voxels[vi];
+    return AdaptiveVoxel(v.x, v.y, v.z, v.w);
+}
+ivec3 voxelLo(AdaptiveVoxel v) { return ivec3(v.loXY & 0xFFFFu, v.loXY >> 16, v.loZhiX & 0xFFFFu); }
+ivec3 voxelHi(AdaptiveVoxel v) { return ivec3(v.loZhiX >> 16, v.hiYZ & 0xFFFFu, v.hiYZ >> 16) + 1; }
 
 // State of one ray's walk through the adaptive grid, shared by the nested and the flat loop.
 struct AdaptiveWalk {
@@ -56,14 +61,14 @@ bool adaptiveBegin(vec3 o, vec3 d, float tMin, float tMax, out AdaptiveWalk w) {
 // Enters the voxel containing the current coordinate: its box, exit distances and references.
 void adaptiveEnter(inout AdaptiveWalk w, out uint b, out uint e) {
     uint vi = lookupVoxel(w.c);
-    uvec4 v = voxels[vi];
+    AdaptiveVoxel v = loadVoxel(vi);
     w.vlo = voxelLo(v);
     w.vhi = voxelHi(v);
     w.tFace = mix((frame.gridMin.xyz + vec3(mix(w.vlo, w.vhi, w.pos)) * frame.cellSize.xyz - w.o) * w.invD,
                   vec3(1.0 / 0.0), w.zeroD);
     w.tExit = min(min(w.tFace.x, w.tFace.y), w.tFace.z);
-    b = v.w;
-    e = voxels[vi + 1u].w;  // the next voxel's start (a sentinel ends the array)
+    b = v.refStart;
+    e = loadVoxel(vi + 1u).refStart;  // the next voxel's start (a sentinel ends the array)
 }
 
 // The neighbouring lattice coordinate across the exit face (integers, no nudging); false when
@@ -89,8 +94,7 @@ bool traceAdaptive(vec3 o, vec3 d, float tMin, float tMax, bool anyHit, uint ski
         uint b, e;
         adaptiveEnter(w, b, e);
         testRange(b, e, sh, tMin, tMax, anyHit, skipPrim, hitT, hitPrim, hitBary, st);
-        if (hitPrim != kMissPrim && (anyHit || hitT <= w.tExit)) break;
-        if (w.tExit >= w.tLeave) break;
+        if (walkEndsHere(hitPrim, hitT, anyHit, w.tExit, w.tLeave)) break;
         if (!adaptiveStep(w)) break;
     }
     return hitPrim != kMissPrim;
@@ -109,14 +113,11 @@ bool traceAdaptiveFlat(vec3 o, vec3 d, float tMin, float tMax, bool anyHit, uint
     for (;;) {
         LOOP_TICK();
         if (k < e) {
-            testRefs(k, e, sh, tMin, tMax, skipPrim, hitT, hitPrim, hitBary, st);
-            k += REFS_PER_ITER;
-            if (anyHit && hitPrim != kMissPrim) break;
+            if (testStep(k, e, sh, tMin, tMax, anyHit, skipPrim, hitT, hitPrim, hitBary, st)) break;
             continue;
         }
         if (inVoxel) {
-            if (hitPrim != kMissPrim && (anyHit || hitT <= w.tExit)) break;
-            if (w.tExit >= w.tLeave) break;
+            if (walkEndsHere(hitPrim, hitT, anyHit, w.tExit, w.tLeave)) break;
             if (!adaptiveStep(w)) break;
         }
         if (--stepsLeft < 0) break;

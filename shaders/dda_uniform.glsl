@@ -26,9 +26,8 @@ struct TraceStats {
 // Occupancy bit of a macro block (2^shift cells per axis): from shared memory when the
 // workgroup cached it, else from the storage buffer.
 bool blockOccupied(uvec3 block) {
-    uint bit = block.x + frame.occupancy.x * (block.y + frame.occupancy.y * block.z);
-    uint word = SHARED_CACHE ? sOccupancy[bit >> 5] : occupancy[bit >> 5];
-    return ((word >> (bit & 31u)) & 1u) != 0u;
+    uint i = block.x + frame.occupancy.x * (block.y + frame.occupancy.y * block.z);
+    return occupancyBit(SHARED_CACHE ? sOccupancy[occupancyWord(i)] : occupancy[occupancyWord(i)], i);
 }
 
 // 0 for an occupied block; else how far the empty space around it reaches, in blocks: 1 for
@@ -36,7 +35,7 @@ bool blockOccupied(uvec3 block) {
 uint blockEmptyRadius(uvec3 block) {
     if (!EMPTY_RADII) return blockOccupied(block) ? 0u : 1u;
     uint i = block.x + frame.occupancy.x * (block.y + frame.occupancy.y * block.z);
-    return (occupancy[i >> 2] >> ((i & 3u) * 8u)) & 255u;
+    return radiusByte(occupancy[radiusWord(i)], i);
 }
 
 // The axis whose boundary is nearest, as a component mask; on ties the higher axis
@@ -133,6 +132,21 @@ void testRange(uint b, uint e, RayShear sh, float tMin, float tMax, bool anyHit,
     }
 }
 
+// One iteration of a flat loop's tests: references k .. k + REFS_PER_ITER - 1 of the current
+// cell or voxel, k advanced; true when an any-hit query has its answer.
+bool testStep(inout uint k, uint e, RayShear sh, float tMin, float tMax, bool anyHit, uint skipPrim,
+              inout float hitT, inout uint hitPrim, inout vec2 hitBary, inout TraceStats st) {
+    testRefs(k, e, sh, tMin, tMax, skipPrim, hitT, hitPrim, hitBary, st);
+    k += REFS_PER_ITER;
+    return anyHit && hitPrim != kMissPrim;
+}
+
+// After a cell's (or voxel's) references: the walk ends with a hit that lies within the cell
+// (so it is the nearest; any hit for an any-hit query), or when the segment ends in it.
+bool walkEndsHere(uint hitPrim, float hitT, bool anyHit, float tExit, float tLeave) {
+    return (hitPrim != kMissPrim && (anyHit || hitT <= tExit)) || tExit >= tLeave;
+}
+
 // State of one ray's walk through the uniform grid, shared by the nested and the flat loop.
 struct UniformWalk {
     vec3 o, d, invD, tNext;  // tNext: per-axis distance to the current cell's far faces
@@ -207,6 +221,29 @@ void uniformCellRange(uvec3 block, ivec3 cell, ivec3 res, out uint b, out uint e
     }
 }
 
+// What entering the current cell did (uniformEnter).
+const uint kCellEntered = 0u;   // [b, e) and tExit are the cell's
+const uint kBlockCrossed = 1u;  // the cell lay in empty space, crossed: enter the new cell
+const uint kWalkEnded = 2u;     // the crossing left the segment or the grid
+
+// Enters the current cell: crosses the empty space around it if its block is empty, else gives
+// its reference range and exit distance. Shared by the nested and the flat loop.
+uint uniformEnter(inout UniformWalk w, out uint b, out uint e, out float tExit) {
+    uvec3 block = uvec3(w.cell) >> frame.occupancy.w;
+    b = 0u;
+    e = 0u;
+    tExit = 0.0;
+    if (EAGER_CELLS) uniformCellLoad(w.cell, w.res, b, e);
+    uint radius = BLOCK_SKIP ? blockEmptyRadius(block) : 0u;
+    if (radius != 0u) {
+        b = e = 0u;  // (an eager load of an empty block's cell read an empty range anyway)
+        return uniformCrossBlock(block, radius, w) ? kBlockCrossed : kWalkEnded;
+    }
+    tExit = min(min(w.tNext.x, w.tNext.y), w.tNext.z);
+    if (!EAGER_CELLS) uniformCellRange(block, w.cell, w.res, b, e);
+    return kCellEntered;
+}
+
 // Steps across the nearest boundary; ties step the higher axis first. Component masks instead
 // of cell[axis]: dynamic indexing can push the vectors to local memory on a GPU. False when the
 // walk leaves the grid.
@@ -229,19 +266,13 @@ bool traceUniform(vec3 o, vec3 d, float tMin, float tMax, bool anyHit, uint skip
     for (int i = 0; i < maxSteps; ++i) {
         LOOP_TICK();
         if (COUNT_STATS) st.cells++;
-        uvec3 block = uvec3(w.cell) >> frame.occupancy.w;
         uint b, e;
-        if (EAGER_CELLS) uniformCellLoad(w.cell, w.res, b, e);
-        uint radius = BLOCK_SKIP ? blockEmptyRadius(block) : 0u;
-        if (radius != 0u) {
-            if (!uniformCrossBlock(block, radius, w)) break;
-            continue;
-        }
-        float tExit = min(min(w.tNext.x, w.tNext.y), w.tNext.z);
-        if (!EAGER_CELLS) uniformCellRange(block, w.cell, w.res, b, e);
+        float tExit;
+        uint entered = uniformEnter(w, b, e, tExit);
+        if (entered == kWalkEnded) break;
+        if (entered == kBlockCrossed) continue;
         testRange(b, e, sh, tMin, tMax, anyHit, skipPrim, hitT, hitPrim, hitBary, st);
-        if (hitPrim != kMissPrim && (anyHit || hitT <= tExit)) break;
-        if (tExit >= w.tLeave) break;
+        if (walkEndsHere(hitPrim, hitT, anyHit, tExit, w.tLeave)) break;
         if (!uniformStep(w)) break;
     }
     return hitPrim != kMissPrim;
@@ -263,33 +294,20 @@ bool traceUniformFlat(vec3 o, vec3 d, float tMin, float tMax, bool anyHit, uint 
     for (;;) {
         LOOP_TICK();
         if (k < e) {
-            testRefs(k, e, sh, tMin, tMax, skipPrim, hitT, hitPrim, hitBary, st);
-            k += REFS_PER_ITER;
-            if (anyHit && hitPrim != kMissPrim) break;
+            if (testStep(k, e, sh, tMin, tMax, anyHit, skipPrim, hitT, hitPrim, hitBary, st)) break;
             continue;
         }
         if (inCell) {
             // The cell's references are done: accept, leave, or step across its nearest face.
-            if (hitPrim != kMissPrim && (anyHit || hitT <= tExit)) break;
-            if (tExit >= w.tLeave) break;
+            if (walkEndsHere(hitPrim, hitT, anyHit, tExit, w.tLeave)) break;
             if (!uniformStep(w)) break;
             inCell = false;
         }
         if (--stepsLeft < 0) break;
         if (COUNT_STATS) st.cells++;
-        uvec3 block = uvec3(w.cell) >> frame.occupancy.w;
-        uint kb, ke;
-        if (EAGER_CELLS) uniformCellLoad(w.cell, w.res, kb, ke);
-        uint radius = BLOCK_SKIP ? blockEmptyRadius(block) : 0u;
-        if (radius != 0u) {
-            if (!uniformCrossBlock(block, radius, w)) break;
-            continue;
-        }
-        tExit = min(min(w.tNext.x, w.tNext.y), w.tNext.z);
-        if (!EAGER_CELLS) uniformCellRange(block, w.cell, w.res, kb, ke);
-        k = kb;
-        e = ke;
-        inCell = true;
+        uint entered = uniformEnter(w, k, e, tExit);
+        if (entered == kWalkEnded) break;
+        inCell = entered == kCellEntered;
     }
     return hitPrim != kMissPrim;
 }

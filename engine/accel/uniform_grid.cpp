@@ -247,7 +247,7 @@ void addEmptyRadii(Occupancy& occ) {
     std::vector<uint32_t> queue;
     queue.reserve(total);
     for (size_t i = 0; i < total; ++i)
-        if ((occ.words[i >> 5] >> (i & 31)) & 1u) {
+        if (gpu::occupancyBit(occ.words[gpu::occupancyWord(uint32_t(i))], uint32_t(i))) {
             r[i] = 0;
             queue.push_back(uint32_t(i));
         }
@@ -265,13 +265,13 @@ void addEmptyRadii(Occupancy& occ) {
                     const glm::ivec3 q = c + glm::ivec3(dx, dy, dz);
                     if (glm::any(glm::lessThan(q, glm::ivec3(0))) || glm::any(glm::greaterThanEqual(q, n))) continue;
                     const size_t j = size_t(q.x) + size_t(n.x) * (size_t(q.y) + size_t(n.y) * q.z);
-                    if (r[j] != 255 || (occ.words[j >> 5] >> (j & 31)) & 1u) continue;
+                    if (r[j] != 255) continue;  // occupied (0) or reached already
                     r[j] = uint8_t(r[i] + 1);
                     queue.push_back(uint32_t(j));
                 }
     }
     occ.radii.assign((total + 3) / 4, 0u);
-    for (size_t i = 0; i < total; ++i) occ.radii[i >> 2] |= uint32_t(r[i]) << ((i & 3) * 8);
+    for (uint32_t i = 0; i < total; ++i) occ.radii[gpu::radiusWord(i)] |= uint32_t(r[i]) << gpu::radiusShift(i);
 }
 
 Occupancy buildOccupancy(const UniformGrid& grid, uint32_t maxWords, uint32_t minShift) {
@@ -298,9 +298,8 @@ Occupancy buildOccupancy(const UniformGrid& grid, uint32_t maxWords, uint32_t mi
             for (uint32_t x = 0; x < grid.res.x; ++x) {
                 const uint32_t c = grid.cellIndex({x, y, z});
                 if (grid.cellStart[c + 1] == grid.cellStart[c]) continue;
-                const uint32_t bx = x >> occ.shift, by = y >> occ.shift, bz = z >> occ.shift;
-                const uint64_t bit = bx + uint64_t(occ.blocks.x) * (by + uint64_t(occ.blocks.y) * bz);
-                occ.words[bit >> 5] |= 1u << (bit & 31);
+                const uint32_t bit = occ.index(glm::uvec3(x, y, z) >> occ.shift);
+                occ.words[gpu::occupancyWord(bit)] |= 1u << gpu::occupancyShift(bit);
             }
     return occ;
 }

@@ -8,6 +8,7 @@
 #include <glm/glm.hpp>
 
 #include "scene/scene.h"
+#include "shared/layout.h"
 #include "util/bounds.h"
 
 namespace gt {
@@ -63,9 +64,14 @@ struct Occupancy {
     // block, capped at 255. A block of radius D lies in a cube of (2D - 1)^3 empty blocks, which
     // the walks cross in one step (empty-space skipping by distance, Cohen & Sheffer 1994).
     std::vector<uint32_t> radii;
+    uint32_t index(glm::uvec3 block) const { return block.x + blocks.x * (block.y + blocks.y * block.z); }
+    bool occupied(glm::uvec3 block) const {
+        const uint32_t i = index(block);
+        return gpu::occupancyBit(words[gpu::occupancyWord(i)], i);
+    }
     uint32_t radius(glm::uvec3 block) const {
-        const uint64_t i = block.x + uint64_t(blocks.x) * (block.y + uint64_t(blocks.y) * block.z);
-        return (radii[i >> 2] >> ((i & 3u) * 8u)) & 255u;
+        const uint32_t i = index(block);
+        return gpu::radiusByte(radii[gpu::radiusWord(i)], i);
     }
 };
 Occupancy buildOccupancy(const UniformGrid& grid, uint32_t maxWords, uint32_t minShift = 0);

@@ -76,11 +76,7 @@ uint32_t walkUniformGrid(const UniformGrid& grid, const Occupancy& occ, const gl
 
     const uint32_t bound = uniformGridStepBound(grid);
     const uint32_t shift = occ.shift;
-    auto blockOccupied = [&](const glm::ivec3& c) {
-        const glm::uvec3 b = glm::uvec3(c) >> shift;
-        const uint32_t bit = b.x + occ.blocks.x * (b.y + occ.blocks.y * b.z);
-        return ((occ.words[bit >> 5] >> (bit & 31u)) & 1u) != 0u;
-    };
+    auto blockOccupied = [&](const glm::ivec3& c) { return occ.occupied(glm::uvec3(c) >> shift); };
     auto boundary = [&](int k, int c) { return (gmin[k] + float(c) * cs[k] - o[k]) * invD[k]; };
     uint32_t visited = 0;
     for (uint32_t i = 0; i < bound; ++i) {

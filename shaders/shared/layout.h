@@ -15,9 +15,11 @@ using vec4 = glm::vec4;
 using uvec4 = glm::uvec4;
 #define GT_CONST inline constexpr uint
 #define GT_CONSTF inline constexpr float
+#define GT_FN inline constexpr
 #else
 #define GT_CONST const uint
 #define GT_CONSTF const float
+#define GT_FN
 #endif
 
 // ---- workgroup shape -------------------------------------------------------------------------
@@ -63,6 +65,18 @@ GT_CONST kSpecMailbox = 13;     // uint 0, 4 or 8: triangles a ray remembers as 
 GT_CONST kSpecEagerCells = 14;  // bool: uniform grid loads a cell's reference range with its block's bit
 GT_CONST kSpecEmptyRadii = 15;  // bool: kBindingOccupancy holds per-block empty radii (bytes), not bits
 GT_CONST kSpecPreciseShear = 16; // bool: sheared vertices computed unfused (else the driver may fuse)
+
+// ---- uniform-grid lookup data in kBindingOccupancy (written by gt::buildOccupancy and
+// gt::addEmptyRadii, read by dda_uniform.glsl and the CPU walk through these functions) ------
+// Bits: block i (x + bx·(y + by·z)) is occupied when bit occupancyShift(i) of word
+// occupancyWord(i) is set.
+GT_FN uint occupancyWord(uint block) { return block >> 5u; }
+GT_FN uint occupancyShift(uint block) { return block & 31u; }
+GT_FN bool occupancyBit(uint word, uint block) { return ((word >> occupancyShift(block)) & 1u) != 0u; }
+// Empty radii (kSpecEmptyRadii): one byte per block, four to a word, low byte first.
+GT_FN uint radiusWord(uint block) { return block >> 2u; }
+GT_FN uint radiusShift(uint block) { return (block & 3u) * 8u; }
+GT_FN uint radiusByte(uint word, uint block) { return (word >> radiusShift(block)) & 255u; }
 
 GT_CONST kGridUniform = 0;
 GT_CONST kGridAdaptive = 1;
@@ -139,4 +153,5 @@ static_assert(offsetof(TraceCounters, trisTested) == 8);
 #endif
 #undef GT_CONST
 #undef GT_CONSTF
+#undef GT_FN
 #endif  // GT_LAYOUT_H
