@@ -2,6 +2,8 @@
 # Installs what gridtrace needs on Debian 12 (bookworm), as root or through sudo.
 #   ./setup.sh                   stock bookworm packages (Mesa 22.3 lavapipe)
 #   ./setup.sh --mesa-backports  also Mesa 25 from bookworm-backports (the machine's own mirror)
+#   ./setup.sh --backports-source  only add bookworm-backports as a source (installs nothing from
+#                                it; docs/bench/mesa-ab.sh then unpacks Mesa 25 privately)
 #   ./setup.sh --fuzz            also clang, libFuzzer and llvm-symbolizer (for .ci/fuzz)
 # Does nothing but check when everything is already installed.
 set -euo pipefail
@@ -19,9 +21,10 @@ fuzz_packages=(clang libclang-rt-14-dev llvm-14)
 backports=0
 for arg in "$@"; do
   case $arg in
-    --mesa-backports) backports=1 ;;
+    --mesa-backports) backports=2 ;;
+    --backports-source) ((backports)) || backports=1 ;;
     --fuzz) packages+=("${fuzz_packages[@]}") ;;
-    *) echo "setup.sh: unknown option $arg (known: --mesa-backports, --fuzz)" >&2; exit 2 ;;
+    *) echo "setup.sh: unknown option $arg (known: --mesa-backports, --backports-source, --fuzz)" >&2; exit 2 ;;
   esac
 done
 
@@ -49,6 +52,6 @@ if ((backports)); then
   [[ -n $mirror ]] || mirror=http://deb.debian.org/debian
   echo "deb $mirror bookworm-backports main" | $SUDO tee /etc/apt/sources.list.d/gridtrace-backports.list >/dev/null
   $SUDO apt-get update -q
-  $SUDO apt-get install -y -q --no-install-recommends -t bookworm-backports mesa-vulkan-drivers
+  ((backports < 2)) || $SUDO apt-get install -y -q --no-install-recommends -t bookworm-backports mesa-vulkan-drivers
 fi
 echo "setup.sh: dependencies ready"

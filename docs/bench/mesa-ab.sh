@@ -7,12 +7,8 @@
 set -euo pipefail
 out=${1:-docs/bench/$(date +%F)-lavapipe-ab}
 priv=${TMPDIR:-/tmp}/gridtrace-mesa25
-SUDO=; [[ $(id -u) -eq 0 ]] || SUDO=sudo
 if [[ ! -e $priv/lvp25.json ]]; then
-  mirror=$(sed -n 's/^URIs: *//p' /etc/apt/sources.list.d/*.sources 2>/dev/null | grep -v security | head -n 1)
-  [[ -n $mirror ]] || mirror=http://deb.debian.org/debian
-  echo "deb $mirror bookworm-backports main" | $SUDO tee /etc/apt/sources.list.d/gridtrace-backports.list >/dev/null
-  $SUDO apt-get update -q
+  ./setup.sh --backports-source  # bookworm-backports from this machine's mirror, nothing installed from it
   mkdir -p "$priv/deb" && (cd "$priv/deb" && apt-get download -t bookworm-backports mesa-vulkan-drivers mesa-libgallium libdrm2)
   for d in "$priv"/deb/*.deb; do dpkg -x "$d" "$priv/root"; done
   lib=$priv/root/usr/lib/x86_64-linux-gnu
