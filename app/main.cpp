@@ -143,6 +143,9 @@ int runRender(const RenderArgs& a) {
         opt.groupsY = gy;
     }
     renderer.setOptions(opt);
+    if (a.emptyRadii == "on" && !renderer.emptyRadiiInUse())
+        std::fprintf(stderr, "warning: --empty-radii on has no effect %s\n",
+                     adaptive ? "on the adaptive grid" : "with the shared-memory cache or without block skipping");
 
     std::printf("scene: %s, %zu triangles, %zu materials\n", scene.name.c_str(), scene.triangles.size(),
                 scene.materials.size());
