@@ -175,9 +175,11 @@ int runBench(const BenchArgs& a) {
     const bool baseRadii = a.emptyRadii == "auto" ? defaultEmptyRadii(ctx) : a.emptyRadii == "on";
     const int baseLoop = a.loop == "auto" ? -1 : a.loop == "flat";
     const double baseRefine = a.refineCost >= 0 ? a.refineCost : defaultRefineCost(ctx);
-    std::printf("base: mailbox %u, eager cells %s, empty radii %s, loop %s, %s shear, refine cost %.2g\n", baseMailbox,
-                baseEager ? "on" : "off", baseRadii ? "on" : "off", a.loop.c_str(), a.fusedShear ? "fused" : "precise",
-                baseRefine);
+    TraceOptions shapeBase;
+    a.shape.apply(ctx, shapeBase);
+    std::printf("base: mailbox %u, eager cells %s, empty radii %s, loop %s, %s shear, refine cost %.2g, K %u, %s\n",
+                baseMailbox, baseEager ? "on" : "off", baseRadii ? "on" : "off", a.loop.c_str(),
+                a.fusedShear ? "fused" : "precise", baseRefine, a.maxPerVoxel, a.shape.describe(shapeBase).c_str());
     const double lambda = a.lambda > 0 ? a.lambda : defaultLambda(ctx);
     nlohmann::json results = nlohmann::json::array();
     std::printf("\n| scene | view | res | tris | variant | build ms | frame ms | Mrays/s (pixels) | total Mrays/s |\n");
@@ -223,6 +225,7 @@ int runBench(const BenchArgs& a) {
                 AdaptiveBuildOptions ao;
                 ao.maxMapSubVoxels = kMapSubVoxels;
                 ao.refineStepCost = refineCost;
+                ao.maxPerVoxel = a.maxPerVoxel;
                 return std::make_unique<AdaptiveGrid>(buildAdaptiveGrid(scene, ao));
             };
             if (v.adaptive && v.refineFlip && !adaptiveFlip) {
@@ -274,6 +277,7 @@ int runBench(const BenchArgs& a) {
             o.eagerCells = v.eager == 2 ? !baseEager : baseEager;
             o.preciseShear = v.fusedShear == -1 ? !a.fusedShear : v.fusedShear == 0;
             o.emptyRadii = v.radii == 2 ? !baseRadii : baseRadii;
+            a.shape.apply(ctx, o);
             FrameTimes t;
             gpu::TraceCounters k{};
             try {
@@ -308,7 +312,9 @@ int runBench(const BenchArgs& a) {
                                {"lambda", v.lambda > 0 ? v.lambda : lambda}, {"refs_per_iter", v.refsPerIter},
                                {"macro_shift", v.macroShift}, {"inline_triangles", v.inlineTris}, {"flat_loop", o.flatLoop == 1},
                                {"mailbox", o.mailbox}, {"eager_cells", o.eagerCells}, {"precise_shear", o.preciseShear},
-                               {"empty_radii", r.emptyRadiiInUse()}, {"grid_bytes", gridBytes}, {"build_ms", buildMs},
+                               {"empty_radii", r.emptyRadiiInUse()}, {"compact_shear", o.compactShear},
+                               {"late_bary", o.lateBary}, {"voxel_links", o.voxelLinks}, {"packed_box", o.packedBox},
+                               {"max_per_voxel", a.maxPerVoxel}, {"grid_bytes", gridBytes}, {"build_ms", buildMs},
                                {"frame_ms_median", t.median}, {"frame_ms", t.ms}, {"mrays_pixels", pixMrays},
                                {"rays", k.rays}, {"primary_hits", k.hits}, {"mrays_total", totalMrays},
                                {"cells_per_ray", double(k.cellsVisited) / std::max(1u, k.rays)},

@@ -1,6 +1,8 @@
 #pragma once
 #include <string>
 
+#include "common.h"
+
 namespace gt::app {
 
 struct BenchArgs {
@@ -21,6 +23,8 @@ struct BenchArgs {
     std::string eagerCells = "auto", emptyRadii = "auto", loop = "auto";
     bool fusedShear = false;
     double refineCost = -1;          // -1 = device default
+    uint32_t maxPerVoxel = 6;        // adaptive grid K
+    WalkShapeFlags shape;
 };
 
 int runBench(const BenchArgs& args);

@@ -115,6 +115,33 @@ uint32_t defaultMailbox(const vk::Context&) { return 0; }
 bool defaultEagerCells(const vk::Context&) { return false; }
 bool defaultEmptyRadii(const vk::Context& ctx) { return !ctx.isCpu(); }
 
+void WalkShapeFlags::apply(const vk::Context&, TraceOptions& o) const {
+    o.compactShear = shear != "rows";
+    o.lateBary = lateBary != "off";
+    o.voxelLinks = voxelLinks != "off";
+    o.packedBox = packedBox == "on";
+}
+
+std::string WalkShapeFlags::describe(const TraceOptions& o) const {
+    return std::string(o.compactShear ? "compact" : "row") + " shear, late barycentrics " + (o.lateBary ? "on" : "off") +
+           ", voxel links " + (o.voxelLinks ? "on" : "off") + ", packed box " + (o.packedBox ? "on" : "off");
+}
+
+void addWalkShapeFlags(CLI::App* app, WalkShapeFlags& f) {
+    app->add_option("--shear", f.shear, "triangle test: per-ray shear as 3 factors and an axis rotation (compact) or as "
+                                        "3 rows of the shear map (rows): auto|compact|rows")
+        ->check(CLI::IsMember({"auto", "compact", "rows"}))->capture_default_str();
+    app->add_option("--late-bary", f.lateBary, "barycentrics of the hit computed once after the walk: auto|on|off")
+        ->check(CLI::IsMember({"auto", "on", "off"}))->capture_default_str();
+    app->add_option("--voxel-links", f.voxelLinks,
+                    "adaptive grid: a step across a face with a single neighbour voxel follows the face's link "
+                    "instead of looking the voxel up: auto|on|off")
+        ->check(CLI::IsMember({"auto", "on", "off"}))->capture_default_str();
+    app->add_option("--packed-box", f.packedBox,
+                    "adaptive grid: the walk keeps the voxel box in its packed 16-bit fields: auto|on|off")
+        ->check(CLI::IsMember({"auto", "on", "off"}))->capture_default_str();
+}
+
 FrameTimes timeFrames(Renderer& renderer, const Camera& cam, int frames) {
     // Warm-up: at least 2 frames and 0.3 s of rendering, so a GPU has left its idle clocks
     // (a discrete GPU measured cold runs several times slower) and caches are filled.

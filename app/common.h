@@ -12,6 +12,7 @@
 #include "vk/context.h"
 
 namespace CLI {
+class App;
 class Validator;
 }
 
@@ -57,6 +58,18 @@ bool defaultEagerCells(const vk::Context& ctx);
 // Empty-space radii per occupancy block (TraceOptions::emptyRadii): on GPUs (H100 primary: +1 %
 // geometric mean over the GPU suite, bunny at hagrid's camera +12 %), off on CPU drivers (mixed).
 bool defaultEmptyRadii(const vk::Context& ctx);
+
+// Walk-shape switches, each measured on and off (README "Benchmarks"); "auto" = the device's
+// default. The same flags on `render` and `bench` (addWalkShapeFlags).
+struct WalkShapeFlags {
+    std::string shear = "auto";       // compact | rows: per-ray shear as 3 factors + rotation, or 3 rows
+    std::string lateBary = "auto";    // on | off: barycentrics once after the walk
+    std::string voxelLinks = "auto";  // on | off: adaptive grid crosses single-neighbour faces without a lookup
+    std::string packedBox = "auto";   // on | off: adaptive walk keeps the voxel box packed
+    void apply(const vk::Context& ctx, TraceOptions& o) const;
+    std::string describe(const TraceOptions& o) const;
+};
+void addWalkShapeFlags(CLI::App* app, WalkShapeFlags& f);
 
 // Adaptive grids get a per-sub-voxel map up to this many sub-voxels (32 MiB): map lookups
 // beat tree descents on the H200 and spare llvmpipe's loop budget.

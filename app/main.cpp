@@ -57,6 +57,7 @@ struct RenderArgs {
     std::string eagerCells = "auto";
     std::string emptyRadii = "auto";
     bool fusedShear = false;
+    WalkShapeFlags shape;
     std::string device;
     bool validation = false;
     bool stats = false;
@@ -134,6 +135,7 @@ int runRender(const RenderArgs& a) {
     opt.eagerCells = a.eagerCells == "auto" ? defaultEagerCells(ctx) : a.eagerCells == "on";
     opt.emptyRadii = a.emptyRadii == "auto" ? defaultEmptyRadii(ctx) : a.emptyRadii == "on";
     opt.preciseShear = !a.fusedShear;
+    a.shape.apply(ctx, opt);
     opt.dumpHits = !a.dumpHits.empty();
     opt.treeLookup = a.lookup == "tree";  // auto and map: the map where the build made one
     if (!a.groups.empty()) {
@@ -264,6 +266,7 @@ int main(int argc, char** argv) {
     render->add_flag("--fused-shear", ra.fusedShear,
                      "triangle test: let the driver fuse the sheared vertex coordinates (fewer instructions; the edge "
                      "functions stay unfused, so the test stays watertight)");
+    addWalkShapeFlags(render, ra.shape);
     render->add_option("--refs-per-iter", ra.refsPerIter, "triangle references per loop iteration, 1..4 (0 = device default)")
         ->check(CLI::Range(0, 4));
     render->add_option("--loop", ra.loop, "uniform grid loop shape: auto | nested (while-while) | flat (if-if)")
@@ -312,6 +315,9 @@ int main(int argc, char** argv) {
     bench->add_flag("--fused-shear", ba.fusedShear, "base configuration: fused sheared vertices in the triangle test");
     bench->add_option("--refine-cost", ba.refineCost, "base configuration: adaptive refinement below K (0 = off)")
         ->check(numberIn(0.0, 1000.0, false, false));
+    addWalkShapeFlags(bench, ba.shape);
+    bench->add_option("--max-per-voxel", ba.maxPerVoxel, "base configuration: adaptive grid K")
+        ->check(CLI::Range(1, 100000))->capture_default_str();
     bool noVariants = false;
     bench->add_flag("--no-variants", noVariants, "only the default configuration (primary and primary+shadow)");
 

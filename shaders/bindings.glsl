@@ -18,6 +18,10 @@ layout(constant_id = kSpecMailbox) const uint MAILBOX = 0;
 layout(constant_id = kSpecEagerCells) const bool EAGER_CELLS = false;
 layout(constant_id = kSpecEmptyRadii) const bool EMPTY_RADII = false;
 layout(constant_id = kSpecPreciseShear) const bool PRECISE_SHEAR = true;
+layout(constant_id = kSpecCompactShear) const bool COMPACT_SHEAR = true;
+layout(constant_id = kSpecLateBary) const bool LATE_BARY = true;
+layout(constant_id = kSpecVoxelLinks) const bool VOXEL_LINKS = true;
+layout(constant_id = kSpecPackedBox) const bool PACKED_BOX = false;
 
 // Loop guard for Mesa's llvmpipe: it ends every loop of an invocation once the loops of that
 // invocation have run 65535 iterations in total (LP_MAX_TGSI_LOOP_ITERATIONS, shared by all
@@ -40,6 +44,7 @@ layout(std430, set = 0, binding = kBindingVoxels) restrict readonly buffer Voxel
 layout(std430, set = 0, binding = kBindingTree) restrict readonly buffer TreeBlock { uvec2 treeNodes[]; };
 layout(std430, set = 0, binding = kBindingVoxelMap) restrict readonly buffer VoxelMapBlock { uint voxelMap[]; };
 layout(std430, set = 0, binding = kBindingRefTris) restrict readonly buffer RefTriBlock { vec4 refTris[]; };
+layout(std430, set = 0, binding = kBindingVoxelLinks) restrict readonly buffer VoxelLinkBlock { uint voxelLinks[]; };
 
 // The grid's lookup data (occupancy bits or tree start nodes), loaded once per workgroup.
 shared uint sOccupancy[SHARED_WORDS];

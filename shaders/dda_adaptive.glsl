@@ -24,25 +24,29 @@ uint lookupVoxel(ivec3 c) {
     return treeNodes[node].y;
 }
 
-// The voxel's lattice box [lo, hi) from its 16-bit fields (shared/layout.h).
 // Voxel vi as shared/layout.h declares it, from one aligned 16-byte load (the constructor takes
 // the fields in the header's order; sizeof(AdaptiveVoxel) == 16 is asserted there).
 AdaptiveVoxel loadVoxel(uint vi) {
     uvec4 v = voxels[vi];
     return AdaptiveVoxel(v.x, v.y, v.z, v.w);
 }
-ivec3 voxelLo(AdaptiveVoxel v) { return ivec3(v.loXY & 0xFFFFu, v.loXY >> 16, v.loZhiX & 0xFFFFu); }
-ivec3 voxelHi(AdaptiveVoxel v) { return ivec3(v.loZhiX >> 16, v.hiYZ & 0xFFFFu, v.hiYZ >> 16) + 1; }
+// The voxel's lattice box [lo, hi) from its 16-bit fields (shared/layout.h).
+ivec3 boxLo(uvec3 p) { return ivec3(p.x & 0xFFFFu, p.x >> 16, p.y & 0xFFFFu); }
+ivec3 boxHi(uvec3 p) { return ivec3(p.y >> 16, p.z & 0xFFFFu, p.z >> 16) + 1; }
 
 // State of one ray's walk through the adaptive grid, shared by the nested and the flat loop.
 struct AdaptiveWalk {
     vec3 o, d, invD;
     bvec3 zeroD, pos;
     ivec3 lat, c;        // lattice size, current lattice coordinate
-    ivec3 vlo, vhi;      // current voxel's lattice box
+    ivec3 vlo, vhi;      // current voxel's lattice box (PACKED_BOX: in box instead)
+    uvec3 box;           // PACKED_BOX: the box's three 16-bit-pair words
     vec3 tFace;          // per-axis distance to its far faces
     float tExit, tLeave;
+    uint link;           // VOXEL_LINKS: the voxel across the exit face, kNoLink: look it up
 };
+ivec3 walkLo(AdaptiveWalk w) { return PACKED_BOX ? boxLo(w.box) : w.vlo; }
+ivec3 walkHi(AdaptiveWalk w) { return PACKED_BOX ? boxHi(w.box) : w.vhi; }
 
 // Clips the ray to the region and finds its entry sub-voxel; false if it misses the region.
 bool adaptiveBegin(vec3 o, vec3 d, float tMin, float tMax, out AdaptiveWalk w) {
@@ -51,6 +55,7 @@ bool adaptiveBegin(vec3 o, vec3 d, float tMin, float tMax, out AdaptiveWalk w) {
     w.lat = ivec3(frame.gridRes.xyz);
     w.zeroD = equal(d, vec3(0.0));
     w.invD = 1.0 / d;
+    w.link = kNoLink;
     float tEnter;
     if (!clipToGrid(o, w.invD, w.zeroD, tMin, tMax, tEnter, w.tLeave)) return false;
     w.pos = greaterThan(d, vec3(0.0));
@@ -58,15 +63,27 @@ bool adaptiveBegin(vec3 o, vec3 d, float tMin, float tMax, out AdaptiveWalk w) {
     return true;
 }
 
-// Enters the voxel containing the current coordinate: its box, exit distances and references.
+// Enters the voxel containing the current coordinate (VOXEL_LINKS: the linked voxel across the
+// face just crossed, the same voxel a lookup gives, without the lookup): its box, exit
+// distances and references; with links, also the link across its exit face, loaded now so it
+// arrives while the voxel's triangles are tested.
 void adaptiveEnter(inout AdaptiveWalk w, out uint b, out uint e) {
-    uint vi = lookupVoxel(w.c);
+    uint vi;
+    if (VOXEL_LINKS && w.link != kNoLink) vi = w.link;
+    else vi = lookupVoxel(w.c);
     AdaptiveVoxel v = loadVoxel(vi);
-    w.vlo = voxelLo(v);
-    w.vhi = voxelHi(v);
-    w.tFace = mix((frame.gridMin.xyz + vec3(mix(w.vlo, w.vhi, w.pos)) * frame.cellSize.xyz - w.o) * w.invD,
+    w.box = uvec3(v.loXY, v.loZhiX, v.hiYZ);
+    w.vlo = boxLo(w.box);
+    w.vhi = boxHi(w.box);
+    ivec3 lo = walkLo(w), hi = walkHi(w);
+    w.tFace = mix((frame.gridMin.xyz + vec3(mix(lo, hi, w.pos)) * frame.cellSize.xyz - w.o) * w.invD,
                   vec3(1.0 / 0.0), w.zeroD);
     w.tExit = min(min(w.tFace.x, w.tFace.y), w.tFace.z);
+    if (VOXEL_LINKS) {
+        bvec3 m = exitAxis(w.tFace);
+        uint axis = m.x ? 0u : (m.y ? 1u : 2u);
+        w.link = voxelLinks[voxelLinkIndex(vi, axis, m.x ? w.pos.x : (m.y ? w.pos.y : w.pos.z))];
+    }
     b = v.refStart;
     e = loadVoxel(vi + 1u).refStart;  // the next voxel's start (a sentinel ends the array)
 }
@@ -75,8 +92,9 @@ void adaptiveEnter(inout AdaptiveWalk w, out uint b, out uint e) {
 // the walk leaves the lattice.
 bool adaptiveStep(inout AdaptiveWalk w) {
     bvec3 m = exitAxis(w.tFace);
-    ivec3 next = clamp(ivec3(floor((w.o + w.d * w.tExit - frame.gridMin.xyz) * frame.invCellSize.xyz)), w.vlo, w.vhi - 1);
-    next = mix(next, mix(w.vlo - 1, w.vhi, w.pos), m);
+    ivec3 lo = walkLo(w), hi = walkHi(w);
+    ivec3 next = clamp(ivec3(floor((w.o + w.d * w.tExit - frame.gridMin.xyz) * frame.invCellSize.xyz)), lo, hi - 1);
+    next = mix(next, mix(lo - 1, hi, w.pos), m);
     if (outsideGrid(next, w.lat)) return false;
     w.c = next;
     return true;
@@ -132,8 +150,15 @@ bool traceAdaptiveFlat(vec3 o, vec3 d, float tMin, float tMax, bool anyHit, uint
 bool traceScene(vec3 o, vec3 d, float tMin, float tMax, bool anyHit, uint skipPrim,
                 inout float hitT, inout uint hitPrim, inout vec2 hitBary, inout TraceStats st) {
     mailboxReset();
-    if (GRID_KIND == kGridAdaptive && FLAT_LOOP) return traceAdaptiveFlat(o, d, tMin, tMax, anyHit, skipPrim, hitT, hitPrim, hitBary, st);
-    if (GRID_KIND == kGridAdaptive) return traceAdaptive(o, d, tMin, tMax, anyHit, skipPrim, hitT, hitPrim, hitBary, st);
-    if (FLAT_LOOP) return traceUniformFlat(o, d, tMin, tMax, anyHit, skipPrim, hitT, hitPrim, hitBary, st);
-    return traceUniform(o, d, tMin, tMax, anyHit, skipPrim, hitT, hitPrim, hitBary, st);
+    bool h;
+    if (GRID_KIND == kGridAdaptive && FLAT_LOOP) h = traceAdaptiveFlat(o, d, tMin, tMax, anyHit, skipPrim, hitT, hitPrim, hitBary, st);
+    else if (GRID_KIND == kGridAdaptive) h = traceAdaptive(o, d, tMin, tMax, anyHit, skipPrim, hitT, hitPrim, hitBary, st);
+    else if (FLAT_LOOP) h = traceUniformFlat(o, d, tMin, tMax, anyHit, skipPrim, hitT, hitPrim, hitBary, st);
+    else h = traceUniform(o, d, tMin, tMax, anyHit, skipPrim, hitT, hitPrim, hitBary, st);
+    // LATE_BARY: the walk kept only t and the triangle; its barycentrics once, here.
+    if (LATE_BARY && h && !anyHit) {
+        uint i = 3u * hitPrim;
+        hitBary = hitBarycentrics(makeShear(o, d), triVerts[i].xyz, triVerts[i + 1u].xyz, triVerts[i + 2u].xyz);
+    }
+    return h;
 }

@@ -108,7 +108,7 @@ void testRef(uint k, uint e, RayShear sh, float tMin, float tMax, uint skipPrim,
     if (intersectTriangle(sh, v0, v1, v2, tMin, min(hitT, tMax), t, bary)) {
         hitT = t;
         hitPrim = tri;
-        hitBary = bary;
+        if (!LATE_BARY) hitBary = bary;
     }
 }
 

@@ -500,8 +500,38 @@ AdaptiveGrid buildAdaptiveGrid(const Scene& scene, const AdaptiveBuildOptions& o
         }
     }
 
+    // Face links: the one voxel across each face where a single voxel covers the whole face
+    // (it then holds the sub-voxel across every point of the face). Voxels tile the lattice, so
+    // the voxel across the face's low corner is the only candidate.
+    g.faceLinks.assign(6 * g.voxels.size(), kNoFaceLink);
+    uint32_t linked = 0;
+    for (uint32_t vi = 0; vi < g.voxels.size(); ++vi) {
+        const AdaptiveVoxel& v = g.voxels[vi];
+        for (int axis = 0; axis < 3; ++axis)
+            for (int positive = 0; positive < 2; ++positive) {
+                glm::uvec3 c = v.lo;
+                if (positive) {
+                    if (v.hi[axis] >= g.lattice[axis]) continue;
+                    c[axis] = v.hi[axis];
+                } else {
+                    if (v.lo[axis] == 0) continue;
+                    c[axis] = v.lo[axis] - 1;
+                }
+                const uint32_t n = g.lookup(c);
+                const AdaptiveVoxel& nb = g.voxels[n];
+                bool covers = true;
+                for (int b = 0; b < 3; ++b)
+                    if (b != axis) covers = covers && nb.lo[b] <= v.lo[b] && nb.hi[b] >= v.hi[b];
+                if (covers) {
+                    g.faceLinks[6 * vi + 2 * axis + positive] = n;
+                    ++linked;
+                }
+            }
+    }
+
     // Statistics.
     AdaptiveStats& s = g.stats;
+    s.linkedFaces = g.voxels.empty() ? 0.0 : linked / (6.0 * double(g.voxels.size()));
     s.lattice = g.lattice;
     s.voxels = uint32_t(g.voxels.size());
     s.treeNodes = uint32_t(g.tree.size());
@@ -525,6 +555,7 @@ AdaptiveGrid buildAdaptiveGrid(const Scene& scene, const AdaptiveBuildOptions& o
     s.bytesRefs = g.refs.size() * sizeof(uint32_t);
     s.bytesMap = g.voxelMap.size() * sizeof(uint32_t);
     s.bytesTree = g.tree.size() * sizeof(AdaptiveNode);
+    s.bytesLinks = g.faceLinks.size() * sizeof(uint32_t);
     s.buildMs = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
     return g;
 }
@@ -541,13 +572,14 @@ std::string AdaptiveStats::summary() const {
                   "empty voxels       %.1f %%\n"
                   "refs per triangle  %.3f\n"
                   "refs per voxel     min %u, max %u, mean %.3f, mean non-empty %.3f\n"
-                  "memory             voxels %.3f MiB, refs %.3f MiB, map %s, tree %.3f MiB\n"
+                  "memory             voxels %.3f MiB, refs %.3f MiB, map %s, tree %.3f MiB, face links %.3f MiB\n"
+                  "linked faces       %.1f %% (one neighbour across)\n"
                   "build time         %.2f ms\n",
                   lattice.x, lattice.y, lattice.z,
                   (unsigned long long)(uint64_t(lattice.x) * lattice.y * lattice.z), voxels, treeNodes, treeDepth,
                   100.0 * emptyFraction, refsPerTriangle, minPerVoxel, maxPerVoxel, meanPerVoxel,
                   meanPerNonEmptyVoxel, double(bytesVoxels) / MiB, double(bytesRefs) / MiB, map,
-                  double(bytesTree) / MiB, buildMs);
+                  double(bytesTree) / MiB, double(bytesLinks) / MiB, 100.0 * linkedFaces, buildMs);
     std::string out = buf;
     out += "voxels by refs    ";
     for (size_t bin = 0; bin < histogram.size(); ++bin) {

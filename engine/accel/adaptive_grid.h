@@ -138,6 +138,8 @@ struct AdaptiveBuildOptions {
     unsigned threads = 0;              // 0 = hardware concurrency
 };
 
+inline constexpr uint32_t kNoFaceLink = 0xFFFFFFFFu;
+
 // Largest lattice resolution per axis the build accepts.
 constexpr uint32_t kAdaptiveMaxLatticePerAxis = 1u << 16;
 
@@ -153,6 +155,8 @@ struct AdaptiveStats {
     double refsPerTriangle = 0;
     std::vector<uint32_t> histogram;   // voxels by triangle count: [0], [1], [2-3], [4-7], [8-15], ... powers of two
     uint64_t bytesVoxels = 0, bytesRefs = 0, bytesMap = 0, bytesTree = 0;  // bytesMap = 0: no map
+    uint64_t bytesLinks = 0;
+    double linkedFaces = 0;            // fraction of voxel faces with a single neighbour (faceLinks)
     double buildMs = 0;
     std::string summary() const;       // multi-line, human readable (includes the histogram)
 };
@@ -180,6 +184,10 @@ struct AdaptiveGrid {
     std::vector<uint32_t> refs;          // triangle indices, sorted ascending within a voxel
     std::vector<uint32_t> voxelMap;      // per sub-voxel: voxel index (x fastest); empty for large lattices
     std::vector<AdaptiveNode> tree;      // depth-first, root = 0
+    // Per voxel and face (-x, +x, -y, +y, -z, +z): the voxel across it where one voxel covers the
+    // whole face, else kNoFaceLink (several neighbours, or the lattice boundary). A walk leaving
+    // through a linked face enters that voxel without a lookup (same voxel as the lookup gives).
+    std::vector<uint32_t> faceLinks;
     AdaptiveStats stats;
 
     bool hasMap() const { return !voxelMap.empty(); }

@@ -10,37 +10,41 @@ namespace gt {
 namespace {
 constexpr float kInf = std::numeric_limits<float>::infinity();
 
-// The shear of triangle.glsl: per ray, rows mapping a vertex (relative to o) to ray space.
+// The shear of triangle.glsl: per ray the axis rotation putting the largest |d| component
+// last (kz; kx, ky the next two, cyclically) and the factors Sx = d[kx]/d[kz], Sy = d[ky]/d[kz],
+// Sz = 1/d[kz]. Woop et al. swap kx and ky when d[kz] < 0 to keep the winding; that only
+// negates u, v, w and det together, which neither the inside test nor t = (...)/det sees, so
+// the rotation stays cyclic (the shader's compact shear relies on it).
 struct Shear {
-    glm::vec3 mx, my, mz;
+    int kz;
+    glm::vec3 s;
 };
+
+glm::vec3 rotate(const glm::vec3& v, int kz) {
+    return kz == 0 ? glm::vec3(v.y, v.z, v.x) : kz == 1 ? glm::vec3(v.z, v.x, v.y) : v;
+}
 
 Shear makeShear(const glm::vec3& d) {
     const glm::vec3 ad = glm::abs(d);
-    int kz = (ad.x > ad.y) ? ((ad.x > ad.z) ? 0 : 2) : ((ad.y > ad.z) ? 1 : 2);
-    int kx = (kz + 1) % 3, ky = (kx + 1) % 3;
-    if (d[kz] < 0.0f) std::swap(kx, ky);
-    const float sz = 1.0f / d[kz];
-    glm::vec3 ex(0), ey(0), ez(0);
-    ex[kx] = 1;
-    ey[ky] = 1;
-    ez[kz] = 1;
-    return {ex - (d[kx] * sz) * ez, ey - (d[ky] * sz) * ez, sz * ez};
+    const int kz = (ad.x > ad.y) ? ((ad.x > ad.z) ? 0 : 2) : ((ad.y > ad.z) ? 1 : 2);
+    const glm::vec3 dr = rotate(d, kz);
+    const float sz = 1.0f / dr.z;
+    return {kz, glm::vec3(dr.x * sz, dr.y * sz, sz)};
 }
 
 bool intersectSheared(const Shear& s, const glm::vec3& o, const glm::vec3& v0, const glm::vec3& v1,
                       const glm::vec3& v2, float tMin, float tMax, float& t) {
-    const glm::vec3 a = v0 - o, b = v1 - o, c = v2 - o;
-    const float ax = glm::dot(a, s.mx), ay = glm::dot(a, s.my);
-    const float bx = glm::dot(b, s.mx), by = glm::dot(b, s.my);
-    const float cx = glm::dot(c, s.mx), cy = glm::dot(c, s.my);
+    const glm::vec3 a = rotate(v0 - o, s.kz), b = rotate(v1 - o, s.kz), c = rotate(v2 - o, s.kz);
+    const float ax = a.x - s.s.x * a.z, ay = a.y - s.s.y * a.z;
+    const float bx = b.x - s.s.x * b.z, by = b.y - s.s.y * b.z;
+    const float cx = c.x - s.s.x * c.z, cy = c.y - s.s.y * c.z;
     const float u = cx * by - cy * bx;
     const float v = ax * cy - ay * cx;
     const float w = bx * ay - by * ax;
     if ((u < 0.0f || v < 0.0f || w < 0.0f) && (u > 0.0f || v > 0.0f || w > 0.0f)) return false;
     const float det = u + v + w;
     if (det == 0.0f) return false;
-    const float tt = (u * glm::dot(a, s.mz) + v * glm::dot(b, s.mz) + w * glm::dot(c, s.mz)) / det;
+    const float tt = (u * (s.s.z * a.z) + v * (s.s.z * b.z) + w * (s.s.z * c.z)) / det;
     if (!(tt > tMin && tt < tMax)) return false;
     t = tt;
     return true;

@@ -56,6 +56,7 @@ Renderer::Renderer(const vk::Context& ctx, const Scene& scene, const UniformGrid
         voxels_ = vk::createStorageBuffer(ctx, nullptr, 16, "voxels (unused)");
         tree_ = vk::createStorageBuffer(ctx, nullptr, 16, "tree (unused)");
         voxelMap_ = vk::createStorageBuffer(ctx, nullptr, 16, "voxel map (unused)");
+        voxelLinks_ = vk::createStorageBuffer(ctx, nullptr, 16, "voxel links (unused)");
     } else {
         static_assert(sizeof(AdaptiveNode) == 8);
         static_assert(kAdaptiveMaxLatticePerAxis <= 0x10000, "voxel boxes are packed in 16-bit fields");
@@ -78,6 +79,11 @@ Renderer::Renderer(const vk::Context& ctx, const Scene& scene, const UniformGrid
         tree_ = vk::createStorageBuffer(ctx, adaptive_->tree.data(), adaptive_->tree.size() * sizeof(AdaptiveNode),
                                         "split tree");
         voxelMap_ = vk::createStorageBuffer(ctx, adaptive_->voxelMap.data(), adaptive_->voxelMap.size() * 4, "voxel map");
+        static_assert(kNoFaceLink == gpu::kNoLink);
+        if (adaptive_->faceLinks.size() != 6 * adaptive_->voxels.size())
+            throw Error("adaptive grid: face links missing (6 per voxel expected)");
+        voxelLinks_ = vk::createStorageBuffer(ctx, adaptive_->faceLinks.data(), adaptive_->faceLinks.size() * 4,
+                                              "voxel face links");
     }
     // Inline copies of each reference's triangle (v0.w = triangle index), where they fit the
     // device's storage-buffer range and a 512 MiB budget; else the reference indirection only.
@@ -229,6 +235,7 @@ void Renderer::rebuild() {
     bufs[gpu::kBindingTree] = &tree_;
     bufs[gpu::kBindingVoxelMap] = &voxelMap_;
     bufs[gpu::kBindingRefTris] = &refTris_;
+    bufs[gpu::kBindingVoxelLinks] = &voxelLinks_;
     VkDescriptorBufferInfo infos[gpu::kBindingCount];
     VkWriteDescriptorSet writes[gpu::kBindingCount];
     for (uint32_t b = 0; b < gpu::kBindingCount; ++b) {
@@ -262,6 +269,10 @@ void Renderer::rebuild() {
     spec.set(gpu::kSpecEagerCells, opt_.eagerCells);
     spec.set(gpu::kSpecEmptyRadii, !occ_.radii.empty());
     spec.set(gpu::kSpecPreciseShear, opt_.preciseShear);
+    spec.set(gpu::kSpecCompactShear, opt_.compactShear);
+    spec.set(gpu::kSpecLateBary, opt_.lateBary);
+    spec.set(gpu::kSpecVoxelLinks, opt_.voxelLinks);
+    spec.set(gpu::kSpecPackedBox, opt_.packedBox);
     spec.set(gpu::kSpecTreeLookup, adaptive_ && (opt_.treeLookup || !adaptive_->hasMap()));
     pipeline_ = vk::createComputePipeline(ctx_, pipelineLayout_.get(), module_.get(), spec);
 

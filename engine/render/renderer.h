@@ -32,6 +32,10 @@ struct TraceOptions {
     uint32_t mailbox = 0;        // triangles a ray remembers as tested, 0 (off), 4 or 8
     bool eagerCells = false;     // uniform grid: load each cell's range together with its block's bit
     bool preciseShear = true;    // triangle test: sheared vertices unfused (false: the driver may fuse them)
+    bool compactShear = true;    // triangle test: per-ray shear as 3 factors and a rotation (false: 3 rows)
+    bool lateBary = true;        // barycentrics once for the hit after the walk (false: for every hit found)
+    bool voxelLinks = true;      // adaptive grid: cross faces with a single neighbour without a lookup
+    bool packedBox = false;      // adaptive grid: the walk keeps the voxel box packed (unpacks per use)
     bool emptyRadii = false;     // uniform grid: cross the cube of empty blocks around a block in one step
                                  // (needs block skipping; not with the shared-memory cache, which holds bits)
     bool dumpHits = false;       // keep per-pixel t and triangle index
@@ -92,7 +96,7 @@ private:
     uint32_t groupsX_ = 1, groupsY_ = 1, sharedWords_ = 1;
     uint32_t loopGuard_ = 0;
 
-    vk::Buffer frameUbo_, triangles_, cellStart_, refs_, occupancy_, materials_, voxels_, tree_, voxelMap_, refTris_;
+    vk::Buffer frameUbo_, triangles_, cellStart_, refs_, occupancy_, materials_, voxels_, tree_, voxelMap_, refTris_, voxelLinks_;
     bool refTrisAvailable_ = false;
     vk::Buffer color_, hitT_, hitPrim_, counters_;
     vk::UniqueDescriptorSetLayout setLayout_;

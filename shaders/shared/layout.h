@@ -45,7 +45,10 @@ GT_CONST kBindingTree = 11;      // uvec2[]: split tree (see engine/accel/adapti
 GT_CONST kBindingVoxelMap = 12;  // uint[]: voxel index per sub-voxel (map lookup)
 GT_CONST kBindingRefTris = 13;   // vec4[3 * refs]: each reference's triangle inline, in reference
                                  // order: v0 (w = triangle index bits), v1, v2
-GT_CONST kBindingCount = 14;
+GT_CONST kBindingVoxelLinks = 14; // uint[6 * voxels]: per voxel and face (-x, +x, -y, +y, -z, +z) the one
+                                 // voxel across it where a single voxel covers the whole face, else
+                                 // kNoLink (several neighbours or the lattice boundary)
+GT_CONST kBindingCount = 15;
 
 // ---- specialization constant ids -------------------------------------------------------------
 GT_CONST kSpecShadows = 0;      // bool: trace one shadow ray per primary hit
@@ -65,6 +68,10 @@ GT_CONST kSpecMailbox = 13;     // uint 0, 4 or 8: triangles a ray remembers as 
 GT_CONST kSpecEagerCells = 14;  // bool: uniform grid loads a cell's reference range with its block's bit
 GT_CONST kSpecEmptyRadii = 15;  // bool: kBindingOccupancy holds per-block empty radii (bytes), not bits
 GT_CONST kSpecPreciseShear = 16; // bool: sheared vertices computed unfused (else the driver may fuse)
+GT_CONST kSpecCompactShear = 17; // bool: per-ray shear kept as 3 factors and an axis rotation (else 3 rows)
+GT_CONST kSpecLateBary = 18;     // bool: barycentrics computed once for the hit after the walk (else per hit found)
+GT_CONST kSpecVoxelLinks = 19;   // bool: adaptive steps across a face with one neighbour follow kBindingVoxelLinks
+GT_CONST kSpecPackedBox = 20;    // bool: adaptive walk keeps the voxel box in its packed 16-bit fields
 
 // ---- uniform-grid lookup data in kBindingOccupancy (written by gt::buildOccupancy and
 // gt::addEmptyRadii, read by dda_uniform.glsl and the CPU walk through these functions) ------
@@ -82,6 +89,9 @@ GT_CONST kGridUniform = 0;
 GT_CONST kGridAdaptive = 1;
 
 GT_CONST kMissPrim = 0xFFFFFFFFu;
+GT_CONST kNoLink = 0xFFFFFFFFu;  // kBindingVoxelLinks: no single neighbour across the face
+// kBindingVoxelLinks index of voxel v's face on axis (0..2), positive side or not.
+GT_FN uint voxelLinkIndex(uint voxel, uint axis, bool positive) { return 6u * voxel + 2u * axis + (positive ? 1u : 0u); }
 
 // Shadow-ray origin offset along the normal (Wächter & Binder, Ray Tracing Gems ch. 6):
 // kOffsetIntScale float ulps where |coordinate| >= kOffsetOrigin, else kOffsetFloatScale

@@ -160,23 +160,26 @@ TEST(GpuVariants, AllVariantsAgreeExactly) {
     bbox.exactInsertion = false;
     const UniformGrid loose = buildUniformGrid(scene, bbox);
     const GpuFrame ref = renderOnGpu(scene, exact, cam, base);
-    for (int variant = 0; variant < 16; ++variant) {
+    for (int variant = 0; variant < 19; ++variant) {
         TraceOptions o = base;
+        if (variant == 16) o.compactShear = false;  // the shear as three rows
+        if (variant == 17) o.lateBary = false;      // barycentrics kept for every hit found
+        if (variant == 18) o.compactShear = false, o.lateBary = false, o.flatLoop = 1;
         if (variant == 6) o.inlineTriangles = false;
         if (variant >= 10) o.eagerCells = true;  // cell ranges loaded with the block bits
         if (variant >= 10) o.mailbox = variant == 10 ? 4 : 8;  // repeats of a triangle skipped
         if (variant == 12) o.inlineTriangles = false;
-        if (variant >= 13) o.emptyRadii = true;  // cubes of empty blocks crossed in one step
+        if (variant >= 13 && variant < 16) o.emptyRadii = true;  // cubes of empty blocks crossed in one step
         if (variant == 14) o.macroShift = 0, o.mailbox = 4;
         if (variant == 15) o.preciseShear = false;  // lavapipe does not fuse them: same bits
         if (variant == 7) o.refsPerIter = 3;
-        if (variant >= 8 && variant != 10) o.flatLoop = 1;  // one loop for tests and steps
+        if (variant >= 8 && variant != 10 && variant < 16) o.flatLoop = 1;  // one loop for tests and steps
         if (variant == 9) o.refsPerIter = 2;
         o.persistent = variant & 1;
         o.sharedCache = variant & 2;
         if (variant == 5) o.groupsX = 3, o.groupsY = 2;
         if (variant == 4) o.sharedBytes = 64;  // forces a coarse occupancy level
-        if (variant >= 13) o.sharedCache = false;  // radii are not cached in shared memory
+        if (variant >= 13 && variant < 16) o.sharedCache = false;  // radii are not cached in shared memory
         const GpuFrame g = renderOnGpu(scene, variant == 3 ? loose : exact, cam, o);
         size_t diff = 0;
         for (size_t i = 0; i < ref.prim.size(); ++i) diff += (g.prim[i] != ref.prim[i]) || (g.t[i] != ref.t[i]);
@@ -210,6 +213,10 @@ TEST(GpuVariants, AdaptiveVariantsAgreeExactly) {
         o.persistent = variant & 4;
         o.flatLoop = (variant & 8) ? 1 : 0;
         o.mailbox = (variant % 3) * 4;  // 0, 4, 8: repeats of a triangle skipped
+        o.voxelLinks = variant % 5 != 1;    // single-neighbour faces crossed by their link
+        o.packedBox = variant % 4 == 3;     // the walk unpacks the voxel box per use
+        o.compactShear = variant % 7 != 2;
+        o.lateBary = variant % 3 != 2;
         if (!o.treeLookup && !grid.hasMap()) continue;
         const GpuFrame g = renderOnGpu(scene, (variant & 8) && (variant & 1) ? refinedGrid : grid, cam, o);
         size_t diff = 0;

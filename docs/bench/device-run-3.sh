@@ -1,0 +1,50 @@
+#!/usr/bin/env bash
+# Device-machine experiment of the 2026-12-16 third session: the compact shear, late
+# barycentrics, voxel face links and packed voxel box, each against the previous shader, at
+# hagrid's Sponza camera (primary rays, 1920x1080); then the GPU suite with the new and with
+# the previous walk shape; then the GPU tests with validation layers.
+# Bundle first, from the repository root (.bundle/ is listed in .git/info/exclude):
+#   ../shared/tools/device-bundle .bundle/gt build/gridtrace ../shared/assets
+#   ../shared/tools/device-bundle .bundle/gtt build/tests/render_tests build/tests/stability_tests
+#   cp /usr/lib/x86_64-linux-gnu/libVkLayer_khronos_validation.so .bundle/gtt/lib/
+#   mkdir -p .bundle/gtt/layers && cp /usr/share/vulkan/explicit_layer.d/VkLayer_khronos_validation.json .bundle/gtt/layers/
+# then run `bash docs/bench/device-run-3.sh` through the device tool with carry [".bundle"].
+# Results in $OUT: sponza.log (+ sponza-json.tar.gz), suite-new.*, suite-old.*, tests.log.
+B=.bundle/gt; R="bash $B/run.sh"; date
+J=$(mktemp -d)
+OLD="--shear rows --late-bary off --voxel-links off"
+one() {  # name, flags...
+  local n=$1; shift
+  echo "## $n: $*" >> $OUT/sponza.log
+  $R bench --suite gpu --assets $B/assets --only sponza --view hagrid --res 1920x1080 --frames 15 \
+     --variants primary-default,primary-adaptive "$@" --json $J/$n.json 2>&1 | grep -E "^base|primary-" | grep -v "adaptive grid" >> $OUT/sponza.log
+  grep -o '"pipeline_stats": "[^"]*' $J/$n.json | grep -o 'Register_Count=[0-9]*' | head -2 | tr '\n' ' ' >> $OUT/sponza.log
+  echo >> $OUT/sponza.log
+}
+one old $OLD
+one compact --late-bary off --voxel-links off
+one compact-late --voxel-links off
+one new
+one old-again $OLD
+one new-again
+one new-packed --packed-box on
+one new-K3 --max-per-voxel 3
+one new-K4 --max-per-voxel 4
+one new-K5 --max-per-voxel 5
+one new-refine025 --refine-cost 0.25
+one new-flat --loop flat
+one old-fused $OLD --fused-shear
+one new-fused --fused-shear
+cat $OUT/sponza.log | cut -c1-200; date
+M=default,primary-default,adaptive,primary-adaptive
+$R bench --suite gpu --assets $B/assets --frames 10 --variants $M --json $OUT/suite-new.json > $OUT/suite-new.log 2>&1; echo "new done"; date
+$R bench --suite gpu --assets $B/assets --frames 10 --variants $M $OLD --json $OUT/suite-old.json > $OUT/suite-old.log 2>&1; echo "old done"; date
+tar czf $OUT/sponza-json.tar.gz -C $J .
+T=$(cd .bundle/gtt && pwd)
+icd=$(mktemp /tmp/icd.XXXX.json)
+api=$(sed -n 's/.*"api_version" *: *"\([^"]*\)".*/\1/p' /usr/share/vulkan/icd.d/nvidia_icd.json 2>/dev/null)
+printf '{"file_format_version":"1.0.1","ICD":{"library_path":"libEGL_nvidia.so.0","api_version":"%s"}}\n' "${api:-1.3.0}" > $icd
+( export VK_DRIVER_FILES=$icd VK_ICD_FILENAMES=$icd LD_LIBRARY_PATH=$T/lib VK_LAYER_PATH=$T/layers GT_VALIDATION=1
+  timeout 120 $T/render_tests --gtest_filter='*GpuVsReference*:GpuVariants*' > $OUT/tests.log 2>&1; echo "render_tests rc=$?" | tee -a $OUT/tests.log
+  timeout 100 $T/stability_tests --gtest_filter='*Gpu*' >> $OUT/tests.log 2>&1; echo "stability_tests rc=$?" | tee -a $OUT/tests.log )
+grep -E "PASSED|FAILED|rror" $OUT/tests.log | head -20; date
