@@ -86,6 +86,7 @@ struct Variant {
     int eager = -1;        // -1 = device default, 2 = the opposite
     int radii = -1;        // -1 = device default, 2 = the opposite
     int fusedShear = -1;   // triangle test: sheared vertices may be fused: -1 = base, 0 no, 1 yes
+    bool baseline = false; // the yardstick kernel (shaders/baseline.comp) on the bounding-box grid
 };
 
 // Each variant switches one mechanism off (or to its alternative) against "default"; the
@@ -144,6 +145,9 @@ std::vector<Variant> variants() {
         });
         add("mailbox8-flat", [](Variant& x) { x.mailbox = 8; x.flatLoop = 1; });
         if (!shadows) {
+            // The issue's floor, "a straightforward GLSL uniform-grid tracer (one workgroup per
+            // tile, no shared memory, bounding-box insertion)", run on the same device.
+            add("baseline", [](Variant& x) { x.baseline = true; x.exact = false; });
             add("lambda4", [](Variant& x) { x.lambda = 4; });
             add("lambda8", [](Variant& x) { x.lambda = 8; });
             add("lambda16", [](Variant& x) { x.lambda = 16; });
@@ -278,6 +282,7 @@ int runBench(const BenchArgs& a) {
             o.preciseShear = v.fusedShear == -1 ? !a.fusedShear : v.fusedShear == 0;
             o.emptyRadii = v.radii == 2 ? !baseRadii : baseRadii;
             a.shape.apply(ctx, o);
+            o.baseline = v.baseline;
             FrameTimes t;
             gpu::TraceCounters k{};
             try {
@@ -289,6 +294,7 @@ int runBench(const BenchArgs& a) {
                 r.setOptions(counted);
                 r.render(cam);
                 k = r.readCounters();
+                if (v.baseline) k = gpu::TraceCounters{c.w * c.h, 0, 0, 0, 0, 0, 0, 0};  // counts nothing: one ray a pixel
             } catch (const Error& e) {
                 std::printf("| %s | %s | %ux%u | %zu | %s | failed: %s |\n", c.scene.c_str(), c.view.c_str(), c.w, c.h,
                             scene.triangles.size(), v.name.c_str(), e.what());

@@ -58,6 +58,7 @@ struct RenderArgs {
     std::string emptyRadii = "auto";
     bool fusedShear = false;
     WalkShapeFlags shape;
+    bool baseline = false;
     std::string device;
     bool validation = false;
     bool stats = false;
@@ -68,6 +69,8 @@ int runRender(const RenderArgs& a) {
     uint32_t width, height;
     parseSize("--res", a.res, width, height);
     const bool adaptive = a.grid == "adaptive";
+    if (a.baseline && adaptive) throw Error("--baseline walks the uniform grid: drop --grid adaptive");
+    if (a.baseline && a.stats) throw Error("--baseline counts nothing: drop --stats");
     // The other flags are checked before any work (scene load, grid build, Vulkan).
     if (!a.eye.empty()) parseVec3("--eye", a.eye);
     if (!a.target.empty()) parseVec3("--target", a.target);
@@ -136,6 +139,7 @@ int runRender(const RenderArgs& a) {
     opt.emptyRadii = a.emptyRadii == "auto" ? defaultEmptyRadii(ctx) : a.emptyRadii == "on";
     opt.preciseShear = !a.fusedShear;
     a.shape.apply(ctx, opt);
+    opt.baseline = a.baseline;
     opt.dumpHits = !a.dumpHits.empty();
     opt.treeLookup = a.lookup == "tree";  // auto and map: the map where the build made one
     if (!a.groups.empty()) {
@@ -205,11 +209,12 @@ int runRender(const RenderArgs& a) {
     }
 
     const double mrays = double(width) * height / (median * 1e3);
+    const TraceOptions& used = renderer.options();  // as the renderer applied them (--baseline forces some)
     std::printf("device=%s scene=%s tris=%zu res=%ux%u grid=%s build_ms=%.3f frame_ms=%.4f mrays=%.3f "
                 "shadows=%d shared=%d schedule=%s groups=%ux%u driver=%s%s\n",
                 noSpaces(ctx.deviceName()).c_str(), noSpaces(scene.name).c_str(), scene.triangles.size(), width,
-                height, a.grid.c_str(), buildMs, median, mrays, int(opt.shadows), int(opt.sharedCache),
-                opt.persistent ? "persistent" : "tile", renderer.groupsX(), renderer.groupsY(),
+                height, a.baseline ? "uniform-baseline" : a.grid.c_str(), buildMs, median, mrays, int(used.shadows),
+                int(used.sharedCache), used.persistent ? "persistent" : "tile", renderer.groupsX(), renderer.groupsY(),
                 ctx.driver().empty() ? "unknown" : noSpaces(ctx.driver()).c_str(), extra.c_str());
     return 0;
 }
@@ -285,6 +290,9 @@ int main(int argc, char** argv) {
     render->add_option("--groups", ra.groups, "persistent workgroups WxH (default: from the device)");
     render->add_option("--device", ra.device, "Vulkan device: index or name substring (default: best GPU, else lavapipe)");
     render->add_flag("--validation", ra.validation, "enable Vulkan validation layers (errors fail the run)");
+    render->add_flag("--baseline", ra.baseline,
+                     "run the yardstick kernel instead: a textbook uniform-grid tracer (one workgroup per tile, no "
+                     "shared memory, Moller-Trumbore, primary rays; pair with --bbox-insertion for the issue's floor)");
     render->add_flag("--stats", ra.stats, "one extra counting frame: rays, cells visited, triangles tested");
 
     BenchArgs ba;

@@ -1,7 +1,7 @@
 # GLSL -> SPIR-V at build time, emitted as C headers (glslangValidator --vn) that the engine
 # compiles in, so binaries carry their shaders. glslangValidator also writes a depfile, so
 # editing an included file (shared/layout.h, *.glsl) rebuilds the shaders that include it.
-set(GT_SHADER_SOURCES trace.comp)
+set(GT_SHADER_SOURCES trace.comp baseline.comp)
 set(GT_SPIRV_DIR ${CMAKE_BINARY_DIR}/shaders)
 set(spv_headers)
 foreach(src ${GT_SHADER_SOURCES})

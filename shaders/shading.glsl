@@ -1,12 +1,6 @@
-// Primary ray through the pixel centre (the camera model of the CLI), Lambert shading from one
-// point light with one hard shadow ray, gamma-encoded RGBA8 output.
-
-vec3 primaryDirection(uvec2 px) {
-    vec2 size = vec2(frame.image.xy);
-    float sx = 2.0 * (float(px.x) + 0.5) / size.x - 1.0;
-    float sy = 1.0 - 2.0 * (float(px.y) + 0.5) / size.y;
-    return normalize(frame.forward.xyz + sx * frame.right.xyz + sy * frame.up.xyz);
-}
+// Lambert shading from one point light with one hard shadow ray per primary hit (camera model
+// and pixel encoding in camera.glsl).
+#include "camera.glsl"
 
 // Offsets a point off a surface along its normal by a few float ulps (Wächter & Binder,
 // Ray Tracing Gems ch. 6; constants in shared/layout.h): robust at any scale, unlike a fixed
@@ -20,11 +14,6 @@ vec3 offsetRay(vec3 p, vec3 n) {
     return vec3(abs(p.x) < kOrigin ? p.x + kFloatScale * n.x : pi.x,
                 abs(p.y) < kOrigin ? p.y + kFloatScale * n.y : pi.y,
                 abs(p.z) < kOrigin ? p.z + kFloatScale * n.z : pi.z);
-}
-
-uint packColor(vec3 c) {
-    uvec3 q = uvec3(clamp(pow(c, vec3(1.0 / 2.2)), 0.0, 1.0) * 255.0 + 0.5);
-    return q.r | (q.g << 8) | (q.b << 16) | (255u << 24);
 }
 
 void shadePixel(uvec2 px) {
@@ -81,7 +70,7 @@ void shadePixel(uvec2 px) {
 
     vec3 color;
     if (prim == kMissPrim) {
-        color = mix(vec3(0.02, 0.02, 0.03), vec3(0.10, 0.12, 0.16), float(px.y) / float(frame.image.y));
+        color = missColor(px);
     } else {
         float ambient = frame.shading.x;
         color = albedo * (ambient + (1.0 - ambient) * frame.light.w * ndl * visible);

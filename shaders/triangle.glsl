@@ -20,7 +20,9 @@ struct RayShear {
 };
 
 // (v[kx], v[ky], v[kz]) of the compact shear's rotation.
-vec3 shearRotate(RayShear s, vec3 v) { return s.kz0 ? v.yzx : (s.kz1 ? v.zxy : v); }
+// Component selects (mix with a bool vector is OpSelect), not branches: ?: on vectors becomes
+// control flow in glslang's output, which llvmpipe runs as masked branches.
+vec3 shearRotate(RayShear s, vec3 v) { return mix(mix(v, v.zxy, bvec3(s.kz1)), v.yzx, bvec3(s.kz0)); }
 
 RayShear makeShear(vec3 o, vec3 d) {
     vec3 ad = abs(d);

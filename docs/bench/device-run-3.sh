@@ -2,7 +2,7 @@
 # Device-machine experiment of the 2026-12-16 third session: the compact shear, late
 # barycentrics, voxel face links and packed voxel box, each against the previous shader, at
 # hagrid's Sponza camera (primary rays, 1920x1080); then the GPU suite with the new and with
-# the previous walk shape; then the GPU tests with validation layers.
+# the previous walk shape (and the baseline kernel, the floor); then the GPU tests with validation layers.
 # Bundle first, from the repository root (.bundle/ is listed in .git/info/exclude):
 #   ../shared/tools/device-bundle .bundle/gt build/gridtrace ../shared/assets
 #   ../shared/tools/device-bundle .bundle/gtt build/tests/render_tests build/tests/stability_tests
@@ -17,8 +17,8 @@ one() {  # name, flags...
   local n=$1; shift
   echo "## $n: $*" >> $OUT/sponza.log
   $R bench --suite gpu --assets $B/assets --only sponza --view hagrid --res 1920x1080 --frames 15 \
-     --variants primary-default,primary-adaptive "$@" --json $J/$n.json 2>&1 | grep -E "^base|primary-" | grep -v "adaptive grid" >> $OUT/sponza.log
-  grep -o '"pipeline_stats": "[^"]*' $J/$n.json | grep -o 'Register_Count=[0-9]*' | head -2 | tr '\n' ' ' >> $OUT/sponza.log
+     --variants primary-default,primary-adaptive,primary-baseline "$@" --json $J/$n.json 2>&1 | grep -E "^base|primary-" | grep -v "adaptive grid" >> $OUT/sponza.log
+  grep -o '"pipeline_stats": "[^"]*' $J/$n.json | grep -o 'Register_Count=[0-9]*' | head -3 | tr '\n' ' ' >> $OUT/sponza.log
   echo >> $OUT/sponza.log
 }
 one old $OLD
@@ -37,7 +37,7 @@ one old-fused $OLD --fused-shear
 one new-fused --fused-shear
 cat $OUT/sponza.log | cut -c1-200; date
 M=default,primary-default,adaptive,primary-adaptive
-$R bench --suite gpu --assets $B/assets --frames 10 --variants $M --json $OUT/suite-new.json > $OUT/suite-new.log 2>&1; echo "new done"; date
+$R bench --suite gpu --assets $B/assets --frames 10 --variants $M,primary-baseline --json $OUT/suite-new.json > $OUT/suite-new.log 2>&1; echo "new done"; date
 $R bench --suite gpu --assets $B/assets --frames 10 --variants $M $OLD --json $OUT/suite-old.json > $OUT/suite-old.log 2>&1; echo "old done"; date
 tar czf $OUT/sponza-json.tar.gz -C $J .
 T=$(cd .bundle/gtt && pwd)

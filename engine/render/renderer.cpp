@@ -7,6 +7,7 @@
 #include <cstring>
 #include <sstream>
 
+#include "baseline.comp.spv.h"
 #include "trace.comp.spv.h"
 #include "vk/check.h"
 
@@ -146,6 +147,7 @@ Renderer::Renderer(const vk::Context& ctx, const Scene& scene, const UniformGrid
     VK_CHECK(vkAllocateDescriptorSets(ctx.device(), &dsai, &set_));
 
     module_ = vk::createShaderModule(ctx, gt_spv_trace_comp, sizeof(gt_spv_trace_comp));
+    baselineModule_ = vk::createShaderModule(ctx, gt_spv_baseline_comp, sizeof(gt_spv_baseline_comp));
 
     // Our own command pool, one command buffer re-recorded on option changes, one fence.
     VkCommandPoolCreateInfo cpci{VK_STRUCTURE_TYPE_COMMAND_POOL_CREATE_INFO};
@@ -173,6 +175,14 @@ void Renderer::setOptions(const TraceOptions& options) {
 
 void Renderer::rebuild() {
     if (opt_.width == 0 || opt_.height == 0) throw Error("image size must be at least 1x1");
+    if (opt_.baseline) {
+        // The yardstick kernel: uniform grid, one workgroup per tile, no cache, primary rays.
+        if (!uniform_) throw Error("the baseline tracer walks the uniform grid only");
+        opt_.persistent = false;
+        opt_.sharedCache = false;
+        opt_.shadows = false;
+        opt_.countStats = false;
+    }
     const uint32_t tilesX = (opt_.width + gpu::kTileSize - 1) / gpu::kTileSize;
     const uint32_t tilesY = (opt_.height + gpu::kTileSize - 1) / gpu::kTileSize;
 
@@ -274,7 +284,7 @@ void Renderer::rebuild() {
     spec.set(gpu::kSpecVoxelLinks, opt_.voxelLinks);
     spec.set(gpu::kSpecPackedBox, opt_.packedBox);
     spec.set(gpu::kSpecTreeLookup, adaptive_ && (opt_.treeLookup || !adaptive_->hasMap()));
-    pipeline_ = vk::createComputePipeline(ctx_, pipelineLayout_.get(), module_.get(), spec);
+    pipeline_ = vk::createComputePipeline(ctx_, pipelineLayout_.get(), opt_.baseline ? baselineModule_.get() : module_.get(), spec);
 
     // The frame's command buffer: [zero counters], timestamp, dispatch, timestamp, host barrier.
     VK_CHECK(vkResetCommandBuffer(cmd_, 0));

@@ -38,6 +38,8 @@ struct TraceOptions {
     bool packedBox = false;      // adaptive grid: the walk keeps the voxel box packed (unpacks per use)
     bool emptyRadii = false;     // uniform grid: cross the cube of empty blocks around a block in one step
                                  // (needs block skipping; not with the shared-memory cache, which holds bits)
+    bool baseline = false;       // run the yardstick kernel (shaders/baseline.comp) instead: a textbook
+                                 // uniform-grid tracer, primary rays, one workgroup per tile
     bool dumpHits = false;       // keep per-pixel t and triangle index
     bool countStats = false;     // count rays, cells visited, triangles tested
     bool treeLookup = false;     // adaptive grid: descend the split tree, else the per-sub-voxel map where
@@ -103,7 +105,7 @@ private:
     vk::UniquePipelineLayout pipelineLayout_;
     vk::UniqueDescriptorPool descriptorPool_;
     VkDescriptorSet set_ = VK_NULL_HANDLE;
-    vk::UniqueShaderModule module_;
+    vk::UniqueShaderModule module_, baselineModule_;
     vk::UniquePipeline pipeline_;
     vk::UniqueCommandPool cmdPool_;
     VkCommandBuffer cmd_ = VK_NULL_HANDLE;

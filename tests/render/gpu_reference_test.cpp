@@ -139,6 +139,16 @@ TEST_P(GpuVsReference, CameraInsideMatches) {
     expectAgreement(scene, cam, 96, 96, TraceOptions{});
 }
 
+// The benchmark's yardstick kernel (shaders/baseline.comp) is held to the same oracle, so the
+// floor it measures is a correct tracer's.
+TEST_P(GpuVsReference, BaselineKernelMatches) {
+    const Scene scene = makeProceduralScene(GetParam());
+    const Camera cam = Camera::defaultFor(scene.bounds(), 160, 120);
+    TraceOptions o;
+    o.baseline = true;
+    expectAgreement(scene, cam, 160, 120, o);
+}
+
 INSTANTIATE_TEST_SUITE_P(Procedural, GpuVsReference,
                          ::testing::Values("cornell", "sphereflake:2", "teapot-stadium:4096", "random:4000:3"),
                          [](const auto& info) {

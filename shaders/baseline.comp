@@ -1,0 +1,91 @@
+#version 460
+// gridtrace's baseline: the "straightforward GLSL uniform-grid tracer" the core issue measures
+// its floor with, written as a textbook would, to run beside the real kernel in the benchmark.
+// One workgroup of 8x8 invocations per 8x8 tile, no shared memory, the grid as built (the bench
+// uses bounding-box insertion for it), Amanatides & Woo with incremental tMax += tDelta, the
+// reference indirection (refs -> triangles), Moller-Trumbore, primary rays only, Lambert shading
+// without shadows. Not watertight (Moller-Trumbore can miss on shared edges) and not the
+// renderer: a yardstick only.
+#extension GL_GOOGLE_include_directive : require
+#include "bindings.glsl"
+#include "camera.glsl"
+
+layout(local_size_x = kTileSize, local_size_y = kTileSize, local_size_z = 1) in;
+
+void main() {
+    uvec2 px = gl_WorkGroupID.xy * kTileSize + gl_LocalInvocationID.xy;
+    if (px.x >= frame.image.x || px.y >= frame.image.y) return;
+    uint pixel = px.y * frame.image.x + px.x;
+    vec3 o = frame.eye.xyz, d = primaryDirection(px);
+    vec3 gmin = frame.gridMin.xyz, gmax = frame.gridMax.xyz;
+    ivec3 res = ivec3(frame.gridRes.xyz);
+
+    float bestT = 1.0 / 0.0;
+    uint bestPrim = kMissPrim;
+    vec3 invD = 1.0 / d;
+    vec3 t0 = (gmin - o) * invD, t1 = (gmax - o) * invD;
+    vec3 tNear = min(t0, t1), tFar = max(t0, t1);
+    float tEnter = max(max(tNear.x, tNear.y), max(tNear.z, 0.0));
+    float tLeave = min(min(tFar.x, tFar.y), tFar.z);
+    if (tEnter <= tLeave) {
+        vec3 p = o + d * tEnter;
+        ivec3 cell = clamp(ivec3(floor((p - gmin) * frame.invCellSize.xyz)), ivec3(0), res - 1);
+        ivec3 stp = ivec3(sign(d));
+        vec3 tMax = mix((gmin + vec3(cell + ivec3(greaterThan(d, vec3(0.0)))) * frame.cellSize.xyz - o) * invD,
+                        vec3(1.0 / 0.0), equal(d, vec3(0.0)));
+        vec3 tDelta = abs(frame.cellSize.xyz * invD);
+        for (int i = 0; i < res.x + res.y + res.z + 3; ++i) {
+            uint ci = uint(cell.x + res.x * (cell.y + res.y * cell.z));
+            uint e = cellStart[ci + 1u];
+            for (uint k = cellStart[ci]; k < e; ++k) {
+                uint tri = refs[k];
+                vec3 v0 = triVerts[3u * tri].xyz;
+                vec3 e1 = triVerts[3u * tri + 1u].xyz - v0, e2 = triVerts[3u * tri + 2u].xyz - v0;
+                vec3 pv = cross(d, e2);
+                float det = dot(e1, pv);
+                if (det == 0.0) continue;
+                float inv = 1.0 / det;
+                vec3 tv = o - v0;
+                float u = dot(tv, pv) * inv;
+                if (u < 0.0 || u > 1.0) continue;
+                vec3 qv = cross(tv, e1);
+                float v = dot(d, qv) * inv;
+                if (v < 0.0 || u + v > 1.0) continue;
+                float t = dot(e2, qv) * inv;
+                if (t > 0.0 && t < bestT) {
+                    bestT = t;
+                    bestPrim = tri;
+                }
+            }
+            float tExit = min(min(tMax.x, tMax.y), tMax.z);
+            if (bestT <= tExit || tExit >= tLeave) break;
+            if (tMax.x < tMax.y && tMax.x < tMax.z) {
+                cell.x += stp.x;
+                tMax.x += tDelta.x;
+            } else if (tMax.y < tMax.z) {
+                cell.y += stp.y;
+                tMax.y += tDelta.y;
+            } else {
+                cell.z += stp.z;
+                tMax.z += tDelta.z;
+            }
+            if (any(lessThan(cell, ivec3(0))) || any(greaterThanEqual(cell, res))) break;
+        }
+    }
+
+    vec3 color = missColor(px);
+    if (bestPrim != kMissPrim) {
+        vec3 v0 = triVerts[3u * bestPrim].xyz;
+        vec3 n = normalize(cross(triVerts[3u * bestPrim + 1u].xyz - v0, triVerts[3u * bestPrim + 2u].xyz - v0));
+        if (dot(n, d) > 0.0) n = -n;
+        vec3 albedo = materials[floatBitsToUint(triVerts[3u * bestPrim].w)].albedo.rgb;
+        float ndl = max(dot(n, normalize(frame.light.xyz - (o + bestT * d))), 0.0);
+        float ambient = frame.shading.x;
+        color = albedo * (ambient + (1.0 - ambient) * frame.light.w * ndl);
+    }
+    outColor[pixel] = packColor(color);
+    if (DUMP_HITS) {
+        outHitT[pixel] = bestT;
+        outHitPrim[pixel] = bestPrim;
+    }
+}
