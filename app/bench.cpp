@@ -86,7 +86,8 @@ struct Variant {
     int eager = -1;        // -1 = device default, 2 = the opposite
     int radii = -1;        // -1 = device default, 2 = the opposite
     int fusedShear = -1;   // triangle test: sheared vertices may be fused: -1 = base, 0 no, 1 yes
-    bool baseline = false; // the yardstick kernel (shaders/baseline.comp) on the bounding-box grid
+    bool baseline = false; // the yardstick kernel (shaders/baseline.comp)
+    bool baselineWoop = false;  // ... with the watertight triangle test
 };
 
 // Each variant switches one mechanism off (or to its alternative) against "default"; the
@@ -147,7 +148,13 @@ std::vector<Variant> variants() {
         if (!shadows) {
             // The issue's floor, "a straightforward GLSL uniform-grid tracer (one workgroup per
             // tile, no shared memory, bounding-box insertion)", run on the same device.
-            add("baseline", [](Variant& x) { x.baseline = true; x.exact = false; });
+            add("baseline", [](Variant& x) { x.baseline = true; x.exact = false; x.inlineTris = false; });
+            // ... moved toward the real kernel one piece at a time: exact insertion, the
+            // watertight test, inline triangles.
+            add("baseline-exact", [](Variant& x) { x.baseline = true; x.inlineTris = false; });
+            add("baseline-woop", [](Variant& x) { x.baseline = true; x.exact = false; x.inlineTris = false; x.baselineWoop = true; });
+            add("baseline-inline", [](Variant& x) { x.baseline = true; x.exact = false; });
+            add("baseline-exact-woop-inline", [](Variant& x) { x.baseline = true; x.baselineWoop = true; });
             add("lambda4", [](Variant& x) { x.lambda = 4; });
             add("lambda8", [](Variant& x) { x.lambda = 8; });
             add("lambda16", [](Variant& x) { x.lambda = 16; });
@@ -283,6 +290,7 @@ int runBench(const BenchArgs& a) {
             o.emptyRadii = v.radii == 2 ? !baseRadii : baseRadii;
             a.shape.apply(ctx, o);
             o.baseline = v.baseline;
+            o.baselineWoop = v.baselineWoop;
             FrameTimes t;
             gpu::TraceCounters k{};
             try {
@@ -318,8 +326,8 @@ int runBench(const BenchArgs& a) {
                                {"lambda", v.lambda > 0 ? v.lambda : lambda}, {"refs_per_iter", v.refsPerIter},
                                {"macro_shift", v.macroShift}, {"inline_triangles", v.inlineTris}, {"flat_loop", o.flatLoop == 1},
                                {"mailbox", o.mailbox}, {"eager_cells", o.eagerCells}, {"precise_shear", o.preciseShear},
-                               {"empty_radii", r.emptyRadiiInUse()}, {"compact_shear", o.compactShear},
-                               {"late_bary", o.lateBary}, {"voxel_links", o.voxelLinks}, {"packed_box", o.packedBox},
+                               {"empty_radii", r.emptyRadiiInUse()}, {"late_bary", o.lateBary},
+                               {"voxel_links", o.voxelLinks}, {"baseline", o.baseline}, {"baseline_woop", o.baselineWoop},
                                {"max_per_voxel", a.maxPerVoxel}, {"grid_bytes", gridBytes}, {"build_ms", buildMs},
                                {"frame_ms_median", t.median}, {"frame_ms", t.ms}, {"mrays_pixels", pixMrays},
                                {"rays", k.rays}, {"primary_hits", k.hits}, {"mrays_total", totalMrays},

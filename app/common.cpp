@@ -115,30 +115,25 @@ uint32_t defaultMailbox(const vk::Context&) { return 0; }
 bool defaultEagerCells(const vk::Context&) { return false; }
 bool defaultEmptyRadii(const vk::Context& ctx) { return !ctx.isCpu(); }
 
+// Both off by default (H200, 2026-12-16, Sponza at hagrid's camera, primary rays): late
+// barycentrics take the shader from 56 to 48 registers but measured -1 % (adaptive) / +1 %
+// (uniform); voxel links -5 % (the link load every voxel costs more than the map lookups it
+// saves on 47 % of the steps).
 void WalkShapeFlags::apply(const vk::Context&, TraceOptions& o) const {
-    o.compactShear = shear != "rows";
-    o.lateBary = lateBary != "off";
-    o.voxelLinks = voxelLinks != "off";
-    o.packedBox = packedBox == "on";
+    o.lateBary = lateBary == "on";
+    o.voxelLinks = voxelLinks == "on";
 }
 
 std::string WalkShapeFlags::describe(const TraceOptions& o) const {
-    return std::string(o.compactShear ? "compact" : "row") + " shear, late barycentrics " + (o.lateBary ? "on" : "off") +
-           ", voxel links " + (o.voxelLinks ? "on" : "off") + ", packed box " + (o.packedBox ? "on" : "off");
+    return std::string("late barycentrics ") + (o.lateBary ? "on" : "off") + ", voxel links " + (o.voxelLinks ? "on" : "off");
 }
 
 void addWalkShapeFlags(CLI::App* app, WalkShapeFlags& f) {
-    app->add_option("--shear", f.shear, "triangle test: per-ray shear as 3 factors and an axis rotation (compact) or as "
-                                        "3 rows of the shear map (rows): auto|compact|rows")
-        ->check(CLI::IsMember({"auto", "compact", "rows"}))->capture_default_str();
     app->add_option("--late-bary", f.lateBary, "barycentrics of the hit computed once after the walk: auto|on|off")
         ->check(CLI::IsMember({"auto", "on", "off"}))->capture_default_str();
     app->add_option("--voxel-links", f.voxelLinks,
                     "adaptive grid: a step across a face with a single neighbour voxel follows the face's link "
                     "instead of looking the voxel up: auto|on|off")
-        ->check(CLI::IsMember({"auto", "on", "off"}))->capture_default_str();
-    app->add_option("--packed-box", f.packedBox,
-                    "adaptive grid: the walk keeps the voxel box in its packed 16-bit fields: auto|on|off")
         ->check(CLI::IsMember({"auto", "on", "off"}))->capture_default_str();
 }
 

@@ -62,10 +62,8 @@ bool defaultEmptyRadii(const vk::Context& ctx);
 // Walk-shape switches, each measured on and off (README "Benchmarks"); "auto" = the device's
 // default. The same flags on `render` and `bench` (addWalkShapeFlags).
 struct WalkShapeFlags {
-    std::string shear = "auto";       // compact | rows: per-ray shear as 3 factors + rotation, or 3 rows
     std::string lateBary = "auto";    // on | off: barycentrics once after the walk
     std::string voxelLinks = "auto";  // on | off: adaptive grid crosses single-neighbour faces without a lookup
-    std::string packedBox = "auto";   // on | off: adaptive walk keeps the voxel box packed
     void apply(const vk::Context& ctx, TraceOptions& o) const;
     std::string describe(const TraceOptions& o) const;
 };

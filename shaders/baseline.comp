@@ -5,10 +5,13 @@
 // uses bounding-box insertion for it), Amanatides & Woo with incremental tMax += tDelta, the
 // reference indirection (refs -> triangles), Moller-Trumbore, primary rays only, Lambert shading
 // without shadows. Not watertight (Moller-Trumbore can miss on shared edges) and not the
-// renderer: a yardstick only.
+// renderer: a yardstick only. Two switches move it toward the real kernel, to find what the
+// real kernel's extra work costs: BASELINE_WOOP (the watertight test of triangle.glsl) and
+// INLINE_TRIS (each reference's own copy of its triangle).
 #extension GL_GOOGLE_include_directive : require
 #include "bindings.glsl"
 #include "camera.glsl"
+#include "triangle.glsl"
 
 layout(local_size_x = kTileSize, local_size_y = kTileSize, local_size_z = 1) in;
 
@@ -28,6 +31,7 @@ void main() {
     float tEnter = max(max(tNear.x, tNear.y), max(tNear.z, 0.0));
     float tLeave = min(min(tFar.x, tFar.y), tFar.z);
     if (tEnter <= tLeave) {
+        RayShear sh = makeShear(o, d);
         vec3 p = o + d * tEnter;
         ivec3 cell = clamp(ivec3(floor((p - gmin) * frame.invCellSize.xyz)), ivec3(0), res - 1);
         ivec3 stp = ivec3(sign(d));
@@ -38,9 +42,30 @@ void main() {
             uint ci = uint(cell.x + res.x * (cell.y + res.y * cell.z));
             uint e = cellStart[ci + 1u];
             for (uint k = cellStart[ci]; k < e; ++k) {
-                uint tri = refs[k];
-                vec3 v0 = triVerts[3u * tri].xyz;
-                vec3 e1 = triVerts[3u * tri + 1u].xyz - v0, e2 = triVerts[3u * tri + 2u].xyz - v0;
+                uint tri;
+                vec3 v0, v1, v2;
+                if (INLINE_TRIS) {
+                    vec4 a = refTris[3u * k];
+                    tri = floatBitsToUint(a.w);
+                    v0 = a.xyz;
+                    v1 = refTris[3u * k + 1u].xyz;
+                    v2 = refTris[3u * k + 2u].xyz;
+                } else {
+                    tri = refs[k];
+                    v0 = triVerts[3u * tri].xyz;
+                    v1 = triVerts[3u * tri + 1u].xyz;
+                    v2 = triVerts[3u * tri + 2u].xyz;
+                }
+                if (BASELINE_WOOP) {
+                    float t;
+                    vec2 bary;
+                    if (intersectTriangle(sh, v0, v1, v2, 0.0, bestT, t, bary)) {
+                        bestT = t;
+                        bestPrim = tri;
+                    }
+                    continue;
+                }
+                vec3 e1 = v1 - v0, e2 = v2 - v0;
                 vec3 pv = cross(d, e2);
                 float det = dot(e1, pv);
                 if (det == 0.0) continue;

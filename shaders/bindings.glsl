@@ -18,10 +18,9 @@ layout(constant_id = kSpecMailbox) const uint MAILBOX = 0;
 layout(constant_id = kSpecEagerCells) const bool EAGER_CELLS = false;
 layout(constant_id = kSpecEmptyRadii) const bool EMPTY_RADII = false;
 layout(constant_id = kSpecPreciseShear) const bool PRECISE_SHEAR = true;
-layout(constant_id = kSpecCompactShear) const bool COMPACT_SHEAR = true;
-layout(constant_id = kSpecLateBary) const bool LATE_BARY = true;
-layout(constant_id = kSpecVoxelLinks) const bool VOXEL_LINKS = true;
-layout(constant_id = kSpecPackedBox) const bool PACKED_BOX = false;
+layout(constant_id = kSpecLateBary) const bool LATE_BARY = false;
+layout(constant_id = kSpecVoxelLinks) const bool VOXEL_LINKS = false;
+layout(constant_id = kSpecBaselineWoop) const bool BASELINE_WOOP = false;
 
 // Loop guard for Mesa's llvmpipe: it ends every loop of an invocation once the loops of that
 // invocation have run 65535 iterations in total (LP_MAX_TGSI_LOOP_ITERATIONS, shared by all

@@ -31,22 +31,19 @@ AdaptiveVoxel loadVoxel(uint vi) {
     return AdaptiveVoxel(v.x, v.y, v.z, v.w);
 }
 // The voxel's lattice box [lo, hi) from its 16-bit fields (shared/layout.h).
-ivec3 boxLo(uvec3 p) { return ivec3(p.x & 0xFFFFu, p.x >> 16, p.y & 0xFFFFu); }
-ivec3 boxHi(uvec3 p) { return ivec3(p.y >> 16, p.z & 0xFFFFu, p.z >> 16) + 1; }
+ivec3 voxelLo(AdaptiveVoxel v) { return ivec3(v.loXY & 0xFFFFu, v.loXY >> 16, v.loZhiX & 0xFFFFu); }
+ivec3 voxelHi(AdaptiveVoxel v) { return ivec3(v.loZhiX >> 16, v.hiYZ & 0xFFFFu, v.hiYZ >> 16) + 1; }
 
 // State of one ray's walk through the adaptive grid, shared by the nested and the flat loop.
 struct AdaptiveWalk {
     vec3 o, d, invD;
     bvec3 zeroD, pos;
     ivec3 lat, c;        // lattice size, current lattice coordinate
-    ivec3 vlo, vhi;      // current voxel's lattice box (PACKED_BOX: in box instead)
-    uvec3 box;           // PACKED_BOX: the box's three 16-bit-pair words
+    ivec3 vlo, vhi;      // current voxel's lattice box
     vec3 tFace;          // per-axis distance to its far faces
     float tExit, tLeave;
     uint link;           // VOXEL_LINKS: the voxel across the exit face, kNoLink: look it up
 };
-ivec3 walkLo(AdaptiveWalk w) { return PACKED_BOX ? boxLo(w.box) : w.vlo; }
-ivec3 walkHi(AdaptiveWalk w) { return PACKED_BOX ? boxHi(w.box) : w.vhi; }
 
 // Clips the ray to the region and finds its entry sub-voxel; false if it misses the region.
 bool adaptiveBegin(vec3 o, vec3 d, float tMin, float tMax, out AdaptiveWalk w) {
@@ -72,11 +69,9 @@ void adaptiveEnter(inout AdaptiveWalk w, out uint b, out uint e) {
     if (VOXEL_LINKS && w.link != kNoLink) vi = w.link;
     else vi = lookupVoxel(w.c);
     AdaptiveVoxel v = loadVoxel(vi);
-    w.box = uvec3(v.loXY, v.loZhiX, v.hiYZ);
-    w.vlo = boxLo(w.box);
-    w.vhi = boxHi(w.box);
-    ivec3 lo = walkLo(w), hi = walkHi(w);
-    w.tFace = mix((frame.gridMin.xyz + vec3(mix(lo, hi, w.pos)) * frame.cellSize.xyz - w.o) * w.invD,
+    w.vlo = voxelLo(v);
+    w.vhi = voxelHi(v);
+    w.tFace = mix((frame.gridMin.xyz + vec3(mix(w.vlo, w.vhi, w.pos)) * frame.cellSize.xyz - w.o) * w.invD,
                   vec3(1.0 / 0.0), w.zeroD);
     w.tExit = min(min(w.tFace.x, w.tFace.y), w.tFace.z);
     if (VOXEL_LINKS) {
@@ -92,9 +87,8 @@ void adaptiveEnter(inout AdaptiveWalk w, out uint b, out uint e) {
 // the walk leaves the lattice.
 bool adaptiveStep(inout AdaptiveWalk w) {
     bvec3 m = exitAxis(w.tFace);
-    ivec3 lo = walkLo(w), hi = walkHi(w);
-    ivec3 next = clamp(ivec3(floor((w.o + w.d * w.tExit - frame.gridMin.xyz) * frame.invCellSize.xyz)), lo, hi - 1);
-    next = mix(next, mix(lo - 1, hi, w.pos), m);
+    ivec3 next = clamp(ivec3(floor((w.o + w.d * w.tExit - frame.gridMin.xyz) * frame.invCellSize.xyz)), w.vlo, w.vhi - 1);
+    next = mix(next, mix(w.vlo - 1, w.vhi, w.pos), m);
     if (outsideGrid(next, w.lat)) return false;
     w.c = next;
     return true;

@@ -14,7 +14,8 @@ constexpr float kInf = std::numeric_limits<float>::infinity();
 // last (kz; kx, ky the next two, cyclically) and the factors Sx = d[kx]/d[kz], Sy = d[ky]/d[kz],
 // Sz = 1/d[kz]. Woop et al. swap kx and ky when d[kz] < 0 to keep the winding; that only
 // negates u, v, w and det together, which neither the inside test nor t = (...)/det sees, so
-// the rotation stays cyclic (the shader's compact shear relies on it).
+// the rotation stays cyclic (as in triangle.glsl, whose rows of the shear map give the same
+// values: x' = A[kx] - Sx·A[kz] and so on, with exact zeros and ones elsewhere).
 struct Shear {
     int kz;
     glm::vec3 s;

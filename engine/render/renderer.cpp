@@ -279,10 +279,9 @@ void Renderer::rebuild() {
     spec.set(gpu::kSpecEagerCells, opt_.eagerCells);
     spec.set(gpu::kSpecEmptyRadii, !occ_.radii.empty());
     spec.set(gpu::kSpecPreciseShear, opt_.preciseShear);
-    spec.set(gpu::kSpecCompactShear, opt_.compactShear);
     spec.set(gpu::kSpecLateBary, opt_.lateBary);
     spec.set(gpu::kSpecVoxelLinks, opt_.voxelLinks);
-    spec.set(gpu::kSpecPackedBox, opt_.packedBox);
+    spec.set(gpu::kSpecBaselineWoop, opt_.baselineWoop);
     spec.set(gpu::kSpecTreeLookup, adaptive_ && (opt_.treeLookup || !adaptive_->hasMap()));
     pipeline_ = vk::createComputePipeline(ctx_, pipelineLayout_.get(), opt_.baseline ? baselineModule_.get() : module_.get(), spec);
 

@@ -32,14 +32,13 @@ struct TraceOptions {
     uint32_t mailbox = 0;        // triangles a ray remembers as tested, 0 (off), 4 or 8
     bool eagerCells = false;     // uniform grid: load each cell's range together with its block's bit
     bool preciseShear = true;    // triangle test: sheared vertices unfused (false: the driver may fuse them)
-    bool compactShear = true;    // triangle test: per-ray shear as 3 factors and a rotation (false: 3 rows)
-    bool lateBary = true;        // barycentrics once for the hit after the walk (false: for every hit found)
-    bool voxelLinks = true;      // adaptive grid: cross faces with a single neighbour without a lookup
-    bool packedBox = false;      // adaptive grid: the walk keeps the voxel box packed (unpacks per use)
+    bool lateBary = false;       // barycentrics once for the hit after the walk (false: for every hit found)
+    bool voxelLinks = false;     // adaptive grid: cross faces with a single neighbour without a lookup
     bool emptyRadii = false;     // uniform grid: cross the cube of empty blocks around a block in one step
                                  // (needs block skipping; not with the shared-memory cache, which holds bits)
     bool baseline = false;       // run the yardstick kernel (shaders/baseline.comp) instead: a textbook
                                  // uniform-grid tracer, primary rays, one workgroup per tile
+    bool baselineWoop = false;   // baseline kernel: the watertight test instead of Moller-Trumbore
     bool dumpHits = false;       // keep per-pixel t and triangle index
     bool countStats = false;     // count rays, cells visited, triangles tested
     bool treeLookup = false;     // adaptive grid: descend the split tree, else the per-sub-voxel map where

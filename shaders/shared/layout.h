@@ -68,10 +68,9 @@ GT_CONST kSpecMailbox = 13;     // uint 0, 4 or 8: triangles a ray remembers as 
 GT_CONST kSpecEagerCells = 14;  // bool: uniform grid loads a cell's reference range with its block's bit
 GT_CONST kSpecEmptyRadii = 15;  // bool: kBindingOccupancy holds per-block empty radii (bytes), not bits
 GT_CONST kSpecPreciseShear = 16; // bool: sheared vertices computed unfused (else the driver may fuse)
-GT_CONST kSpecCompactShear = 17; // bool: per-ray shear kept as 3 factors and an axis rotation (else 3 rows)
-GT_CONST kSpecLateBary = 18;     // bool: barycentrics computed once for the hit after the walk (else per hit found)
-GT_CONST kSpecVoxelLinks = 19;   // bool: adaptive steps across a face with one neighbour follow kBindingVoxelLinks
-GT_CONST kSpecPackedBox = 20;    // bool: adaptive walk keeps the voxel box in its packed 16-bit fields
+GT_CONST kSpecLateBary = 17;     // bool: barycentrics computed once for the hit after the walk (else per hit found)
+GT_CONST kSpecVoxelLinks = 18;   // bool: adaptive steps across a face with one neighbour follow kBindingVoxelLinks
+GT_CONST kSpecBaselineWoop = 19; // bool: baseline.comp uses the watertight test (else Moller-Trumbore)
 
 // ---- uniform-grid lookup data in kBindingOccupancy (written by gt::buildOccupancy and
 // gt::addEmptyRadii, read by dda_uniform.glsl and the CPU walk through these functions) ------

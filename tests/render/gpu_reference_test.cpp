@@ -147,6 +147,9 @@ TEST_P(GpuVsReference, BaselineKernelMatches) {
     TraceOptions o;
     o.baseline = true;
     expectAgreement(scene, cam, 160, 120, o);
+    o.baselineWoop = true;  // with the watertight test
+    o.inlineTriangles = false;
+    expectAgreement(scene, cam, 160, 120, o);
 }
 
 INSTANTIATE_TEST_SUITE_P(Procedural, GpuVsReference,
@@ -172,9 +175,9 @@ TEST(GpuVariants, AllVariantsAgreeExactly) {
     const GpuFrame ref = renderOnGpu(scene, exact, cam, base);
     for (int variant = 0; variant < 19; ++variant) {
         TraceOptions o = base;
-        if (variant == 16) o.compactShear = false;  // the shear as three rows
-        if (variant == 17) o.lateBary = false;      // barycentrics kept for every hit found
-        if (variant == 18) o.compactShear = false, o.lateBary = false, o.flatLoop = 1;
+        if (variant == 16) o.lateBary = true;  // barycentrics once after the walk
+        if (variant == 17) o.lateBary = true, o.persistent = true;
+        if (variant == 18) o.lateBary = true, o.flatLoop = 1;
         if (variant == 6) o.inlineTriangles = false;
         if (variant >= 10) o.eagerCells = true;  // cell ranges loaded with the block bits
         if (variant >= 10) o.mailbox = variant == 10 ? 4 : 8;  // repeats of a triangle skipped
@@ -224,8 +227,6 @@ TEST(GpuVariants, AdaptiveVariantsAgreeExactly) {
         o.flatLoop = (variant & 8) ? 1 : 0;
         o.mailbox = (variant % 3) * 4;  // 0, 4, 8: repeats of a triangle skipped
         o.voxelLinks = variant % 5 != 1;    // single-neighbour faces crossed by their link
-        o.packedBox = variant % 4 == 3;     // the walk unpacks the voxel box per use
-        o.compactShear = variant % 7 != 2;
         o.lateBary = variant % 3 != 2;
         if (!o.treeLookup && !grid.hasMap()) continue;
         const GpuFrame g = renderOnGpu(scene, (variant & 8) && (variant & 1) ? refinedGrid : grid, cam, o);
