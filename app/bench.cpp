@@ -114,6 +114,7 @@ std::vector<Variant> variants() {
         add("adaptive-tree", [](Variant& x) { x.adaptive = true; x.treeLookup = true; });
         add("no-inline", [](Variant& x) { x.inlineTris = false; });
         add("flat", [](Variant& x) { x.flatLoop = 1; });
+        add("lean", [](Variant& x) { x.flatLoop = 2; });
         add("nested", [](Variant& x) { x.flatLoop = 0; });
         add("adaptive-flat", [](Variant& x) { x.adaptive = true; x.flatLoop = 1; });
         add("adaptive-nested", [](Variant& x) { x.adaptive = true; x.flatLoop = 0; });
@@ -184,7 +185,7 @@ int runBench(const BenchArgs& a) {
     const uint32_t baseMailbox = a.mailbox >= 0 ? uint32_t(a.mailbox) : defaultMailbox(ctx);
     const bool baseEager = a.eagerCells == "auto" ? defaultEagerCells(ctx) : a.eagerCells == "on";
     const bool baseRadii = a.emptyRadii == "auto" ? defaultEmptyRadii(ctx) : a.emptyRadii == "on";
-    const int baseLoop = a.loop == "auto" ? -1 : a.loop == "flat";
+    const int baseLoop = a.loop == "auto" ? -1 : a.loop == "flat" ? 1 : a.loop == "lean" ? 2 : 0;
     const double baseRefine = a.refineCost >= 0 ? a.refineCost : defaultRefineCost(ctx);
     TraceOptions shapeBase;
     a.shape.apply(ctx, shapeBase);

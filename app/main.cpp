@@ -133,7 +133,7 @@ int runRender(const RenderArgs& a) {
     opt.macroShift = a.macroShift;
     opt.blockSkip = a.blockSkip == "auto" ? -1 : a.blockSkip == "on";
     opt.refsPerIter = a.refsPerIter;
-    opt.flatLoop = a.loop == "auto" ? -1 : a.loop == "flat";
+    opt.flatLoop = a.loop == "auto" ? -1 : a.loop == "flat" ? 1 : a.loop == "lean" ? 2 : 0;
     opt.mailbox = a.mailbox >= 0 ? uint32_t(a.mailbox) : defaultMailbox(ctx);
     opt.eagerCells = a.eagerCells == "auto" ? defaultEagerCells(ctx) : a.eagerCells == "on";
     opt.emptyRadii = a.emptyRadii == "auto" ? defaultEmptyRadii(ctx) : a.emptyRadii == "on";
@@ -274,8 +274,10 @@ int main(int argc, char** argv) {
     addWalkShapeFlags(render, ra.shape);
     render->add_option("--refs-per-iter", ra.refsPerIter, "triangle references per loop iteration, 1..4 (0 = device default)")
         ->check(CLI::Range(0, 4));
-    render->add_option("--loop", ra.loop, "uniform grid loop shape: auto | nested (while-while) | flat (if-if)")
-        ->check(CLI::IsMember({"auto", "nested", "flat"}))->capture_default_str();
+    render->add_option("--loop", ra.loop,
+                       "loop shape: auto | nested (while-while) | flat (if-if) | lean (uniform grid: the textbook's "
+                       "control flow, no block skipping; same cells and hits)")
+        ->check(CLI::IsMember({"auto", "nested", "flat", "lean"}))->capture_default_str();
     render->add_option("--mailbox", ra.mailbox,
                        "triangles each ray remembers as tested so a triangle in several cells is tested once: 0 (off), 4 or 8 "
                        "(default: the device's)")
@@ -318,8 +320,8 @@ int main(int argc, char** argv) {
         ->check(CLI::IsMember({"auto", "on", "off"}))->capture_default_str();
     bench->add_option("--empty-radii", ba.emptyRadii, "base configuration: auto|on|off")
         ->check(CLI::IsMember({"auto", "on", "off"}))->capture_default_str();
-    bench->add_option("--loop", ba.loop, "base configuration: auto|nested|flat")
-        ->check(CLI::IsMember({"auto", "nested", "flat"}))->capture_default_str();
+    bench->add_option("--loop", ba.loop, "base configuration: auto|nested|flat|lean")
+        ->check(CLI::IsMember({"auto", "nested", "flat", "lean"}))->capture_default_str();
     bench->add_flag("--fused-shear", ba.fusedShear, "base configuration: fused sheared vertices in the triangle test");
     bench->add_option("--refine-cost", ba.refineCost, "base configuration: adaptive refinement below K (0 = off)")
         ->check(numberIn(0.0, 1000.0, false, false));

@@ -147,6 +147,7 @@ bool traceScene(vec3 o, vec3 d, float tMin, float tMax, bool anyHit, uint skipPr
     bool h;
     if (GRID_KIND == kGridAdaptive && FLAT_LOOP) h = traceAdaptiveFlat(o, d, tMin, tMax, anyHit, skipPrim, hitT, hitPrim, hitBary, st);
     else if (GRID_KIND == kGridAdaptive) h = traceAdaptive(o, d, tMin, tMax, anyHit, skipPrim, hitT, hitPrim, hitBary, st);
+    else if (LEAN_LOOP) h = traceUniformLean(o, d, tMin, tMax, anyHit, skipPrim, hitT, hitPrim, hitBary, st);
     else if (FLAT_LOOP) h = traceUniformFlat(o, d, tMin, tMax, anyHit, skipPrim, hitT, hitPrim, hitBary, st);
     else h = traceUniform(o, d, tMin, tMax, anyHit, skipPrim, hitT, hitPrim, hitBary, st);
     // LATE_BARY: the walk kept only t and the triangle; its barycentrics once, here.

@@ -311,3 +311,40 @@ bool traceUniformFlat(vec3 o, vec3 d, float tMin, float tMax, bool anyHit, uint 
     }
     return hitPrim != kMissPrim;
 }
+
+// The lean walk: the same cells, tests and answers as traceUniform without block skipping, in
+// the textbook's control flow (shaders/baseline.comp, which measured 24-38 % faster than the
+// masked walk on the H100): the cell index and range straight from the cell, the exit axis by
+// two comparisons (ties to the higher axis, as exitAxis), and only the stepped axis's boundary
+// recomputed, exactly as uniformStep computes it (no incremental tMax += tDelta drift).
+bool traceUniformLean(vec3 o, vec3 d, float tMin, float tMax, bool anyHit, uint skipPrim,
+                      inout float hitT, inout uint hitPrim, inout vec2 hitBary, inout TraceStats st) {
+    UniformWalk w;
+    if (!uniformBegin(o, d, tMin, tMax, w)) return false;
+    RayShear sh = makeShear(o, d);
+    ivec3 pos = ivec3(w.pos);
+    int maxSteps = w.res.x + w.res.y + w.res.z + 3;
+    for (int i = 0; i < maxSteps; ++i) {
+        LOOP_TICK();
+        if (COUNT_STATS) st.cells++;
+        uint b, e;
+        uniformCellLoad(w.cell, w.res, b, e);
+        float tExit = min(min(w.tNext.x, w.tNext.y), w.tNext.z);
+        testRange(b, e, sh, tMin, tMax, anyHit, skipPrim, hitT, hitPrim, hitBary, st);
+        if (walkEndsHere(hitPrim, hitT, anyHit, tExit, w.tLeave)) break;
+        if (w.tNext.x < w.tNext.y && w.tNext.x < w.tNext.z) {
+            w.cell.x += w.stp.x;
+            if (uint(w.cell.x) >= uint(w.res.x)) break;
+            w.tNext.x = (w.gmin.x + float(w.cell.x + pos.x) * w.cs.x - o.x) * w.invD.x;
+        } else if (w.tNext.y < w.tNext.z) {
+            w.cell.y += w.stp.y;
+            if (uint(w.cell.y) >= uint(w.res.y)) break;
+            w.tNext.y = (w.gmin.y + float(w.cell.y + pos.y) * w.cs.y - o.y) * w.invD.y;
+        } else {
+            w.cell.z += w.stp.z;
+            if (uint(w.cell.z) >= uint(w.res.z)) break;
+            w.tNext.z = (w.gmin.z + float(w.cell.z + pos.z) * w.cs.z - o.z) * w.invD.z;
+        }
+    }
+    return hitPrim != kMissPrim;
+}

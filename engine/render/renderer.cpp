@@ -275,6 +275,7 @@ void Renderer::rebuild() {
     spec.set(gpu::kSpecInlineTris, opt_.inlineTriangles && refTrisAvailable_);
     spec.set(gpu::kSpecBlockSkip, opt_.blockSkip != 0);
     spec.set(gpu::kSpecFlatLoop, opt_.flatLoop == 1);
+    spec.set(gpu::kSpecLeanLoop, opt_.flatLoop == 2 && uniform_ != nullptr);
     spec.set(gpu::kSpecMailbox, opt_.mailbox == 0 ? 0u : opt_.mailbox <= 4 ? 4u : 8u);
     spec.set(gpu::kSpecEagerCells, opt_.eagerCells);
     spec.set(gpu::kSpecEmptyRadii, !occ_.radii.empty());

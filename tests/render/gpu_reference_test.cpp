@@ -128,6 +128,14 @@ TEST_P(GpuVsReference, AdaptiveGridCameraInsideMatches) {
     expectAgreement(scene, cam, 96, 96, TraceOptions{}, Grid::Adaptive);
 }
 
+TEST_P(GpuVsReference, LeanLoopMatches) {
+    const Scene scene = makeProceduralScene(GetParam());
+    const Camera cam = Camera::defaultFor(scene.bounds(), 160, 120);
+    TraceOptions o;
+    o.flatLoop = 2;
+    expectAgreement(scene, cam, 160, 120, o);
+}
+
 TEST_P(GpuVsReference, CameraInsideMatches) {
     // Eye inside the box, 10 % in from one end, looking at the centre.
     const Scene scene = makeProceduralScene(GetParam());
@@ -173,8 +181,9 @@ TEST(GpuVariants, AllVariantsAgreeExactly) {
     bbox.exactInsertion = false;
     const UniformGrid loose = buildUniformGrid(scene, bbox);
     const GpuFrame ref = renderOnGpu(scene, exact, cam, base);
-    for (int variant = 0; variant < 19; ++variant) {
+    for (int variant = 0; variant < 21; ++variant) {
         TraceOptions o = base;
+        if (variant >= 19) o.flatLoop = 2;  // the lean loop (variant 20: persistent, shared cache)
         if (variant == 16) o.lateBary = true;  // barycentrics once after the walk
         if (variant == 17) o.lateBary = true, o.persistent = true;
         if (variant == 18) o.lateBary = true, o.flatLoop = 1;
@@ -186,7 +195,8 @@ TEST(GpuVariants, AllVariantsAgreeExactly) {
         if (variant == 14) o.macroShift = 0, o.mailbox = 4;
         if (variant == 15) o.preciseShear = false;  // lavapipe does not fuse them: same bits
         if (variant == 7) o.refsPerIter = 3;
-        if (variant >= 8 && variant != 10 && variant < 16) o.flatLoop = 1;  // one loop for tests and steps
+        if (variant >= 8 && variant != 10 && variant < 16) o.flatLoop = 1;
+        if (variant >= 19) o.eagerCells = false, o.mailbox = variant == 19 ? 0 : 4;  // one loop for tests and steps
         if (variant == 9) o.refsPerIter = 2;
         o.persistent = variant & 1;
         o.sharedCache = variant & 2;
