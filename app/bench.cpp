@@ -115,6 +115,7 @@ std::vector<Variant> variants() {
         add("no-inline", [](Variant& x) { x.inlineTris = false; });
         add("flat", [](Variant& x) { x.flatLoop = 1; });
         add("lean", [](Variant& x) { x.flatLoop = 2; });
+        add("lean-no-block-skip", [](Variant& x) { x.flatLoop = 2; x.blockSkip = false; });
         add("nested", [](Variant& x) { x.flatLoop = 0; });
         add("adaptive-flat", [](Variant& x) { x.adaptive = true; x.flatLoop = 1; });
         add("adaptive-nested", [](Variant& x) { x.adaptive = true; x.flatLoop = 0; });

@@ -312,11 +312,13 @@ bool traceUniformFlat(vec3 o, vec3 d, float tMin, float tMax, bool anyHit, uint 
     return hitPrim != kMissPrim;
 }
 
-// The lean walk: the same cells, tests and answers as traceUniform without block skipping, in
-// the textbook's control flow (shaders/baseline.comp, which measured 24-38 % faster than the
-// masked walk on the H100): the cell index and range straight from the cell, the exit axis by
-// two comparisons (ties to the higher axis, as exitAxis), and only the stepped axis's boundary
-// recomputed, exactly as uniformStep computes it (no incremental tMax += tDelta drift).
+// The lean walk: the same cells, tests and answers as traceUniform, in the textbook's control
+// flow (shaders/baseline.comp, which measured 24-38 % faster than the masked walk on the H100):
+// the cell's range loaded first, the exit axis by two comparisons (ties to the higher axis, as
+// exitAxis), and only the stepped axis's boundary recomputed, exactly as uniformStep computes it
+// (no incremental tMax += tDelta drift). With BLOCK_SKIP, only an empty cell reads its block's
+// occupancy (or radius) and, in an empty block, crosses it as traceUniform does; a cell of an
+// empty block is empty, so the same cells are walked.
 bool traceUniformLean(vec3 o, vec3 d, float tMin, float tMax, bool anyHit, uint skipPrim,
                       inout float hitT, inout uint hitPrim, inout vec2 hitBary, inout TraceStats st) {
     UniformWalk w;
@@ -329,6 +331,16 @@ bool traceUniformLean(vec3 o, vec3 d, float tMin, float tMax, bool anyHit, uint 
         if (COUNT_STATS) st.cells++;
         uint b, e;
         uniformCellLoad(w.cell, w.res, b, e);
+        if (BLOCK_SKIP && b == e) {
+            // An empty cell: if its block is empty, cross the empty space around it as the
+            // masked walk does (the same cells follow); occupied cells never read the block.
+            uvec3 block = uvec3(w.cell) >> frame.occupancy.w;
+            uint radius = blockEmptyRadius(block);
+            if (radius != 0u) {
+                if (!uniformCrossBlock(block, radius, w)) break;
+                continue;
+            }
+        }
         float tExit = min(min(w.tNext.x, w.tNext.y), w.tNext.z);
         testRange(b, e, sh, tMin, tMax, anyHit, skipPrim, hitT, hitPrim, hitBary, st);
         if (walkEndsHere(hitPrim, hitT, anyHit, tExit, w.tLeave)) break;

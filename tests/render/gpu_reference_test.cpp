@@ -181,9 +181,10 @@ TEST(GpuVariants, AllVariantsAgreeExactly) {
     bbox.exactInsertion = false;
     const UniformGrid loose = buildUniformGrid(scene, bbox);
     const GpuFrame ref = renderOnGpu(scene, exact, cam, base);
-    for (int variant = 0; variant < 21; ++variant) {
+    for (int variant = 0; variant < 22; ++variant) {
         TraceOptions o = base;
-        if (variant >= 19) o.flatLoop = 2;  // the lean loop (variant 20: persistent, shared cache)
+        if (variant >= 19) o.flatLoop = 2;  // the lean loop (20: persistent, shared cache; 21: no block skipping)
+        if (variant == 21) o.blockSkip = 0;
         if (variant == 16) o.lateBary = true;  // barycentrics once after the walk
         if (variant == 17) o.lateBary = true, o.persistent = true;
         if (variant == 18) o.lateBary = true, o.flatLoop = 1;
