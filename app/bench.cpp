@@ -186,12 +186,12 @@ int runBench(const BenchArgs& a) {
     const uint32_t baseMailbox = a.mailbox >= 0 ? uint32_t(a.mailbox) : defaultMailbox(ctx);
     const bool baseEager = a.eagerCells == "auto" ? defaultEagerCells(ctx) : a.eagerCells == "on";
     const bool baseRadii = a.emptyRadii == "auto" ? defaultEmptyRadii(ctx) : a.emptyRadii == "on";
-    const int baseLoop = a.loop == "auto" ? -1 : a.loop == "flat" ? 1 : a.loop == "lean" ? 2 : 0;
+    const int baseLoop = parseLoop(ctx, a.loop);
     const double baseRefine = a.refineCost >= 0 ? a.refineCost : defaultRefineCost(ctx);
     TraceOptions shapeBase;
     a.shape.apply(ctx, shapeBase);
     std::printf("base: mailbox %u, eager cells %s, empty radii %s, loop %s, %s shear, refine cost %.2g, K %u, %s\n",
-                baseMailbox, baseEager ? "on" : "off", baseRadii ? "on" : "off", a.loop.c_str(),
+                baseMailbox, baseEager ? "on" : "off", baseRadii ? "on" : "off", baseLoop == 2 ? "lean" : baseLoop == 1 ? "flat" : "nested",
                 a.fusedShear ? "fused" : "precise", baseRefine, a.maxPerVoxel, a.shape.describe(shapeBase).c_str());
     const double lambda = a.lambda > 0 ? a.lambda : defaultLambda(ctx);
     nlohmann::json results = nlohmann::json::array();

@@ -114,6 +114,10 @@ double defaultRefineCost(const vk::Context&) { return kRefineCost; }
 uint32_t defaultMailbox(const vk::Context&) { return 0; }
 bool defaultEagerCells(const vk::Context&) { return false; }
 bool defaultEmptyRadii(const vk::Context& ctx) { return !ctx.isCpu(); }
+int defaultLoop(const vk::Context& ctx) { return ctx.isCpu() ? 0 : 2; }
+int parseLoop(const vk::Context& ctx, const std::string& loop) {
+    return loop == "auto" ? defaultLoop(ctx) : loop == "flat" ? 1 : loop == "lean" ? 2 : 0;
+}
 
 // Both off by default (H200, 2026-12-16, Sponza at hagrid's camera, primary rays): late
 // barycentrics take the shader from 56 to 48 registers but measured -1 % (adaptive) / +1 %

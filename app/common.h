@@ -69,6 +69,14 @@ struct WalkShapeFlags {
 };
 void addWalkShapeFlags(CLI::App* app, WalkShapeFlags& f);
 
+// Uniform-grid loop shape (TraceOptions::flatLoop): the lean loop (2) on GPUs (H100, GPU suite:
+// +4.9 % geometric mean primary, +3.7 % with shadows, 0.98-1.15x; Sponza at hagrid's camera
+// +9 %), the nested masked walk (0) on CPU drivers (lean 5 % slower on llvmpipe). The adaptive
+// grid's walk is nested either way.
+int defaultLoop(const vk::Context& ctx);
+// "auto" | "nested" | "flat" | "lean" -> TraceOptions::flatLoop.
+int parseLoop(const vk::Context& ctx, const std::string& loop);
+
 // Adaptive grids get a per-sub-voxel map up to this many sub-voxels (32 MiB): map lookups
 // beat tree descents on the H200 and spare llvmpipe's loop budget.
 inline constexpr uint64_t kMapSubVoxels = uint64_t(1) << 23;

@@ -133,7 +133,7 @@ int runRender(const RenderArgs& a) {
     opt.macroShift = a.macroShift;
     opt.blockSkip = a.blockSkip == "auto" ? -1 : a.blockSkip == "on";
     opt.refsPerIter = a.refsPerIter;
-    opt.flatLoop = a.loop == "auto" ? -1 : a.loop == "flat" ? 1 : a.loop == "lean" ? 2 : 0;
+    opt.flatLoop = parseLoop(ctx, a.loop);
     opt.mailbox = a.mailbox >= 0 ? uint32_t(a.mailbox) : defaultMailbox(ctx);
     opt.eagerCells = a.eagerCells == "auto" ? defaultEagerCells(ctx) : a.eagerCells == "on";
     opt.emptyRadii = a.emptyRadii == "auto" ? defaultEmptyRadii(ctx) : a.emptyRadii == "on";
@@ -275,8 +275,9 @@ int main(int argc, char** argv) {
     render->add_option("--refs-per-iter", ra.refsPerIter, "triangle references per loop iteration, 1..4 (0 = device default)")
         ->check(CLI::Range(0, 4));
     render->add_option("--loop", ra.loop,
-                       "loop shape: auto | nested (while-while) | flat (if-if) | lean (uniform grid: the textbook's "
-                       "control flow, no block skipping; same cells and hits)")
+                       "loop shape: auto (lean on GPUs, nested on CPU drivers) | nested (while-while) | flat (if-if) | "
+                       "lean (uniform grid: the textbook's control flow, empty blocks skipped from empty cells; same "
+                       "cells and hits)")
         ->check(CLI::IsMember({"auto", "nested", "flat", "lean"}))->capture_default_str();
     render->add_option("--mailbox", ra.mailbox,
                        "triangles each ray remembers as tested so a triangle in several cells is tested once: 0 (off), 4 or 8 "
