@@ -16,6 +16,7 @@
 #include <limits>
 #include <set>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 #include <gtest/gtest.h>
@@ -500,6 +501,16 @@ GpuStats gpuVsReference(const Scene& s, const Grid& grid, const Camera& cam, uin
     opt.height = h;
     opt.shadows = shadows;
     test::GpuFrame f = test::renderOnGpu(s, grid, cam, opt);
+    if constexpr (std::is_same_v<Grid, UniformGrid>) {
+        // The lean loop (the GPU default of the app) walks the same cells: the same bits.
+        if (opt.flatLoop == -1) {
+            TraceOptions lean = opt;
+            lean.flatLoop = 2;
+            const test::GpuFrame l = test::renderOnGpu(s, grid, cam, lean);
+            EXPECT_EQ(l.prim, f.prim) << "lean loop: other triangles than the nested walk";
+            EXPECT_EQ(l.t, f.t) << "lean loop: other distances than the nested walk";
+        }
+    }
     const std::vector<RefHit> ref = renderBruteForce(s, cam, w, h);
     const Camera::Basis b = cam.basis(w, h);
     GpuStats st;
