@@ -34,9 +34,10 @@ RayShear makeShear(vec3 o, vec3 d) {
     return s;
 }
 
-// The edge functions u, v, w of the sheared triangle: false outside (or det == 0); else the
-// determinant, the t numerator and (v, w). Shared by the test and the late barycentrics.
-bool shearedEdges(RayShear s, vec3 v0, vec3 v1, vec3 v2, out float det, out float num, out vec2 vw) {
+// Returns true for a hit with tMin < t < tMax; t and the barycentrics (of v1, v2) out. The
+// inside test comes before the determinant and t, so a miss returns without computing them.
+bool intersectTriangle(RayShear s, vec3 v0, vec3 v1, vec3 v2, float tMin, float tMax,
+                       out float t, out vec2 bary) {
     vec3 a = v0 - s.o, b = v1 - s.o, c = v2 - s.o;
     // The sheared vertices. Fused or not, each is the same function of (vertex, ray) whichever
     // triangle it belongs to, which is all watertightness needs; only the edge functions below
@@ -55,32 +56,23 @@ bool shearedEdges(RayShear s, vec3 v0, vec3 v1, vec3 v2, out float det, out floa
     precise float u = cx * by - cy * bx;
     precise float v = ax * cy - ay * cx;
     precise float w = bx * ay - by * ax;
-    det = u + v + w;
-    num = u * dot(a, s.mz) + v * dot(b, s.mz) + w * dot(c, s.mz);
-    vw = vec2(v, w);
-    return !((u < 0.0 || v < 0.0 || w < 0.0) && (u > 0.0 || v > 0.0 || w > 0.0)) && det != 0.0;
-}
-
-// Returns true for a hit with tMin < t < tMax; t and the barycentrics (of v1, v2) out.
-bool intersectTriangle(RayShear s, vec3 v0, vec3 v1, vec3 v2, float tMin, float tMax,
-                       out float t, out vec2 bary) {
-    float det, num;
-    vec2 vw;
     t = 0.0;
     bary = vec2(0.0);
-    if (!shearedEdges(s, v0, v1, v2, det, num, vw)) return false;
-    float tt = num / det;
+    if ((u < 0.0 || v < 0.0 || w < 0.0) && (u > 0.0 || v > 0.0 || w > 0.0)) return false;
+    float det = u + v + w;
+    if (det == 0.0) return false;
+    float tt = (u * dot(a, s.mz) + v * dot(b, s.mz) + w * dot(c, s.mz)) / det;
     if (!(tt > tMin && tt < tMax)) return false;
     t = tt;
-    bary = vw / det;
+    bary = vec2(v, w) / det;
     return true;
 }
 
 // The barycentrics intersectTriangle gives for a triangle it reported hit (LATE_BARY: computed
 // once after the walk instead of kept for every hit found; the same arithmetic, the same bits).
 vec2 hitBarycentrics(RayShear s, vec3 v0, vec3 v1, vec3 v2) {
-    float det, num;
-    vec2 vw;
-    shearedEdges(s, v0, v1, v2, det, num, vw);
-    return vw / det;
+    float t;
+    vec2 bary;
+    intersectTriangle(s, v0, v1, v2, -1.0 / 0.0, 1.0 / 0.0, t, bary);
+    return bary;
 }
