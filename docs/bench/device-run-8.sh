@@ -11,20 +11,9 @@ for round in 1 2; do for b in prev r7 gt; do
   bash .bundle/$b/run.sh bench --suite gpu --assets $A --view hagrid --res 1920x1080 --frames 15 \
     --variants default,primary-default,adaptive,primary-adaptive --json $OUT/ab-$b-$round.json > /dev/null 2>&1
 done; done
-python3 - "$OUT" <<'PY'
-import json, sys, glob, math
-out = sys.argv[1]
-rows = {}
-for f in sorted(glob.glob(out + "/ab-*.json")):
-    b = f.split("/ab-")[1].split("-")[0]
-    for e in json.load(open(f)):
-        if "mrays_pixels" in e:
-            rows.setdefault((e["scene"], e["variant"]), {}).setdefault(b, []).append(e["mrays_pixels"])
-with open(out + "/ab.log", "w") as log:
-    for k, v in sorted(rows.items()):
-        line = "%-22s %-18s " % k + "  ".join("%s %s" % (b, "/".join("%.0f" % x for x in v.get(b, []))) for b in ("prev", "r7", "gt"))
-        print(line); log.write(line + "\n")
-PY
+for f in $OUT/ab-*.json; do
+  awk -v f=$(basename $f .json) '/"mrays_pixels":/{m=$2} /"scene":/{sc=$2} /"variant":/{v=$2} /^ *}/{if (m!="") print f, sc, v, m; m=""}' $f
+done | tr -d '",' | sort -k2,3 -k1,1 > $OUT/ab.log; cat $OUT/ab.log
 date
 bash .bundle/gt/run.sh bench --suite gpu --assets $A --frames 10 --variants default,primary-default,adaptive,primary-adaptive,primary-baseline,primary-baseline-woop --json $OUT/final.json > $OUT/final.log 2>&1; echo "final rc=$?"; date
 T=$(cd .bundle/gtt && pwd)
