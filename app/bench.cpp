@@ -304,7 +304,6 @@ int runBench(const BenchArgs& a) {
                 r.setOptions(counted);
                 r.render(cam);
                 k = r.readCounters();
-                if (v.baseline) k = gpu::TraceCounters{c.w * c.h, 0, 0, 0, 0, 0, 0, 0};  // counts nothing: one ray a pixel
             } catch (const Error& e) {
                 std::printf("| %s | %s | %ux%u | %zu | %s | failed: %s |\n", c.scene.c_str(), c.view.c_str(), c.w, c.h,
                             scene.triangles.size(), v.name.c_str(), e.what());

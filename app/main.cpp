@@ -70,7 +70,6 @@ int runRender(const RenderArgs& a) {
     parseSize("--res", a.res, width, height);
     const bool adaptive = a.grid == "adaptive";
     if (a.baseline && adaptive) throw Error("--baseline walks the uniform grid: drop --grid adaptive");
-    if (a.baseline && a.stats) throw Error("--baseline counts nothing: drop --stats");
     // The other flags are checked before any work (scene load, grid build, Vulkan).
     if (!a.eye.empty()) parseVec3("--eye", a.eye);
     if (!a.target.empty()) parseVec3("--target", a.target);

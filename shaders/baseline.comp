@@ -9,8 +9,10 @@
 // real kernel's extra work costs: BASELINE_WOOP (the watertight test of triangle.glsl) and
 // INLINE_TRIS (each reference's own copy of its triangle).
 #extension GL_GOOGLE_include_directive : require
+#extension GL_KHR_shader_subgroup_basic : require
+#extension GL_KHR_shader_subgroup_arithmetic : require
 #include "bindings.glsl"
-#include "camera.glsl"
+#include "pixel.glsl"
 #include "triangle.glsl"
 
 layout(local_size_x = kTileSize, local_size_y = kTileSize, local_size_z = 1) in;
@@ -18,7 +20,7 @@ layout(local_size_x = kTileSize, local_size_y = kTileSize, local_size_z = 1) in;
 void main() {
     uvec2 px = gl_WorkGroupID.xy * kTileSize + gl_LocalInvocationID.xy;
     if (px.x >= frame.image.x || px.y >= frame.image.y) return;
-    uint pixel = px.y * frame.image.x + px.x;
+    uint cells = 0u, tris = 0u;  // COUNT_STATS
     vec3 o = frame.eye.xyz, d = primaryDirection(px);
     vec3 gmin = frame.gridMin.xyz, gmax = frame.gridMax.xyz;
     ivec3 res = ivec3(frame.gridRes.xyz);
@@ -39,9 +41,13 @@ void main() {
                         vec3(1.0 / 0.0), equal(d, vec3(0.0)));
         vec3 tDelta = abs(frame.cellSize.xyz * invD);
         for (int i = 0; i < res.x + res.y + res.z + 3; ++i) {
+            LOOP_TICK();
+            if (COUNT_STATS) cells++;
             uint ci = uint(cell.x + res.x * (cell.y + res.y * cell.z));
             uint e = cellStart[ci + 1u];
             for (uint k = cellStart[ci]; k < e; ++k) {
+                LOOP_TICK();
+                if (COUNT_STATS) tris++;
                 uint tri;
                 vec3 v0, v1, v2;
                 if (INLINE_TRIS) {
@@ -100,17 +106,9 @@ void main() {
 
     vec3 color = missColor(px);
     if (bestPrim != kMissPrim) {
-        vec3 v0 = triVerts[3u * bestPrim].xyz;
-        vec3 n = normalize(cross(triVerts[3u * bestPrim + 1u].xyz - v0, triVerts[3u * bestPrim + 2u].xyz - v0));
-        if (dot(n, d) > 0.0) n = -n;
-        vec3 albedo = materials[floatBitsToUint(triVerts[3u * bestPrim].w)].albedo.rgb;
-        float ndl = max(dot(n, normalize(frame.light.xyz - (o + bestT * d))), 0.0);
-        float ambient = frame.shading.x;
-        color = albedo * (ambient + (1.0 - ambient) * frame.light.w * ndl);
+        vec3 n, albedo;
+        hitSurface(bestPrim, d, n, albedo);
+        color = lambert(albedo, max(dot(n, normalize(frame.light.xyz - (o + bestT * d))), 0.0), 1.0);
     }
-    outColor[pixel] = packColor(color);
-    if (DUMP_HITS) {
-        outHitT[pixel] = bestT;
-        outHitPrim[pixel] = bestPrim;
-    }
+    writePixel(px, color, bestT, bestPrim, 1u, cells, tris);
 }

@@ -319,6 +319,9 @@ bool traceUniformFlat(vec3 o, vec3 d, float tMin, float tMax, bool anyHit, uint 
 // (no incremental tMax += tDelta drift). With BLOCK_SKIP, only an empty cell reads its block's
 // occupancy (or radius) and, in an empty block, crosses it as traceUniform does; a cell of an
 // empty block is empty, so the same cells are walked.
+// One component of uniformStep's boundary distance: (gmin + c·cs − o)·invD.
+float axisBoundary(float gmin, int c, float cs, float o, float invD) { return (gmin + float(c) * cs - o) * invD; }
+
 bool traceUniformLean(vec3 o, vec3 d, float tMin, float tMax, bool anyHit, uint skipPrim,
                       inout float hitT, inout uint hitPrim, inout vec2 hitBary, inout TraceStats st) {
     UniformWalk w;
@@ -347,15 +350,15 @@ bool traceUniformLean(vec3 o, vec3 d, float tMin, float tMax, bool anyHit, uint 
         if (w.tNext.x < w.tNext.y && w.tNext.x < w.tNext.z) {
             w.cell.x += w.stp.x;
             if (uint(w.cell.x) >= uint(w.res.x)) break;
-            w.tNext.x = (w.gmin.x + float(w.cell.x + pos.x) * w.cs.x - o.x) * w.invD.x;
+            w.tNext.x = axisBoundary(w.gmin.x, w.cell.x + pos.x, w.cs.x, o.x, w.invD.x);
         } else if (w.tNext.y < w.tNext.z) {
             w.cell.y += w.stp.y;
             if (uint(w.cell.y) >= uint(w.res.y)) break;
-            w.tNext.y = (w.gmin.y + float(w.cell.y + pos.y) * w.cs.y - o.y) * w.invD.y;
+            w.tNext.y = axisBoundary(w.gmin.y, w.cell.y + pos.y, w.cs.y, o.y, w.invD.y);
         } else {
             w.cell.z += w.stp.z;
             if (uint(w.cell.z) >= uint(w.res.z)) break;
-            w.tNext.z = (w.gmin.z + float(w.cell.z + pos.z) * w.cs.z - o.z) * w.invD.z;
+            w.tNext.z = axisBoundary(w.gmin.z, w.cell.z + pos.z, w.cs.z, o.z, w.invD.z);
         }
     }
     return hitPrim != kMissPrim;

@@ -1,6 +1,6 @@
-// Lambert shading from one point light with one hard shadow ray per primary hit (camera model
-// and pixel encoding in camera.glsl).
-#include "camera.glsl"
+// Lambert shading from one point light with one hard shadow ray per primary hit (the camera
+// ray, surface, Lambert term and pixel outputs in pixel.glsl, shared with baseline.comp).
+#include "pixel.glsl"
 
 // Offsets a point off a surface along its normal by a few float ulps (Wächter & Binder,
 // Ray Tracing Gems ch. 6; constants in shared/layout.h): robust at any scale, unlike a fixed
@@ -18,7 +18,6 @@ vec3 offsetRay(vec3 p, vec3 n) {
 
 void shadePixel(uvec2 px) {
     if (px.x >= frame.image.x || px.y >= frame.image.y) return;
-    uint pixel = px.y * frame.image.x + px.x;
     TraceStats st = TraceStats(0u, 0u);
 
     // One walk per ray of the pixel: the primary ray, then (SHADOWS) its shadow ray. One call
@@ -53,11 +52,7 @@ void shadePixel(uvec2 px) {
         // the light, and the shadow ray toward it.
         vec3 v0 = triVerts[3u * prim].xyz, v1 = triVerts[3u * prim + 1u].xyz, v2 = triVerts[3u * prim + 2u].xyz;
         vec3 p = v0 + hb.x * (v1 - v0) + hb.y * (v2 - v0);
-        n = cross(v1 - v0, v2 - v0);
-        float len = length(n);
-        n = (len > 0.0) ? n / len : -d;
-        if (dot(n, d) > 0.0) n = -n;
-        albedo = materials[floatBitsToUint(triVerts[3u * prim].w)].albedo.rgb;
+        hitSurface(prim, d, n, albedo);
         vec3 l = normalize(frame.light.xyz - p);
         ndl = max(dot(n, l), 0.0);
         if (ndl <= 0.0) break;
@@ -68,23 +63,6 @@ void shadePixel(uvec2 px) {
         skip = prim;
     }
 
-    vec3 color;
-    if (prim == kMissPrim) {
-        color = missColor(px);
-    } else {
-        float ambient = frame.shading.x;
-        color = albedo * (ambient + (1.0 - ambient) * frame.light.w * ndl * visible);
-    }
-    outColor[pixel] = packColor(color);
-    if (DUMP_HITS) {
-        outHitT[pixel] = t;
-        outHitPrim[pixel] = prim;
-    }
-    if (LOOP_GUARD != 0u && subgroupAdd(gLoopTicks) >= LOOP_GUARD) atomicAdd(counters.loopLimited, 1u);
-    if (COUNT_STATS) {
-        atomicAdd(counters.rays, rays);
-        atomicAdd(counters.cellsVisited, st.cells);
-        atomicAdd(counters.trisTested, st.tris);
-        if (prim != kMissPrim) atomicAdd(counters.hits, 1u);
-    }
+    vec3 color = prim == kMissPrim ? missColor(px) : lambert(albedo, ndl, visible);
+    writePixel(px, color, t, prim, rays, st.cells, st.tris);
 }

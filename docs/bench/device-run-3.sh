@@ -42,11 +42,5 @@ M=default,primary-default,adaptive,primary-adaptive
 $R bench --suite gpu --assets $B/assets --frames 10 --variants $M,primary-baseline --json $OUT/suite-new.json > $OUT/suite-new.log 2>&1; echo "new done"; date
 $R bench --suite gpu --assets $B/assets --frames 10 --variants $M $OLD --json $OUT/suite-old.json > $OUT/suite-old.log 2>&1; echo "old done"; date
 tar czf $OUT/sponza-json.tar.gz -C $J .
-T=$(cd .bundle/gtt && pwd)
-icd=$(mktemp /tmp/icd.XXXX.json)
-api=$(sed -n 's/.*"api_version" *: *"\([^"]*\)".*/\1/p' /usr/share/vulkan/icd.d/nvidia_icd.json 2>/dev/null)
-printf '{"file_format_version":"1.0.1","ICD":{"library_path":"libEGL_nvidia.so.0","api_version":"%s"}}\n' "${api:-1.3.0}" > $icd
-( export VK_DRIVER_FILES=$icd VK_ICD_FILENAMES=$icd LD_LIBRARY_PATH=$T/lib VK_LAYER_PATH=$T/layers GT_VALIDATION=1
-  timeout 120 $T/render_tests --gtest_filter='*GpuVsReference*:GpuVariants*' > $OUT/tests.log 2>&1; echo "render_tests rc=$?" | tee -a $OUT/tests.log
-  timeout 100 $T/stability_tests --gtest_filter='*Gpu*' >> $OUT/tests.log 2>&1; echo "stability_tests rc=$?" | tee -a $OUT/tests.log )
-grep -E "PASSED|FAILED|rror" $OUT/tests.log | head -20; date
+bash docs/bench/device-gpu-tests.sh $OUT/tests.log
+date

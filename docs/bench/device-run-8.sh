@@ -16,11 +16,5 @@ for f in $OUT/ab-*.json; do
 done | tr -d '",' | sort -k2,3 -k1,1 > $OUT/ab.log; cat $OUT/ab.log
 date
 bash .bundle/gt/run.sh bench --suite gpu --assets $A --frames 10 --variants default,primary-default,adaptive,primary-adaptive,primary-baseline,primary-baseline-woop --json $OUT/final.json > $OUT/final.log 2>&1; echo "final rc=$?"; date
-T=$(cd .bundle/gtt && pwd)
-icd=$(mktemp /tmp/icd.XXXX.json)
-api=$(sed -n 's/.*"api_version" *: *"\([^"]*\)".*/\1/p' /usr/share/vulkan/icd.d/nvidia_icd.json 2>/dev/null)
-printf '{"file_format_version":"1.0.1","ICD":{"library_path":"libEGL_nvidia.so.0","api_version":"%s"}}\n' "${api:-1.3.0}" > $icd
-( export VK_DRIVER_FILES=$icd VK_ICD_FILENAMES=$icd LD_LIBRARY_PATH=$T/lib VK_LAYER_PATH=$T/layers GT_VALIDATION=1
-  timeout 150 $T/render_tests --gtest_filter='*GpuVsReference*:GpuVariants*' > $OUT/tests.log 2>&1; echo "render_tests rc=$?" | tee -a $OUT/tests.log
-  timeout 150 $T/stability_tests --gtest_filter='*Gpu*' >> $OUT/tests.log 2>&1; echo "stability_tests rc=$?" | tee -a $OUT/tests.log )
-grep -E "PASSED|FAILED" $OUT/tests.log | head -20; tar czf $OUT/ab-json.tar.gz -C $OUT $(cd $OUT && ls ab-*.json) && rm $OUT/ab-*.json; date
+bash docs/bench/device-gpu-tests.sh $OUT/tests.log
+tar czf $OUT/ab-json.tar.gz -C $OUT $(cd $OUT && ls ab-*.json) && rm $OUT/ab-*.json; date

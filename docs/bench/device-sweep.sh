@@ -7,19 +7,12 @@
 #   cp /usr/lib/x86_64-linux-gnu/libVkLayer_khronos_validation.so .bundle/gtt/lib/
 #   mkdir -p .bundle/gtt/layers && cp /usr/share/vulkan/explicit_layer.d/VkLayer_khronos_validation.json .bundle/gtt/layers/
 # then run `bash docs/bench/device-sweep.sh` through the device tool with carry [".bundle"];
-# results land in $OUT (sweep-*.json/log, render_tests.log, stability_tests.log, matrix-*.json/log).
+# results land in $OUT (sweep-*.json/log, tests.log, matrix-*.json/log).
 B=.bundle/gt; R="bash $B/run.sh"; date
 P=default,flat,mailbox4,mailbox8,mailbox8-flat,eager-flip,radii-flip,radii-flip-mailbox8,fused-shear,fused-shear-mailbox8,adaptive,adaptive-flat,adaptive-mailbox8,adaptive-refine-flip,adaptive-refine-flip-mailbox8,adaptive-refine-flip-mailbox8-flat,adaptive-fused-shear-refine-flip-mailbox8
 PV=$(echo $P | sed 's/\([^,]*\)/primary-\1/g'),primary-flat-refs2,primary-lambda12-mailbox8,primary-lambda16-mailbox8,primary-lambda16-mailbox8-radii-flip
 sc=sponza; $R bench --suite gpu --assets $B/assets --only $sc --view hagrid --res 1920x1080 --frames 10 --variants $PV,default,mailbox8,fused-shear-mailbox8,adaptive,adaptive-refine-flip-mailbox8,adaptive-fused-shear-refine-flip-mailbox8 --json $OUT/sweep-$sc.json > $OUT/sweep-$sc.log 2>&1; grep -v "adaptive grid" $OUT/sweep-$sc.log | grep "|" | cut -d'|' -f6,8-10; date
-T=$(cd .bundle/gtt && pwd)
-icd=$(mktemp /tmp/icd.XXXX.json)
-api=$(sed -n 's/.*"api_version" *: *"\([^"]*\)".*/\1/p' /usr/share/vulkan/icd.d/nvidia_icd.json 2>/dev/null)
-printf '{"file_format_version":"1.0.1","ICD":{"library_path":"libEGL_nvidia.so.0","api_version":"%s"}}\n' "${api:-1.3.0}" > $icd
-( export VK_DRIVER_FILES=$icd VK_ICD_FILENAMES=$icd LD_LIBRARY_PATH=$T/lib VK_LAYER_PATH=$T/layers GT_VALIDATION=1
-  timeout 100 $T/render_tests --gtest_filter='*GpuVsReference*:GpuVariants*' > $OUT/render_tests.log 2>&1; echo "render_tests rc=$?"
-  timeout 100 $T/stability_tests --gtest_filter='*Gpu*' > $OUT/stability_tests.log 2>&1; echo "stability_tests rc=$?" )
-grep -E "^\[gpu\]|PASSED|FAILED|rror" $OUT/render_tests.log $OUT/stability_tests.log | head -20; date
+bash docs/bench/device-gpu-tests.sh $OUT/tests.log; date
 sc=bunny.obj; $R bench --suite gpu --assets $B/assets --only $sc --view hagrid --res 1920x1080 --frames 10 --variants $PV,default,mailbox8,fused-shear-mailbox8,adaptive,adaptive-refine-flip-mailbox8,adaptive-fused-shear-refine-flip-mailbox8 --json $OUT/sweep-$sc.json > $OUT/sweep-$sc.log 2>&1; grep -v "adaptive grid" $OUT/sweep-$sc.log | grep "|" | cut -d'|' -f6,8-10; date
 M=default,primary-default,adaptive,primary-adaptive
 $R bench --suite gpu --assets $B/assets --frames 10 --variants $M --mailbox 8 --fused-shear --refine-cost 0.5 --json $OUT/matrix-B.json > $OUT/matrix-B.log 2>&1; echo "B done"; date

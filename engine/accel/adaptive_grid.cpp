@@ -523,7 +523,7 @@ AdaptiveGrid buildAdaptiveGrid(const Scene& scene, const AdaptiveBuildOptions& o
                 for (int b = 0; b < 3; ++b)
                     if (b != axis) covers = covers && nb.lo[b] <= v.lo[b] && nb.hi[b] >= v.hi[b];
                 if (covers) {
-                    g.faceLinks[6 * vi + 2 * axis + positive] = n;
+                    g.faceLinks[gpu::voxelLinkIndex(vi, uint32_t(axis), positive != 0)] = n;
                     ++linked;
                 }
             }

@@ -113,6 +113,7 @@
 
 #include "accel/uniform_grid_dda.h"
 #include "scene/scene.h"
+#include "shared/layout.h"
 #include "util/bounds.h"
 
 namespace gt {
@@ -138,7 +139,9 @@ struct AdaptiveBuildOptions {
     unsigned threads = 0;              // 0 = hardware concurrency
 };
 
-inline constexpr uint32_t kNoFaceLink = 0xFFFFFFFFu;
+// AdaptiveGrid::faceLinks uses the GPU layout (shared/layout.h): gpu::voxelLinkIndex, and this
+// for a face without a single neighbour.
+inline constexpr uint32_t kNoFaceLink = gpu::kNoLink;
 
 // Largest lattice resolution per axis the build accepts.
 constexpr uint32_t kAdaptiveMaxLatticePerAxis = 1u << 16;

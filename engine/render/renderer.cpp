@@ -80,7 +80,6 @@ Renderer::Renderer(const vk::Context& ctx, const Scene& scene, const UniformGrid
         tree_ = vk::createStorageBuffer(ctx, adaptive_->tree.data(), adaptive_->tree.size() * sizeof(AdaptiveNode),
                                         "split tree");
         voxelMap_ = vk::createStorageBuffer(ctx, adaptive_->voxelMap.data(), adaptive_->voxelMap.size() * 4, "voxel map");
-        static_assert(kNoFaceLink == gpu::kNoLink);
         if (adaptive_->faceLinks.size() != 6 * adaptive_->voxels.size())
             throw Error("adaptive grid: face links missing (6 per voxel expected)");
         voxelLinks_ = vk::createStorageBuffer(ctx, adaptive_->faceLinks.data(), adaptive_->faceLinks.size() * 4,
@@ -168,21 +167,21 @@ Renderer::Renderer(const vk::Context& ctx, const Scene& scene, const UniformGrid
 }
 
 void Renderer::setOptions(const TraceOptions& options) {
-    if (built_ && options == opt_) return;
-    opt_ = options;
+    TraceOptions o = options;
+    if (o.baseline) {
+        // The yardstick kernel: uniform grid, one workgroup per tile, no cache, primary rays.
+        if (!uniform_) throw Error("the baseline tracer walks the uniform grid only");
+        o.persistent = false;
+        o.sharedCache = false;
+        o.shadows = false;
+    }
+    if (built_ && o == opt_) return;
+    opt_ = o;
     rebuild();
 }
 
 void Renderer::rebuild() {
     if (opt_.width == 0 || opt_.height == 0) throw Error("image size must be at least 1x1");
-    if (opt_.baseline) {
-        // The yardstick kernel: uniform grid, one workgroup per tile, no cache, primary rays.
-        if (!uniform_) throw Error("the baseline tracer walks the uniform grid only");
-        opt_.persistent = false;
-        opt_.sharedCache = false;
-        opt_.shadows = false;
-        opt_.countStats = false;
-    }
     const uint32_t tilesX = (opt_.width + gpu::kTileSize - 1) / gpu::kTileSize;
     const uint32_t tilesY = (opt_.height + gpu::kTileSize - 1) / gpu::kTileSize;
 

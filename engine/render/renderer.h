@@ -28,8 +28,8 @@ struct TraceOptions {
     int blockSkip = -1;          // cross empty blocks in one step: 1 on, 0 off, -1 default (on: faster on lavapipe and the GPU)
     uint32_t refsPerIter = 0;    // triangle refs per loop iteration (1..4); 0 = default (1, measured)
     bool inlineTriangles = true; // each reference carries a copy of its triangle (where it fits)
-    int flatLoop = -1;           // uniform/adaptive loop: 1 flat (if-if), 0 nested, 2 lean (uniform grid:
-                                 // textbook control flow, no block skipping), -1 default
+    int flatLoop = -1;           // loop shape: 1 flat (if-if), 0 or -1 nested, 2 lean (uniform grid only:
+                                 // textbook control flow over the same cells; the app's GPU default)
     uint32_t mailbox = 0;        // triangles a ray remembers as tested, 0 (off), 4 or 8
     bool eagerCells = false;     // uniform grid: load each cell's range together with its block's bit
     bool preciseShear = true;    // triangle test: sheared vertices unfused (false: the driver may fuse them)

@@ -71,7 +71,7 @@ GT_CONST kSpecPreciseShear = 16; // bool: sheared vertices computed unfused (els
 GT_CONST kSpecLateBary = 17;     // bool: barycentrics computed once for the hit after the walk (else per hit found)
 GT_CONST kSpecVoxelLinks = 18;   // bool: adaptive steps across a face with one neighbour follow kBindingVoxelLinks
 GT_CONST kSpecBaselineWoop = 19; // bool: baseline.comp uses the watertight test (else Moller-Trumbore)
-GT_CONST kSpecLeanLoop = 20;     // bool: uniform grid walked by the lean loop (no block skipping, textbook steps)
+GT_CONST kSpecLeanLoop = 20;     // bool: uniform grid walked by the lean loop (textbook control flow, same cells)
 
 // ---- uniform-grid lookup data in kBindingOccupancy (written by gt::buildOccupancy and
 // gt::addEmptyRadii, read by dda_uniform.glsl and the CPU walk through these functions) ------

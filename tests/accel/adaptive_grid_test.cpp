@@ -371,7 +371,7 @@ void checkFaceLinks(const AdaptiveGrid& g) {
         const AdaptiveVoxel& v = g.voxels[vi];
         for (int axis = 0; axis < 3; ++axis)
             for (int positive = 0; positive < 2; ++positive) {
-                const uint32_t link = g.faceLinks[6 * vi + 2 * axis + positive];
+                const uint32_t link = g.faceLinks[gpu::voxelLinkIndex(vi, uint32_t(axis), positive != 0)];
                 const bool boundary = positive ? v.hi[axis] >= g.lattice[axis] : v.lo[axis] == 0;
                 if (boundary) {
                     ASSERT_EQ(link, kNoFaceLink) << "voxel " << vi << " axis " << axis << " boundary face";
