@@ -126,10 +126,12 @@ int parseLoop(const vk::Context& ctx, const std::string& loop) {
 void WalkShapeFlags::apply(const vk::Context&, TraceOptions& o) const {
     o.lateBary = lateBary == "on";
     o.voxelLinks = voxelLinks == "on";
+    o.axisBranch = axisBranch == "on";
 }
 
 std::string WalkShapeFlags::describe(const TraceOptions& o) const {
-    return std::string("late barycentrics ") + (o.lateBary ? "on" : "off") + ", voxel links " + (o.voxelLinks ? "on" : "off");
+    return std::string("late barycentrics ") + (o.lateBary ? "on" : "off") + ", voxel links " + (o.voxelLinks ? "on" : "off") +
+           ", axis branch " + (o.axisBranch ? "on" : "off");
 }
 
 void addWalkShapeFlags(CLI::App* app, WalkShapeFlags& f) {
@@ -138,6 +140,10 @@ void addWalkShapeFlags(CLI::App* app, WalkShapeFlags& f) {
     app->add_option("--voxel-links", f.voxelLinks,
                     "adaptive grid: a step across a face with a single neighbour voxel follows the face's link "
                     "instead of looking the voxel up: auto|on|off")
+        ->check(CLI::IsMember({"auto", "on", "off"}))->capture_default_str();
+    app->add_option("--axis-branch", f.axisBranch,
+                    "triangle test: one branch on the ray's dominant axis into the compact shear (no component "
+                    "selects) instead of the shear map's three rows: auto|on|off")
         ->check(CLI::IsMember({"auto", "on", "off"}))->capture_default_str();
 }
 

@@ -134,6 +134,8 @@ TEST_P(GpuVsReference, LeanLoopMatches) {
     TraceOptions o;
     o.flatLoop = 2;
     expectAgreement(scene, cam, 160, 120, o);
+    o.axisBranch = true;  // with the triangle test's axis branch (a GPU default where it measured faster)
+    expectAgreement(scene, cam, 160, 120, o);
 }
 
 TEST_P(GpuVsReference, CameraInsideMatches) {
@@ -158,6 +160,8 @@ TEST_P(GpuVsReference, BaselineKernelMatches) {
     o.baselineWoop = true;  // with the watertight test
     o.inlineTriangles = false;
     expectAgreement(scene, cam, 160, 120, o);
+    o.axisBranch = true;  // ... in its axis-branch form
+    expectAgreement(scene, cam, 160, 120, o);
 }
 
 INSTANTIATE_TEST_SUITE_P(Procedural, GpuVsReference,
@@ -181,9 +185,12 @@ TEST(GpuVariants, AllVariantsAgreeExactly) {
     bbox.exactInsertion = false;
     const UniformGrid loose = buildUniformGrid(scene, bbox);
     const GpuFrame ref = renderOnGpu(scene, exact, cam, base);
-    for (int variant = 0; variant < 22; ++variant) {
+    for (int variant = 0; variant < 25; ++variant) {
         TraceOptions o = base;
         if (variant >= 19) o.flatLoop = 2;  // the lean loop (20: persistent, shared cache; 21: no block skipping)
+        if (variant >= 22) o.axisBranch = true;  // the triangle test's axis branch (22 lean, 23 nested, 24 flat)
+        if (variant == 23) o.flatLoop = 0;
+        if (variant == 24) o.flatLoop = 1, o.lateBary = true;
         if (variant == 21) o.blockSkip = 0;
         if (variant == 16) o.lateBary = true;  // barycentrics once after the walk
         if (variant == 17) o.lateBary = true, o.persistent = true;
@@ -239,6 +246,7 @@ TEST(GpuVariants, AdaptiveVariantsAgreeExactly) {
         o.mailbox = (variant % 3) * 4;  // 0, 4, 8: repeats of a triangle skipped
         o.voxelLinks = variant % 5 != 1;    // single-neighbour faces crossed by their link
         o.lateBary = variant % 3 != 2;
+        o.axisBranch = variant % 7 < 4;     // the triangle test's axis branch
         if (!o.treeLookup && !grid.hasMap()) continue;
         const GpuFrame g = renderOnGpu(scene, (variant & 8) && (variant & 1) ? refinedGrid : grid, cam, o);
         size_t diff = 0;
