@@ -64,9 +64,11 @@ bool adaptiveBegin(vec3 o, vec3 d, float tMin, float tMax, out AdaptiveWalk w) {
 // face just crossed, the same voxel a lookup gives, without the lookup): its box, exit
 // distances and references; with links, also the link across its exit face, loaded now so it
 // arrives while the voxel's triangles are tested.
-void adaptiveEnter(inout AdaptiveWalk w, out uint b, out uint e) {
+// WALK_AHEAD: vi is the voxel of the current coordinate, looked up in advance (else kNoLink).
+void adaptiveEnter(inout AdaptiveWalk w, uint ahead, out uint b, out uint e) {
     uint vi;
-    if (VOXEL_LINKS && w.link != kNoLink) vi = w.link;
+    if (WALK_AHEAD && ahead != kNoLink) vi = ahead;
+    else if (VOXEL_LINKS && w.link != kNoLink) vi = w.link;
     else vi = lookupVoxel(w.c);
     AdaptiveVoxel v = loadVoxel(vi);
     w.vlo = voxelLo(v);
@@ -100,11 +102,22 @@ bool traceAdaptive(vec3 o, vec3 d, float tMin, float tMax, bool anyHit, uint ski
     if (!adaptiveBegin(o, d, tMin, tMax, w)) return false;
     RayShear sh = makeShear(o, d);
     int maxSteps = w.lat.x + w.lat.y + w.lat.z + 3;
+    uint ahead = kNoLink;
     for (int i = 0; i < maxSteps; ++i) {
         LOOP_TICK();
         if (COUNT_STATS) st.cells++;
         uint b, e;
-        adaptiveEnter(w, b, e);
+        adaptiveEnter(w, ahead, b, e);
+        if (WALK_AHEAD && !VOXEL_LINKS) {
+            // The walk ahead: the next coordinate depends only on this voxel's box, so it and its
+            // map lookup are issued before the tests, whose loads then hide the lookup's latency
+            // (wasted only when a hit ends the walk here). Same voxels, tests and answers.
+            bool more = w.tExit < w.tLeave && adaptiveStep(w);
+            ahead = more ? lookupVoxel(w.c) : kNoLink;
+            testRange(b, e, sh, tMin, tMax, anyHit, skipPrim, hitT, hitPrim, hitBary, st);
+            if (walkEndsHere(hitPrim, hitT, anyHit, w.tExit, w.tLeave) || !more) break;
+            continue;
+        }
         testRange(b, e, sh, tMin, tMax, anyHit, skipPrim, hitT, hitPrim, hitBary, st);
         if (walkEndsHere(hitPrim, hitT, anyHit, w.tExit, w.tLeave)) break;
         if (!adaptiveStep(w)) break;
@@ -134,7 +147,7 @@ bool traceAdaptiveFlat(vec3 o, vec3 d, float tMin, float tMax, bool anyHit, uint
         }
         if (--stepsLeft < 0) break;
         if (COUNT_STATS) st.cells++;
-        adaptiveEnter(w, k, e);
+        adaptiveEnter(w, kNoLink, k, e);
         inVoxel = true;
     }
     return hitPrim != kMissPrim;

@@ -83,7 +83,9 @@ bool intersectTriangle(RayShear s, vec3 v0, vec3 v1, vec3 v2, float tMin, float 
     }
     // The sheared vertices. Fused or not, each is the same function of (vertex, ray) whichever
     // triangle it belongs to, which is all watertightness needs; only the edge functions below
-    // must stay unfused. PRECISE_SHEAR keeps them unfused too (the CPU walk's arithmetic).
+    // must stay unfused. PRECISE_SHEAR asks for them unfused too (the CPU walk's arithmetic), but
+    // a driver may still fuse a dot product's terms (NVIDIA's does: the axis branch, whose
+    // multiply and subtract stay apart, then differs from the rows in the last bit).
     float ax, ay, bx, by, cx, cy;
     if (PRECISE_SHEAR) {
         precise float pax = dot(a, s.mx), pay = dot(a, s.my);

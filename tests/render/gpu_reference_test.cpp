@@ -126,6 +126,9 @@ TEST_P(GpuVsReference, AdaptiveGridCameraInsideMatches) {
     cam.eye = glm::dvec3(box.hi.x - 0.1 * box.extent().x, box.center().y, box.center().z - 0.021 * box.extent().z);
     cam.fovDeg = 70;
     expectAgreement(scene, cam, 96, 96, TraceOptions{}, Grid::Adaptive);
+    TraceOptions ahead;
+    ahead.walkAhead = true;  // the next voxel looked up before the tests
+    expectAgreement(scene, cam, 96, 96, ahead, Grid::Adaptive);
 }
 
 TEST_P(GpuVsReference, LeanLoopMatches) {
@@ -134,7 +137,8 @@ TEST_P(GpuVsReference, LeanLoopMatches) {
     TraceOptions o;
     o.flatLoop = 2;
     expectAgreement(scene, cam, 160, 120, o);
-    o.axisBranch = true;  // with the triangle test's axis branch (a GPU default where it measured faster)
+    o.axisBranch = true;  // with the triangle test's axis branch and the walk ahead (GPU defaults where
+    o.walkAhead = true;   // they measured faster)
     expectAgreement(scene, cam, 160, 120, o);
 }
 
@@ -185,12 +189,19 @@ TEST(GpuVariants, AllVariantsAgreeExactly) {
     bbox.exactInsertion = false;
     const UniformGrid loose = buildUniformGrid(scene, bbox);
     const GpuFrame ref = renderOnGpu(scene, exact, cam, base);
+    // The axis branch computes the shear map's values, but a driver may fuse the rows' dot
+    // products (NVIDIA does), so its variants agree exactly with a reference of their own (itself
+    // held to the oracle in GpuVsReference.LeanLoopMatches).
+    TraceOptions axis = base;
+    axis.axisBranch = true;
+    const GpuFrame refAxis = renderOnGpu(scene, exact, cam, axis);
     for (int variant = 0; variant < 25; ++variant) {
         TraceOptions o = base;
         if (variant >= 19) o.flatLoop = 2;  // the lean loop (20: persistent, shared cache; 21: no block skipping)
         if (variant >= 22) o.axisBranch = true;  // the triangle test's axis branch (22 lean, 23 nested, 24 flat)
         if (variant == 23) o.flatLoop = 0;
         if (variant == 24) o.flatLoop = 1, o.lateBary = true;
+        if (variant == 19 || variant == 21 || variant == 22) o.walkAhead = true;  // next cell's range loaded early
         if (variant == 21) o.blockSkip = 0;
         if (variant == 16) o.lateBary = true;  // barycentrics once after the walk
         if (variant == 17) o.lateBary = true, o.persistent = true;
@@ -212,10 +223,11 @@ TEST(GpuVariants, AllVariantsAgreeExactly) {
         if (variant == 4) o.sharedBytes = 64;  // forces a coarse occupancy level
         if (variant >= 13 && variant < 16) o.sharedCache = false;  // radii are not cached in shared memory
         const GpuFrame g = renderOnGpu(scene, variant == 3 ? loose : exact, cam, o);
+        const GpuFrame& want = o.axisBranch ? refAxis : ref;
         size_t diff = 0;
-        for (size_t i = 0; i < ref.prim.size(); ++i) diff += (g.prim[i] != ref.prim[i]) || (g.t[i] != ref.t[i]);
+        for (size_t i = 0; i < want.prim.size(); ++i) diff += (g.prim[i] != want.prim[i]) || (g.t[i] != want.t[i]);
         EXPECT_EQ(diff, 0u) << "variant " << variant;
-        EXPECT_EQ(g.color, ref.color) << "variant " << variant;
+        EXPECT_EQ(g.color, want.color) << "variant " << variant;
     }
 }
 
@@ -233,7 +245,11 @@ TEST(GpuVariants, AdaptiveVariantsAgreeExactly) {
     refined.refineStepCost = 0.5;
     const AdaptiveGrid refinedGrid = buildAdaptiveGrid(scene, refined);
     EXPECT_GT(refinedGrid.stats.voxels, grid.stats.voxels) << "refinement below K should split some voxels";
-    const GpuFrame ref = renderOnGpu(scene, buildUniformGrid(scene, {}), cam, base);
+    const UniformGrid uniform = buildUniformGrid(scene, {});
+    const GpuFrame ref = renderOnGpu(scene, uniform, cam, base);
+    TraceOptions axis = base;
+    axis.axisBranch = true;
+    const GpuFrame refAxis = renderOnGpu(scene, uniform, cam, axis);  // see AllVariantsAgreeExactly
     size_t hits = 0;
     for (uint32_t p : ref.prim) hits += p != 0xFFFFFFFFu;
     EXPECT_GT(hits, ref.prim.size() / 10) << "camera should see the knot";
@@ -247,10 +263,12 @@ TEST(GpuVariants, AdaptiveVariantsAgreeExactly) {
         o.voxelLinks = variant % 5 != 1;    // single-neighbour faces crossed by their link
         o.lateBary = variant % 3 != 2;
         o.axisBranch = variant % 7 < 4;     // the triangle test's axis branch
+        o.walkAhead = variant % 4 != 3;     // the next voxel looked up before the tests (nested walk, no links)
         if (!o.treeLookup && !grid.hasMap()) continue;
         const GpuFrame g = renderOnGpu(scene, (variant & 8) && (variant & 1) ? refinedGrid : grid, cam, o);
+        const GpuFrame& want = o.axisBranch ? refAxis : ref;
         size_t diff = 0;
-        for (size_t i = 0; i < ref.prim.size(); ++i) diff += (g.prim[i] != ref.prim[i]) || (g.t[i] != ref.t[i]);
+        for (size_t i = 0; i < want.prim.size(); ++i) diff += (g.prim[i] != want.prim[i]) || (g.t[i] != want.t[i]);
         EXPECT_EQ(diff, 0u) << "variant " << variant << " differs from the uniform grid";
     }
 }

@@ -501,15 +501,16 @@ GpuStats gpuVsReference(const Scene& s, const Grid& grid, const Camera& cam, uin
     opt.height = h;
     opt.shadows = shadows;
     test::GpuFrame f = test::renderOnGpu(s, grid, cam, opt);
-    // The GPUs' walk shapes give the same bits: the lean loop (uniform grid) walks the same
-    // cells, and the triangle test's axis branch computes the shear map's values.
-    if (opt.flatLoop == -1 && !opt.axisBranch) {
-        TraceOptions shape = opt;
-        shape.axisBranch = true;
-        if constexpr (std::is_same_v<Grid, UniformGrid>) shape.flatLoop = 2;
-        const test::GpuFrame l = test::renderOnGpu(s, grid, cam, shape);
-        EXPECT_EQ(l.prim, f.prim) << "lean loop / axis branch: other triangles than the nested walk's rows";
-        EXPECT_EQ(l.t, f.t) << "lean loop / axis branch: other distances than the nested walk's rows";
+    if constexpr (std::is_same_v<Grid, UniformGrid>) {
+        // The lean loop (the GPU default of the app) walks the same cells: the same bits.
+        if (opt.flatLoop == -1) {
+            TraceOptions lean = opt;
+            lean.flatLoop = 2;
+            lean.walkAhead = true;  // with the next cell's range loaded early, as on GPUs where it helps
+            const test::GpuFrame l = test::renderOnGpu(s, grid, cam, lean);
+            EXPECT_EQ(l.prim, f.prim) << "lean loop: other triangles than the nested walk";
+            EXPECT_EQ(l.t, f.t) << "lean loop: other distances than the nested walk";
+        }
     }
     const std::vector<RefHit> ref = renderBruteForce(s, cam, w, h);
     const Camera::Basis b = cam.basis(w, h);
