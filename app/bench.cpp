@@ -89,7 +89,6 @@ struct Variant {
     bool baseline = false; // the yardstick kernel (shaders/baseline.comp)
     bool baselineWoop = false;  // ... with the watertight triangle test
     bool axisFlip = false; // triangle test: the other shear form than --axis-branch gives
-    bool aheadFlip = false;  // the other walk-ahead setting than --walk-ahead gives
 };
 
 // Each variant switches one mechanism off (or to its alternative) against "default"; the
@@ -130,8 +129,6 @@ std::vector<Variant> variants() {
         add("fused-shear", [](Variant& x) { x.fusedShear = 1; });
         add("axis-branch-flip", [](Variant& x) { x.axisFlip = true; });
         add("adaptive-axis-branch-flip", [](Variant& x) { x.adaptive = true; x.axisFlip = true; });
-        add("walk-ahead-flip", [](Variant& x) { x.aheadFlip = true; });
-        add("adaptive-walk-ahead-flip", [](Variant& x) { x.adaptive = true; x.aheadFlip = true; });
         add("precise-shear", [](Variant& x) { x.fusedShear = 0; });
         add("fused-shear-mailbox8", [](Variant& x) { x.fusedShear = 1; x.mailbox = 8; });
         add("adaptive-fused-shear-refine-flip-mailbox8", [](Variant& x) {
@@ -202,7 +199,7 @@ int runBench(const BenchArgs& a) {
     const int baseLoop = parseLoop(ctx, a.loop);
     const double baseRefine = a.refineCost >= 0 ? a.refineCost : defaultRefineCost(ctx);
     TraceOptions shapeBase;
-    a.shape.apply(ctx, shapeBase, false);
+    a.shape.apply(ctx, shapeBase);
     std::printf("base: mailbox %u, eager cells %s, empty radii %s, loop %s, %s shear, refine cost %.2g, K %u, %s\n",
                 baseMailbox, baseEager ? "on" : "off", baseRadii ? "on" : "off", baseLoop == 2 ? "lean" : baseLoop == 1 ? "flat" : "nested",
                 a.fusedShear ? "fused" : "precise", baseRefine, a.maxPerVoxel, a.shape.describe(shapeBase).c_str());
@@ -303,9 +300,8 @@ int runBench(const BenchArgs& a) {
             o.eagerCells = v.eager == 2 ? !baseEager : baseEager;
             o.preciseShear = v.fusedShear == -1 ? !a.fusedShear : v.fusedShear == 0;
             o.emptyRadii = v.radii == 2 ? !baseRadii : baseRadii;
-            a.shape.apply(ctx, o, v.adaptive);
+            a.shape.apply(ctx, o);
             if (v.axisFlip) o.axisBranch = !o.axisBranch;
-            if (v.aheadFlip) o.walkAhead = !o.walkAhead;
             o.baseline = v.baseline;
             o.baselineWoop = v.baselineWoop;
             FrameTimes t;
@@ -342,7 +338,7 @@ int runBench(const BenchArgs& a) {
                                {"lambda", v.lambda > 0 ? v.lambda : lambda}, {"refs_per_iter", v.refsPerIter},
                                {"macro_shift", v.macroShift}, {"inline_triangles", v.inlineTris}, {"flat_loop", o.flatLoop == 1},
                                {"mailbox", o.mailbox}, {"eager_cells", o.eagerCells}, {"precise_shear", o.preciseShear},
-                               {"empty_radii", r.emptyRadiiInUse()}, {"late_bary", o.lateBary}, {"axis_branch", o.axisBranch}, {"walk_ahead", o.walkAhead},
+                               {"empty_radii", r.emptyRadiiInUse()}, {"late_bary", o.lateBary}, {"axis_branch", o.axisBranch},
                                {"voxel_links", o.voxelLinks}, {"baseline", o.baseline}, {"baseline_woop", o.baselineWoop},
                                {"max_per_voxel", a.maxPerVoxel}, {"grid_bytes", gridBytes}, {"build_ms", buildMs},
                                {"frame_ms_median", t.median}, {"frame_ms", t.ms}, {"mrays_pixels", pixMrays},

@@ -119,25 +119,22 @@ int parseLoop(const vk::Context& ctx, const std::string& loop) {
     return loop == "auto" ? defaultLoop(ctx) : loop == "flat" ? 1 : loop == "lean" ? 2 : 0;
 }
 
-// Both off by default (H200, 2026-12-16, Sponza at hagrid's camera, primary rays): late
+// All off by default (H200, 2026-12-16, Sponza at hagrid's camera, primary rays): late
 // barycentrics take the shader from 56 to 48 registers but measured -1 % (adaptive) / +1 %
 // (uniform); voxel links -5 % (the link load every voxel costs more than the map lookups it
-// saves on 47 % of the steps).
-// The axis branch: on GPUs for the uniform grid (H100, Sponza at hagrid's camera, primary: lean
-// loop +2.7 %, the Woop baseline +13 %), off for the adaptive grid there (-0.9 %) and on CPU
-// drivers (llvmpipe runs the masked arms: -7..-15 %).
-bool defaultAxisBranch(const vk::Context& ctx, bool adaptive) { return !ctx.isCpu() && !adaptive; }
-
-void WalkShapeFlags::apply(const vk::Context& ctx, TraceOptions& o, bool adaptive) const {
+// saves on 47 % of the steps). The axis branch (H100 run 11, GPU suite, geometric means): uniform
+// primary -6.2 % (Sponza +2 %, 4K +5 %, teapot -10..-14 %), uniform + shadow +0.5 % (80 -> 72
+// registers; Sponza +8 %), adaptive Sponza primary -0.9 %; the Woop baseline +13 %; llvmpipe
+// -7..-15 % (it runs the masked arms).
+void WalkShapeFlags::apply(const vk::Context&, TraceOptions& o) const {
     o.lateBary = lateBary == "on";
     o.voxelLinks = voxelLinks == "on";
-    o.axisBranch = axisBranch == "auto" ? defaultAxisBranch(ctx, adaptive) : axisBranch == "on";
-    o.walkAhead = walkAhead == "on";
+    o.axisBranch = axisBranch == "on";
 }
 
 std::string WalkShapeFlags::describe(const TraceOptions& o) const {
     return std::string("late barycentrics ") + (o.lateBary ? "on" : "off") + ", voxel links " + (o.voxelLinks ? "on" : "off") +
-           ", axis branch " + (o.axisBranch ? "on" : "off") + ", walk ahead " + (o.walkAhead ? "on" : "off");
+           ", axis branch " + (o.axisBranch ? "on" : "off");
 }
 
 void addWalkShapeFlags(CLI::App* app, WalkShapeFlags& f) {
@@ -150,10 +147,6 @@ void addWalkShapeFlags(CLI::App* app, WalkShapeFlags& f) {
     app->add_option("--axis-branch", f.axisBranch,
                     "triangle test: one branch on the ray's dominant axis into the compact shear (no component "
                     "selects) instead of the shear map's three rows: auto|on|off")
-        ->check(CLI::IsMember({"auto", "on", "off"}))->capture_default_str();
-    app->add_option("--walk-ahead", f.walkAhead,
-                    "nested adaptive and lean uniform walks: the next voxel's map lookup (the next cell's range) "
-                    "loaded before the current one's triangles are tested: auto|on|off")
         ->check(CLI::IsMember({"auto", "on", "off"}))->capture_default_str();
 }
 

@@ -65,13 +65,10 @@ struct WalkShapeFlags {
     std::string lateBary = "auto";    // on | off: barycentrics once after the walk
     std::string voxelLinks = "auto";  // on | off: adaptive grid crosses single-neighbour faces without a lookup
     std::string axisBranch = "auto";  // on | off: triangle test branches on the ray's dominant axis
-    std::string walkAhead = "auto";   // on | off: the next voxel / cell looked up before the current one's tests
-    void apply(const vk::Context& ctx, TraceOptions& o, bool adaptive) const;
+    void apply(const vk::Context& ctx, TraceOptions& o) const;
     std::string describe(const TraceOptions& o) const;
 };
 void addWalkShapeFlags(CLI::App* app, WalkShapeFlags& f);
-// The triangle test's axis branch (TraceOptions::axisBranch) where --axis-branch is auto.
-bool defaultAxisBranch(const vk::Context& ctx, bool adaptive);
 
 // Uniform-grid loop shape (TraceOptions::flatLoop): the lean loop (2) on GPUs (H100, GPU suite:
 // +4.9 % geometric mean primary, +3.7 % with shadows, 0.98-1.15x; Sponza at hagrid's camera

@@ -137,7 +137,7 @@ int runRender(const RenderArgs& a) {
     opt.eagerCells = a.eagerCells == "auto" ? defaultEagerCells(ctx) : a.eagerCells == "on";
     opt.emptyRadii = a.emptyRadii == "auto" ? defaultEmptyRadii(ctx) : a.emptyRadii == "on";
     opt.preciseShear = !a.fusedShear;
-    a.shape.apply(ctx, opt, adaptive);
+    a.shape.apply(ctx, opt);
     opt.baseline = a.baseline;
     opt.dumpHits = !a.dumpHits.empty();
     opt.treeLookup = a.lookup == "tree";  // auto and map: the map where the build made one

@@ -64,11 +64,9 @@ bool adaptiveBegin(vec3 o, vec3 d, float tMin, float tMax, out AdaptiveWalk w) {
 // face just crossed, the same voxel a lookup gives, without the lookup): its box, exit
 // distances and references; with links, also the link across its exit face, loaded now so it
 // arrives while the voxel's triangles are tested.
-// WALK_AHEAD: vi is the voxel of the current coordinate, looked up in advance (else kNoLink).
-void adaptiveEnter(inout AdaptiveWalk w, uint ahead, out uint b, out uint e) {
+void adaptiveEnter(inout AdaptiveWalk w, out uint b, out uint e) {
     uint vi;
-    if (WALK_AHEAD && ahead != kNoLink) vi = ahead;
-    else if (VOXEL_LINKS && w.link != kNoLink) vi = w.link;
+    if (VOXEL_LINKS && w.link != kNoLink) vi = w.link;
     else vi = lookupVoxel(w.c);
     AdaptiveVoxel v = loadVoxel(vi);
     w.vlo = voxelLo(v);
@@ -102,22 +100,11 @@ bool traceAdaptive(vec3 o, vec3 d, float tMin, float tMax, bool anyHit, uint ski
     if (!adaptiveBegin(o, d, tMin, tMax, w)) return false;
     RayShear sh = makeShear(o, d);
     int maxSteps = w.lat.x + w.lat.y + w.lat.z + 3;
-    uint ahead = kNoLink;
     for (int i = 0; i < maxSteps; ++i) {
         LOOP_TICK();
         if (COUNT_STATS) st.cells++;
         uint b, e;
-        adaptiveEnter(w, ahead, b, e);
-        if (WALK_AHEAD && !VOXEL_LINKS) {
-            // The walk ahead: the next coordinate depends only on this voxel's box, so it and its
-            // map lookup are issued before the tests, whose loads then hide the lookup's latency
-            // (wasted only when a hit ends the walk here). Same voxels, tests and answers.
-            bool more = w.tExit < w.tLeave && adaptiveStep(w);
-            ahead = more ? lookupVoxel(w.c) : kNoLink;
-            testRange(b, e, sh, tMin, tMax, anyHit, skipPrim, hitT, hitPrim, hitBary, st);
-            if (walkEndsHere(hitPrim, hitT, anyHit, w.tExit, w.tLeave) || !more) break;
-            continue;
-        }
+        adaptiveEnter(w, b, e);
         testRange(b, e, sh, tMin, tMax, anyHit, skipPrim, hitT, hitPrim, hitBary, st);
         if (walkEndsHere(hitPrim, hitT, anyHit, w.tExit, w.tLeave)) break;
         if (!adaptiveStep(w)) break;
@@ -147,7 +134,7 @@ bool traceAdaptiveFlat(vec3 o, vec3 d, float tMin, float tMax, bool anyHit, uint
         }
         if (--stepsLeft < 0) break;
         if (COUNT_STATS) st.cells++;
-        adaptiveEnter(w, kNoLink, k, e);
+        adaptiveEnter(w, k, e);
         inVoxel = true;
     }
     return hitPrim != kMissPrim;

@@ -329,13 +329,11 @@ bool traceUniformLean(vec3 o, vec3 d, float tMin, float tMax, bool anyHit, uint 
     RayShear sh = makeShear(o, d);
     ivec3 pos = ivec3(w.pos);
     int maxSteps = w.res.x + w.res.y + w.res.z + 3;
-    bool ahead = false;  // WALK_AHEAD: [b, e) already loaded for the current cell
-    uint b = 0u, e = 0u;
     for (int i = 0; i < maxSteps; ++i) {
         LOOP_TICK();
         if (COUNT_STATS) st.cells++;
-        if (!ahead) uniformCellLoad(w.cell, w.res, b, e);
-        ahead = false;
+        uint b, e;
+        uniformCellLoad(w.cell, w.res, b, e);
         if (BLOCK_SKIP && b == e) {
             // An empty cell: if its block is empty, cross the empty space around it as the
             // masked walk does (the same cells follow); occupied cells never read the block.
@@ -347,26 +345,6 @@ bool traceUniformLean(vec3 o, vec3 d, float tMin, float tMax, bool anyHit, uint 
             }
         }
         float tExit = min(min(w.tNext.x, w.tNext.y), w.tNext.z);
-        if (WALK_AHEAD && b < e) {
-            // The walk ahead: the next cell depends only on the boundary distances, so its
-            // range is loaded before the tests, whose loads then hide that load's latency
-            // (wasted only when a hit ends the walk here). Same cells, tests and answers.
-            bvec3 m = exitAxis(w.tNext);
-            ivec3 next = w.cell + ivec3(m) * w.stp;
-            bool more = tExit < w.tLeave && !outsideGrid(next, w.res);
-            uint nb = 0u, ne = 0u;
-            if (more) uniformCellLoad(next, w.res, nb, ne);
-            testRange(b, e, sh, tMin, tMax, anyHit, skipPrim, hitT, hitPrim, hitBary, st);
-            if (walkEndsHere(hitPrim, hitT, anyHit, tExit, w.tLeave) || !more) break;
-            w.cell = next;
-            if (m.x) w.tNext.x = axisBoundary(w.gmin.x, w.cell.x + pos.x, w.cs.x, o.x, w.invD.x);
-            else if (m.y) w.tNext.y = axisBoundary(w.gmin.y, w.cell.y + pos.y, w.cs.y, o.y, w.invD.y);
-            else w.tNext.z = axisBoundary(w.gmin.z, w.cell.z + pos.z, w.cs.z, o.z, w.invD.z);
-            b = nb;
-            e = ne;
-            ahead = true;
-            continue;
-        }
         testRange(b, e, sh, tMin, tMax, anyHit, skipPrim, hitT, hitPrim, hitBary, st);
         if (walkEndsHere(hitPrim, hitT, anyHit, tExit, w.tLeave)) break;
         if (w.tNext.x < w.tNext.y && w.tNext.x < w.tNext.z) {

@@ -36,8 +36,6 @@ struct TraceOptions {
     bool lateBary = false;       // barycentrics once for the hit after the walk (false: for every hit found)
     bool axisBranch = false;     // triangle test: one branch on the ray's dominant axis into the compact shear
                                  // (else the shear map's three rows, no branch)
-    bool walkAhead = false;      // nested adaptive / lean uniform walk: the next voxel's lookup (cell's range)
-                                 // loaded before the current one's tests (same voxels, cells and hits)
     bool voxelLinks = false;     // adaptive grid: cross faces with a single neighbour without a lookup
     bool emptyRadii = false;     // uniform grid: cross the cube of empty blocks around a block in one step
                                  // (needs block skipping; not with the shared-memory cache, which holds bits)

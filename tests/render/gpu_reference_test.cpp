@@ -126,9 +126,9 @@ TEST_P(GpuVsReference, AdaptiveGridCameraInsideMatches) {
     cam.eye = glm::dvec3(box.hi.x - 0.1 * box.extent().x, box.center().y, box.center().z - 0.021 * box.extent().z);
     cam.fovDeg = 70;
     expectAgreement(scene, cam, 96, 96, TraceOptions{}, Grid::Adaptive);
-    TraceOptions ahead;
-    ahead.walkAhead = true;  // the next voxel looked up before the tests
-    expectAgreement(scene, cam, 96, 96, ahead, Grid::Adaptive);
+    TraceOptions axis;
+    axis.axisBranch = true;  // the triangle test's axis branch
+    expectAgreement(scene, cam, 96, 96, axis, Grid::Adaptive);
 }
 
 TEST_P(GpuVsReference, LeanLoopMatches) {
@@ -137,8 +137,7 @@ TEST_P(GpuVsReference, LeanLoopMatches) {
     TraceOptions o;
     o.flatLoop = 2;
     expectAgreement(scene, cam, 160, 120, o);
-    o.axisBranch = true;  // with the triangle test's axis branch and the walk ahead (GPU defaults where
-    o.walkAhead = true;   // they measured faster)
+    o.axisBranch = true;  // with the triangle test's axis branch
     expectAgreement(scene, cam, 160, 120, o);
 }
 
@@ -201,7 +200,6 @@ TEST(GpuVariants, AllVariantsAgreeExactly) {
         if (variant >= 22) o.axisBranch = true;  // the triangle test's axis branch (22 lean, 23 nested, 24 flat)
         if (variant == 23) o.flatLoop = 0;
         if (variant == 24) o.flatLoop = 1, o.lateBary = true;
-        if (variant == 19 || variant == 21 || variant == 22) o.walkAhead = true;  // next cell's range loaded early
         if (variant == 21) o.blockSkip = 0;
         if (variant == 16) o.lateBary = true;  // barycentrics once after the walk
         if (variant == 17) o.lateBary = true, o.persistent = true;
@@ -263,7 +261,6 @@ TEST(GpuVariants, AdaptiveVariantsAgreeExactly) {
         o.voxelLinks = variant % 5 != 1;    // single-neighbour faces crossed by their link
         o.lateBary = variant % 3 != 2;
         o.axisBranch = variant % 7 < 4;     // the triangle test's axis branch
-        o.walkAhead = variant % 4 != 3;     // the next voxel looked up before the tests (nested walk, no links)
         if (!o.treeLookup && !grid.hasMap()) continue;
         const GpuFrame g = renderOnGpu(scene, (variant & 8) && (variant & 1) ? refinedGrid : grid, cam, o);
         const GpuFrame& want = o.axisBranch ? refAxis : ref;

@@ -506,7 +506,6 @@ GpuStats gpuVsReference(const Scene& s, const Grid& grid, const Camera& cam, uin
         if (opt.flatLoop == -1) {
             TraceOptions lean = opt;
             lean.flatLoop = 2;
-            lean.walkAhead = true;  // with the next cell's range loaded early, as on GPUs where it helps
             const test::GpuFrame l = test::renderOnGpu(s, grid, cam, lean);
             EXPECT_EQ(l.prim, f.prim) << "lean loop: other triangles than the nested walk";
             EXPECT_EQ(l.t, f.t) << "lean loop: other distances than the nested walk";
