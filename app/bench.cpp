@@ -249,6 +249,7 @@ int runBench(const BenchArgs& a) {
                 ao.maxMapSubVoxels = kMapSubVoxels;
                 ao.refineStepCost = refineCost;
                 ao.maxPerVoxel = a.maxPerVoxel;
+                ao.expandLayers = a.expand >= 0 ? uint32_t(a.expand) : defaultExpandLayers(ctx);
                 return std::make_unique<AdaptiveGrid>(buildAdaptiveGrid(scene, ao));
             };
             if (v.adaptive && v.refineFlip && !adaptiveFlip) {

@@ -24,6 +24,7 @@ struct BenchArgs {
     bool fusedShear = false;
     double refineCost = -1;          // -1 = device default
     uint32_t maxPerVoxel = 6;        // adaptive grid K
+    int expand = -1;                 // adaptive voxel expansion rounds; -1 = the device's default
     WalkShapeFlags shape;
 };
 

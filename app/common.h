@@ -49,6 +49,8 @@ double defaultLambda(const vk::Context& ctx);
 // device (measured: llvmpipe with shadows 5-30 % faster; H100 primary +4 % geometric mean over
 // the GPU suite, Sponza at hagrid's camera 5,634 -> 6,511 Mrays/s).
 inline constexpr double kRefineCost = 0.5;
+// Adaptive voxel expansion (AdaptiveBuildOptions::expandLayers) where --expand is not given.
+uint32_t defaultExpandLayers(const vk::Context& ctx);
 double defaultRefineCost(const vk::Context& ctx);
 // Mailbox size (TraceOptions::mailbox) and eager cell loads (TraceOptions::eagerCells): off on
 // both kinds of device (the mailbox costs 8-13 % on llvmpipe and 10-15 % on the H100, where it

@@ -40,6 +40,7 @@ struct RenderArgs {
     int frames = 5;
     double lambda = 0;  // 0 = device default
     uint32_t maxPerVoxel = 6;
+    int expand = -1;         // adaptive voxel expansion rounds; -1 = device default
     double refineCost = -1;  // -1 = device default
     double latticeLambda = 8.0;
     std::string lookup = "auto";
@@ -110,6 +111,7 @@ int runRender(const RenderArgs& a) {
     go.exactInsertion = !a.bboxInsertion;
     AdaptiveBuildOptions ao;
     ao.maxPerVoxel = a.maxPerVoxel;
+    ao.expandLayers = a.expand >= 0 ? uint32_t(a.expand) : defaultExpandLayers(ctx);
     ao.refineStepCost = a.refineCost >= 0 ? a.refineCost : defaultRefineCost(ctx);
     ao.latticeLambda = a.latticeLambda;
     ao.maxMapSubVoxels = kMapSubVoxels;
@@ -233,6 +235,10 @@ int main(int argc, char** argv) {
                        "adaptive grid: also split voxels of <= K triangles where the surface-area cost drops, a step "
                        "costing C triangle tests (0 = off; default: device's)")
         ->check(CLI::Range(0.0, 1000.0));
+    render->add_option("--expand", ra.expand,
+                       "adaptive grid: rounds of voxel expansion (each voxel's walk box grows by a layer per face "
+                       "over neighbours listing only its triangles); 0 = off, default: the device's")
+        ->check(CLI::Range(0, 1000));
     render->add_option("--max-per-voxel", ra.maxPerVoxel, "adaptive grid: split voxels until at most K triangles, K in [0, 100000]")
         ->check(CLI::Range(0, 100000))->capture_default_str();
     render->add_option("--lattice-lambda", ra.latticeLambda, "adaptive grid: at least lambda x triangles sub-voxels, (0, 1000]")
@@ -326,6 +332,8 @@ int main(int argc, char** argv) {
     bench->add_option("--refine-cost", ba.refineCost, "base configuration: adaptive refinement below K (0 = off)")
         ->check(numberIn(0.0, 1000.0, false, false));
     addWalkShapeFlags(bench, ba.shape);
+    bench->add_option("--expand", ba.expand, "base configuration: adaptive voxel expansion rounds (0 = off)")
+        ->check(CLI::Range(0, 1000));
     bench->add_option("--max-per-voxel", ba.maxPerVoxel, "base configuration: adaptive grid K")
         ->check(CLI::Range(1, 100000))->capture_default_str();
     bool noVariants = false;

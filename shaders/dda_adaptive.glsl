@@ -88,6 +88,9 @@ void adaptiveEnter(inout AdaptiveWalk w, out uint b, out uint e) {
 bool adaptiveStep(inout AdaptiveWalk w) {
     bvec3 m = exitAxis(w.tFace);
     ivec3 next = clamp(ivec3(floor((w.o + w.d * w.tExit - frame.gridMin.xyz) * frame.invCellSize.xyz)), w.vlo, w.vhi - 1);
+    // Never behind the current coordinate (rounding at an edge could step back, and with
+    // expanded walk boxes, which overlap, back into the box just left).
+    next = mix(min(next, w.c), max(next, w.c), w.pos);
     next = mix(next, mix(w.vlo - 1, w.vhi, w.pos), m);
     if (outsideGrid(next, w.lat)) return false;
     w.c = next;

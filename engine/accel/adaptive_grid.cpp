@@ -20,7 +20,7 @@ namespace gt {
 
 // Node layout is uploaded as it is (2 words); voxels are packed to gpu::AdaptiveVoxel by the
 // renderer.
-static_assert(sizeof(AdaptiveVoxel) == 32);
+static_assert(sizeof(AdaptiveVoxel) == 56);
 static_assert(sizeof(AdaptiveNode) == 8);
 
 namespace {
@@ -403,6 +403,86 @@ glm::uvec3 adaptiveLatticeResolution(const Scene& scene, const AdaptiveBuildOpti
     return res;
 }
 
+namespace {
+
+// Voxel expansion (AdaptiveBuildOptions::expandLayers): per voxel, rounds of one-layer growth
+// of its walk box on each face in turn (-x, +x, -y, +y, -z, +z) while every voxel meeting the
+// new layer lists a subset of the voxel's triangles. Each voxel grows on its own from the
+// voxels' own boxes and lists, so the result does not depend on the order or the threads.
+void expandWalkBoxes(AdaptiveGrid& g, uint32_t rounds, unsigned threads) {
+    auto listed = [&](uint32_t w, uint32_t v) {
+        const AdaptiveVoxel& a = g.voxels[w];
+        const AdaptiveVoxel& b = g.voxels[v];
+        if (a.refCount == 0) return true;
+        if (a.refCount > b.refCount) return false;
+        const auto ab = g.refs.begin() + a.refStart, bb = g.refs.begin() + b.refStart;
+        return std::includes(bb, bb + b.refCount, ab, ab + a.refCount);  // refs ascend within a voxel
+    };
+    // True if every voxel meeting the layer [lo, hi) lists only triangles of voxel v: one lookup
+    // per voxel along a row of the layer (skipping to the end of each voxel found), and the rows
+    // after it that meet the same voxels skipped (up to the lowest far side among them).
+    auto layerListed = [&](uint32_t v, glm::uvec3 lo, glm::uvec3 hi, int axis) {
+        const int a1 = axis == 0 ? 1 : 0, a2 = axis == 2 ? 1 : 2;
+        glm::uvec3 c;
+        c[axis] = lo[axis];
+        for (c[a2] = lo[a2]; c[a2] < hi[a2];) {
+            uint32_t rowEnd = hi[a2];
+            for (c[a1] = lo[a1]; c[a1] < hi[a1];) {
+                const uint32_t w = g.lookup(c);
+                if (!listed(w, v)) return false;
+                c[a1] = g.voxels[w].hi[a1];
+                rowEnd = std::min(rowEnd, g.voxels[w].hi[a2]);
+            }
+            c[a2] = rowEnd;
+        }
+        return true;
+    };
+    const uint32_t n = uint32_t(g.voxels.size());
+    std::vector<std::pair<glm::uvec3, glm::uvec3>> boxes(n);
+    std::atomic<uint32_t> next{0};
+    auto worker = [&] {
+        for (;;) {
+            const uint32_t first = next.fetch_add(64);
+            if (first >= n) return;
+            for (uint32_t vi = first; vi < std::min(first + 64, n); ++vi) {
+                glm::uvec3 lo = g.voxels[vi].lo, hi = g.voxels[vi].hi;
+                for (uint32_t r = 0; r < rounds; ++r) {
+                    bool grew = false;
+                    for (int axis = 0; axis < 3; ++axis)
+                        for (int positive = 0; positive < 2; ++positive) {
+                            glm::uvec3 llo = lo, lhi = hi;
+                            if (positive) {
+                                if (hi[axis] >= g.lattice[axis]) continue;
+                                llo[axis] = hi[axis];
+                                lhi[axis] = hi[axis] + 1;
+                            } else {
+                                if (lo[axis] == 0) continue;
+                                llo[axis] = lo[axis] - 1;
+                                lhi[axis] = lo[axis];
+                            }
+                            if (!layerListed(vi, llo, lhi, axis)) continue;
+                            if (positive) hi[axis] = lhi[axis];
+                            else lo[axis] = llo[axis];
+                            grew = true;
+                        }
+                    if (!grew) break;
+                }
+                boxes[vi] = {lo, hi};
+            }
+        }
+    };
+    std::vector<std::thread> pool;
+    for (unsigned t = 1; t < std::max(1u, threads); ++t) pool.emplace_back(worker);
+    worker();
+    for (std::thread& t : pool) t.join();
+    for (uint32_t vi = 0; vi < n; ++vi) {
+        g.voxels[vi].walkLo = boxes[vi].first;
+        g.voxels[vi].walkHi = boxes[vi].second;
+    }
+}
+
+}  // namespace
+
 AdaptiveGrid buildAdaptiveGrid(const Scene& scene, const AdaptiveBuildOptions& options) {
     const auto start = std::chrono::steady_clock::now();
     const size_t numTris = scene.triangleCount();
@@ -478,8 +558,8 @@ AdaptiveGrid buildAdaptiveGrid(const Scene& scene, const AdaptiveBuildOptions& o
     for (uint32_t vi = 0; vi < leaves.size(); ++vi) {
         BuildNode& b = *leaves[vi];
         AdaptiveVoxel& v = g.voxels[vi];
-        v.lo = b.lo;
-        v.hi = b.hi;
+        v.lo = v.walkLo = b.lo;
+        v.hi = v.walkHi = b.hi;
         v.refStart = uint32_t(g.refs.size());
         v.refCount = uint32_t(b.tris.size());
         g.refs.insert(g.refs.end(), b.tris.begin(), b.tris.end());
@@ -500,6 +580,8 @@ AdaptiveGrid buildAdaptiveGrid(const Scene& scene, const AdaptiveBuildOptions& o
         }
     }
 
+    if (options.expandLayers > 0) expandWalkBoxes(g, options.expandLayers, threads);
+
     // Face links: the one voxel across each face where a single voxel covers the whole face
     // (it then holds the sub-voxel across every point of the face). Voxels tile the lattice, so
     // the voxel across the face's low corner is the only candidate.
@@ -509,19 +591,20 @@ AdaptiveGrid buildAdaptiveGrid(const Scene& scene, const AdaptiveBuildOptions& o
         const AdaptiveVoxel& v = g.voxels[vi];
         for (int axis = 0; axis < 3; ++axis)
             for (int positive = 0; positive < 2; ++positive) {
-                glm::uvec3 c = v.lo;
+                // Across the walk box's face (the voxel's own without expansion): the walk leaves by it.
+                glm::uvec3 c = v.walkLo;
                 if (positive) {
-                    if (v.hi[axis] >= g.lattice[axis]) continue;
-                    c[axis] = v.hi[axis];
+                    if (v.walkHi[axis] >= g.lattice[axis]) continue;
+                    c[axis] = v.walkHi[axis];
                 } else {
-                    if (v.lo[axis] == 0) continue;
-                    c[axis] = v.lo[axis] - 1;
+                    if (v.walkLo[axis] == 0) continue;
+                    c[axis] = v.walkLo[axis] - 1;
                 }
                 const uint32_t n = g.lookup(c);
                 const AdaptiveVoxel& nb = g.voxels[n];
                 bool covers = true;
                 for (int b = 0; b < 3; ++b)
-                    if (b != axis) covers = covers && nb.lo[b] <= v.lo[b] && nb.hi[b] >= v.hi[b];
+                    if (b != axis) covers = covers && nb.lo[b] <= v.walkLo[b] && nb.hi[b] >= v.walkHi[b];
                 if (covers) {
                     g.faceLinks[gpu::voxelLinkIndex(vi, uint32_t(axis), positive != 0)] = n;
                     ++linked;
@@ -532,6 +615,17 @@ AdaptiveGrid buildAdaptiveGrid(const Scene& scene, const AdaptiveBuildOptions& o
     // Statistics.
     AdaptiveStats& s = g.stats;
     s.linkedFaces = g.voxels.empty() ? 0.0 : linked / (6.0 * double(g.voxels.size()));
+    {
+        uint32_t grown = 0;
+        double ratio = 0.0;
+        for (const AdaptiveVoxel& v : g.voxels) {
+            const glm::dvec3 own(v.hi - v.lo), walk(v.walkHi - v.walkLo);
+            grown += v.walkLo != v.lo || v.walkHi != v.hi;
+            ratio += (walk.x * walk.y * walk.z) / (own.x * own.y * own.z);
+        }
+        s.expandedVoxels = g.voxels.empty() ? 0.0 : grown / double(g.voxels.size());
+        s.walkVolumeRatio = g.voxels.empty() ? 1.0 : ratio / double(g.voxels.size());
+    }
     s.lattice = g.lattice;
     s.voxels = uint32_t(g.voxels.size());
     s.treeNodes = uint32_t(g.tree.size());
@@ -551,7 +645,7 @@ AdaptiveGrid buildAdaptiveGrid(const Scene& scene, const AdaptiveBuildOptions& o
     s.meanPerNonEmptyVoxel = nonEmpty ? refs / double(nonEmpty) : 0.0;
     s.emptyFraction = double(s.voxels - nonEmpty) / double(s.voxels);
     s.refsPerTriangle = numTris ? refs / double(numTris) : 0.0;
-    s.bytesVoxels = g.voxels.size() * sizeof(AdaptiveVoxel);
+    s.bytesVoxels = (g.voxels.size() + 1) * sizeof(gpu::AdaptiveVoxel);  // as uploaded, with the sentinel
     s.bytesRefs = g.refs.size() * sizeof(uint32_t);
     s.bytesMap = g.voxelMap.size() * sizeof(uint32_t);
     s.bytesTree = g.tree.size() * sizeof(AdaptiveNode);
@@ -574,12 +668,14 @@ std::string AdaptiveStats::summary() const {
                   "refs per voxel     min %u, max %u, mean %.3f, mean non-empty %.3f\n"
                   "memory             voxels %.3f MiB, refs %.3f MiB, map %s, tree %.3f MiB, face links %.3f MiB\n"
                   "linked faces       %.1f %% (one neighbour across)\n"
+                  "expanded voxels    %.1f %% (walk box / voxel volume, mean %.2f)\n"
                   "build time         %.2f ms\n",
                   lattice.x, lattice.y, lattice.z,
                   (unsigned long long)(uint64_t(lattice.x) * lattice.y * lattice.z), voxels, treeNodes, treeDepth,
                   100.0 * emptyFraction, refsPerTriangle, minPerVoxel, maxPerVoxel, meanPerVoxel,
                   meanPerNonEmptyVoxel, double(bytesVoxels) / MiB, double(bytesRefs) / MiB, map,
-                  double(bytesTree) / MiB, double(bytesLinks) / MiB, 100.0 * linkedFaces, buildMs);
+                  double(bytesTree) / MiB, double(bytesLinks) / MiB, 100.0 * linkedFaces, 100.0 * expandedVoxels,
+                  walkVolumeRatio, buildMs);
     std::string out = buf;
     out += "voxels by refs    ";
     for (size_t bin = 0; bin < histogram.size(); ++bin) {
@@ -619,7 +715,7 @@ uint32_t walkAdaptiveGrid(const AdaptiveGrid& grid, const glm::vec3& o, const gl
         // Exit distance per axis through the voxel's far face; the nearest, ties to the higher axis.
         glm::vec3 tFace;
         for (int k = 0; k < 3; ++k)
-            tFace[k] = d[k] == 0.0f ? kInf : (gmin[k] + float(d[k] > 0.0f ? v.hi[k] : v.lo[k]) * ss[k] - o[k]) * invD[k];
+            tFace[k] = d[k] == 0.0f ? kInf : (gmin[k] + float(d[k] > 0.0f ? v.walkHi[k] : v.walkLo[k]) * ss[k] - o[k]) * invD[k];
         const float tExit = std::min({tFace.x, tFace.y, tFace.z});
         ++visited;
         if (visit(vi, tExit)) break;
@@ -628,12 +724,14 @@ uint32_t walkAdaptiveGrid(const AdaptiveGrid& grid, const glm::vec3& o, const gl
 
         // Next sub-voxel: across the exit face on `axis`; on the other axes where the exit
         // point lies on that face, clamped into the voxel's own range.
+        // ... and never behind the current coordinate (see the header).
         const glm::vec3 q = o + d * tExit;
         for (int k = 0; k < 3; ++k) {
             if (k == axis) continue;
-            c[k] = std::clamp(int(std::floor((q[k] - gmin[k]) * invSub[k])), int(v.lo[k]), int(v.hi[k]) - 1);
+            const int f = std::clamp(int(std::floor((q[k] - gmin[k]) * invSub[k])), int(v.walkLo[k]), int(v.walkHi[k]) - 1);
+            c[k] = d[k] > 0.0f ? std::max(f, c[k]) : std::min(f, c[k]);
         }
-        c[axis] = d[axis] > 0.0f ? int(v.hi[axis]) : int(v.lo[axis]) - 1;
+        c[axis] = d[axis] > 0.0f ? int(v.walkHi[axis]) : int(v.walkLo[axis]) - 1;
         if (c[axis] < 0 || c[axis] >= lattice[axis]) break;
     }
     return visited;

@@ -77,14 +77,19 @@
 // GPU traversal (mirrored by walkAdaptiveGrid below and shaders/dda_adaptive.glsl):
 //   1. Clip the ray to the region box; entry lattice coordinate = floor((p - lo) / subSize)
 //      of the entry point, clamped into the lattice; voxel = lookup(coordinate).
-//   2. In voxel V (lattice box [vlo, vhi)): per axis the exit distance is
+//   2. In voxel V (lattice box [vlo, vhi): its walk box, which is its own box unless the build
+//      expanded it, see expandLayers): per axis the exit distance is
 //      tx = (lo + (d > 0 ? vhi : vlo) · subSize − o) / d (+inf where d == ±0).
 //      tExit = min; exit axis a = the minimum, ties to the higher axis (z, then y, then x).
 //   3. Test V's triangles; a hit with t <= tExit ends the walk.
 //   4. Next lattice coordinate: on axis a, d > 0 ? vhi[a] : vlo[a] − 1 (outside the lattice:
 //      done). On the other axes b: floor((o[b] + tExit·d[b] − lo[b]) / subSize[b]) clamped
 //      into [vlo[b], vhi[b] − 1] — the exit point lies on V's face, so the neighbour found is
-//      one that shares that face point; no epsilon nudging.
+//      one that shares that face point; no epsilon nudging — and never behind the current
+//      coordinate c (d[b] > 0: max with c[b], else min): rounding where the ray passes an edge
+//      could otherwise step back, and expanded walk boxes overlap, so a walk could bounce
+//      between two of them there (measured: 11 of 2 M hagrid-camera rays on the bunny with
+//      NVIDIA's fused arithmetic, before this rule).
 //   5. voxel = lookup(next coordinate); repeat. At most Lx + Ly + Lz + 3 voxels are visited.
 // lookup() is either the per-sub-voxel index map (where built) or a descent of the split tree
 // (at most stats.treeDepth + 1 nodes).
@@ -99,7 +104,8 @@
 //           axis a = (tx < ty) ? ((tx < tz) ? 0 : 2) : ((ty < tz) ? 1 : 2)
 //   step:   visit(V, tExit); stop if it returns true, or if tExit >= tLeave (segment end, so
 //           tMax works as in the uniform walk); q = o + d·tExit, other axes
-//           c[b] = clamp(int(floor((q[b] − box.lo[b])·invSub[b])), vlo[b], vhi[b] − 1).
+//           f = clamp(int(floor((q[b] − box.lo[b])·invSub[b])), vlo[b], vhi[b] − 1),
+//           c[b] = d[b] > 0 ? max(f, c[b]) : min(f, c[b]).
 //
 // The region box is the uniform grid's (the scene bounds padded by the same rule), so both
 // grids cover the same box.
@@ -136,6 +142,13 @@ struct AdaptiveBuildOptions {
     uint64_t maxMapSubVoxels = 1u << 22;    // build voxelMap (4 bytes a sub-voxel) only up to this many
     uint32_t maxVoxels = 1u << 22;     // budget: stop splitting beyond this many voxels
     uint32_t maxTreeDepth = 63;        // voxels at this depth are not split: a descent reads <= 64 nodes
+    // Voxel expansion (hagrid's cell expansion, Perard-Gayot et al. 2017), 0 = off: up to this many
+    // rounds, each growing every voxel's walk box by one lattice layer on each of its six faces
+    // where every voxel meeting that layer lists only triangles the voxel lists too (empty
+    // voxels: only empty neighbours). A walk then crosses the whole walk box in one step: a
+    // triangle hit inside it lies in a voxel there, whose triangles the voxel tests, so the first
+    // hit within the walk box is still the nearest.
+    uint32_t expandLayers = 16;
     unsigned threads = 0;              // 0 = hardware concurrency
 };
 
@@ -160,14 +173,20 @@ struct AdaptiveStats {
     uint64_t bytesVoxels = 0, bytesRefs = 0, bytesMap = 0, bytesTree = 0;  // bytesMap = 0: no map
     uint64_t bytesLinks = 0;
     double linkedFaces = 0;            // fraction of voxel faces with a single neighbour (faceLinks)
+    double expandedVoxels = 0;         // fraction of voxels whose walk box grew (expandLayers)
+    double walkVolumeRatio = 1;        // mean walk-box volume / voxel volume
     double buildMs = 0;
     std::string summary() const;       // multi-line, human readable (includes the histogram)
 };
 
-// One voxel: its lattice box [lo, hi) and its range in refs. Layout = gpu::AdaptiveVoxel.
+// One voxel: its lattice box [lo, hi), the box the walk uses [walkLo, walkHi) (the voxel's
+// box expanded over neighbours whose triangles it lists, see AdaptiveBuildOptions::expandLayers;
+// the voxel's own box without expansion) and its range in refs. The GPU layout
+// (gpu::AdaptiveVoxel) packs the walk box.
 struct AdaptiveVoxel {
     glm::uvec3 lo, hi;
     uint32_t refStart, refCount;
+    glm::uvec3 walkLo{0}, walkHi{0};
 };
 
 // Split tree node, 8 bytes. Inner: axis 0..2, plane = lattice coordinate of the split (left

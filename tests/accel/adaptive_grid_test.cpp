@@ -235,7 +235,7 @@ void checkStructure(const AdaptiveGrid& g) {
     if (nonEmpty) {
         EXPECT_NEAR(s.meanPerNonEmptyVoxel, double(g.refs.size()) / nonEmpty, 1e-9);
     }
-    EXPECT_EQ(s.bytesVoxels, g.voxels.size() * 32);
+    EXPECT_EQ(s.bytesVoxels, (g.voxels.size() + 1) * sizeof(gpu::AdaptiveVoxel));
     EXPECT_EQ(s.bytesRefs, g.refs.size() * 4);
     EXPECT_EQ(s.bytesMap, g.voxelMap.size() * 4);
     EXPECT_LE(s.treeDepth + 1, g.tree.size());
@@ -361,14 +361,23 @@ void checkSplitLimits(const AdaptiveGrid& g, const AdaptiveBuildOptions& opt) {
     }
 }
 
-// Face links: exactly where one voxel lies across the whole face (found independently, by a
-// descent over the slab of sub-voxels across it), the link names it; elsewhere kNoFaceLink.
+// A voxel's walk box as a voxel (the box the walk crosses it by; its own without expansion).
+AdaptiveVoxel walkBox(const AdaptiveVoxel& v) {
+    AdaptiveVoxel w = v;
+    w.lo = v.walkLo;
+    w.hi = v.walkHi;
+    return w;
+}
+
+// Face links: exactly where one voxel lies across the whole face of the walk box (found
+// independently, by a descent over the slab of sub-voxels across it), the link names it;
+// elsewhere kNoFaceLink.
 void checkFaceLinks(const AdaptiveGrid& g) {
     ASSERT_EQ(g.faceLinks.size(), 6 * g.voxels.size());
     std::vector<uint32_t> across;
     uint32_t linked = 0;
     for (uint32_t vi = 0; vi < g.voxels.size(); ++vi) {
-        const AdaptiveVoxel& v = g.voxels[vi];
+        const AdaptiveVoxel v = walkBox(g.voxels[vi]);
         for (int axis = 0; axis < 3; ++axis)
             for (int positive = 0; positive < 2; ++positive) {
                 const uint32_t link = g.faceLinks[gpu::voxelLinkIndex(vi, uint32_t(axis), positive != 0)];
@@ -394,8 +403,38 @@ void checkFaceLinks(const AdaptiveGrid& g) {
     EXPECT_EQ(g.stats.bytesLinks, g.faceLinks.size() * 4);
 }
 
+// Walk boxes: each holds the voxel's own box, lies in the lattice, and every voxel meeting it
+// (found independently, by a descent of the split tree) lists only triangles the voxel lists;
+// without expansion it is the voxel's own box.
+void checkWalkBoxes(const AdaptiveGrid& g, const AdaptiveBuildOptions& opt) {
+    std::vector<uint32_t> inside;
+    uint32_t grown = 0;
+    for (uint32_t vi = 0; vi < g.voxels.size(); ++vi) {
+        const AdaptiveVoxel& v = g.voxels[vi];
+        ASSERT_TRUE(glm::all(glm::lessThanEqual(v.walkLo, v.lo)) && glm::all(glm::greaterThanEqual(v.walkHi, v.hi)))
+            << "voxel " << vi;
+        ASSERT_TRUE(glm::all(glm::lessThanEqual(v.walkHi, g.lattice))) << "voxel " << vi;
+        const bool own = v.walkLo == v.lo && v.walkHi == v.hi;
+        if (opt.expandLayers == 0) ASSERT_TRUE(own) << "voxel " << vi << " expanded without expansion";
+        if (own) continue;
+        ++grown;
+        for (int k = 0; k < 3; ++k) EXPECT_LE(std::max(v.lo[k] - v.walkLo[k], v.walkHi[k] - v.hi[k]), opt.expandLayers);
+        voxelsInRange(g, v.walkLo, v.walkHi - 1u, inside);
+        const auto mine = g.refs.begin() + v.refStart;
+        for (uint32_t w : inside) {
+            const AdaptiveVoxel& x = g.voxels[w];
+            const auto theirs = g.refs.begin() + x.refStart;
+            ASSERT_TRUE(std::includes(mine, mine + v.refCount, theirs, theirs + x.refCount))
+                << "voxel " << vi << "'s walk box meets voxel " << w << ", which lists other triangles";
+        }
+    }
+    EXPECT_DOUBLE_EQ(g.stats.expandedVoxels, g.voxels.empty() ? 0.0 : grown / double(g.voxels.size()));
+}
+
 void checkAll(const AdaptiveGrid& g, const Scene& s, const AdaptiveBuildOptions& opt) {
     checkStructure(g);
+    if (testing::Test::HasFatalFailure()) return;
+    checkWalkBoxes(g, opt);
     if (testing::Test::HasFatalFailure()) return;
     checkFaceLinks(g);
     if (testing::Test::HasFatalFailure()) return;
@@ -413,8 +452,24 @@ bool faceAdjacent(const AdaptiveVoxel& a, const AdaptiveVoxel& b) {
     return touching == 1 && overlapping == 2;
 }
 
-// The walk: face-adjacent voxels, none twice, within the step bound, and (where a sample point
-// of the segment is clearly inside one sub-voxel) the voxel holding it is visited.
+// Voxel b holds sub-voxels just across a face of box a (a walk box), overlapping a's range on
+// the other two axes with positive area: for boxes that tile (no expansion) b is face-adjacent
+// to a; a walk box may overlap the next voxel's own box, which then reaches back into it.
+bool acrossFace(const AdaptiveVoxel& a, const AdaptiveVoxel& b) {
+    for (int k = 0; k < 3; ++k) {
+        const bool beyond = (b.lo[k] <= a.hi[k] && a.hi[k] < b.hi[k]) || (a.lo[k] > 0 && b.lo[k] <= a.lo[k] - 1 && a.lo[k] - 1 < b.hi[k]);
+        if (!beyond) continue;
+        bool overlap = true;
+        for (int j = 0; j < 3; ++j)
+            if (j != k) overlap = overlap && a.lo[j] < b.hi[j] && b.lo[j] < a.hi[j];
+        if (overlap) return true;
+    }
+    return false;
+}
+
+// The walk: each voxel across a face of the walk box of the one before, none twice, within the
+// step bound, and (where a sample point of the segment is clearly inside one sub-voxel) the
+// point lies in the walk box of a visited voxel (the voxel holding it, without expansion).
 void checkWalk(const AdaptiveGrid& g, const vec3& o, const vec3& d, const char* what, float tMax = kInf) {
     std::set<uint32_t> seen;
     std::vector<float> exits;
@@ -423,7 +478,11 @@ void checkWalk(const AdaptiveGrid& g, const vec3& o, const vec3& d, const char* 
         EXPECT_LT(v, g.voxels.size());
         EXPECT_TRUE(seen.insert(v).second) << what << ": voxel " << v << " visited twice";
         if (prev >= 0) {
-            EXPECT_TRUE(faceAdjacent(g.voxels[prev], g.voxels[v])) << what << ": not face-adjacent";
+            const AdaptiveVoxel a = walkBox(g.voxels[prev]);
+            if (a.lo == g.voxels[prev].lo && a.hi == g.voxels[prev].hi)
+                EXPECT_TRUE(faceAdjacent(a, g.voxels[v])) << what << ": not face-adjacent";
+            else
+                EXPECT_TRUE(acrossFace(a, g.voxels[v])) << what << ": not across a face of the walk box";
         }
         prev = v;
         exits.push_back(tExit);
@@ -458,7 +517,12 @@ void checkWalk(const AdaptiveGrid& g, const vec3& o, const vec3& d, const char* 
             c[k] = uint32_t(std::clamp(fl, 0.0, double(g.lattice[k] - 1)));
         }
         if (clear) {
-            EXPECT_TRUE(seen.count(g.lookup(c))) << what << ": voxel at t = " << t << " skipped";
+            bool covered = false;
+            for (uint32_t v : seen) {
+                const AdaptiveVoxel& x = g.voxels[v];
+                covered = covered || glm::all(glm::greaterThanEqual(c, x.walkLo)) && glm::all(glm::lessThan(c, x.walkHi));
+            }
+            EXPECT_TRUE(covered) << what << ": sub-voxel at t = " << t << " in no visited walk box";
         }
     }
 }
@@ -538,9 +602,14 @@ TEST(AdaptiveGrid, RandomSceneInvariants) {
 
 TEST(AdaptiveGrid, StadiumSceneInvariants) {
     const Scene s = stadiumScene(4000, 3);
-    AdaptiveBuildOptions opt;
-    const AdaptiveGrid g = buildAdaptiveGrid(s, opt);
-    checkAll(g, s, opt);
+    for (uint32_t expand : {0u, 1u, 16u}) {
+        SCOPED_TRACE("expand " + std::to_string(expand));
+        AdaptiveBuildOptions opt;
+        opt.expandLayers = expand;
+        const AdaptiveGrid g = buildAdaptiveGrid(s, opt);
+        checkAll(g, s, opt);
+        if (expand > 0) EXPECT_GT(g.stats.expandedVoxels, 0.05) << "some voxels should grow";
+    }
 }
 
 TEST(AdaptiveGrid, SmallKAndLargeK) {
@@ -715,7 +784,11 @@ TEST(AdaptiveGrid, SplitPlaneBalancesRegistrations) {
 
 TEST(AdaptiveGrid, WalkIsFaceConnectedAndBounded) {
     const Scene scene = stadiumScene(3000, 9);
-    const AdaptiveGrid g = buildAdaptiveGrid(scene);
+    for (uint32_t expand : {0u, 16u}) {
+    SCOPED_TRACE("expand " + std::to_string(expand));
+    AdaptiveBuildOptions eo;
+    eo.expandLayers = expand;
+    const AdaptiveGrid g = buildAdaptiveGrid(scene, eo);
     ASSERT_GT(g.voxels.size(), 100u);
     const vec3 c = scene.bounds().center();
     const float radius = 1.5f * glm::length(scene.bounds().extent());
@@ -750,6 +823,7 @@ TEST(AdaptiveGrid, WalkIsFaceConnectedAndBounded) {
     checkWalk(g, vec3(lo.x, c.y, c.z), vec3(1, 0, 0), "from the -x face");
     checkWalk(g, vec3(g.box.hi.x, c.y, c.z), vec3(-1, -0.0f, 0), "from the +x face");
     checkWalk(g, vec3(lo.x - 1, c.y, g.box.hi.z + 1), vec3(1, 0, 0), "missing beside the box");
+    }
 }
 
 TEST(AdaptiveGrid, HitsEqualFloatBruteForce) {
@@ -762,6 +836,20 @@ TEST(AdaptiveGrid, HitsEqualFloatBruteForce) {
         SCOPED_TRACE("stadium scene");
         const Scene s = stadiumScene(3000, 2);
         checkHits(s, buildAdaptiveGrid(s), 3000, 5, 1000);
+    }
+    {
+        SCOPED_TRACE("stadium scene, no expansion");
+        const Scene s = stadiumScene(3000, 2);
+        AdaptiveBuildOptions opt;
+        opt.expandLayers = 0;
+        checkHits(s, buildAdaptiveGrid(s, opt), 3000, 5, 1000);
+    }
+    {
+        SCOPED_TRACE("random scene, expansion 64");
+        const Scene s = randomScene(1500, 4);
+        AdaptiveBuildOptions opt;
+        opt.expandLayers = 64;
+        checkHits(s, buildAdaptiveGrid(s, opt), 4000, 99, 1000);
     }
     {
         SCOPED_TRACE("random scene, K = 1, fine lattice");

@@ -82,16 +82,18 @@ Comparison compare(const Scene& scene, const Camera& cam, uint32_t w, uint32_t h
     return c;
 }
 
-enum class Grid { Uniform, Adaptive };
+enum class Grid { Uniform, Adaptive, AdaptiveUnexpanded };  // the last: voxel expansion off
 
 void expectAgreement(const Scene& scene, const Camera& cam, uint32_t w, uint32_t h, const TraceOptions& base,
                      Grid kind = Grid::Uniform) {
     TraceOptions opt = base;
     opt.width = w;
     opt.height = h;
+    AdaptiveBuildOptions ao;
+    if (kind == Grid::AdaptiveUnexpanded) ao.expandLayers = 0;
     const GpuFrame g = kind == Grid::Uniform ? renderOnGpu(scene, buildUniformGrid(scene, {}), cam, opt)
-                                             : renderOnGpu(scene, buildAdaptiveGrid(scene, {}), cam, opt);
-    std::printf("  [%s grid]\n", kind == Grid::Uniform ? "uniform" : "adaptive");
+                                             : renderOnGpu(scene, buildAdaptiveGrid(scene, ao), cam, opt);
+    std::printf("  [%s grid]\n", kind == Grid::Uniform ? "uniform" : kind == Grid::Adaptive ? "adaptive" : "adaptive, unexpanded");
     const std::vector<RefHit> ref = renderBruteForce(scene, cam, w, h);
     const Comparison c = compare(scene, cam, w, h, g, ref);
     std::printf("  %s: %zu px, same triangle %zu, float-precision depth ties %zu, near-ties %zu, genuine %zu, "
@@ -129,6 +131,7 @@ TEST_P(GpuVsReference, AdaptiveGridCameraInsideMatches) {
     TraceOptions axis;
     axis.axisBranch = true;  // the triangle test's axis branch
     expectAgreement(scene, cam, 96, 96, axis, Grid::Adaptive);
+    expectAgreement(scene, cam, 96, 96, TraceOptions{}, Grid::AdaptiveUnexpanded);
 }
 
 TEST_P(GpuVsReference, LeanLoopMatches) {
@@ -242,6 +245,10 @@ TEST(GpuVariants, AdaptiveVariantsAgreeExactly) {
     AdaptiveBuildOptions refined;
     refined.refineStepCost = 0.5;
     const AdaptiveGrid refinedGrid = buildAdaptiveGrid(scene, refined);
+    AdaptiveBuildOptions plain;
+    plain.expandLayers = 0;  // voxels walked by their own boxes
+    const AdaptiveGrid plainGrid = buildAdaptiveGrid(scene, plain);
+    EXPECT_GT(grid.stats.expandedVoxels, 0.0) << "the default build should expand voxels";
     EXPECT_GT(refinedGrid.stats.voxels, grid.stats.voxels) << "refinement below K should split some voxels";
     const UniformGrid uniform = buildUniformGrid(scene, {});
     const GpuFrame ref = renderOnGpu(scene, uniform, cam, base);
@@ -262,7 +269,8 @@ TEST(GpuVariants, AdaptiveVariantsAgreeExactly) {
         o.lateBary = variant % 3 != 2;
         o.axisBranch = variant % 7 < 4;     // the triangle test's axis branch
         if (!o.treeLookup && !grid.hasMap()) continue;
-        const GpuFrame g = renderOnGpu(scene, (variant & 8) && (variant & 1) ? refinedGrid : grid, cam, o);
+        const AdaptiveGrid& which = (variant & 8) && (variant & 1) ? refinedGrid : variant % 3 == 0 ? plainGrid : grid;
+        const GpuFrame g = renderOnGpu(scene, which, cam, o);
         const GpuFrame& want = o.axisBranch ? refAxis : ref;
         size_t diff = 0;
         for (size_t i = 0; i < want.prim.size(); ++i) diff += (g.prim[i] != want.prim[i]) || (g.t[i] != want.t[i]);

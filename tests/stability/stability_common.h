@@ -464,9 +464,16 @@ inline void checkAdaptiveCoverage(const Grids& g, const glm::vec3& o, const glm:
         }
     }
     if (!sg.valid) return;
+    // A crossed sub-voxel is covered when it lies in the walk box of a visited voxel (its own
+    // voxel's box without expansion; an expanded walk box crosses the voxels it lists whole).
     enumerateCrossedCells(sg, ag.box, ag.lattice, tol, [&](const std::vector<glm::uvec3>& cands, double, double) {
-        for (const glm::uvec3& c : cands)
+        for (const glm::uvec3& c : cands) {
             if (seen.count(ag.lookup(c))) return;
+            for (uint32_t v : walked) {
+                const AdaptiveVoxel& x = ag.voxels[v];
+                if (glm::all(glm::greaterThanEqual(c, x.walkLo)) && glm::all(glm::lessThan(c, x.walkHi))) return;
+            }
+        }
         ++cs.skipped;
         if (cs.first.empty()) cs.first = "adaptive voxel skipped: " + fmtRay(o, d);
     });
