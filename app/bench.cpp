@@ -200,9 +200,10 @@ int runBench(const BenchArgs& a) {
     const double baseRefine = a.refineCost >= 0 ? a.refineCost : defaultRefineCost(ctx);
     TraceOptions shapeBase;
     a.shape.apply(ctx, shapeBase);
-    std::printf("base: mailbox %u, eager cells %s, empty radii %s, loop %s, %s shear, refine cost %.2g, K %u, %s\n",
+    std::printf("base: mailbox %u, eager cells %s, empty radii %s, loop %s, %s shear, refine cost %.2g, K %u, expansion %u, %s\n",
                 baseMailbox, baseEager ? "on" : "off", baseRadii ? "on" : "off", baseLoop == 2 ? "lean" : baseLoop == 1 ? "flat" : "nested",
-                a.fusedShear ? "fused" : "precise", baseRefine, a.maxPerVoxel, a.shape.describe(shapeBase).c_str());
+                a.fusedShear ? "fused" : "precise", baseRefine, a.maxPerVoxel,
+                a.expand >= 0 ? uint32_t(a.expand) : defaultExpandLayers(ctx), a.shape.describe(shapeBase).c_str());
     const double lambda = a.lambda > 0 ? a.lambda : defaultLambda(ctx);
     nlohmann::json results = nlohmann::json::array();
     std::printf("\n| scene | view | res | tris | variant | build ms | frame ms | Mrays/s (pixels) | total Mrays/s |\n");
@@ -341,7 +342,7 @@ int runBench(const BenchArgs& a) {
                                {"mailbox", o.mailbox}, {"eager_cells", o.eagerCells}, {"precise_shear", o.preciseShear},
                                {"empty_radii", r.emptyRadiiInUse()}, {"late_bary", o.lateBary}, {"axis_branch", o.axisBranch},
                                {"voxel_links", o.voxelLinks}, {"baseline", o.baseline}, {"baseline_woop", o.baselineWoop},
-                               {"max_per_voxel", a.maxPerVoxel}, {"grid_bytes", gridBytes}, {"build_ms", buildMs},
+                               {"max_per_voxel", a.maxPerVoxel}, {"expand", a.expand >= 0 ? uint32_t(a.expand) : defaultExpandLayers(ctx)}, {"grid_bytes", gridBytes}, {"build_ms", buildMs},
                                {"frame_ms_median", t.median}, {"frame_ms", t.ms}, {"mrays_pixels", pixMrays},
                                {"rays", k.rays}, {"primary_hits", k.hits}, {"mrays_total", totalMrays},
                                {"cells_per_ray", double(k.cellsVisited) / std::max(1u, k.rays)},

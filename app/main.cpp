@@ -159,8 +159,8 @@ int runRender(const RenderArgs& a) {
     std::printf("camera: eye %.6g,%.6g,%.6g target %.6g,%.6g,%.6g fov %.4g\n", cam.eye.x, cam.eye.y, cam.eye.z,
                 cam.target.x, cam.target.y, cam.target.z, cam.fovDeg);
     if (adaptive)
-        std::printf("grid: adaptive (K %u, lattice lambda %.3g)\n%s", ao.maxPerVoxel, ao.latticeLambda,
-                    agrid->stats.summary().c_str());
+        std::printf("grid: adaptive (K %u, lattice lambda %.3g, expansion %u)\n%s", ao.maxPerVoxel, ao.latticeLambda,
+                    ao.expandLayers, agrid->stats.summary().c_str());
     else
         std::printf("grid: uniform (%s insertion, lambda %.3g)\n%s", go.exactInsertion ? "exact" : "bounding-box",
                     go.lambda, ugrid->stats.summary().c_str());
