@@ -111,6 +111,7 @@ bool defaultSharedCache(const vk::Context&) { return false; }
 double defaultLambda(const vk::Context& ctx) { return ctx.isCpu() ? 4.0 : 8.0; }
 
 double defaultRefineCost(const vk::Context&) { return kRefineCost; }
+bool defaultAdaptiveGrid(const vk::Context& ctx) { return !ctx.isCpu(); }
 uint32_t defaultExpandLayers(const vk::Context&) { return AdaptiveBuildOptions{}.expandLayers; }
 uint32_t defaultMailbox(const vk::Context&) { return 0; }
 bool defaultEagerCells(const vk::Context&) { return false; }

@@ -49,6 +49,11 @@ double defaultLambda(const vk::Context& ctx);
 // device (measured: llvmpipe with shadows 5-30 % faster; H100 primary +4 % geometric mean over
 // the GPU suite, Sponza at hagrid's camera 5,634 -> 6,511 Mrays/s).
 inline constexpr double kRefineCost = 0.5;
+// The grid `render --grid auto` builds: the adaptive grid on GPUs (H100, GPU suite with voxel
+// expansion: faster in 13 of 15 cases, Sponza at hagrid's camera 1.59x; the uniform grid keeps
+// the Cornell box at hagrid's camera, 1.14x, and random triangles, even), the uniform grid on CPU
+// drivers (llvmpipe: mixed, the uniform grid ahead on the Cornell boxes and random triangles).
+bool defaultAdaptiveGrid(const vk::Context& ctx);
 // Adaptive voxel expansion (AdaptiveBuildOptions::expandLayers) where --expand is not given.
 uint32_t defaultExpandLayers(const vk::Context& ctx);
 double defaultRefineCost(const vk::Context& ctx);

@@ -31,7 +31,7 @@ using namespace gt::app;
 
 struct RenderArgs {
     std::string scene = "cornell";
-    std::string grid = "uniform";
+    std::string grid = "auto";
     std::string res = "512x512";
     std::string out = "gridtrace.png";
     std::string eye, target, up = "0,1,0";
@@ -69,8 +69,7 @@ struct RenderArgs {
 int runRender(const RenderArgs& a) {
     uint32_t width, height;
     parseSize("--res", a.res, width, height);
-    const bool adaptive = a.grid == "adaptive";
-    if (a.baseline && adaptive) throw Error("--baseline walks the uniform grid: drop --grid adaptive");
+    if (a.baseline && a.grid == "adaptive") throw Error("--baseline walks the uniform grid: drop --grid adaptive");
     // The other flags are checked before any work (scene load, grid build, Vulkan).
     if (!a.eye.empty()) parseVec3("--eye", a.eye);
     if (!a.target.empty()) parseVec3("--target", a.target);
@@ -106,6 +105,7 @@ int runRender(const RenderArgs& a) {
     co.device = a.device;
     vk::Context ctx(co);
     // Grid.
+    const bool adaptive = a.grid == "adaptive" || (a.grid == "auto" && !a.baseline && defaultAdaptiveGrid(ctx));
     GridBuildOptions go;
     go.lambda = a.lambda > 0 ? a.lambda : defaultLambda(ctx);
     go.exactInsertion = !a.bboxInsertion;
@@ -214,7 +214,7 @@ int runRender(const RenderArgs& a) {
     std::printf("device=%s scene=%s tris=%zu res=%ux%u grid=%s build_ms=%.3f frame_ms=%.4f mrays=%.3f "
                 "shadows=%d shared=%d schedule=%s groups=%ux%u driver=%s%s\n",
                 noSpaces(ctx.deviceName()).c_str(), noSpaces(scene.name).c_str(), scene.triangles.size(), width,
-                height, a.baseline ? "uniform-baseline" : a.grid.c_str(), buildMs, median, mrays, int(used.shadows),
+                height, a.baseline ? "uniform-baseline" : adaptive ? "adaptive" : "uniform", buildMs, median, mrays, int(used.shadows),
                 int(used.sharedCache), used.persistent ? "persistent" : "tile", renderer.groupsX(), renderer.groupsY(),
                 ctx.driver().empty() ? "unknown" : noSpaces(ctx.driver()).c_str(), extra.c_str());
     return 0;
@@ -229,8 +229,9 @@ int main(int argc, char** argv) {
     CLI::App* render = app.add_subcommand("render", "render one frame headless, write a PNG, print the GPU frame time");
     render->add_option("--scene", ra.scene, "procedural scene name (cornell, sphereflake, teapot-stadium, random), an OBJ file or a scene file (.json)")
         ->capture_default_str();
-    render->add_option("--grid", ra.grid, "acceleration grid: uniform | adaptive")
-        ->check(CLI::IsMember({"uniform", "adaptive"}))->capture_default_str();
+    render->add_option("--grid", ra.grid,
+                       "acceleration grid: auto (measured default: adaptive on GPUs, uniform on CPU drivers) | uniform | adaptive")
+        ->check(CLI::IsMember({"auto", "uniform", "adaptive"}))->capture_default_str();
     render->add_option("--refine-cost", ra.refineCost,
                        "adaptive grid: also split voxels of <= K triangles where the surface-area cost drops, a step "
                        "costing C triangle tests (0 = off; default: device's)")
