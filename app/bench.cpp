@@ -88,7 +88,6 @@ struct Variant {
     int fusedShear = -1;   // triangle test: sheared vertices may be fused: -1 = base, 0 no, 1 yes
     bool baseline = false; // the yardstick kernel (shaders/baseline.comp)
     bool baselineWoop = false;  // ... with the watertight triangle test
-    bool axisFlip = false; // triangle test: the other shear form than --axis-branch gives
 };
 
 // Each variant switches one mechanism off (or to its alternative) against "default"; the
@@ -127,8 +126,6 @@ std::vector<Variant> variants() {
         add("eager-flip", [](Variant& x) { x.eager = 2; });
         add("radii-flip", [](Variant& x) { x.radii = 2; });
         add("fused-shear", [](Variant& x) { x.fusedShear = 1; });
-        add("axis-branch-flip", [](Variant& x) { x.axisFlip = true; });
-        add("adaptive-axis-branch-flip", [](Variant& x) { x.adaptive = true; x.axisFlip = true; });
         add("precise-shear", [](Variant& x) { x.fusedShear = 0; });
         add("fused-shear-mailbox8", [](Variant& x) { x.fusedShear = 1; x.mailbox = 8; });
         add("adaptive-fused-shear-refine-flip-mailbox8", [](Variant& x) {
@@ -160,13 +157,6 @@ std::vector<Variant> variants() {
             add("baseline-woop", [](Variant& x) { x.baseline = true; x.exact = false; x.inlineTris = false; x.baselineWoop = true; });
             add("baseline-inline", [](Variant& x) { x.baseline = true; x.exact = false; });
             add("baseline-exact-woop-inline", [](Variant& x) { x.baseline = true; x.baselineWoop = true; });
-            add("baseline-woop-axis-branch-flip", [](Variant& x) {
-                x.baseline = true;
-                x.exact = false;
-                x.inlineTris = false;
-                x.baselineWoop = true;
-                x.axisFlip = true;
-            });
             add("lambda4", [](Variant& x) { x.lambda = 4; });
             add("lambda8", [](Variant& x) { x.lambda = 8; });
             add("lambda16", [](Variant& x) { x.lambda = 16; });
@@ -303,7 +293,6 @@ int runBench(const BenchArgs& a) {
             o.preciseShear = v.fusedShear == -1 ? !a.fusedShear : v.fusedShear == 0;
             o.emptyRadii = v.radii == 2 ? !baseRadii : baseRadii;
             a.shape.apply(ctx, o);
-            if (v.axisFlip) o.axisBranch = !o.axisBranch;
             o.baseline = v.baseline;
             o.baselineWoop = v.baselineWoop;
             FrameTimes t;
@@ -340,7 +329,7 @@ int runBench(const BenchArgs& a) {
                                {"lambda", v.lambda > 0 ? v.lambda : lambda}, {"refs_per_iter", v.refsPerIter},
                                {"macro_shift", v.macroShift}, {"inline_triangles", v.inlineTris}, {"flat_loop", o.flatLoop == 1},
                                {"mailbox", o.mailbox}, {"eager_cells", o.eagerCells}, {"precise_shear", o.preciseShear},
-                               {"empty_radii", r.emptyRadiiInUse()}, {"late_bary", o.lateBary}, {"axis_branch", o.axisBranch},
+                               {"empty_radii", r.emptyRadiiInUse()}, {"late_bary", o.lateBary},
                                {"voxel_links", o.voxelLinks}, {"baseline", o.baseline}, {"baseline_woop", o.baselineWoop},
                                {"max_per_voxel", a.maxPerVoxel}, {"expand", a.expand >= 0 ? uint32_t(a.expand) : defaultExpandLayers(ctx)}, {"grid_bytes", gridBytes}, {"build_ms", buildMs},
                                {"frame_ms_median", t.median}, {"frame_ms", t.ms}, {"mrays_pixels", pixMrays},

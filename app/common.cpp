@@ -124,19 +124,14 @@ int parseLoop(const vk::Context& ctx, const std::string& loop) {
 // All off by default (H200, 2026-12-16, Sponza at hagrid's camera, primary rays): late
 // barycentrics take the shader from 56 to 48 registers but measured -1 % (adaptive) / +1 %
 // (uniform); voxel links -5 % (the link load every voxel costs more than the map lookups it
-// saves on 47 % of the steps). The axis branch (H100 run 11, GPU suite, geometric means): uniform
-// primary -6.2 % (Sponza +2 %, 4K +5 %, teapot -10..-14 %), uniform + shadow +0.5 % (80 -> 72
-// registers; Sponza +8 %), adaptive Sponza primary -0.9 %; the Woop baseline +13 %; llvmpipe
-// -7..-15 % (it runs the masked arms).
+// saves on 47 % of the steps).
 void WalkShapeFlags::apply(const vk::Context&, TraceOptions& o) const {
     o.lateBary = lateBary == "on";
     o.voxelLinks = voxelLinks == "on";
-    o.axisBranch = axisBranch == "on";
 }
 
 std::string WalkShapeFlags::describe(const TraceOptions& o) const {
-    return std::string("late barycentrics ") + (o.lateBary ? "on" : "off") + ", voxel links " + (o.voxelLinks ? "on" : "off") +
-           ", axis branch " + (o.axisBranch ? "on" : "off");
+    return std::string("late barycentrics ") + (o.lateBary ? "on" : "off") + ", voxel links " + (o.voxelLinks ? "on" : "off");
 }
 
 void addWalkShapeFlags(CLI::App* app, WalkShapeFlags& f) {
@@ -145,10 +140,6 @@ void addWalkShapeFlags(CLI::App* app, WalkShapeFlags& f) {
     app->add_option("--voxel-links", f.voxelLinks,
                     "adaptive grid: a step across a face with a single neighbour voxel follows the face's link "
                     "instead of looking the voxel up: auto|on|off")
-        ->check(CLI::IsMember({"auto", "on", "off"}))->capture_default_str();
-    app->add_option("--axis-branch", f.axisBranch,
-                    "triangle test: one branch on the ray's dominant axis into the compact shear (no component "
-                    "selects) instead of the shear map's three rows: auto|on|off")
         ->check(CLI::IsMember({"auto", "on", "off"}))->capture_default_str();
 }
 

@@ -71,7 +71,6 @@ bool defaultEmptyRadii(const vk::Context& ctx);
 struct WalkShapeFlags {
     std::string lateBary = "auto";    // on | off: barycentrics once after the walk
     std::string voxelLinks = "auto";  // on | off: adaptive grid crosses single-neighbour faces without a lookup
-    std::string axisBranch = "auto";  // on | off: triangle test branches on the ray's dominant axis
     void apply(const vk::Context& ctx, TraceOptions& o) const;
     std::string describe(const TraceOptions& o) const;
 };

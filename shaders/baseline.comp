@@ -9,7 +9,6 @@
 // real kernel's extra work costs: BASELINE_WOOP (the watertight test of triangle.glsl) and
 // INLINE_TRIS (each reference's own copy of its triangle).
 #extension GL_GOOGLE_include_directive : require
-#extension GL_EXT_control_flow_attributes : require
 #extension GL_KHR_shader_subgroup_basic : require
 #extension GL_KHR_shader_subgroup_arithmetic : require
 #include "bindings.glsl"

@@ -22,7 +22,6 @@ layout(constant_id = kSpecLateBary) const bool LATE_BARY = false;
 layout(constant_id = kSpecVoxelLinks) const bool VOXEL_LINKS = false;
 layout(constant_id = kSpecBaselineWoop) const bool BASELINE_WOOP = false;
 layout(constant_id = kSpecLeanLoop) const bool LEAN_LOOP = false;
-layout(constant_id = kSpecAxisBranch) const bool AXIS_BRANCH = false;
 
 // Loop guard for Mesa's llvmpipe: it ends every loop of an invocation once the loops of that
 // invocation have run 65535 iterations in total (LP_MAX_TGSI_LOOP_ITERATIONS, shared by all

@@ -5,7 +5,6 @@
 // loads the grid's occupancy bits into shared memory once for all its tiles. Otherwise one
 // workgroup per tile (the baseline).
 #extension GL_GOOGLE_include_directive : require
-#extension GL_EXT_control_flow_attributes : require
 #extension GL_KHR_shader_subgroup_basic : require
 #extension GL_KHR_shader_subgroup_arithmetic : require
 

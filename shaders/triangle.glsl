@@ -11,16 +11,15 @@ struct RayShear {
     vec3 mx;  // row of the shear map giving x' = A[kx] - Sx·A[kz]
     vec3 my;  // y' = A[ky] - Sy·A[kz]
     vec3 mz;  // z' = Sz·A[kz]
-    vec3 s;   // AXIS_BRANCH: (Sx, Sy, Sz)
-    uint kz;  // AXIS_BRANCH: the ray's dominant axis
 };
 
 // kx, ky follow kz cyclically: Woop et al. swap them when d[kz] < 0 to keep the winding, which
 // only negates u, v, w and det together; neither the inside test nor t sees that. (Measured on
 // the H200, 2026-12-16: these three rows beat a compact form, 3 factors and a component
-// rotation by selects, by 2-6 %, at the same 56 registers.) AXIS_BRANCH: the compact form
-// without selects, one branch per triangle on kz (uniform across a subgroup but where the
-// dominant axis changes), each arm with its rotation written in as a swizzle.
+// rotation by selects, by 2-6 %, at the same 56 registers; on the H100, 2026-12-16 runs 10-11,
+// also against the compact form without selects, one branch per triangle on kz into arms with
+// the rotation written as swizzles: GPU suite -6.2 % primary on the uniform grid, -0.9 % on
+// the adaptive grid at Sponza, though +13 % for the Woop baseline; removed.)
 RayShear makeShear(vec3 o, vec3 d) {
     vec3 ad = abs(d);
     int kz = (ad.x > ad.y) ? ((ad.x > ad.z) ? 0 : 2) : ((ad.y > ad.z) ? 1 : 2);
@@ -36,39 +35,7 @@ RayShear makeShear(vec3 o, vec3 d) {
     s.mx = ex - (dr.x * sz) * ez;
     s.my = ey - (dr.y * sz) * ez;
     s.mz = sz * ez;
-    s.s = vec3(dr.x * sz, dr.y * sz, sz);
-    s.kz = uint(kz);
     return s;
-}
-
-// The test after the shear for vertices a, b, c relative to the ray origin and rotated to
-// (A[kx], A[ky], A[kz]) (AXIS_BRANCH): x' = A[kx] - Sx·A[kz], y' = A[ky] - Sy·A[kz], z' = Sz·A[kz],
-// the values the rows give (their other terms are exact zeros and ones).
-bool intersectRotated(vec3 a, vec3 b, vec3 c, vec3 s, float tMin, float tMax, out float t, out vec2 bary) {
-    float ax, ay, bx, by, cx, cy;
-    if (PRECISE_SHEAR) {
-        precise float pax = a.x - s.x * a.z, pay = a.y - s.y * a.z;
-        precise float pbx = b.x - s.x * b.z, pby = b.y - s.y * b.z;
-        precise float pcx = c.x - s.x * c.z, pcy = c.y - s.y * c.z;
-        ax = pax; ay = pay; bx = pbx; by = pby; cx = pcx; cy = pcy;
-    } else {
-        ax = a.x - s.x * a.z; ay = a.y - s.y * a.z;
-        bx = b.x - s.x * b.z; by = b.y - s.y * b.z;
-        cx = c.x - s.x * c.z; cy = c.y - s.y * c.z;
-    }
-    precise float u = cx * by - cy * bx;
-    precise float v = ax * cy - ay * cx;
-    precise float w = bx * ay - by * ax;
-    t = 0.0;
-    bary = vec2(0.0);
-    if ((u < 0.0 || v < 0.0 || w < 0.0) && (u > 0.0 || v > 0.0 || w > 0.0)) return false;
-    float det = u + v + w;
-    if (det == 0.0) return false;
-    float tt = (u * (s.z * a.z) + v * (s.z * b.z) + w * (s.z * c.z)) / det;
-    if (!(tt > tMin && tt < tMax)) return false;
-    t = tt;
-    bary = vec2(v, w) / det;
-    return true;
 }
 
 // Returns true for a hit with tMin < t < tMax; t and the barycentrics (of v1, v2) out. The
@@ -76,16 +43,11 @@ bool intersectRotated(vec3 a, vec3 b, vec3 c, vec3 s, float tMin, float tMax, ou
 bool intersectTriangle(RayShear s, vec3 v0, vec3 v1, vec3 v2, float tMin, float tMax,
                        out float t, out vec2 bary) {
     vec3 a = v0 - s.o, b = v1 - s.o, c = v2 - s.o;
-    if (AXIS_BRANCH) {
-        [[dont_flatten]] if (s.kz == 0u) return intersectRotated(a.yzx, b.yzx, c.yzx, s.s, tMin, tMax, t, bary);
-        [[dont_flatten]] if (s.kz == 1u) return intersectRotated(a.zxy, b.zxy, c.zxy, s.s, tMin, tMax, t, bary);
-        return intersectRotated(a, b, c, s.s, tMin, tMax, t, bary);
-    }
     // The sheared vertices. Fused or not, each is the same function of (vertex, ray) whichever
     // triangle it belongs to, which is all watertightness needs; only the edge functions below
     // must stay unfused. PRECISE_SHEAR asks for them unfused too (the CPU walk's arithmetic), but
-    // a driver may still fuse a dot product's terms (NVIDIA's does: the axis branch, whose
-    // multiply and subtract stay apart, then differs from the rows in the last bit).
+    // a driver may still fuse a dot product's terms (NVIDIA's does: a compact form whose
+    // multiply and subtract stayed apart differed from these rows in the last bit there).
     float ax, ay, bx, by, cx, cy;
     if (PRECISE_SHEAR) {
         precise float pax = dot(a, s.mx), pay = dot(a, s.my);

@@ -281,7 +281,6 @@ void Renderer::rebuild() {
     spec.set(gpu::kSpecEmptyRadii, !occ_.radii.empty());
     spec.set(gpu::kSpecPreciseShear, opt_.preciseShear);
     spec.set(gpu::kSpecLateBary, opt_.lateBary);
-    spec.set(gpu::kSpecAxisBranch, opt_.axisBranch);
     spec.set(gpu::kSpecVoxelLinks, opt_.voxelLinks);
     spec.set(gpu::kSpecBaselineWoop, opt_.baselineWoop);
     spec.set(gpu::kSpecTreeLookup, adaptive_ && (opt_.treeLookup || !adaptive_->hasMap()));

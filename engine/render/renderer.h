@@ -34,8 +34,6 @@ struct TraceOptions {
     bool eagerCells = false;     // uniform grid: load each cell's range together with its block's bit
     bool preciseShear = true;    // triangle test: sheared vertices unfused (false: the driver may fuse them)
     bool lateBary = false;       // barycentrics once for the hit after the walk (false: for every hit found)
-    bool axisBranch = false;     // triangle test: one branch on the ray's dominant axis into the compact shear
-                                 // (else the shear map's three rows, no branch)
     bool voxelLinks = false;     // adaptive grid: cross faces with a single neighbour without a lookup
     bool emptyRadii = false;     // uniform grid: cross the cube of empty blocks around a block in one step
                                  // (needs block skipping; not with the shared-memory cache, which holds bits)

@@ -72,7 +72,6 @@ GT_CONST kSpecLateBary = 17;     // bool: barycentrics computed once for the hit
 GT_CONST kSpecVoxelLinks = 18;   // bool: adaptive steps across a face with one neighbour follow kBindingVoxelLinks
 GT_CONST kSpecBaselineWoop = 19; // bool: baseline.comp uses the watertight test (else Moller-Trumbore)
 GT_CONST kSpecLeanLoop = 20;     // bool: uniform grid walked by the lean loop (textbook control flow, same cells)
-GT_CONST kSpecAxisBranch = 21;   // bool: triangle test branches on the ray's dominant axis (compact shear, no selects)
 
 // ---- uniform-grid lookup data in kBindingOccupancy (written by gt::buildOccupancy and
 // gt::addEmptyRadii, read by dda_uniform.glsl and the CPU walk through these functions) ------

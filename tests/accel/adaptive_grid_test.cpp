@@ -415,7 +415,9 @@ void checkWalkBoxes(const AdaptiveGrid& g, const AdaptiveBuildOptions& opt) {
             << "voxel " << vi;
         ASSERT_TRUE(glm::all(glm::lessThanEqual(v.walkHi, g.lattice))) << "voxel " << vi;
         const bool own = v.walkLo == v.lo && v.walkHi == v.hi;
-        if (opt.expandLayers == 0) ASSERT_TRUE(own) << "voxel " << vi << " expanded without expansion";
+        if (opt.expandLayers == 0) {
+            ASSERT_TRUE(own) << "voxel " << vi << " expanded without expansion";
+        }
         if (own) continue;
         ++grown;
         for (int k = 0; k < 3; ++k) EXPECT_LE(std::max(v.lo[k] - v.walkLo[k], v.walkHi[k] - v.hi[k]), opt.expandLayers);
@@ -520,7 +522,7 @@ void checkWalk(const AdaptiveGrid& g, const vec3& o, const vec3& d, const char* 
             bool covered = false;
             for (uint32_t v : seen) {
                 const AdaptiveVoxel& x = g.voxels[v];
-                covered = covered || glm::all(glm::greaterThanEqual(c, x.walkLo)) && glm::all(glm::lessThan(c, x.walkHi));
+                covered = covered || (glm::all(glm::greaterThanEqual(c, x.walkLo)) && glm::all(glm::lessThan(c, x.walkHi)));
             }
             EXPECT_TRUE(covered) << what << ": sub-voxel at t = " << t << " in no visited walk box";
         }
@@ -608,7 +610,9 @@ TEST(AdaptiveGrid, StadiumSceneInvariants) {
         opt.expandLayers = expand;
         const AdaptiveGrid g = buildAdaptiveGrid(s, opt);
         checkAll(g, s, opt);
-        if (expand > 0) EXPECT_GT(g.stats.expandedVoxels, 0.05) << "some voxels should grow";
+        if (expand > 0) {
+            EXPECT_GT(g.stats.expandedVoxels, 0.05) << "some voxels should grow";
+        }
     }
 }
 

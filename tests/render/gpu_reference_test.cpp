@@ -128,9 +128,6 @@ TEST_P(GpuVsReference, AdaptiveGridCameraInsideMatches) {
     cam.eye = glm::dvec3(box.hi.x - 0.1 * box.extent().x, box.center().y, box.center().z - 0.021 * box.extent().z);
     cam.fovDeg = 70;
     expectAgreement(scene, cam, 96, 96, TraceOptions{}, Grid::Adaptive);
-    TraceOptions axis;
-    axis.axisBranch = true;  // the triangle test's axis branch
-    expectAgreement(scene, cam, 96, 96, axis, Grid::Adaptive);
     expectAgreement(scene, cam, 96, 96, TraceOptions{}, Grid::AdaptiveUnexpanded);
 }
 
@@ -139,8 +136,6 @@ TEST_P(GpuVsReference, LeanLoopMatches) {
     const Camera cam = Camera::defaultFor(scene.bounds(), 160, 120);
     TraceOptions o;
     o.flatLoop = 2;
-    expectAgreement(scene, cam, 160, 120, o);
-    o.axisBranch = true;  // with the triangle test's axis branch
     expectAgreement(scene, cam, 160, 120, o);
 }
 
@@ -166,8 +161,6 @@ TEST_P(GpuVsReference, BaselineKernelMatches) {
     o.baselineWoop = true;  // with the watertight test
     o.inlineTriangles = false;
     expectAgreement(scene, cam, 160, 120, o);
-    o.axisBranch = true;  // ... in its axis-branch form
-    expectAgreement(scene, cam, 160, 120, o);
 }
 
 INSTANTIATE_TEST_SUITE_P(Procedural, GpuVsReference,
@@ -191,18 +184,9 @@ TEST(GpuVariants, AllVariantsAgreeExactly) {
     bbox.exactInsertion = false;
     const UniformGrid loose = buildUniformGrid(scene, bbox);
     const GpuFrame ref = renderOnGpu(scene, exact, cam, base);
-    // The axis branch computes the shear map's values, but a driver may fuse the rows' dot
-    // products (NVIDIA does), so its variants agree exactly with a reference of their own (itself
-    // held to the oracle in GpuVsReference.LeanLoopMatches).
-    TraceOptions axis = base;
-    axis.axisBranch = true;
-    const GpuFrame refAxis = renderOnGpu(scene, exact, cam, axis);
-    for (int variant = 0; variant < 25; ++variant) {
+    for (int variant = 0; variant < 22; ++variant) {
         TraceOptions o = base;
         if (variant >= 19) o.flatLoop = 2;  // the lean loop (20: persistent, shared cache; 21: no block skipping)
-        if (variant >= 22) o.axisBranch = true;  // the triangle test's axis branch (22 lean, 23 nested, 24 flat)
-        if (variant == 23) o.flatLoop = 0;
-        if (variant == 24) o.flatLoop = 1, o.lateBary = true;
         if (variant == 21) o.blockSkip = 0;
         if (variant == 16) o.lateBary = true;  // barycentrics once after the walk
         if (variant == 17) o.lateBary = true, o.persistent = true;
@@ -224,11 +208,10 @@ TEST(GpuVariants, AllVariantsAgreeExactly) {
         if (variant == 4) o.sharedBytes = 64;  // forces a coarse occupancy level
         if (variant >= 13 && variant < 16) o.sharedCache = false;  // radii are not cached in shared memory
         const GpuFrame g = renderOnGpu(scene, variant == 3 ? loose : exact, cam, o);
-        const GpuFrame& want = o.axisBranch ? refAxis : ref;
         size_t diff = 0;
-        for (size_t i = 0; i < want.prim.size(); ++i) diff += (g.prim[i] != want.prim[i]) || (g.t[i] != want.t[i]);
+        for (size_t i = 0; i < ref.prim.size(); ++i) diff += (g.prim[i] != ref.prim[i]) || (g.t[i] != ref.t[i]);
         EXPECT_EQ(diff, 0u) << "variant " << variant;
-        EXPECT_EQ(g.color, want.color) << "variant " << variant;
+        EXPECT_EQ(g.color, ref.color) << "variant " << variant;
     }
 }
 
@@ -250,11 +233,7 @@ TEST(GpuVariants, AdaptiveVariantsAgreeExactly) {
     const AdaptiveGrid plainGrid = buildAdaptiveGrid(scene, plain);
     EXPECT_GT(grid.stats.expandedVoxels, 0.0) << "the default build should expand voxels";
     EXPECT_GT(refinedGrid.stats.voxels, grid.stats.voxels) << "refinement below K should split some voxels";
-    const UniformGrid uniform = buildUniformGrid(scene, {});
-    const GpuFrame ref = renderOnGpu(scene, uniform, cam, base);
-    TraceOptions axis = base;
-    axis.axisBranch = true;
-    const GpuFrame refAxis = renderOnGpu(scene, uniform, cam, axis);  // see AllVariantsAgreeExactly
+    const GpuFrame ref = renderOnGpu(scene, buildUniformGrid(scene, {}), cam, base);
     size_t hits = 0;
     for (uint32_t p : ref.prim) hits += p != 0xFFFFFFFFu;
     EXPECT_GT(hits, ref.prim.size() / 10) << "camera should see the knot";
@@ -267,13 +246,11 @@ TEST(GpuVariants, AdaptiveVariantsAgreeExactly) {
         o.mailbox = (variant % 3) * 4;  // 0, 4, 8: repeats of a triangle skipped
         o.voxelLinks = variant % 5 != 1;    // single-neighbour faces crossed by their link
         o.lateBary = variant % 3 != 2;
-        o.axisBranch = variant % 7 < 4;     // the triangle test's axis branch
         if (!o.treeLookup && !grid.hasMap()) continue;
         const AdaptiveGrid& which = (variant & 8) && (variant & 1) ? refinedGrid : variant % 3 == 0 ? plainGrid : grid;
         const GpuFrame g = renderOnGpu(scene, which, cam, o);
-        const GpuFrame& want = o.axisBranch ? refAxis : ref;
         size_t diff = 0;
-        for (size_t i = 0; i < want.prim.size(); ++i) diff += (g.prim[i] != want.prim[i]) || (g.t[i] != want.t[i]);
+        for (size_t i = 0; i < ref.prim.size(); ++i) diff += (g.prim[i] != ref.prim[i]) || (g.t[i] != ref.t[i]);
         EXPECT_EQ(diff, 0u) << "variant " << variant << " differs from the uniform grid";
     }
 }

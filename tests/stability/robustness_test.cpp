@@ -363,11 +363,10 @@ TEST(Stability, WatertightGpu) {
                           {&cube, &gc, {0, 0, 0}, {1, 1, 1}, "cube from centre at corner"},
                           {&cube, &gc, {0.2, -0.3, 0.45}, {1, 0.2, -0.6}, "cube at edge vertex"}};
     for (const View& v : views)
-        for (int variant = 0; variant < 8; ++variant) {
+        for (int variant = 0; variant < 4; ++variant) {
             const bool adaptive = variant & 1;
             TraceOptions o;
             o.preciseShear = !(variant & 2);  // the driver may fuse the sheared vertices: still watertight
-            o.axisBranch = variant & 4;       // the compact shear in the axis branch: still watertight
             Camera cam;
             cam.eye = v.eye;
             cam.target = v.target;
@@ -375,8 +374,7 @@ TEST(Stability, WatertightGpu) {
             const GpuStats st = adaptive ? gpuVsReference(*v.s, v.g->ag, cam, 64, 64, false, nullptr, o)
                                          : gpuVsReference(*v.s, v.g->ug, cam, 64, 64, false, nullptr, o);
             const std::string what = std::string(v.name) + (adaptive ? " adaptive" : " uniform") +
-                                     (o.preciseShear ? "" : " fused shear") +
-                                     (o.axisBranch ? " axis branch" : "");
+                                     (o.preciseShear ? "" : " fused shear");
             expectGpu(st, what.c_str());
             EXPECT_EQ(st.gpuMisses, 0u) << what;
             EXPECT_EQ(st.hits, st.pixels) << what;
