@@ -14,6 +14,7 @@
 #include "accel/tri_box.h"
 #include "accel/uniform_grid.h"
 #include "accel/uniform_grid_dda.h"
+#include "scene/camera.h"
 #include "scene/procedural.h"
 
 namespace gt {
@@ -828,6 +829,76 @@ TEST(AdaptiveGrid, WalkIsFaceConnectedAndBounded) {
     checkWalk(g, vec3(g.box.hi.x, c.y, c.z), vec3(-1, -0.0f, 0), "from the +x face");
     checkWalk(g, vec3(lo.x - 1, c.y, g.box.hi.z + 1), vec3(1, 0, 0), "missing beside the box");
     }
+}
+
+// The walk of walkAdaptiveGrid with the GPU's likely contractions (o + d·t and the face
+// position lo + c·subSize as fused multiply-adds, as NVIDIA's compiler emits them), and the
+// monotone rule switchable: returns the voxels visited, or -1 if a voxel came twice (a bounce).
+int fusedWalk(const AdaptiveGrid& g, vec3 o, vec3 d, bool monotone) {
+    const vec3 gmin = g.box.lo, gmax = g.box.hi, cs = g.subSize, invSub = vec3(g.lattice) / (gmax - gmin);
+    const vec3 invD = 1.0f / d;
+    float tEnter = 0.0f, tLeave = kInf;
+    for (int k = 0; k < 3; ++k) {
+        if (d[k] == 0.0f) {
+            if (o[k] < gmin[k] || o[k] > gmax[k]) return 0;
+            continue;
+        }
+        const float t0 = (gmin[k] - o[k]) * invD[k], t1 = (gmax[k] - o[k]) * invD[k];
+        tEnter = std::max(tEnter, std::min(t0, t1));
+        tLeave = std::min(tLeave, std::max(t0, t1));
+    }
+    if (!(tEnter <= tLeave)) return 0;
+    const glm::ivec3 lat(g.lattice);
+    glm::ivec3 c;
+    for (int k = 0; k < 3; ++k)
+        c[k] = std::clamp(int(std::floor((std::fma(d[k], tEnter, o[k]) - gmin[k]) * invSub[k])), 0, lat[k] - 1);
+    std::set<uint32_t> seen;
+    for (uint32_t i = 0; i < adaptiveGridStepBound(g); ++i) {
+        const uint32_t vi = g.lookup(uvec3(c));
+        if (!seen.insert(vi).second) return -1;
+        const AdaptiveVoxel& v = g.voxels[vi];
+        vec3 tf;
+        for (int k = 0; k < 3; ++k)
+            tf[k] = d[k] == 0.0f ? kInf : (std::fma(float(d[k] > 0.0f ? v.walkHi[k] : v.walkLo[k]), cs[k], gmin[k]) - o[k]) * invD[k];
+        const float tExit = std::min({tf.x, tf.y, tf.z});
+        if (tExit >= tLeave) return int(seen.size());
+        const int axis = (tf.x < tf.y) ? ((tf.x < tf.z) ? 0 : 2) : ((tf.y < tf.z) ? 1 : 2);
+        glm::ivec3 n;
+        for (int k = 0; k < 3; ++k) {
+            n[k] = std::clamp(int(std::floor((std::fma(d[k], tExit, o[k]) - gmin[k]) * invSub[k])), int(v.walkLo[k]),
+                              int(v.walkHi[k]) - 1);
+            if (monotone) n[k] = d[k] > 0.0f ? std::max(n[k], c[k]) : std::min(n[k], c[k]);
+        }
+        n[axis] = d[axis] > 0.0f ? int(v.walkHi[axis]) : int(v.walkLo[axis]) - 1;
+        if (n[axis] < 0 || n[axis] >= lat[axis]) return int(seen.size());
+        c = n;
+    }
+    return -1;
+}
+
+// With expanded (overlapping) walk boxes and fused arithmetic, camera rays must not bounce
+// between two walk boxes where they pass an edge: the monotone step rule (header) prevents it.
+// Without the rule the same fused walk does bounce here (H100 run 13, before the rule: 11 of
+// 2 M bunny rays ran to the step limit), which keeps this test able to fail.
+TEST(AdaptiveGrid, ExpandedWalkNeverBouncesWithFusedArithmetic) {
+    const Scene scene = makeProceduralScene("teapot-stadium");
+    const AdaptiveGrid g = buildAdaptiveGrid(scene);  // expansion on (the default)
+    ASSERT_GT(g.stats.expandedVoxels, 0.0);
+    Camera cam;
+    cam.eye = {0.0, 0.0, 3.0};
+    cam.target = {0.0, 0.0, 0.0};
+    cam.fovDeg = 60;
+    const uint32_t w = 640, h = 360;
+    const Camera::Basis b = cam.basis(w, h);
+    int bouncesWithoutRule = 0;
+    for (uint32_t y = 0; y < h; ++y)
+        for (uint32_t x = 0; x < w; ++x) {
+            const vec3 d = vec3(cam.direction(b, x, y, w, h));
+            ASSERT_GE(fusedWalk(g, vec3(cam.eye), d, true), 0) << "pixel " << x << "," << y << " bounced";
+            bouncesWithoutRule += fusedWalk(g, vec3(cam.eye), d, false) < 0;
+        }
+    std::printf("  walks that bounce without the monotone rule: %d of %u\n", bouncesWithoutRule, w * h);
+    EXPECT_GT(bouncesWithoutRule, 0) << "the fused model no longer reproduces the bounce: the test proves nothing";
 }
 
 TEST(AdaptiveGrid, HitsEqualFloatBruteForce) {
