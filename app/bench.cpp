@@ -188,12 +188,13 @@ int runBench(const BenchArgs& a) {
     const bool baseRadii = a.emptyRadii == "auto" ? defaultEmptyRadii(ctx) : a.emptyRadii == "on";
     const int baseLoop = parseLoop(ctx, a.loop);
     const double baseRefine = a.refineCost >= 0 ? a.refineCost : defaultRefineCost(ctx);
+    const uint32_t baseExpand = a.expand >= 0 ? uint32_t(a.expand) : defaultExpandLayers(ctx);
     TraceOptions shapeBase;
     a.shape.apply(ctx, shapeBase);
     std::printf("base: mailbox %u, eager cells %s, empty radii %s, loop %s, %s shear, refine cost %.2g, K %u, expansion %u, %s\n",
                 baseMailbox, baseEager ? "on" : "off", baseRadii ? "on" : "off", baseLoop == 2 ? "lean" : baseLoop == 1 ? "flat" : "nested",
                 a.fusedShear ? "fused" : "precise", baseRefine, a.maxPerVoxel,
-                a.expand >= 0 ? uint32_t(a.expand) : defaultExpandLayers(ctx), a.shape.describe(shapeBase).c_str());
+                baseExpand, a.shape.describe(shapeBase).c_str());
     const double lambda = a.lambda > 0 ? a.lambda : defaultLambda(ctx);
     nlohmann::json results = nlohmann::json::array();
     std::printf("\n| scene | view | res | tris | variant | build ms | frame ms | Mrays/s (pixels) | total Mrays/s |\n");
@@ -240,7 +241,7 @@ int runBench(const BenchArgs& a) {
                 ao.maxMapSubVoxels = kMapSubVoxels;
                 ao.refineStepCost = refineCost;
                 ao.maxPerVoxel = a.maxPerVoxel;
-                ao.expandLayers = a.expand >= 0 ? uint32_t(a.expand) : defaultExpandLayers(ctx);
+                ao.expandLayers = baseExpand;
                 return std::make_unique<AdaptiveGrid>(buildAdaptiveGrid(scene, ao));
             };
             if (v.adaptive && v.refineFlip && !adaptiveFlip) {
@@ -331,7 +332,7 @@ int runBench(const BenchArgs& a) {
                                {"mailbox", o.mailbox}, {"eager_cells", o.eagerCells}, {"precise_shear", o.preciseShear},
                                {"empty_radii", r.emptyRadiiInUse()}, {"late_bary", o.lateBary},
                                {"voxel_links", o.voxelLinks}, {"baseline", o.baseline}, {"baseline_woop", o.baselineWoop},
-                               {"max_per_voxel", a.maxPerVoxel}, {"expand", a.expand >= 0 ? uint32_t(a.expand) : defaultExpandLayers(ctx)}, {"grid_bytes", gridBytes}, {"build_ms", buildMs},
+                               {"max_per_voxel", a.maxPerVoxel}, {"expand", baseExpand}, {"grid_bytes", gridBytes}, {"build_ms", buildMs},
                                {"frame_ms_median", t.median}, {"frame_ms", t.ms}, {"mrays_pixels", pixMrays},
                                {"rays", k.rays}, {"primary_hits", k.hits}, {"mrays_total", totalMrays},
                                {"cells_per_ray", double(k.cellsVisited) / std::max(1u, k.rays)},

@@ -1,9 +1,10 @@
 // Voxel walk through the adaptive grid, the same algorithm and float arithmetic as
 // walkAdaptiveGrid in engine/accel/adaptive_grid.cpp (rules in adaptive_grid.h):
 // clip to the region box, find the entry sub-voxel, then per voxel: exit distance and axis
-// from its lattice box (ties to the higher axis), test its triangles, and step to the
-// neighbouring lattice coordinate across the exit face (other axes: floor of the exit point
-// clamped into the voxel) — integers, no epsilon nudging.
+// from its walk box (its own lattice box or the expanded one; ties to the higher axis), test
+// its triangles, and step to the neighbouring lattice coordinate across the exit face (other
+// axes: floor of the exit point clamped into the walk box, never behind the current
+// coordinate) — integers, no epsilon nudging.
 
 // Voxel containing lattice coordinate c: the per-sub-voxel map, or a descent of the split
 // tree from the deepest node containing c's coarse cell (shared memory when cached).
@@ -30,16 +31,16 @@ AdaptiveVoxel loadVoxel(uint vi) {
     uvec4 v = voxels[vi];
     return AdaptiveVoxel(v.x, v.y, v.z, v.w);
 }
-// The voxel's lattice box [lo, hi) from its 16-bit fields (shared/layout.h).
-ivec3 voxelLo(AdaptiveVoxel v) { return ivec3(v.loXY & 0xFFFFu, v.loXY >> 16, v.loZhiX & 0xFFFFu); }
-ivec3 voxelHi(AdaptiveVoxel v) { return ivec3(v.loZhiX >> 16, v.hiYZ & 0xFFFFu, v.hiYZ >> 16) + 1; }
+// The voxel's walk box [lo, hi) from its 16-bit fields (shared/layout.h).
+ivec3 voxelLo(AdaptiveVoxel v) { return ivec3(latticeLow(v.loXY), latticeHigh(v.loXY), latticeLow(v.loZhiX)); }
+ivec3 voxelHi(AdaptiveVoxel v) { return ivec3(latticeHigh(v.loZhiX), latticeLow(v.hiYZ), latticeHigh(v.hiYZ)) + 1; }
 
 // State of one ray's walk through the adaptive grid, shared by the nested and the flat loop.
 struct AdaptiveWalk {
     vec3 o, d, invD;
     bvec3 zeroD, pos;
     ivec3 lat, c;        // lattice size, current lattice coordinate
-    ivec3 vlo, vhi;      // current voxel's lattice box
+    ivec3 vlo, vhi;      // current voxel's walk box
     vec3 tFace;          // per-axis distance to its far faces
     float tExit, tLeave;
     uint link;           // VOXEL_LINKS: the voxel across the exit face, kNoLink: look it up

@@ -437,48 +437,36 @@ void expandWalkBoxes(AdaptiveGrid& g, uint32_t rounds, unsigned threads) {
         }
         return true;
     };
-    const uint32_t n = uint32_t(g.voxels.size());
-    std::vector<std::pair<glm::uvec3, glm::uvec3>> boxes(n);
-    std::atomic<uint32_t> next{0};
-    auto worker = [&] {
-        for (;;) {
-            const uint32_t first = next.fetch_add(64);
-            if (first >= n) return;
-            for (uint32_t vi = first; vi < std::min(first + 64, n); ++vi) {
-                glm::uvec3 lo = g.voxels[vi].lo, hi = g.voxels[vi].hi;
-                for (uint32_t r = 0; r < rounds; ++r) {
-                    bool grew = false;
-                    for (int axis = 0; axis < 3; ++axis)
-                        for (int positive = 0; positive < 2; ++positive) {
-                            glm::uvec3 llo = lo, lhi = hi;
-                            if (positive) {
-                                if (hi[axis] >= g.lattice[axis]) continue;
-                                llo[axis] = hi[axis];
-                                lhi[axis] = hi[axis] + 1;
-                            } else {
-                                if (lo[axis] == 0) continue;
-                                llo[axis] = lo[axis] - 1;
-                                lhi[axis] = lo[axis];
-                            }
-                            if (!layerListed(vi, llo, lhi, axis)) continue;
-                            if (positive) hi[axis] = lhi[axis];
-                            else lo[axis] = llo[axis];
-                            grew = true;
+    // Growth reads only the voxels' own boxes and lists, so each voxel's walk box is written in
+    // place; chunks are taken in turn (big empty voxels cost far more than small ones).
+    parallelChunks(g.voxels.size(), 64, threads, [&](size_t begin, size_t end) {
+        for (size_t vi = begin; vi < end; ++vi) {
+            glm::uvec3 lo = g.voxels[vi].lo, hi = g.voxels[vi].hi;
+            for (uint32_t r = 0; r < rounds; ++r) {
+                bool grew = false;
+                for (int axis = 0; axis < 3; ++axis)
+                    for (int positive = 0; positive < 2; ++positive) {
+                        glm::uvec3 llo = lo, lhi = hi;
+                        if (positive) {
+                            if (hi[axis] >= g.lattice[axis]) continue;
+                            llo[axis] = hi[axis];
+                            lhi[axis] = hi[axis] + 1;
+                        } else {
+                            if (lo[axis] == 0) continue;
+                            llo[axis] = lo[axis] - 1;
+                            lhi[axis] = lo[axis];
                         }
-                    if (!grew) break;
-                }
-                boxes[vi] = {lo, hi};
+                        if (!layerListed(uint32_t(vi), llo, lhi, axis)) continue;
+                        if (positive) hi[axis] = lhi[axis];
+                        else lo[axis] = llo[axis];
+                        grew = true;
+                    }
+                if (!grew) break;
             }
+            g.voxels[vi].walkLo = lo;
+            g.voxels[vi].walkHi = hi;
         }
-    };
-    std::vector<std::thread> pool;
-    for (unsigned t = 1; t < std::max(1u, threads); ++t) pool.emplace_back(worker);
-    worker();
-    for (std::thread& t : pool) t.join();
-    for (uint32_t vi = 0; vi < n; ++vi) {
-        g.voxels[vi].walkLo = boxes[vi].first;
-        g.voxels[vi].walkHi = boxes[vi].second;
-    }
+    });
 }
 
 }  // namespace

@@ -1,6 +1,7 @@
 #include "accel/grid_common.h"
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <thread>
 #include <vector>
@@ -90,6 +91,19 @@ void parallelRanges(size_t count, unsigned threads,
         const size_t end = count * (t + 1) / n;
         pool.emplace_back(fn, t, begin, end);
     }
+    for (std::thread& th : pool) th.join();
+}
+
+void parallelChunks(size_t count, size_t chunk, unsigned threads, const std::function<void(size_t, size_t)>& fn) {
+    chunk = std::max<size_t>(1, chunk);
+    std::atomic<size_t> next{0};
+    auto worker = [&] {
+        for (size_t begin; (begin = next.fetch_add(chunk)) < count;) fn(begin, std::min(begin + chunk, count));
+    };
+    const unsigned n = unsigned(std::max<size_t>(1, std::min<size_t>(threads, (count + chunk - 1) / chunk)));
+    std::vector<std::thread> pool;
+    for (unsigned t = 1; t < n; ++t) pool.emplace_back(worker);
+    worker();
     for (std::thread& th : pool) th.join();
 }
 

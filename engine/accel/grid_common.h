@@ -29,4 +29,8 @@ unsigned resolveThreads(unsigned requested);
 // inline when one thread suffices.
 void parallelRanges(size_t count, unsigned threads, const std::function<void(unsigned, size_t, size_t)>& fn);
 
+// Runs fn(begin, end) over [0, count) in chunks of `chunk` that threads take in turn, for work
+// whose cost varies along the range; inline when one thread suffices.
+void parallelChunks(size_t count, size_t chunk, unsigned threads, const std::function<void(size_t, size_t)>& fn);
+
 }  // namespace gt

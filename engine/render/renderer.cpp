@@ -72,8 +72,8 @@ Renderer::Renderer(const vk::Context& ctx, const Scene& scene, const UniformGrid
             if (v.refStart != next) throw Error("adaptive grid: voxel references are not stored in voxel order");
             next += v.refCount;
             // The walk box: the voxel's own, or grown over neighbours whose triangles it lists.
-            packed.push_back({v.walkLo.x | (v.walkLo.y << 16), v.walkLo.z | ((v.walkHi.x - 1) << 16),
-                              (v.walkHi.y - 1) | ((v.walkHi.z - 1) << 16), v.refStart});
+            packed.push_back({gpu::packLatticePair(v.walkLo.x, v.walkLo.y), gpu::packLatticePair(v.walkLo.z, v.walkHi.x - 1),
+                              gpu::packLatticePair(v.walkHi.y - 1, v.walkHi.z - 1), v.refStart});
         }
         if (next != adaptive_->refs.size()) throw Error("adaptive grid: references not covered by the voxels");
         packed.push_back({0u, 0u, 0u, next});  // sentinel: the end of the last range

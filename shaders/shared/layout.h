@@ -120,17 +120,23 @@ struct FrameParams {
     uvec4 occupancy;   // xyz: blocks (coarse cells) per axis, w: log2 of their edge in cells
 };
 
-// One adaptive-grid voxel in 16 bytes, read with one aligned 16-byte load (gt::AdaptiveVoxel
-// is 32): lattice box [lo, hi) as 16-bit fields, lo and hi - 1 (lattice coordinates < 2^16),
-// and the start of its references. References are stored in voxel order, so a voxel's end is
-// the next voxel's refStart; the array ends with one sentinel whose refStart is the number of
-// references.
+// One adaptive-grid voxel in 16 bytes, read with one aligned 16-byte load (the host's
+// gt::AdaptiveVoxel keeps more): the lattice box the walk crosses it by, [lo, hi) — the voxel's
+// walk box (its own box, or grown over neighbours listing only its triangles) — as 16-bit
+// fields, lo and hi - 1 (lattice coordinates < 2^16), and the start of its references.
+// References are stored in voxel order, so a voxel's end is the next voxel's refStart; the array
+// ends with one sentinel whose refStart is the number of references. The renderer packs the
+// fields and dda_adaptive.glsl unpacks them with the two functions below.
 struct AdaptiveVoxel {
     uint loXY;      // lo.x | lo.y << 16
     uint loZhiX;    // lo.z | (hi.x - 1) << 16
     uint hiYZ;      // (hi.y - 1) | (hi.z - 1) << 16
     uint refStart;  // references [refStart, next voxel's refStart)
 };
+// Two lattice coordinates (< 2^16) in one word of AdaptiveVoxel, and back.
+GT_FN uint packLatticePair(uint low, uint high) { return low | (high << 16u); }
+GT_FN uint latticeLow(uint word) { return word & 0xFFFFu; }
+GT_FN uint latticeHigh(uint word) { return word >> 16u; }
 
 struct Material {
     vec4 albedo;  // rgb: diffuse reflectance, a: unused

@@ -692,6 +692,8 @@ TEST(AdaptiveGrid, SameOutputForAnyThreadCount) {
         for (size_t v = 0; v < a.voxels.size(); ++v) {
             EXPECT_EQ(a.voxels[v].lo, b.voxels[v].lo);
             EXPECT_EQ(a.voxels[v].hi, b.voxels[v].hi);
+            EXPECT_EQ(a.voxels[v].walkLo, b.voxels[v].walkLo);  // expansion runs on the threads too
+            EXPECT_EQ(a.voxels[v].walkHi, b.voxels[v].walkHi);
             EXPECT_EQ(a.voxels[v].refStart, b.voxels[v].refStart);
             EXPECT_EQ(a.voxels[v].refCount, b.voxels[v].refCount);
         }
