@@ -1,13 +1,13 @@
 #version 460
-// gridtrace's baseline: the "straightforward GLSL uniform-grid tracer" the core issue measures
-// its floor with, written as a textbook would, to run beside the real kernel in the benchmark.
-// One workgroup of 8x8 invocations per 8x8 tile, no shared memory, the grid as built (the bench
-// uses bounding-box insertion for it), Amanatides & Woo with incremental tMax += tDelta, the
-// reference indirection (refs -> triangles), Moller-Trumbore, primary rays only, Lambert shading
-// without shadows. Not watertight (Moller-Trumbore can miss on shared edges) and not the
-// renderer: a yardstick only. Two switches move it toward the real kernel, to find what the
-// real kernel's extra work costs: BASELINE_WOOP (the watertight test of triangle.glsl) and
-// INLINE_TRIS (each reference's own copy of its triangle).
+// gridtrace's baseline: the floor tracer the benchmark measures the real kernel against, a
+// straightforward GLSL uniform-grid tracer written as a textbook would. One workgroup of 8x8
+// invocations per 8x8 tile, no shared memory, the grid as built (the bench uses bounding-box
+// insertion for it), Amanatides & Woo with incremental tMax += tDelta, the reference
+// indirection (refs -> triangles), Moller-Trumbore, primary rays only, Lambert shading without
+// shadows. Not watertight (Moller-Trumbore can miss on shared edges) and not the renderer: a
+// yardstick only. Two switches move it toward the real kernel, to find what the real kernel's
+// extra work costs: BASELINE_WOOP (the watertight test of triangle.glsl) and INLINE_TRIS (each
+// reference's own copy of its triangle).
 #extension GL_GOOGLE_include_directive : require
 #extension GL_KHR_shader_subgroup_basic : require
 #extension GL_KHR_shader_subgroup_arithmetic : require

@@ -2,26 +2,18 @@
 #include "shared/layout.h"
 
 layout(constant_id = kSpecShadows) const bool SHADOWS = true;
-layout(constant_id = kSpecSharedCache) const bool SHARED_CACHE = true;
-layout(constant_id = kSpecPersistent) const bool PERSISTENT = true;
+layout(constant_id = kSpecSharedCache) const bool SHARED_CACHE = false;
+layout(constant_id = kSpecPersistent) const bool PERSISTENT = false;
 layout(constant_id = kSpecDumpHits) const bool DUMP_HITS = false;
 layout(constant_id = kSpecCountStats) const bool COUNT_STATS = false;
 layout(constant_id = kSpecSharedWords) const uint SHARED_WORDS = 1;
 layout(constant_id = kSpecLoopGuard) const uint LOOP_GUARD = 0;
 layout(constant_id = kSpecGridKind) const uint GRID_KIND = kGridUniform;
-layout(constant_id = kSpecTreeLookup) const bool TREE_LOOKUP = true;
-layout(constant_id = kSpecRefsPerIter) const uint REFS_PER_ITER = 4;
-layout(constant_id = kSpecBlockSkip) const bool BLOCK_SKIP = true;
+layout(constant_id = kSpecTreeLookup) const bool TREE_LOOKUP = false;
 layout(constant_id = kSpecInlineTris) const bool INLINE_TRIS = true;
-layout(constant_id = kSpecFlatLoop) const bool FLAT_LOOP = false;
-layout(constant_id = kSpecMailbox) const uint MAILBOX = 0;
-layout(constant_id = kSpecEagerCells) const bool EAGER_CELLS = false;
 layout(constant_id = kSpecEmptyRadii) const bool EMPTY_RADII = false;
-layout(constant_id = kSpecPreciseShear) const bool PRECISE_SHEAR = true;
-layout(constant_id = kSpecLateBary) const bool LATE_BARY = false;
-layout(constant_id = kSpecVoxelLinks) const bool VOXEL_LINKS = false;
 layout(constant_id = kSpecBaselineWoop) const bool BASELINE_WOOP = false;
-layout(constant_id = kSpecLeanLoop) const bool LEAN_LOOP = false;
+layout(constant_id = kSpecTileOwners) const bool TILE_OWNERS = false;
 
 // Loop guard for Mesa's llvmpipe: it ends every loop of an invocation once the loops of that
 // invocation have run 65535 iterations in total (LP_MAX_TGSI_LOOP_ITERATIONS, shared by all
@@ -44,7 +36,7 @@ layout(std430, set = 0, binding = kBindingVoxels) restrict readonly buffer Voxel
 layout(std430, set = 0, binding = kBindingTree) restrict readonly buffer TreeBlock { uvec2 treeNodes[]; };
 layout(std430, set = 0, binding = kBindingVoxelMap) restrict readonly buffer VoxelMapBlock { uint voxelMap[]; };
 layout(std430, set = 0, binding = kBindingRefTris) restrict readonly buffer RefTriBlock { vec4 refTris[]; };
-layout(std430, set = 0, binding = kBindingVoxelLinks) restrict readonly buffer VoxelLinkBlock { uint voxelLinks[]; };
+layout(std430, set = 0, binding = kBindingTileOwners) writeonly buffer TileOwnerBlock { uint tileOwners[]; };
 
-// The grid's lookup data (occupancy bits or tree start nodes), loaded once per workgroup.
+// The grid's lookup data (occupancy bits or tree start nodes), loaded once per workgroup (SHARED_CACHE).
 shared uint sOccupancy[SHARED_WORDS];

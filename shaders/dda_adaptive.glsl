@@ -5,9 +5,11 @@
 // its triangles, and step to the neighbouring lattice coordinate across the exit face (other
 // axes: floor of the exit point clamped into the walk box, never behind the current
 // coordinate) — integers, no epsilon nudging.
+#include "walk_common.glsl"
 
 // Voxel containing lattice coordinate c: the per-sub-voxel map, or a descent of the split
-// tree from the deepest node containing c's coarse cell (shared memory when cached).
+// tree from the deepest node containing c's coarse cell (from shared memory when the workgroup
+// cached the start nodes).
 uint lookupVoxel(ivec3 c) {
     uvec3 u = uvec3(c);
     if (!TREE_LOOKUP) return voxelMap[u.x + frame.gridRes.x * (u.y + frame.gridRes.y * u.z)];
@@ -35,7 +37,7 @@ AdaptiveVoxel loadVoxel(uint vi) {
 ivec3 voxelLo(AdaptiveVoxel v) { return ivec3(latticeLow(v.loXY), latticeHigh(v.loXY), latticeLow(v.loZhiX)); }
 ivec3 voxelHi(AdaptiveVoxel v) { return ivec3(latticeHigh(v.loZhiX), latticeLow(v.hiYZ), latticeHigh(v.hiYZ)) + 1; }
 
-// State of one ray's walk through the adaptive grid, shared by the nested and the flat loop.
+// State of one ray's walk through the adaptive grid.
 struct AdaptiveWalk {
     vec3 o, d, invD;
     bvec3 zeroD, pos;
@@ -43,7 +45,6 @@ struct AdaptiveWalk {
     ivec3 vlo, vhi;      // current voxel's walk box
     vec3 tFace;          // per-axis distance to its far faces
     float tExit, tLeave;
-    uint link;           // VOXEL_LINKS: the voxel across the exit face, kNoLink: look it up
 };
 
 // Clips the ray to the region and finds its entry sub-voxel; false if it misses the region.
@@ -53,7 +54,6 @@ bool adaptiveBegin(vec3 o, vec3 d, float tMin, float tMax, out AdaptiveWalk w) {
     w.lat = ivec3(frame.gridRes.xyz);
     w.zeroD = equal(d, vec3(0.0));
     w.invD = 1.0 / d;
-    w.link = kNoLink;
     float tEnter;
     if (!clipToGrid(o, w.invD, w.zeroD, tMin, tMax, tEnter, w.tLeave)) return false;
     w.pos = greaterThan(d, vec3(0.0));
@@ -61,25 +61,16 @@ bool adaptiveBegin(vec3 o, vec3 d, float tMin, float tMax, out AdaptiveWalk w) {
     return true;
 }
 
-// Enters the voxel containing the current coordinate (VOXEL_LINKS: the linked voxel across the
-// face just crossed, the same voxel a lookup gives, without the lookup): its box, exit
-// distances and references; with links, also the link across its exit face, loaded now so it
-// arrives while the voxel's triangles are tested.
+// Enters the voxel containing the current coordinate: its walk box, exit distances and
+// references.
 void adaptiveEnter(inout AdaptiveWalk w, out uint b, out uint e) {
-    uint vi;
-    if (VOXEL_LINKS && w.link != kNoLink) vi = w.link;
-    else vi = lookupVoxel(w.c);
+    uint vi = lookupVoxel(w.c);
     AdaptiveVoxel v = loadVoxel(vi);
     w.vlo = voxelLo(v);
     w.vhi = voxelHi(v);
     w.tFace = mix((frame.gridMin.xyz + vec3(mix(w.vlo, w.vhi, w.pos)) * frame.cellSize.xyz - w.o) * w.invD,
                   vec3(1.0 / 0.0), w.zeroD);
     w.tExit = min(min(w.tFace.x, w.tFace.y), w.tFace.z);
-    if (VOXEL_LINKS) {
-        bvec3 m = exitAxis(w.tFace);
-        uint axis = m.x ? 0u : (m.y ? 1u : 2u);
-        w.link = voxelLinks[voxelLinkIndex(vi, axis, m.x ? w.pos.x : (m.y ? w.pos.y : w.pos.z))];
-    }
     b = v.refStart;
     e = loadVoxel(vi + 1u).refStart;  // the next voxel's start (a sentinel ends the array)
 }
@@ -114,50 +105,4 @@ bool traceAdaptive(vec3 o, vec3 d, float tMin, float tMax, bool anyHit, uint ski
         if (!adaptiveStep(w)) break;
     }
     return hitPrim != kMissPrim;
-}
-
-// The same walk as one loop whose iterations either test one reference of the current voxel
-// or step to the next voxel (if-if, as traceUniformFlat). Same voxels, tests and answers.
-bool traceAdaptiveFlat(vec3 o, vec3 d, float tMin, float tMax, bool anyHit, uint skipPrim,
-                       inout float hitT, inout uint hitPrim, inout vec2 hitBary, inout TraceStats st) {
-    AdaptiveWalk w;
-    if (!adaptiveBegin(o, d, tMin, tMax, w)) return false;
-    RayShear sh = makeShear(o, d);
-    int stepsLeft = w.lat.x + w.lat.y + w.lat.z + 3;
-    uint k = 0u, e = 0u;
-    bool inVoxel = false;
-    for (;;) {
-        LOOP_TICK();
-        if (k < e) {
-            if (testStep(k, e, sh, tMin, tMax, anyHit, skipPrim, hitT, hitPrim, hitBary, st)) break;
-            continue;
-        }
-        if (inVoxel) {
-            if (walkEndsHere(hitPrim, hitT, anyHit, w.tExit, w.tLeave)) break;
-            if (!adaptiveStep(w)) break;
-        }
-        if (--stepsLeft < 0) break;
-        if (COUNT_STATS) st.cells++;
-        adaptiveEnter(w, k, e);
-        inVoxel = true;
-    }
-    return hitPrim != kMissPrim;
-}
-
-// The walk of the grid this pipeline was built for (a specialization constant).
-bool traceScene(vec3 o, vec3 d, float tMin, float tMax, bool anyHit, uint skipPrim,
-                inout float hitT, inout uint hitPrim, inout vec2 hitBary, inout TraceStats st) {
-    mailboxReset();
-    bool h;
-    if (GRID_KIND == kGridAdaptive && FLAT_LOOP) h = traceAdaptiveFlat(o, d, tMin, tMax, anyHit, skipPrim, hitT, hitPrim, hitBary, st);
-    else if (GRID_KIND == kGridAdaptive) h = traceAdaptive(o, d, tMin, tMax, anyHit, skipPrim, hitT, hitPrim, hitBary, st);
-    else if (LEAN_LOOP) h = traceUniformLean(o, d, tMin, tMax, anyHit, skipPrim, hitT, hitPrim, hitBary, st);
-    else if (FLAT_LOOP) h = traceUniformFlat(o, d, tMin, tMax, anyHit, skipPrim, hitT, hitPrim, hitBary, st);
-    else h = traceUniform(o, d, tMin, tMax, anyHit, skipPrim, hitT, hitPrim, hitBary, st);
-    // LATE_BARY: the walk kept only t and the triangle; its barycentrics once, here.
-    if (LATE_BARY && h && !anyHit) {
-        uint i = 3u * hitPrim;
-        hitBary = hitBarycentrics(makeShear(o, d), triVerts[i].xyz, triVerts[i + 1u].xyz, triVerts[i + 2u].xyz);
-    }
-    return h;
 }

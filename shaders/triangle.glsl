@@ -14,12 +14,8 @@ struct RayShear {
 };
 
 // kx, ky follow kz cyclically: Woop et al. swap them when d[kz] < 0 to keep the winding, which
-// only negates u, v, w and det together; neither the inside test nor t sees that. (Measured on
-// the H200, 2026-12-16: these three rows beat a compact form, 3 factors and a component
-// rotation by selects, by 2-6 %, at the same 56 registers; on the H100, 2026-12-16 runs 10-11,
-// also against the compact form without selects, one branch per triangle on kz into arms with
-// the rotation written as swizzles: GPU suite -6.2 % primary on the uniform grid, -0.9 % on
-// the adaptive grid at Sponza, though +13 % for the Woop baseline; removed.)
+// only negates u, v, w and det together; neither the inside test nor t sees that. The map is
+// kept as three rows (docs/tried-and-removed.md lists the compact forms measured against it).
 RayShear makeShear(vec3 o, vec3 d) {
     vec3 ad = abs(d);
     int kz = (ad.x > ad.y) ? ((ad.x > ad.z) ? 0 : 2) : ((ad.y > ad.z) ? 1 : 2);
@@ -43,22 +39,13 @@ RayShear makeShear(vec3 o, vec3 d) {
 bool intersectTriangle(RayShear s, vec3 v0, vec3 v1, vec3 v2, float tMin, float tMax,
                        out float t, out vec2 bary) {
     vec3 a = v0 - s.o, b = v1 - s.o, c = v2 - s.o;
-    // The sheared vertices. Fused or not, each is the same function of (vertex, ray) whichever
-    // triangle it belongs to, which is all watertightness needs; only the edge functions below
-    // must stay unfused. PRECISE_SHEAR asks for them unfused too (the CPU walk's arithmetic), but
-    // a driver may still fuse a dot product's terms (NVIDIA's does: a compact form whose
-    // multiply and subtract stayed apart differed from these rows in the last bit there).
-    float ax, ay, bx, by, cx, cy;
-    if (PRECISE_SHEAR) {
-        precise float pax = dot(a, s.mx), pay = dot(a, s.my);
-        precise float pbx = dot(b, s.mx), pby = dot(b, s.my);
-        precise float pcx = dot(c, s.mx), pcy = dot(c, s.my);
-        ax = pax; ay = pay; bx = pbx; by = pby; cx = pcx; cy = pcy;
-    } else {
-        ax = dot(a, s.mx); ay = dot(a, s.my);
-        bx = dot(b, s.mx); by = dot(b, s.my);
-        cx = dot(c, s.mx); cy = dot(c, s.my);
-    }
+    // The sheared vertices: each is the same function of (vertex, ray) whichever triangle it
+    // belongs to; `precise` keeps them unfused as the CPU walk computes them (a driver may still
+    // fuse a dot product's terms, which keeps the test watertight: only the edge functions
+    // below must stay unfused).
+    precise float ax = dot(a, s.mx), ay = dot(a, s.my);
+    precise float bx = dot(b, s.mx), by = dot(b, s.my);
+    precise float cx = dot(c, s.mx), cy = dot(c, s.my);
     precise float u = cx * by - cy * bx;
     precise float v = ax * cy - ay * cx;
     precise float w = bx * ay - by * ax;
@@ -72,13 +59,4 @@ bool intersectTriangle(RayShear s, vec3 v0, vec3 v1, vec3 v2, float tMin, float 
     t = tt;
     bary = vec2(v, w) / det;
     return true;
-}
-
-// The barycentrics intersectTriangle gives for a triangle it reported hit (LATE_BARY: computed
-// once after the walk instead of kept for every hit found; the same arithmetic, the same bits).
-vec2 hitBarycentrics(RayShear s, vec3 v0, vec3 v1, vec3 v2) {
-    float t;
-    vec2 bary;
-    intersectTriangle(s, v0, v1, v2, -1.0 / 0.0, 1.0 / 0.0, t, bary);
-    return bary;
 }

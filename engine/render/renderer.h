@@ -17,33 +17,27 @@
 
 namespace gt {
 
+// What a frame traces and how. The defaults are the plain configuration; which of these a
+// device runs fastest is decided in one place, gt::defaultTraceOptions (render/device_policy.h).
 struct TraceOptions {
     uint32_t width = 512, height = 512;
-    bool shadows = true;
-    bool sharedCache = true;     // occupancy bits in shared memory
-    bool persistent = true;      // fixed set of workgroups, interleaved tiles; false: one per tile
+    bool shadows = true;         // one shadow ray per lit primary hit
+    bool persistent = false;     // fixed set of workgroups dealt the tiles interleaved; false: one per tile
     uint32_t groupsX = 0, groupsY = 0;  // persistent workgroups; 0 = chosen from the device
-    uint32_t sharedBytes = 0;    // shared-memory budget for the cache; 0 = default, capped by the device
-    uint32_t macroShift = 2;     // occupancy blocks of 2^shift cells per axis
-    int blockSkip = -1;          // cross empty blocks in one step: 1 on, 0 off, -1 default (on: faster on lavapipe and the GPU)
-    uint32_t refsPerIter = 0;    // triangle refs per loop iteration (1..4); 0 = default (1, measured)
-    bool inlineTriangles = true; // each reference carries a copy of its triangle (where it fits)
-    int flatLoop = -1;           // loop shape: 1 flat (if-if), 0 or -1 nested, 2 lean (uniform grid only:
-                                 // textbook control flow over the same cells; the app's GPU default)
-    uint32_t mailbox = 0;        // triangles a ray remembers as tested, 0 (off), 4 or 8
-    bool eagerCells = false;     // uniform grid: load each cell's range together with its block's bit
-    bool preciseShear = true;    // triangle test: sheared vertices unfused (false: the driver may fuse them)
-    bool lateBary = false;       // barycentrics once for the hit after the walk (false: for every hit found)
-    bool voxelLinks = false;     // adaptive grid: cross faces with a single neighbour without a lookup
+    bool sharedCache = false;    // the grid's lookup data in shared memory (uniform grid: occupancy bits;
+                                 // adaptive grid with the tree lookup: descent start nodes; the map
+                                 // lookup reads none, so there it has no effect)
     bool emptyRadii = false;     // uniform grid: cross the cube of empty blocks around a block in one step
-                                 // (needs block skipping; not with the shared-memory cache, which holds bits)
+                                 // (not with the shared-memory cache, which holds bits)
+    bool treeLookup = false;     // adaptive grid: descend the split tree, else the per-sub-voxel map where
+                                 // the build made one
+    bool inlineTriangles = true; // each reference carries a copy of its triangle (where it fits)
     bool baseline = false;       // run the yardstick kernel (shaders/baseline.comp) instead: a textbook
                                  // uniform-grid tracer, primary rays, one workgroup per tile
     bool baselineWoop = false;   // baseline kernel: the watertight test instead of Moller-Trumbore
     bool dumpHits = false;       // keep per-pixel t and triangle index
     bool countStats = false;     // count rays, cells visited, triangles tested
-    bool treeLookup = false;     // adaptive grid: descend the split tree, else the per-sub-voxel map where
-                                 // the build made one (faster on the H200: bunny +6 %)
+    bool tileOwners = false;     // record which workgroup shaded each tile (readTileOwners)
     float ambient = 0.12f;
     bool operator==(const TraceOptions&) const = default;
 };
@@ -59,19 +53,24 @@ public:
 
     // Renders one frame and returns its GPU time in milliseconds (timestamp queries).
     // On llvmpipe, pixels past its loop-iteration limit are detected: a persistent schedule
-    // then falls back to one workgroup per tile (with a warning on stderr) and renders again;
-    // if pixels still fail, gt::Error names the limit.
+    // then falls back to one workgroup per tile (scheduleFellBack() reports it, and options()
+    // shows the schedule in force) and renders again; if pixels still fail, gt::Error names
+    // the limit.
     double render(const Camera& camera);
     bool loopGuarded() const { return loopGuard_ != 0; }
+    bool scheduleFellBack() const { return scheduleFellBack_; }
 
     std::vector<uint32_t> readColor() const;     // RGBA8 per pixel, row 0 = top
     std::vector<float> readHitT() const;         // needs dumpHits
     std::vector<uint32_t> readHitPrim() const;   // needs dumpHits
     gpu::TraceCounters readCounters() const;     // needs countStats
+    // Per tile (row-major, tilesX x tilesY) the workgroup that shaded it, as (x, y); needs tileOwners.
+    std::vector<glm::uvec2> readTileOwners() const;
 
-    // The schedule in force: workgroups, tiles, shared-memory cache level.
+    // The schedule in force: workgroups, shared-memory cache size, lookup data.
     uint32_t groupsX() const { return groupsX_; }
     uint32_t groupsY() const { return groupsY_; }
+    bool sharedCacheInUse() const { return sharedCacheInUse_; }
     uint32_t sharedWords() const { return sharedWords_; }
     uint32_t occupancyShift() const { return occ_.shift; }
     bool emptyRadiiInUse() const { return !occ_.radii.empty(); }
@@ -81,8 +80,20 @@ public:
 
 private:
     Renderer(const vk::Context& ctx, const Scene& scene, const UniformGrid* uniform, const AdaptiveGrid* adaptive);
+    // Construction, in order: scene and grid buffers, descriptor and pipeline layouts, command objects.
+    std::vector<glm::vec4> uploadTriangles(const Scene& scene);
+    void uploadGrid();
+    void uploadInlineTriangles(const std::vector<glm::vec4>& triangles);
+    void createLayouts();
+    void createCommandObjects();
+    // Per option change, in order: lookup data and schedule, outputs, descriptors, pipeline, commands.
     void rebuild();
-    void buildLookupCache(uint32_t budgetWords);
+    void buildLookupData();
+    void buildStartNodes(uint32_t maxWords);
+    void chooseSchedule();
+    void writeDescriptors();
+    void createPipeline();
+    void recordCommands();
     double submitFrame(const Camera& camera);
 
     const vk::Context& ctx_;
@@ -96,11 +107,13 @@ private:
     Occupancy occ_;                        // uniform: occupancy bits; adaptive: coarse start nodes
                                            // in occ_.words, blocks/shift as for occupancy
     uint32_t groupsX_ = 1, groupsY_ = 1, sharedWords_ = 1;
+    bool sharedCacheInUse_ = false;
     uint32_t loopGuard_ = 0;
+    bool scheduleFellBack_ = false;
 
-    vk::Buffer frameUbo_, triangles_, cellStart_, refs_, occupancy_, materials_, voxels_, tree_, voxelMap_, refTris_, voxelLinks_;
+    vk::Buffer frameUbo_, triangles_, cellStart_, refs_, occupancy_, materials_, voxels_, tree_, voxelMap_, refTris_;
     bool refTrisAvailable_ = false;
-    vk::Buffer color_, hitT_, hitPrim_, counters_;
+    vk::Buffer color_, hitT_, hitPrim_, counters_, tileOwners_;
     vk::UniqueDescriptorSetLayout setLayout_;
     vk::UniquePipelineLayout pipelineLayout_;
     vk::UniqueDescriptorPool descriptorPool_;

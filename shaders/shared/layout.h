@@ -30,11 +30,13 @@ GT_CONST kBindingFrame = 0;      // uniform FrameParams
 GT_CONST kBindingTriangles = 1;  // vec4[3 * numTriangles]: v0 (w = material id bits), v1, v2
 GT_CONST kBindingCellStart = 2;  // uint[numCells + 1]: refs of cell c are [start[c], start[c+1])
 GT_CONST kBindingRefs = 3;       // uint[]: triangle indices
-GT_CONST kBindingOccupancy = 4;  // uint[]: the lookup data every ray reads, cached in shared memory:
+GT_CONST kBindingOccupancy = 4;  // uint[]: the grid's lookup data, which kSpecSharedCache copies into
+                                 // shared memory once per workgroup:
                                  // uniform grid: one bit per block of 2^shift cells per axis
                                  // (kSpecEmptyRadii: one byte per block, gt::Occupancy::radii);
-                                 // adaptive grid: per coarse cell of 2^shift sub-voxels per axis,
-                                 // the deepest split-tree node containing it (descent start)
+                                 // adaptive grid with the tree lookup: per coarse cell of 2^shift
+                                 // sub-voxels per axis, the deepest split-tree node containing it
+                                 // (where descents start); unused by the adaptive map lookup
 GT_CONST kBindingMaterials = 5;  // Material[]
 GT_CONST kBindingColor = 6;      // uint[width * height]: RGBA8, row 0 = top
 GT_CONST kBindingHitT = 7;       // float[width * height]: +inf for a miss
@@ -45,33 +47,28 @@ GT_CONST kBindingTree = 11;      // uvec2[]: split tree (see engine/accel/adapti
 GT_CONST kBindingVoxelMap = 12;  // uint[]: voxel index per sub-voxel (map lookup)
 GT_CONST kBindingRefTris = 13;   // vec4[3 * refs]: each reference's triangle inline, in reference
                                  // order: v0 (w = triangle index bits), v1, v2
-GT_CONST kBindingVoxelLinks = 14; // uint[6 * voxels]: per voxel and face (-x, +x, -y, +y, -z, +z) the one
-                                 // voxel across it where a single voxel covers the whole face, else
-                                 // kNoLink (several neighbours or the lattice boundary)
+GT_CONST kBindingTileOwners = 14; // uint[tilesX * tilesY] (kSpecTileOwners): the workgroup that shaded
+                                 // each tile, packTileOwner(gl_WorkGroupID.xy); a debug output that
+                                 // lets tests check the interleaved deal
 GT_CONST kBindingCount = 15;
 
 // ---- specialization constant ids -------------------------------------------------------------
 GT_CONST kSpecShadows = 0;      // bool: trace one shadow ray per primary hit
-GT_CONST kSpecSharedCache = 1;  // bool: occupancy bits cached in shared memory
+GT_CONST kSpecSharedCache = 1;  // bool: the lookup data (kBindingOccupancy) cached in shared memory
 GT_CONST kSpecPersistent = 2;   // bool: fixed groupsX x groupsY workgroups, interleaved tiles
 GT_CONST kSpecDumpHits = 3;     // bool: write HitT / HitPrim
 GT_CONST kSpecCountStats = 4;   // bool: count cells visited / triangles tested
-GT_CONST kSpecSharedWords = 5;  // uint: size of the shared occupancy array in 32-bit words
-GT_CONST kSpecLoopGuard = 6;    // uint: flag pixels past this many loop iterations (0 = off); see trace.comp
+GT_CONST kSpecSharedWords = 5;  // uint: size of the shared lookup array in 32-bit words
+GT_CONST kSpecLoopGuard = 6;    // uint: flag pixels past this many loop iterations (0 = off); see bindings.glsl
 GT_CONST kSpecGridKind = 7;     // uint: kGridUniform or kGridAdaptive
 GT_CONST kSpecTreeLookup = 8;   // bool: adaptive lookups descend the split tree (else the map)
-GT_CONST kSpecRefsPerIter = 9;  // uint 1..4: triangle references tested per loop iteration
-GT_CONST kSpecBlockSkip = 10;   // bool: uniform grid crosses empty occupancy blocks in one step
-GT_CONST kSpecInlineTris = 11;  // bool: read triangles from kBindingRefTris (no reference indirection)
-GT_CONST kSpecFlatLoop = 12;    // bool: one loop for tests and steps (if-if) instead of nested loops
-GT_CONST kSpecMailbox = 13;     // uint 0, 4 or 8: triangles a ray remembers as tested (skips repeats)
-GT_CONST kSpecEagerCells = 14;  // bool: uniform grid loads a cell's reference range with its block's bit
-GT_CONST kSpecEmptyRadii = 15;  // bool: kBindingOccupancy holds per-block empty radii (bytes), not bits
-GT_CONST kSpecPreciseShear = 16; // bool: sheared vertices computed unfused (else the driver may fuse)
-GT_CONST kSpecLateBary = 17;     // bool: barycentrics computed once for the hit after the walk (else per hit found)
-GT_CONST kSpecVoxelLinks = 18;   // bool: adaptive steps across a face with one neighbour follow kBindingVoxelLinks
-GT_CONST kSpecBaselineWoop = 19; // bool: baseline.comp uses the watertight test (else Moller-Trumbore)
-GT_CONST kSpecLeanLoop = 20;     // bool: uniform grid walked by the lean loop (textbook control flow, same cells)
+GT_CONST kSpecInlineTris = 9;   // bool: read triangles from kBindingRefTris (no reference indirection)
+GT_CONST kSpecEmptyRadii = 10;  // bool: kBindingOccupancy holds per-block empty radii (bytes), not bits
+GT_CONST kSpecBaselineWoop = 11; // bool: baseline.comp uses the watertight test (else Moller-Trumbore)
+GT_CONST kSpecTileOwners = 12;  // bool: write kBindingTileOwners
+
+// The workgroup id as kBindingTileOwners stores it.
+GT_FN uint packTileOwner(uint groupX, uint groupY) { return groupX | (groupY << 16u); }
 
 // ---- uniform-grid lookup data in kBindingOccupancy (written by gt::buildOccupancy and
 // gt::addEmptyRadii, read by dda_uniform.glsl and the CPU walk through these functions) ------
@@ -89,8 +86,8 @@ GT_CONST kGridUniform = 0;
 GT_CONST kGridAdaptive = 1;
 
 GT_CONST kMissPrim = 0xFFFFFFFFu;
-GT_CONST kNoLink = 0xFFFFFFFFu;  // kBindingVoxelLinks: no single neighbour across the face
-// kBindingVoxelLinks index of voxel v's face on axis (0..2), positive side or not.
+GT_CONST kNoLink = 0xFFFFFFFFu;  // AdaptiveGrid::faceLinks: no single neighbour across the face
+// AdaptiveGrid::faceLinks index of voxel v's face on axis (0..2), positive side or not.
 GT_FN uint voxelLinkIndex(uint voxel, uint axis, bool positive) { return 6u * voxel + 2u * axis + (positive ? 1u : 0u); }
 
 // Shadow-ray origin offset along the normal (Wächter & Binder, Ray Tracing Gems ch. 6):

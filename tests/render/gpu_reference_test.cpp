@@ -3,6 +3,7 @@
 // genuine near-tie, and t within a stated relative tolerance.
 #include <cmath>
 #include <cstdio>
+#include <functional>
 
 #include <gtest/gtest.h>
 
@@ -131,14 +132,6 @@ TEST_P(GpuVsReference, AdaptiveGridCameraInsideMatches) {
     expectAgreement(scene, cam, 96, 96, TraceOptions{}, Grid::AdaptiveUnexpanded);
 }
 
-TEST_P(GpuVsReference, LeanLoopMatches) {
-    const Scene scene = makeProceduralScene(GetParam());
-    const Camera cam = Camera::defaultFor(scene.bounds(), 160, 120);
-    TraceOptions o;
-    o.flatLoop = 2;
-    expectAgreement(scene, cam, 160, 120, o);
-}
-
 TEST_P(GpuVsReference, CameraInsideMatches) {
     // Eye inside the box, 10 % in from one end, looking at the centre.
     const Scene scene = makeProceduralScene(GetParam());
@@ -172,117 +165,171 @@ INSTANTIATE_TEST_SUITE_P(Procedural, GpuVsReference,
                              return n;
                          });
 
-// Every schedule / cache / insertion variant gives exactly the same hits.
-TEST(GpuVariants, AllVariantsAgreeExactly) {
+// A named configuration of the variant tables below: what it changes against the first row.
+struct NamedVariant {
+    const char* name;
+    std::function<void(TraceOptions&)> change;
+    int grid = 0;  // which of the test's grids it walks (0 = the first)
+};
+
+// Renders one configuration and checks that the renderer ran the schedule asked for (no
+// silent fallback) and whether it used the shared-memory cache.
+GpuFrame renderVariant(Renderer& r, const Camera& cam, TraceOptions o, bool expectShared) {
+    o.dumpHits = true;
+    r.setOptions(o);
+    r.render(cam);
+    EXPECT_EQ(r.options().persistent, o.persistent) << "the schedule fell back";
+    EXPECT_FALSE(r.scheduleFellBack());
+    EXPECT_EQ(r.sharedCacheInUse(), expectShared);
+    GpuFrame f;
+    f.color = r.readColor();
+    f.t = r.readHitT();
+    f.prim = r.readHitPrim();
+    expectNoNewValidationErrors();
+    return f;
+}
+
+size_t differingPixels(const GpuFrame& a, const GpuFrame& b) {
+    size_t diff = 0;
+    for (size_t i = 0; i < a.prim.size(); ++i) diff += (a.prim[i] != b.prim[i]) || (a.t[i] != b.t[i]);
+    return diff;
+}
+
+// Every schedule / cache / insertion / lookup-data configuration of the uniform grid gives
+// exactly the same hits and image as the first row.
+TEST(GpuVariants, UniformVariantsAgreeExactly) {
     const Scene scene = makeProceduralScene("random:3000:9");
     const Camera cam = Camera::defaultFor(scene.bounds(), 72, 56);
     TraceOptions base;
     base.width = 72;
     base.height = 56;
-    const UniformGrid exact = buildUniformGrid(scene, {});
     GridBuildOptions bbox;
     bbox.exactInsertion = false;
-    const UniformGrid loose = buildUniformGrid(scene, bbox);
-    const GpuFrame ref = renderOnGpu(scene, exact, cam, base);
-    for (int variant = 0; variant < 22; ++variant) {
+    const UniformGrid grids[2] = {buildUniformGrid(scene, {}), buildUniformGrid(scene, bbox)};
+    Renderer renderers[2] = {Renderer(gpu(), scene, grids[0]), Renderer(gpu(), scene, grids[1])};
+    const std::vector<NamedVariant> table = {
+        {"one workgroup per tile", [](TraceOptions&) {}},
+        {"persistent interleaved", [](TraceOptions& o) { o.persistent = true; }},
+        {"persistent, 3x2 workgroups", [](TraceOptions& o) { o.persistent = true, o.groupsX = 3, o.groupsY = 2; }},
+        {"shared-memory cache", [](TraceOptions& o) { o.sharedCache = true; }},
+        {"method (persistent + shared cache)", [](TraceOptions& o) { o.persistent = true, o.sharedCache = true; }},
+        {"empty radii", [](TraceOptions& o) { o.emptyRadii = true; }},
+        {"empty radii, persistent", [](TraceOptions& o) { o.emptyRadii = true, o.persistent = true; }},
+        {"no inline triangles", [](TraceOptions& o) { o.inlineTriangles = false; }},
+        {"bounding-box insertion", [](TraceOptions&) {}, 1},
+        {"bounding-box insertion, shared cache", [](TraceOptions& o) { o.sharedCache = true; }, 1},
+    };
+    GpuFrame ref;
+    for (size_t row = 0; row < table.size(); ++row) {
+        SCOPED_TRACE(table[row].name);
         TraceOptions o = base;
-        if (variant >= 19) o.flatLoop = 2;  // the lean loop (20: persistent, shared cache; 21: no block skipping)
-        if (variant == 21) o.blockSkip = 0;
-        if (variant == 16) o.lateBary = true;  // barycentrics once after the walk
-        if (variant == 17) o.lateBary = true, o.persistent = true;
-        if (variant == 18) o.lateBary = true, o.flatLoop = 1;
-        if (variant == 6) o.inlineTriangles = false;
-        if (variant >= 10) o.eagerCells = true;  // cell ranges loaded with the block bits
-        if (variant >= 10) o.mailbox = variant == 10 ? 4 : 8;  // repeats of a triangle skipped
-        if (variant == 12) o.inlineTriangles = false;
-        if (variant >= 13 && variant < 16) o.emptyRadii = true;  // cubes of empty blocks crossed in one step
-        if (variant == 14) o.macroShift = 0, o.mailbox = 4;
-        if (variant == 15) o.preciseShear = false;  // lavapipe does not fuse them: same bits
-        if (variant == 7) o.refsPerIter = 3;
-        if (variant >= 8 && variant != 10 && variant < 16) o.flatLoop = 1;
-        if (variant >= 19) o.eagerCells = false, o.mailbox = variant == 19 ? 0 : 4;  // one loop for tests and steps
-        if (variant == 9) o.refsPerIter = 2;
-        o.persistent = variant & 1;
-        o.sharedCache = variant & 2;
-        if (variant == 5) o.groupsX = 3, o.groupsY = 2;
-        if (variant == 4) o.sharedBytes = 64;  // forces a coarse occupancy level
-        if (variant >= 13 && variant < 16) o.sharedCache = false;  // radii are not cached in shared memory
-        const GpuFrame g = renderOnGpu(scene, variant == 3 ? loose : exact, cam, o);
-        size_t diff = 0;
-        for (size_t i = 0; i < ref.prim.size(); ++i) diff += (g.prim[i] != ref.prim[i]) || (g.t[i] != ref.t[i]);
-        EXPECT_EQ(diff, 0u) << "variant " << variant;
-        EXPECT_EQ(g.color, ref.color) << "variant " << variant;
+        table[row].change(o);
+        const GpuFrame g = renderVariant(renderers[table[row].grid], cam, o, o.sharedCache);
+        if (row == 0) {
+            ref = g;
+            continue;
+        }
+        EXPECT_EQ(differingPixels(g, ref), 0u);
+        EXPECT_EQ(g.color, ref.color);
     }
 }
 
-// Adaptive grid: map and tree lookups, shared cache on/off, both schedules: identical hits.
-TEST(GpuVariants, AdaptiveVariantsAgreeExactly) {
-    const Scene scene = makeProceduralScene("teapot-stadium:4096");
-    Camera cam;
-    cam.eye = {0.0, 1.5, 4.0};
-    cam.target = {0.0, 0.8, 0.0};
+// The adaptive grid's configurations: map and tree lookups, the start-node cache, both
+// schedules, refinement below K and voxel expansion: identical hits, equal to the uniform grid's.
+// (Where a lattice is too fine for a map, the map rows walk with the tree lookup.)
+void expectAdaptiveVariantsAgree(const Scene& scene, const Camera& cam, bool expectMap) {
     TraceOptions base;
     base.width = 64;
     base.height = 48;
-    const AdaptiveGrid grid = buildAdaptiveGrid(scene, {});
     AdaptiveBuildOptions refined;
     refined.refineStepCost = 0.5;
-    const AdaptiveGrid refinedGrid = buildAdaptiveGrid(scene, refined);
     AdaptiveBuildOptions plain;
     plain.expandLayers = 0;  // voxels walked by their own boxes
-    const AdaptiveGrid plainGrid = buildAdaptiveGrid(scene, plain);
-    EXPECT_GT(grid.stats.expandedVoxels, 0.0) << "the default build should expand voxels";
-    EXPECT_GT(refinedGrid.stats.voxels, grid.stats.voxels) << "refinement below K should split some voxels";
+    const AdaptiveGrid grids[3] = {buildAdaptiveGrid(scene, {}), buildAdaptiveGrid(scene, refined),
+                                   buildAdaptiveGrid(scene, plain)};
+    EXPECT_EQ(grids[0].hasMap(), expectMap);
+    EXPECT_GT(grids[0].stats.expandedVoxels, 0.0) << "the default build should expand voxels";
+    EXPECT_GT(grids[1].stats.voxels, grids[0].stats.voxels) << "refinement below K should split some voxels";
+    Renderer renderers[3] = {Renderer(gpu(), scene, grids[0]), Renderer(gpu(), scene, grids[1]),
+                             Renderer(gpu(), scene, grids[2])};
     const GpuFrame ref = renderOnGpu(scene, buildUniformGrid(scene, {}), cam, base);
     size_t hits = 0;
     for (uint32_t p : ref.prim) hits += p != 0xFFFFFFFFu;
-    EXPECT_GT(hits, ref.prim.size() / 10) << "camera should see the knot";
-    for (int variant = 0; variant < 16; ++variant) {
+    EXPECT_GT(hits, ref.prim.size() / 20) << "camera should see the scene";
+    const std::vector<NamedVariant> table = {
+        {"map lookup", [](TraceOptions&) {}},
+        {"map lookup, persistent", [](TraceOptions& o) { o.persistent = true; }},
+        {"map lookup, shared cache asked for (nothing to cache)", [](TraceOptions& o) { o.sharedCache = true; }},
+        {"tree lookup", [](TraceOptions& o) { o.treeLookup = true; }},
+        {"tree lookup, cached start nodes", [](TraceOptions& o) { o.treeLookup = true, o.sharedCache = true; }},
+        {"method (persistent, cached start nodes)",
+         [](TraceOptions& o) { o.treeLookup = true, o.sharedCache = true, o.persistent = true; }},
+        {"refined below K, map", [](TraceOptions&) {}, 1},
+        {"refined below K, tree, persistent", [](TraceOptions& o) { o.treeLookup = true, o.persistent = true; }, 1},
+        {"unexpanded, map", [](TraceOptions&) {}, 2},
+        {"unexpanded, tree, cached start nodes", [](TraceOptions& o) { o.treeLookup = true, o.sharedCache = true; }, 2},
+    };
+    for (const NamedVariant& v : table) {
+        SCOPED_TRACE(v.name);
         TraceOptions o = base;
-        o.treeLookup = variant & 1;
-        o.sharedCache = variant & 2;
-        o.persistent = variant & 4;
-        o.flatLoop = (variant & 8) ? 1 : 0;
-        o.mailbox = (variant % 3) * 4;  // 0, 4, 8: repeats of a triangle skipped
-        o.voxelLinks = variant % 5 != 1;    // single-neighbour faces crossed by their link
-        o.lateBary = variant % 3 != 2;
-        if (!o.treeLookup && !grid.hasMap()) continue;
-        const AdaptiveGrid& which = (variant & 8) && (variant & 1) ? refinedGrid : variant % 3 == 0 ? plainGrid : grid;
-        const GpuFrame g = renderOnGpu(scene, which, cam, o);
-        size_t diff = 0;
-        for (size_t i = 0; i < ref.prim.size(); ++i) diff += (g.prim[i] != ref.prim[i]) || (g.t[i] != ref.t[i]);
-        EXPECT_EQ(diff, 0u) << "variant " << variant << " differs from the uniform grid";
+        v.change(o);
+        const bool tree = o.treeLookup || !grids[v.grid].hasMap();
+        const GpuFrame g = renderVariant(renderers[v.grid], cam, o, o.sharedCache && tree);
+        EXPECT_EQ(differingPixels(g, ref), 0u) << "differs from the uniform grid";
     }
 }
 
-// The mailbox skips repeated tests of a triangle that lies in several cells: fewer tests
-// counted (4 entries fewer than none, 8 fewer still) and, above, the same hits.
-TEST(GpuVariants, MailboxSkipsRepeatedTests) {
-    const Scene scene = makeProceduralScene("sphereflake:2");
-    const Camera cam = Camera::defaultFor(scene.bounds(), 64, 64);
-    GridBuildOptions dense;
-    dense.lambda = 16;  // small cells: most triangles overlap several
-    const UniformGrid grid = buildUniformGrid(scene, dense);
+TEST(GpuVariants, AdaptiveVariantsAgreeExactly) {
+    SCOPED_TRACE("sphereflake");
+    const Scene flake = makeProceduralScene("sphereflake:2");
+    expectAdaptiveVariantsAgree(flake, Camera::defaultFor(flake.bounds(), 64, 48), true);
+    SCOPED_TRACE("teapot in a stadium");
+    const Scene stadium = makeProceduralScene("teapot-stadium:4096");
+    Camera cam;
+    cam.eye = {0.0, 1.5, 4.0};
+    cam.target = {0.0, 0.8, 0.0};
+    expectAdaptiveVariantsAgree(stadium, cam, false);
+}
+
+// The interleaved deal: with persistent workgroups Wx x Wy, tile (tx, ty) is shaded by
+// workgroup (tx mod Wx, ty mod Wy); with one workgroup per tile, by workgroup (tx, ty). A deal
+// of contiguous blocks of tiles fails this.
+TEST(GpuVariants, InterleavedTileDeal) {
+    const Scene scene = makeProceduralScene("cornell");
+    const uint32_t w = 75, h = 61;  // 10 x 8 tiles, the last row and column partial
+    const Camera cam = Camera::defaultFor(scene.bounds(), w, h);
+    const UniformGrid grid = buildUniformGrid(scene, {});
     Renderer r(gpu(), scene, grid);
-    uint64_t tested[3] = {};
-    uint32_t rays[3] = {};
-    for (int i = 0; i < 3; ++i) {
-        TraceOptions o;
-        o.width = 64;
-        o.height = 64;
-        o.countStats = true;
-        o.mailbox = 4u * i;
-        r.setOptions(o);
-        r.render(cam);
-        const gpu::TraceCounters k = r.readCounters();
-        tested[i] = k.trisTested;
-        rays[i] = k.rays;
+    const uint32_t tilesX = 10, tilesY = 8;
+    for (auto [gx, gy] : {std::pair{3u, 2u}, {4u, 3u}, {1u, 1u}, {10u, 8u}, {0u, 0u}}) {
+        for (bool persistent : {true, false}) {
+            TraceOptions o;
+            o.width = w;
+            o.height = h;
+            o.persistent = persistent;
+            o.groupsX = gx;
+            o.groupsY = gy;
+            o.tileOwners = true;
+            r.setOptions(o);
+            r.render(cam);
+            ASSERT_EQ(r.options().persistent, persistent);
+            const uint32_t wx = r.groupsX(), wy = r.groupsY();
+            if (persistent && gx) {
+                EXPECT_EQ(wx, gx);
+                EXPECT_EQ(wy, gy);
+            }
+            const std::vector<glm::uvec2> owners = r.readTileOwners();
+            ASSERT_EQ(owners.size(), size_t(tilesX) * tilesY);
+            size_t wrong = 0;
+            for (uint32_t ty = 0; ty < tilesY; ++ty)
+                for (uint32_t tx = 0; tx < tilesX; ++tx) {
+                    const glm::uvec2 expect = persistent ? glm::uvec2(tx % wx, ty % wy) : glm::uvec2(tx, ty);
+                    wrong += owners[ty * tilesX + tx] != expect;
+                }
+            EXPECT_EQ(wrong, 0u) << (persistent ? "persistent " : "per tile ") << wx << "x" << wy << " workgroups";
+        }
     }
     expectNoNewValidationErrors();
-    EXPECT_EQ(rays[1], rays[0]);
-    EXPECT_EQ(rays[2], rays[0]);
-    EXPECT_LT(tested[1], tested[0]) << "mailbox 4 tested as many triangles as none";
-    EXPECT_LT(tested[2], tested[1]) << "mailbox 8 tested as many triangles as 4";
 }
 
 // Image sizes that are not multiples of the tile size, and one pixel.

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <sys/stat.h>
+#include <sys/wait.h>
 #include <unistd.h>
 
 #include <cmath>
@@ -153,11 +154,32 @@ TEST(ObjLoader, ReadError) {
 TEST_F(ObjLoaderTest, UnreadableFile) {
     const std::string path = write("locked.obj", kQuad);
     ::chmod(path.c_str(), 0);
-    if (std::FILE* f = std::fopen(path.c_str(), "rb")) {
-        std::fclose(f);
-        GTEST_SKIP() << "running with permissions that read mode-000 files (root?)";
+    if (::geteuid() != 0) {
+        EXPECT_CONTAINS(loadError(path), path + ": cannot open");
+        return;
     }
-    const std::string msg = loadError(path);
+    // Root reads mode-000 files, so the load runs in a child that has dropped to an
+    // unprivileged user (nobody); the folder is made traversable for it.
+    ::chmod(dir_.c_str(), 0755);
+    int fds[2];
+    ASSERT_EQ(::pipe(fds), 0);
+    const pid_t pid = ::fork();
+    ASSERT_GE(pid, 0);
+    if (pid == 0) {
+        ::close(fds[0]);
+        if (::setgid(65534) != 0 || ::setuid(65534) != 0) ::_exit(2);
+        const std::string msg = loadError(path);
+        const ssize_t n = ::write(fds[1], msg.data(), msg.size());
+        ::_exit(n == ssize_t(msg.size()) ? 0 : 3);
+    }
+    ::close(fds[1]);
+    std::string msg;
+    char buf[512];
+    for (ssize_t n; (n = ::read(fds[0], buf, sizeof buf)) > 0;) msg.append(buf, size_t(n));
+    ::close(fds[0]);
+    int status = 0;
+    ASSERT_EQ(::waitpid(pid, &status, 0), pid);
+    ASSERT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << "child could not drop to user nobody";
     EXPECT_CONTAINS(msg, path + ": cannot open");
 }
 

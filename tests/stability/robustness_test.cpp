@@ -363,18 +363,16 @@ TEST(Stability, WatertightGpu) {
                           {&cube, &gc, {0, 0, 0}, {1, 1, 1}, "cube from centre at corner"},
                           {&cube, &gc, {0.2, -0.3, 0.45}, {1, 0.2, -0.6}, "cube at edge vertex"}};
     for (const View& v : views)
-        for (int variant = 0; variant < 4; ++variant) {
+        for (int variant = 0; variant < 2; ++variant) {
             const bool adaptive = variant & 1;
             TraceOptions o;
-            o.preciseShear = !(variant & 2);  // the driver may fuse the sheared vertices: still watertight
             Camera cam;
             cam.eye = v.eye;
             cam.target = v.target;
             cam.fovDeg = 90;
             const GpuStats st = adaptive ? gpuVsReference(*v.s, v.g->ag, cam, 64, 64, false, nullptr, o)
                                          : gpuVsReference(*v.s, v.g->ug, cam, 64, 64, false, nullptr, o);
-            const std::string what = std::string(v.name) + (adaptive ? " adaptive" : " uniform") +
-                                     (o.preciseShear ? "" : " fused shear");
+            const std::string what = std::string(v.name) + (adaptive ? " adaptive" : " uniform");
             expectGpu(st, what.c_str());
             EXPECT_EQ(st.gpuMisses, 0u) << what;
             EXPECT_EQ(st.hits, st.pixels) << what;

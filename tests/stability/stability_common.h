@@ -136,8 +136,8 @@ inline Scene transformed(const Scene& in, double scale, glm::dvec3 offset) {
 }
 
 // ---------------------------------------------------------------------------------------------
-// Both grids of a scene. occ: blocks of 4^3 cells as the renderer uses by default (macroShift 2,
-// empty blocks crossed in one step); occFull: every block marked occupied, the plain walk.
+// Both grids of a scene. occ: blocks of 4^3 cells as the renderer uses (empty blocks crossed in
+// one step); occFull: every block marked occupied, the plain walk.
 struct Grids {
     UniformGrid ug;
     Occupancy occ, occFull, occRadii;  // occRadii: occ with empty radii
@@ -161,24 +161,32 @@ inline Grids buildGrids(const Scene& s, GridBuildOptions uo = {}, AdaptiveBuildO
 // ---------------------------------------------------------------------------------------------
 // Agreement of one float traversal answer with the double brute force (the README rule):
 //   same  : same triangle (or both miss), t within kRelT relative + absolute slack;
-//   tie   : different triangles, both hit at t equal within kRelT (coplanar / shared edge /
-//           duplicate triangles);
+//   tie   : different triangles, both hit at t equal to float precision (kFloatTie relative +
+//           the absolute slack: coplanar / shared edge / duplicate triangles, which no float
+//           tracer can order);
+//   float : different triangles at t equal within kRelT where the float brute force (every
+//           triangle through the traversal's own float test, intersectTriangleF) gives the
+//           traversal's answer: the difference is the float test's precision (a triangle far
+//           from the ray origin missed at its edge), not the walk's order;
+//   near tie: the same without the float brute force's support: allowed on at most the graze
+//           fraction of answers, so a walk that takes a slightly farther hit still fails;
 //   graze : the reference ray nudged by 1e-6 (direction, relative) or 1e-6 of the scene diagonal
 //           (origin) sees the traversal's answer;
 //   wrong : anything else.
 constexpr double kRelT = 1e-4;
+constexpr double kFloatTie = 1e-6;  // about 8 float ulps of t
 
-enum class Verdict { Same, Tie, Graze, FloatT, Wrong };
+enum class Verdict { Same, Tie, NearTie, Graze, FloatT, Wrong };
 
 struct RayStats {
-    uint64_t rays = 0, hits = 0, same = 0, ties = 0, grazes = 0, floatT = 0, wrong = 0;
+    uint64_t rays = 0, hits = 0, same = 0, ties = 0, nearTies = 0, grazes = 0, floatT = 0, wrong = 0;
     uint32_t maxStepsU = 0, boundU = 0, maxStepsA = 0, boundA = 0;
     uint64_t boundReached = 0;
     std::string firstWrong;
     void print(const char* what) const {
-        std::printf("  [%s] rays %llu hits %llu same %llu ties %llu grazes %llu float-t %llu wrong %llu | steps uniform max %u (bound %u), adaptive max %u (bound %u)\n",
+        std::printf("  [%s] rays %llu hits %llu same %llu ties %llu near-ties %llu grazes %llu float-t %llu wrong %llu | steps uniform max %u (bound %u), adaptive max %u (bound %u)\n",
                     what, (unsigned long long)rays, (unsigned long long)hits, (unsigned long long)same,
-                    (unsigned long long)ties, (unsigned long long)grazes, (unsigned long long)floatT, (unsigned long long)wrong, maxStepsU, boundU,
+                    (unsigned long long)ties, (unsigned long long)nearTies, (unsigned long long)grazes, (unsigned long long)floatT, (unsigned long long)wrong, maxStepsU, boundU,
                     maxStepsA, boundA);
     }
 };
@@ -204,6 +212,22 @@ inline double absSlack(const Scene& s, const glm::dvec3& o) {
     return 1e-6 * diag + 1e-6 * std::max(mag, maxAbs(o));
 }
 
+// The nearest hit over all triangles with the traversal's float test (ties: the lower index).
+inline std::pair<uint32_t, float> floatBruteForce(const Scene& s, const glm::vec3& o, const glm::vec3& d, float tMin,
+                                                  float tMax) {
+    uint32_t best = kMiss;
+    float bestT = tMax;
+    for (uint32_t i = 0; i < s.triangles.size(); ++i) {
+        const glm::uvec3 tr = s.triangles[i];
+        float t;
+        if (intersectTriangleF(o, d, s.vertices[tr.x], s.vertices[tr.y], s.vertices[tr.z], tMin, bestT, t)) {
+            best = i;
+            bestT = t;
+        }
+    }
+    return {best, bestT};
+}
+
 inline Verdict judge(const Scene& s, const glm::vec3& o, const glm::vec3& d, float tMin, float tMax, const RefHit& ref,
                      uint32_t prim, float t) {
     const glm::dvec3 od(o), dd(d);
@@ -220,7 +244,11 @@ inline Verdict judge(const Scene& s, const glm::vec3& o, const glm::vec3& d, flo
             return Verdict::FloatT;
         return Verdict::Wrong;
     }
-    if (ref.hit() && prim != kMiss && std::abs(double(t) - ref.t) <= kRelT * ref.t + slack) return Verdict::Tie;
+    if (ref.hit() && prim != kMiss && std::abs(double(t) - ref.t) <= kFloatTie * ref.t + slack) return Verdict::Tie;
+    if (ref.hit() && prim != kMiss && std::abs(double(t) - ref.t) <= kRelT * ref.t + slack) {
+        const auto [fp, ft] = floatBruteForce(s, o, d, tMin, tMax);
+        return fp == prim && ft == t ? Verdict::FloatT : Verdict::NearTie;
+    }
     // A ray that starts on a surface: a hit within float precision of tMin (t ~ 0, the origin
     // itself) may be reported or not by either precision; the rest of the ray is then compared.
     if ((prim != kMiss && double(t) <= double(tMin) + slack) || (ref.hit() && ref.t <= double(tMin) + slack)) {
@@ -287,6 +315,7 @@ inline RefHit checkRay(const Scene& s, const Grids& g, const glm::vec3& o, const
         switch (v) {
             case Verdict::Same: ++st.same; break;
             case Verdict::Tie: ++st.ties; break;
+            case Verdict::NearTie: ++st.nearTies; break;
             case Verdict::Graze: ++st.grazes; break;
             case Verdict::FloatT: ++st.floatT; break;
             case Verdict::Wrong:
@@ -303,11 +332,13 @@ inline RefHit checkRay(const Scene& s, const Grids& g, const glm::vec3& o, const
     return ref;
 }
 
-// Every ray agreed (ties allowed), grazes at most maxGrazeFraction of the answers.
+// Every ray agreed (float-precision ties allowed), grazes and near ties each at most
+// maxGrazeFraction of the answers.
 inline void expectAgreement(const RayStats& st, const char* what, double maxGrazeFraction = 1e-3) {
     st.print(what);
     EXPECT_EQ(st.wrong, 0u) << what << ": first disagreement: " << st.firstWrong;
     EXPECT_LE(double(st.grazes), maxGrazeFraction * 3.0 * double(st.rays) + 1.0) << what;
+    EXPECT_LE(double(st.nearTies), maxGrazeFraction * 3.0 * double(st.rays) + 1.0) << what << ": near ties";
     EXPECT_EQ(st.boundReached, 0u) << what;
 }
 
@@ -492,7 +523,7 @@ inline void expectCoverage(const CoverageStats& cs, const char* what) {
 // GPU (lavapipe, validation on) against the double brute force for the camera's primary rays:
 // the same rule as judge(), with the graze nudge as gpu_reference_test's (1e-4 of a pixel).
 struct GpuStats {
-    size_t pixels = 0, hits = 0, same = 0, ties = 0, grazes = 0, wrong = 0, gpuMisses = 0;
+    size_t pixels = 0, hits = 0, same = 0, ties = 0, nearTies = 0, grazes = 0, wrong = 0, gpuMisses = 0;
     std::string firstWrong;
 };
 
@@ -508,16 +539,6 @@ GpuStats gpuVsReference(const Scene& s, const Grid& grid, const Camera& cam, uin
     opt.height = h;
     opt.shadows = shadows;
     test::GpuFrame f = test::renderOnGpu(s, grid, cam, opt);
-    if constexpr (std::is_same_v<Grid, UniformGrid>) {
-        // The lean loop (the GPU default of the app) walks the same cells: the same bits.
-        if (opt.flatLoop == -1) {
-            TraceOptions lean = opt;
-            lean.flatLoop = 2;
-            const test::GpuFrame l = test::renderOnGpu(s, grid, cam, lean);
-            EXPECT_EQ(l.prim, f.prim) << "lean loop: other triangles than the nested walk";
-            EXPECT_EQ(l.t, f.t) << "lean loop: other distances than the nested walk";
-        }
-    }
     const std::vector<RefHit> ref = renderBruteForce(s, cam, w, h);
     const Camera::Basis b = cam.basis(w, h);
     GpuStats st;
@@ -537,8 +558,11 @@ GpuStats gpuVsReference(const Scene& s, const Grid& grid, const Camera& cam, uin
                     ++st.same;
                     continue;
                 }
-            } else if (r.hit() && f.prim[i] != kMiss && std::abs(gt - r.t) <= kRelT * r.t + slack) {
+            } else if (r.hit() && f.prim[i] != kMiss && std::abs(gt - r.t) <= kFloatTie * r.t + slack) {
                 ++st.ties;
+                continue;
+            } else if (r.hit() && f.prim[i] != kMiss && std::abs(gt - r.t) <= kRelT * r.t + slack) {
+                ++st.nearTies;
                 continue;
             } else {
                 bool graze = false;
@@ -565,10 +589,11 @@ GpuStats gpuVsReference(const Scene& s, const Grid& grid, const Camera& cam, uin
 }
 
 inline void expectGpu(const GpuStats& st, const char* what, double maxGrazeFraction = 1e-3) {
-    std::printf("  [gpu %s] pixels %zu hits %zu same %zu ties %zu grazes %zu wrong %zu\n", what, st.pixels, st.hits,
-                st.same, st.ties, st.grazes, st.wrong);
+    std::printf("  [gpu %s] pixels %zu hits %zu same %zu ties %zu near-ties %zu grazes %zu wrong %zu\n", what, st.pixels,
+                st.hits, st.same, st.ties, st.nearTies, st.grazes, st.wrong);
     EXPECT_EQ(st.wrong, 0u) << what << ": " << st.firstWrong;
     EXPECT_LE(double(st.grazes), maxGrazeFraction * double(st.pixels) + 1.0) << what;
+    EXPECT_LE(double(st.nearTies), maxGrazeFraction * double(st.pixels) + 1.0) << what << ": near ties";
 }
 
 }  // namespace gt::stab
