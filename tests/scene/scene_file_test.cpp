@@ -361,3 +361,31 @@ TEST_F(SceneFileTest, MutationFuzzNeverCrashes) {
 
 }  // namespace
 }  // namespace gt
+
+namespace gt {
+namespace {
+
+// The project's own scene files (assets/scenes/) load, hold their procedural scene, and frame
+// it: the camera looks at a point inside the scene's box.
+TEST(AssetSceneFiles, LoadAndLookAtTheirScene) {
+    const std::filesystem::path dir = std::filesystem::path(GT_SOURCE_DIR) / "assets" / "scenes";
+    size_t files = 0;
+    for (const auto& entry : std::filesystem::directory_iterator(dir)) {
+        if (entry.path().extension() != ".json") continue;
+        ++files;
+        SCOPED_TRACE(entry.path().string());
+        const SceneFile f = loadSceneFile(entry.path().string());
+        EXPECT_GT(f.scene.triangles.size(), 0u);
+        ASSERT_TRUE(f.camera.has_value()) << "a scene file here should carry the camera that shows its scene";
+        const Bounds b = f.scene.bounds();
+        const glm::dvec3 t = f.camera->target;
+        for (int k = 0; k < 3; ++k) {
+            EXPECT_GE(t[k], double(b.lo[k]));
+            EXPECT_LE(t[k], double(b.hi[k]));
+        }
+    }
+    EXPECT_GE(files, 4u);
+}
+
+}  // namespace
+}  // namespace gt
