@@ -243,10 +243,10 @@ nlohmann::json runVariant(const vk::Context& ctx, const BenchCase& c, const Scen
         const gpu::TraceCounters k = r.readCounters();
         const double pixMrays = double(c.w) * c.h / (t.median * 1e3);
         const double totalMrays = double(k.rays) / (t.median * 1e3);
-        std::printf("| %s | %s | %ux%u | %zu | %s (%s, %s%s%s) | %.1f | %.3f | %.1f | %.1f |\n", c.scene.c_str(), c.view.c_str(),
-                    c.w, c.h, scene.triangles.size(), v.name.c_str(), gridKindName(b.kind),
+        std::printf("| %s | %s | %ux%u | %zu | %s (%s, %s%s%s) | %.1f | %.3f | %.3f | %.1f | %.1f |\n", c.scene.c_str(),
+                    c.view.c_str(), c.w, c.h, scene.triangles.size(), v.name.c_str(), gridKindName(b.kind),
                     used.persistent ? "persistent" : "tile", r.scheduleFellBack() ? " (fallback)" : "",
-                    r.sharedCacheInUse() ? ", shared" : "", b.buildMs, t.median, pixMrays, totalMrays);
+                    r.sharedCacheInUse() ? ", shared" : "", b.buildMs, t.median, t.cpuMedian, pixMrays, totalMrays);
         std::fflush(stdout);
         row.update({{"grid", gridKindName(b.kind)}, {"shadows", used.shadows}, {"persistent", o.persistent},
                     {"persistent_actual", used.persistent}, {"schedule_fell_back", r.scheduleFellBack()},
@@ -255,7 +255,7 @@ nlohmann::json runVariant(const vk::Context& ctx, const BenchCase& c, const Scen
                     {"baseline", used.baseline}, {"baseline_woop", used.baselineWoop},
                     {"groups", std::to_string(r.groupsX()) + "x" + std::to_string(r.groupsY())},
                     {"grid_bytes", b.bytes}, {"build_ms", b.buildMs}, {"frame_ms_median", t.median},
-                    {"frame_ms_p95", t.p95}, {"frame_ms", t.ms}, {"mrays_pixels", pixMrays}, {"rays", k.rays},
+                    {"frame_ms_p95", t.p95}, {"frame_ms", t.ms}, {"cpu_ms_median", t.cpuMedian}, {"mrays_pixels", pixMrays}, {"rays", k.rays},
                     {"primary_hits", k.hits}, {"mrays_total", totalMrays},
                     {"cells_per_ray", double(k.cellsVisited) / std::max(1u, k.rays)},
                     {"tris_per_ray", double(k.trisTested) / std::max(1u, k.rays)}, {"pipeline_stats", r.pipelineStats()}});
@@ -275,8 +275,8 @@ int runBench(const BenchArgs& a) {
     co.device = a.device;
     vk::Context ctx(co);
     nlohmann::json results = nlohmann::json::array();
-    std::printf("| scene | view | res | tris | variant | build ms | frame ms | Mrays/s (pixels) | total Mrays/s |\n");
-    std::printf("|---|---|---|---:|---|---:|---:|---:|---:|\n");
+    std::printf("| scene | view | res | tris | variant | build ms | frame ms | CPU ms | Mrays/s (pixels) | total Mrays/s |\n");
+    std::printf("|---|---|---|---:|---|---:|---:|---:|---:|---:|\n");
     for (const BenchCase& c : cases) {
         if (!a.only.empty() && c.scene.find(a.only) == std::string::npos) continue;
         if (!a.view.empty() && c.view != a.view) continue;

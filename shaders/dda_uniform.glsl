@@ -17,7 +17,9 @@
 //   clamped into the block and never behind the current cell, so progress is monotone on
 //   every axis. With empty radii (EMPTY_RADII) a block of radius D is crossed with the whole
 //   cube of blocks within Chebyshev distance D - 1 of it (all empty), by the same rule.
-//   Occupied cells never read their block.
+//   Occupied cells never read their block. (SKIP_EMPTY off: where the grid has too few empty
+//   blocks for the check to pay, empty cells are stepped through one by one instead; the
+//   triangles tested are the same.)
 // - The walk takes at most nx + ny + nz + 3 steps (each step advances one axis by >= 1 cell).
 #include "walk_common.glsl"
 
@@ -106,7 +108,7 @@ bool traceUniform(vec3 o, vec3 d, float tMin, float tMax, bool anyHit, uint skip
         if (COUNT_STATS) st.cells++;
         uint ci = uint(w.cell.x) + uint(w.res.x) * (uint(w.cell.y) + uint(w.res.y) * uint(w.cell.z));
         uint b = cellStart[ci], e = cellStart[ci + 1u];
-        if (b == e) {
+        if (SKIP_EMPTY && b == e) {
             // An empty cell: if its block is empty, cross the empty space around it.
             uvec3 block = uvec3(w.cell) >> frame.occupancy.w;
             uint radius = blockEmptyRadius(block);

@@ -55,7 +55,7 @@ void shadePixel(uvec2 px) {
         hitSurface(prim, d, n, albedo);
         vec3 l = normalize(frame.light.xyz - p);
         ndl = max(dot(n, l), 0.0);
-        if (ndl <= 0.0) break;
+        if (!SHADOWS || ndl <= 0.0) break;
         o = offsetRay(p, n);
         d = normalize(frame.light.xyz - o);
         segEnd = length(frame.light.xyz - o);

@@ -1,15 +1,54 @@
 #include "render/device_policy.h"
 
+#include <algorithm>
+#include <vector>
+
 namespace gt {
+
+namespace {
+
+// Where the grid choice flips: scenes whose empty space is below this fraction (an evenly
+// filled box of triangles, a closed room) get the uniform grid.
+constexpr double kEvenlyFilledBelow = 0.05;
+
+// The fraction of the scene box that no triangle's bounding box touches, on a coarse lattice of
+// blocks of 4^3 cells of the uniform grid at lambda 4 (the uniform walk's occupancy blocks):
+// a cheap, conservative estimate of the empty space the uniform grid's empty-block skipping and
+// the adaptive grid's large voxels can exploit. O(triangles + blocks).
+double emptyBlockEstimate(const Scene& scene) {
+    const Bounds box = scene.bounds();
+    if (box.empty() || scene.triangles.empty()) return 0.0;
+    const glm::uvec3 cells = gridResolution(box, scene.triangles.size(), 4.0, 1024);
+    const glm::uvec3 blocks = glm::max((cells + 3u) / 4u, glm::uvec3(1));
+    const glm::vec3 ext = glm::max(box.extent(), glm::vec3(1e-30f));
+    const glm::vec3 scale = glm::vec3(blocks) / ext;
+    std::vector<uint8_t> hit(size_t(blocks.x) * blocks.y * blocks.z, 0);
+    for (const glm::uvec3& t : scene.triangles) {
+        const glm::vec3 a = scene.vertices[t.x], b = scene.vertices[t.y], c = scene.vertices[t.z];
+        const glm::vec3 lo = glm::min(glm::min(a, b), c) - box.lo, hi = glm::max(glm::max(a, b), c) - box.lo;
+        const glm::uvec3 l = glm::min(glm::uvec3(glm::max(lo * scale, glm::vec3(0))), blocks - 1u);
+        const glm::uvec3 h = glm::min(glm::uvec3(glm::max(hi * scale, glm::vec3(0))), blocks - 1u);
+        for (uint32_t z = l.z; z <= h.z; ++z)
+            for (uint32_t y = l.y; y <= h.y; ++y)
+                for (uint32_t x = l.x; x <= h.x; ++x) hit[x + size_t(blocks.x) * (y + size_t(blocks.y) * z)] = 1;
+    }
+    const size_t touched = size_t(std::count(hit.begin(), hit.end(), uint8_t(1)));
+    return 1.0 - double(touched) / double(hit.size());
+}
+
+}  // namespace
 
 const char* gridKindName(GridKind g) { return g == GridKind::Adaptive ? "adaptive" : "uniform"; }
 
 GridKind defaultGrid(const vk::Context& ctx, const Scene& scene) {
-    (void)scene;
-    // GPUs: the adaptive grid with voxel expansion was faster in 13 of the GPU suite's 15 cases on
-    // the H100 (docs/benchmarks.md). CPU drivers: see docs/benchmarks.md "Defaults against the floor".
     (void)ctx;
-    return GridKind::Adaptive;
+    // The adaptive grid where the scene has empty space to exploit: with voxel expansion it was
+    // faster in 13 of the H100 GPU suite's 15 cases and on llvmpipe on the meshes (bunny,
+    // sphereflake, Sponza, teapot in a stadium, where the uniform grid exceeds llvmpipe's loop
+    // limit). Evenly filled scenes (the Cornell boxes, random triangles) walk the uniform grid as
+    // fast or faster on both (H100: Cornell at hagrid's camera 1.14x, random even; llvmpipe: the
+    // uniform grid ahead by 4-17 %), and build it in a fraction of the time. docs/benchmarks.md.
+    return emptyBlockEstimate(scene) < kEvenlyFilledBelow ? GridKind::Uniform : GridKind::Adaptive;
 }
 
 GridBuildOptions defaultUniformBuild(const vk::Context& ctx) {

@@ -22,6 +22,10 @@ constexpr uint32_t kSharedCacheBytes = 16384;
 // Uniform grid: occupancy blocks of 2^2 cells per axis (empty-space skipping), coarser only
 // where the shared-memory cache needs it to fit.
 constexpr uint32_t kOccupancyShift = 2;
+// Uniform grid: empty cells check their block only where at least this fraction of the blocks
+// is empty; below it the check costs more than the crossings save (llvmpipe, procedural Cornell
+// box: no empty block, the check 12-15 % of the frame's CPU time; docs/benchmarks.md).
+constexpr double kMinEmptyBlockFraction = 0.05;
 // Adaptive grid with the tree lookup and no shared-memory cache: at most this many coarse
 // start nodes in global memory.
 constexpr uint32_t kMaxStartNodes = 1u << 20;
@@ -225,7 +229,12 @@ void Renderer::buildLookupData() {
     occ_ = {};
     if (uniform_) {
         occ_ = buildOccupancy(*uniform_, sharedCacheInUse_ ? budgetWords : 0u, kOccupancyShift);
-        if (opt_.emptyRadii && !sharedCacheInUse_) addEmptyRadii(occ_);
+        const uint64_t blocks = uint64_t(occ_.blocks.x) * occ_.blocks.y * occ_.blocks.z;
+        uint64_t occupied = 0;
+        for (uint64_t i = 0; i < blocks; ++i) occupied += gpu::occupancyBit(occ_.words[gpu::occupancyWord(uint32_t(i))], uint32_t(i));
+        emptyBlockFraction_ = blocks ? double(blocks - occupied) / double(blocks) : 0.0;
+        skipEmpty_ = emptyBlockFraction_ >= kMinEmptyBlockFraction;
+        if (opt_.emptyRadii && !sharedCacheInUse_ && skipEmpty_) addEmptyRadii(occ_);
     } else if (treeLookup) {
         buildStartNodes(sharedCacheInUse_ ? budgetWords : kMaxStartNodes);
     } else {
@@ -340,6 +349,7 @@ void Renderer::createPipeline() {
     spec.set(gpu::kSpecEmptyRadii, !occ_.radii.empty());
     spec.set(gpu::kSpecBaselineWoop, opt_.baselineWoop);
     spec.set(gpu::kSpecTileOwners, opt_.tileOwners);
+    spec.set(gpu::kSpecSkipEmpty, skipEmpty_);
     pipeline_ = vk::createComputePipeline(ctx_, pipelineLayout_.get(), opt_.baseline ? baselineModule_.get() : module_.get(), spec);
 }
 
@@ -465,8 +475,13 @@ std::string Renderer::describe() const {
     if (scheduleFellBack_) s << " (fell back from persistent: llvmpipe's loop limit)";
     s << "; ";
     const bool treeLookup = adaptive_ && (opt_.treeLookup || !adaptive_->hasMap());
-    if (uniform_)
-        s << "occupancy blocks of " << (1u << occ_.shift) << "^3 cells" << (occ_.radii.empty() ? "" : " with empty radii");
+    if (uniform_) {
+        char frac[32];
+        std::snprintf(frac, sizeof frac, "%.1f %%", 100.0 * emptyBlockFraction_);
+        s << "occupancy blocks of " << (1u << occ_.shift) << "^3 cells, " << frac << " empty; ";
+        s << (skipEmpty_ ? (occ_.radii.empty() ? "empty blocks crossed in one step" : "empty blocks crossed by radii")
+                         : "too few empty blocks to skip");
+    }
     else if (treeLookup)
         s << "tree lookup from " << occ_.blocks.x << "x" << occ_.blocks.y << "x" << occ_.blocks.z << " coarse start nodes";
     else

@@ -74,6 +74,7 @@ public:
     uint32_t sharedWords() const { return sharedWords_; }
     uint32_t occupancyShift() const { return occ_.shift; }
     bool emptyRadiiInUse() const { return !occ_.radii.empty(); }
+    bool emptySkippingInUse() const { return uniform_ && skipEmpty_; }
     std::string describe() const;
     // The driver compiler's statistics of the trace pipeline (registers, ...), where offered.
     std::string pipelineStats() const { return vk::pipelineStatistics(ctx_, pipeline_.get()); }
@@ -108,6 +109,8 @@ private:
                                            // in occ_.words, blocks/shift as for occupancy
     uint32_t groupsX_ = 1, groupsY_ = 1, sharedWords_ = 1;
     bool sharedCacheInUse_ = false;
+    double emptyBlockFraction_ = 0;        // uniform grid: blocks without triangles
+    bool skipEmpty_ = true;                // uniform grid: empty cells check their block (kSpecSkipEmpty)
     uint32_t loopGuard_ = 0;
     bool scheduleFellBack_ = false;
 

@@ -66,6 +66,9 @@ GT_CONST kSpecInlineTris = 9;   // bool: read triangles from kBindingRefTris (no
 GT_CONST kSpecEmptyRadii = 10;  // bool: kBindingOccupancy holds per-block empty radii (bytes), not bits
 GT_CONST kSpecBaselineWoop = 11; // bool: baseline.comp uses the watertight test (else Moller-Trumbore)
 GT_CONST kSpecTileOwners = 12;  // bool: write kBindingTileOwners
+GT_CONST kSpecSkipEmpty = 13;   // bool: uniform grid: an empty cell checks its occupancy block and crosses
+                                // empty blocks in one step (off where the grid has too few empty blocks
+                                // for the check to pay; the same cells' triangles are tested either way)
 
 // The workgroup id as kBindingTileOwners stores it.
 GT_FN uint packTileOwner(uint groupX, uint groupY) { return groupX | (groupY << 16u); }

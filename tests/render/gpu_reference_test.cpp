@@ -198,7 +198,8 @@ size_t differingPixels(const GpuFrame& a, const GpuFrame& b) {
 // Every schedule / cache / insertion / lookup-data configuration of the uniform grid gives
 // exactly the same hits and image as the first row.
 TEST(GpuVariants, UniformVariantsAgreeExactly) {
-    const Scene scene = makeProceduralScene("random:3000:9");
+    // A scene with empty space around its objects, so that empty blocks are crossed in one step.
+    const Scene scene = makeProceduralScene("sphereflake:2");
     const Camera cam = Camera::defaultFor(scene.bounds(), 72, 56);
     TraceOptions base;
     base.width = 72;
@@ -225,6 +226,8 @@ TEST(GpuVariants, UniformVariantsAgreeExactly) {
         TraceOptions o = base;
         table[row].change(o);
         const GpuFrame g = renderVariant(renderers[table[row].grid], cam, o, o.sharedCache);
+        EXPECT_TRUE(renderers[table[row].grid].emptySkippingInUse());
+        if (o.emptyRadii && !o.sharedCache) EXPECT_TRUE(renderers[table[row].grid].emptyRadiiInUse());
         if (row == 0) {
             ref = g;
             continue;
