@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Device-machine run 10 (2026-12-17 session): the triangle test's axis branch (--axis-branch: one
+# Device-machine run 10 (2026-12-16): the triangle test's axis branch (--axis-branch: one
 # branch per triangle on the ray's dominant axis into the compact shear, against the shear map's
 # three rows) at hagrid's Sponza camera (1920x1080, primary rays), three rounds in alternation,
 # both grids and the Woop baseline; then with late barycentrics and K = 3; then the GPU suite's

@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # (Ran on the build of commit 3f1d42e; the walk ahead measured slower here and was removed after it.)
-# Device-machine run 11 (2026-12-16, fourth session): the walk ahead (--walk-ahead: the next
+# Device-machine run 11 (2026-12-16): the walk ahead (--walk-ahead: the next
 # voxel's map lookup / the next cell's range loaded before the current one's triangle tests) and
 # the axis branch (now the uniform grid's GPU default) at hagrid's Sponza camera (1920x1080,
 # primary), three rounds in alternation; K = 3 with and without the walk ahead; the GPU suite's

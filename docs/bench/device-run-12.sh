@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Device-machine run 12 (2026-12-16, fourth session): the adaptive grid's K over the whole GPU
+# Device-machine run 12 (2026-12-16): the adaptive grid's K over the whole GPU
 # suite (primary and primary + shadow), this build's other defaults; K = 6 (the default) run
 # first and last to see the machine's drift. One tarball back ($OUT/run12.tar.gz) plus a summary.
 # Bundles as in device-run-3.sh (.bundle/gt).

@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # (Ran on the build of commit 45359b5 plus the first expansion, before the monotone step: walks could bounce between overlapping walk boxes; see run 14.)
-# Device-machine run 13 (2026-12-16, fourth session): adaptive voxel expansion (--expand N: each
+# Device-machine run 13 (2026-12-16): adaptive voxel expansion (--expand N: each
 # voxel's walk box grown by up to N layers per face over neighbours listing only its triangles)
 # over the whole GPU suite, adaptive grid, primary and primary + shadow: N = 0 (off) first and
 # last, 4, 8, 16, 32. One tarball back ($OUT/run13.tar.gz) plus a summary.

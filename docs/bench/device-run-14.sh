@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Device-machine run 14 (2026-12-16, fourth session): adaptive voxel expansion with the
+# Device-machine run 14 (2026-12-16): adaptive voxel expansion with the
 # monotone step (the fix of run 13's bouncing walks) over the whole GPU suite, adaptive grid,
 # primary and primary + shadow: --expand 0 first and last, 8, 16 (the default), 32; then three
 # rounds at hagrid's Sponza camera (1920x1080, primary) of this build's defaults (adaptive

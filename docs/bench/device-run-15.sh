@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Device-machine run 15 (2026-12-16, fourth session): this build's defaults as a user gets them:
+# Device-machine run 15 (2026-12-16): this build's defaults as a user gets them:
 # `render` with no grid or tuning flags at hagrid's Sponza camera (1920x1080, primary, three
 # times; and with shadow rays), the GPU suite's default configurations of both grids with the
 # baseline kernel, and the GPU tests with validation. One tarball back plus summaries.

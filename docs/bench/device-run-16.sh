@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Device-machine run 16 (2026-12-16, fourth session): the final build (axis branch removed again)
+# Device-machine run 16 (2026-12-16): the final build (axis branch removed again)
 # as a user gets it: `render` with no grid or tuning flags at hagrid's Sponza camera (1920x1080,
 # primary, three times), the GPU suite's default configurations, the GPU tests with validation.
 # Bundles as in device-run-3.sh (.bundle/gt, .bundle/gtt).

@@ -1,10 +1,10 @@
 #!/usr/bin/env bash
 # Ran once, 2026-12-16 06:32 UTC, on an H200 with commit 235425c (its flags (--shear and
 # --packed-box were removed afterwards); results docs/bench/2026-12-16-h200-run3-*).
-# Device-machine experiment of the 2026-12-16 third session: the compact shear, late
+# Device-machine experiment of 2026-12-16: the compact shear, late
 # barycentrics, voxel face links and packed voxel box, each against the previous shader, at
 # hagrid's Sponza camera (primary rays, 1920x1080); then the GPU suite with the new and with
-# the previous walk shape (and the baseline kernel, the floor); then the GPU tests with validation layers.
+# the previous walk shape (and the baseline kernel, the floor tracer); then the GPU tests with validation layers.
 # Bundle first, from the repository root (.bundle/ is listed in .git/info/exclude):
 #   ../shared/tools/device-bundle .bundle/gt build/gridtrace ../shared/assets
 #   ../shared/tools/device-bundle .bundle/gtt build/tests/render_tests build/tests/stability_tests

@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Device-machine run 7 (2026-12-16): this build's defaults (GPU: lean uniform loop) over the GPU
-# suite, primary and primary + shadow, both grids, beside the baseline kernel (the issue's
+# suite, primary and primary + shadow, both grids, beside the baseline kernel (the
 # floor) with bounding-box and exact insertion; the GPU tests with validation.
 # Bundles as in device-run-3.sh; run with carry [".bundle"].
 B=.bundle/gt; R="bash $B/run.sh"; date

@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Device-machine run 8 (2026-12-16): three builds in alternation at hagrid's cameras (1920x1080,
-# both grids, primary and primary + shadow): the second session's final shader (685222d,
+# both grids, primary and primary + shadow): the earlier final shader (685222d,
 # .bundle/prev), run 7's (the triangle test computing det and the t numerator before its inside
 # test returns, .bundle/r7) and this build (the inside test first again, .bundle/gt); then this
 # build over the GPU suite and the GPU tests with validation.
