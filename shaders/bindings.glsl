@@ -14,6 +14,9 @@ layout(constant_id = kSpecInlineTris) const bool INLINE_TRIS = true;
 layout(constant_id = kSpecEmptyRadii) const bool EMPTY_RADII = false;
 layout(constant_id = kSpecBaselineWoop) const bool BASELINE_WOOP = false;
 layout(constant_id = kSpecTileOwners) const bool TILE_OWNERS = false;
+layout(constant_id = kSpecDebugView) const uint DEBUG_VIEW = kViewShaded;
+// Per-pixel counting of cells and triangles: for the counters, and in the heat-map variants.
+const bool COUNT_PIXEL = COUNT_STATS || DEBUG_VIEW == kViewCells || DEBUG_VIEW == kViewTris;
 
 // Loop guard for Mesa's llvmpipe: it ends every loop of an invocation once the loops of that
 // invocation have run 65535 iterations in total (LP_MAX_TGSI_LOOP_ITERATIONS, shared by all
@@ -22,21 +25,23 @@ layout(constant_id = kSpecTileOwners) const bool TILE_OWNERS = false;
 uint gLoopTicks = 0u;
 #define LOOP_TICK() if (LOOP_GUARD != 0u && subgroupElect()) gLoopTicks++
 
-layout(std140, set = 0, binding = kBindingFrame) uniform FrameBlock { FrameParams frame; };
-layout(std430, set = 0, binding = kBindingTriangles) restrict readonly buffer TriangleBlock { vec4 triVerts[]; };
-layout(std430, set = 0, binding = kBindingCellStart) restrict readonly buffer CellBlock { uint cellStart[]; };
-layout(std430, set = 0, binding = kBindingRefs) restrict readonly buffer RefBlock { uint refs[]; };
-layout(std430, set = 0, binding = kBindingOccupancy) restrict readonly buffer OccBlock { uint occupancy[]; };
-layout(std430, set = 0, binding = kBindingMaterials) restrict readonly buffer MaterialBlock { Material materials[]; };
-layout(std430, set = 0, binding = kBindingColor) writeonly buffer ColorBlock { uint outColor[]; };
-layout(std430, set = 0, binding = kBindingHitT) writeonly buffer HitTBlock { float outHitT[]; };
-layout(std430, set = 0, binding = kBindingHitPrim) writeonly buffer HitPrimBlock { uint outHitPrim[]; };
-layout(std430, set = 0, binding = kBindingCounters) buffer CounterBlock { TraceCounters counters; };
-layout(std430, set = 0, binding = kBindingVoxels) restrict readonly buffer VoxelBlock { uvec4 voxels[]; };  // AdaptiveVoxel
-layout(std430, set = 0, binding = kBindingTree) restrict readonly buffer TreeBlock { uvec2 treeNodes[]; };
-layout(std430, set = 0, binding = kBindingVoxelMap) restrict readonly buffer VoxelMapBlock { uint voxelMap[]; };
-layout(std430, set = 0, binding = kBindingRefTris) restrict readonly buffer RefTriBlock { vec4 refTris[]; };
-layout(std430, set = 0, binding = kBindingTileOwners) writeonly buffer TileOwnerBlock { uint tileOwners[]; };
+// Set kSetFrame: the frame, the scene, the outputs.
+layout(std140, set = kSetFrame, binding = kBindingFrame) uniform FrameBlock { FrameParams frame; };
+layout(std430, set = kSetFrame, binding = kBindingTriangles) restrict readonly buffer TriangleBlock { vec4 triVerts[]; };
+layout(std430, set = kSetFrame, binding = kBindingMaterials) restrict readonly buffer MaterialBlock { Material materials[]; };
+layout(set = kSetFrame, binding = kBindingColor, r32ui) uniform restrict writeonly uimage2D outColor;
+layout(std430, set = kSetFrame, binding = kBindingHitT) writeonly buffer HitTBlock { float outHitT[]; };
+layout(std430, set = kSetFrame, binding = kBindingHitPrim) writeonly buffer HitPrimBlock { uint outHitPrim[]; };
+layout(std430, set = kSetFrame, binding = kBindingCounters) buffer CounterBlock { TraceCounters counters; };
+layout(std430, set = kSetFrame, binding = kBindingTileOwners) writeonly buffer TileOwnerBlock { uint tileOwners[]; };
+// Set kSetGrid: the grid a frame walks.
+layout(std430, set = kSetGrid, binding = kBindingCellStart) restrict readonly buffer CellBlock { uint cellStart[]; };
+layout(std430, set = kSetGrid, binding = kBindingRefs) restrict readonly buffer RefBlock { uint refs[]; };
+layout(std430, set = kSetGrid, binding = kBindingOccupancy) restrict readonly buffer OccBlock { uint occupancy[]; };
+layout(std430, set = kSetGrid, binding = kBindingVoxels) restrict readonly buffer VoxelBlock { uvec4 voxels[]; };  // AdaptiveVoxel
+layout(std430, set = kSetGrid, binding = kBindingTree) restrict readonly buffer TreeBlock { uvec2 treeNodes[]; };
+layout(std430, set = kSetGrid, binding = kBindingVoxelMap) restrict readonly buffer VoxelMapBlock { uint voxelMap[]; };
+layout(std430, set = kSetGrid, binding = kBindingRefTris) restrict readonly buffer RefTriBlock { vec4 refTris[]; };
 
 // The grid's lookup data (occupancy bits or tree start nodes), loaded once per workgroup (SHARED_CACHE).
 shared uint sOccupancy[SHARED_WORDS];

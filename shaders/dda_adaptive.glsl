@@ -97,7 +97,7 @@ bool traceAdaptive(vec3 o, vec3 d, float tMin, float tMax, bool anyHit, uint ski
     int maxSteps = w.lat.x + w.lat.y + w.lat.z + 3;
     for (int i = 0; i < maxSteps; ++i) {
         LOOP_TICK();
-        if (COUNT_STATS) st.cells++;
+        if (COUNT_PIXEL) st.cells++;
         uint b, e;
         adaptiveEnter(w, b, e);
         testRange(b, e, sh, tMin, tMax, anyHit, skipPrim, hitT, hitPrim, hitBary, st);

@@ -103,7 +103,7 @@ bool traceUniform(vec3 o, vec3 d, float tMin, float tMax, bool anyHit, uint skip
     int maxSteps = w.res.x + w.res.y + w.res.z + 3;
     for (int i = 0; i < maxSteps; ++i) {
         LOOP_TICK();
-        if (COUNT_STATS) st.cells++;
+        if (COUNT_PIXEL) st.cells++;
         uint ci = uint(w.cell.x) + uint(w.res.x) * (uint(w.cell.y) + uint(w.res.y) * uint(w.cell.z));
         uint b = cellStart[ci], e = cellStart[ci + 1u];
         if (b == e) {

@@ -42,7 +42,7 @@ uint packColor(vec3 c) {
 // counters (COUNT_STATS: rays traced, cells visited and triangles tested for this pixel).
 void writePixel(uvec2 px, vec3 color, float t, uint prim, uint rays, uint cells, uint tris) {
     uint pixel = px.y * frame.image.x + px.x;
-    outColor[pixel] = packColor(color);
+    imageStore(outColor, ivec2(px), uvec4(packColor(color), 0u, 0u, 0u));
     if (DUMP_HITS) {
         outHitT[pixel] = t;
         outHitPrim[pixel] = prim;

@@ -16,6 +16,25 @@ vec3 offsetRay(vec3 p, vec3 n) {
                 abs(p.z) < kOrigin ? p.z + kFloatScale * n.z : pi.z);
 }
 
+// Debug views (DEBUG_VIEW, one pipeline variant each): the facing normal, the primary hit's
+// distance, or a heat map of the cells (voxels) visited or triangles tested by the pixel's rays
+// (heatRamp in shared/layout.h, full scale at frame.shading.z). The values are meant as shown,
+// so they are linearised here for packColor's gamma.
+vec3 debugColor(uvec2 px, uint prim, float t, vec3 n, TraceStats st) {
+    vec3 shown;
+    if (DEBUG_VIEW == kViewCells || DEBUG_VIEW == kViewTris) {
+        float count = float(DEBUG_VIEW == kViewCells ? st.cells : st.tris);
+        shown = heatRamp(count / frame.shading.z).rgb;
+    } else if (prim == kMissPrim) {
+        return missColor(px);
+    } else if (DEBUG_VIEW == kViewNormals) {
+        shown = n * 0.5 + 0.5;
+    } else {
+        shown = vec3(clamp(1.0 - t / frame.shading.w, 0.0, 1.0));
+    }
+    return pow(shown, vec3(2.2));
+}
+
 void shadePixel(uvec2 px) {
     if (px.x >= frame.image.x || px.y >= frame.image.y) return;
     TraceStats st = TraceStats(0u, 0u);
@@ -64,5 +83,6 @@ void shadePixel(uvec2 px) {
     }
 
     vec3 color = prim == kMissPrim ? missColor(px) : lambert(albedo, ndl, visible);
+    if (DEBUG_VIEW != kViewShaded) color = debugColor(px, prim, t, n, st);
     writePixel(px, color, t, prim, rays, st.cells, st.tris);
 }

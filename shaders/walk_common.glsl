@@ -54,7 +54,7 @@ void testRef(uint k, RayShear sh, float tMin, float tMax, uint skipPrim, inout f
         v1 = triVerts[3u * tri + 1u].xyz;
         v2 = triVerts[3u * tri + 2u].xyz;
     }
-    if (COUNT_STATS) st.tris++;
+    if (COUNT_PIXEL) st.tris++;
     float t;
     vec2 bary;
     if (intersectTriangle(sh, v0, v1, v2, tMin, min(hitT, tMax), t, bary)) {

@@ -2,8 +2,6 @@
 
 namespace gt {
 
-const char* gridKindName(GridKind g) { return g == GridKind::Adaptive ? "adaptive" : "uniform"; }
-
 GridKind defaultGrid(const vk::Context& ctx, const Scene& scene) {
     (void)scene;
     // GPUs: the adaptive grid with voxel expansion was faster in 13 of the GPU suite's 15 cases on

@@ -5,14 +5,12 @@
 // flags on top of these; nothing else in the program picks a device default.
 #include "accel/adaptive_grid.h"
 #include "accel/uniform_grid.h"
+#include "render/gpu_grid.h"
 #include "render/renderer.h"
 #include "scene/scene.h"
 #include "vk/context.h"
 
 namespace gt {
-
-enum class GridKind { Uniform, Adaptive };
-const char* gridKindName(GridKind g);
 
 // The grid `--grid auto` builds for this scene on this device.
 GridKind defaultGrid(const vk::Context& ctx, const Scene& scene);

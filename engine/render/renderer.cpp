@@ -2,12 +2,11 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
-#include <cstdlib>
 #include <cstring>
 #include <sstream>
 
 #include "baseline.comp.spv.h"
+#include "render/trace_layout.h"
 #include "trace.comp.spv.h"
 #include "vk/check.h"
 
@@ -15,155 +14,73 @@ namespace gt {
 
 namespace {
 
-
-// Shared-memory budget of the lookup cache: small enough that several workgroups fit per
-// compute unit of a GPU, capped by the device's limit less room for the compiler's own use.
-constexpr uint32_t kSharedCacheBytes = 16384;
-// Uniform grid: occupancy blocks of 2^2 cells per axis (empty-space skipping), coarser only
-// where the shared-memory cache needs it to fit.
-constexpr uint32_t kOccupancyShift = 2;
-// Adaptive grid with the tree lookup and no shared-memory cache: at most this many coarse
-// start nodes in global memory.
-constexpr uint32_t kMaxStartNodes = 1u << 20;
+VkDeviceSize alignUp(VkDeviceSize v, VkDeviceSize a) { return a > 1 ? (v + a - 1) / a * a : v; }
 
 }  // namespace
 
 Renderer::Renderer(const vk::Context& ctx, const Scene& scene, const UniformGrid& grid)
-    : Renderer(ctx, scene, &grid, nullptr) {}
+    : Renderer(ctx, std::make_unique<GpuScene>(ctx, scene), &grid, nullptr) {}
 
 Renderer::Renderer(const vk::Context& ctx, const Scene& scene, const AdaptiveGrid& grid)
-    : Renderer(ctx, scene, nullptr, &grid) {}
+    : Renderer(ctx, std::make_unique<GpuScene>(ctx, scene), nullptr, &grid) {}
 
-Renderer::Renderer(const vk::Context& ctx, const Scene& scene, const UniformGrid* uniform, const AdaptiveGrid* adaptive)
-    : ctx_(ctx), uniform_(uniform), adaptive_(adaptive), timer_(ctx) {
-    const std::vector<glm::vec4> tri = uploadTriangles(scene);
-    uploadGrid();
-    uploadInlineTriangles(tri);
-    light_ = scene.lightPosition();
+Renderer::Renderer(const vk::Context& ctx, std::unique_ptr<GpuScene> ownScene, const UniformGrid* uniform,
+                   const AdaptiveGrid* adaptive)
+    : ctx_(ctx), ownScene_(std::move(ownScene)), timer_(ctx, kFrameSlots) {
+    ownGrid_ = uniform ? std::make_unique<GpuGrid>(ctx, *ownScene_, *uniform)
+                       : std::make_unique<GpuGrid>(ctx, *ownScene_, *adaptive);
+    scene_ = ownScene_.get();
+    grid_ = ownGrid_.get();
+    init();
+}
+
+Renderer::Renderer(const vk::Context& ctx, const GpuScene& scene, GpuGrid& grid)
+    : ctx_(ctx), scene_(&scene), grid_(&grid), timer_(ctx, kFrameSlots) {
+    init();
+}
+
+Renderer::~Renderer() = default;
+
+// What does not depend on the options: per-slot buffers, set layouts, the frame set, shader
+// modules, the headless command buffer and fence.
+void Renderer::init() {
     // llvmpipe ends all loops of an invocation after 65535 iterations in total; guard below it.
-    if (ctx.deviceName().find("llvmpipe") != std::string::npos) loopGuard_ = 65535 - 2048;
-    frameUbo_ = vk::createBuffer(ctx, sizeof(gpu::FrameParams), VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT,
+    if (ctx_.deviceName().find("llvmpipe") != std::string::npos) loopGuard_ = 65535 - 2048;
+
+    // Per frame slot: frame parameters (uniform, host-written) and counters (device, with a host copy).
+    const VkPhysicalDeviceLimits& lim = ctx_.limits();
+    uboStride_ = alignUp(sizeof(gpu::FrameParams), lim.minUniformBufferOffsetAlignment);
+    counterStride_ = alignUp(sizeof(gpu::TraceCounters), lim.minStorageBufferOffsetAlignment);
+    frameUbo_ = vk::createBuffer(ctx_, uboStride_ * kFrameSlots, VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT,
                                  vk::MemoryUse::Upload, "frame parameters");
-    counters_ = vk::createStorageBuffer(ctx, nullptr, sizeof(gpu::TraceCounters), "counters");
-    createLayouts();
-    module_ = vk::createShaderModule(ctx, gt_spv_trace_comp, sizeof(gt_spv_trace_comp));
-    baselineModule_ = vk::createShaderModule(ctx, gt_spv_baseline_comp, sizeof(gt_spv_baseline_comp));
-    createCommandObjects();
-}
+    counters_ = vk::createStorageBuffer(ctx_, nullptr, counterStride_ * kFrameSlots, "counters");
+    countersHost_ = vk::createBuffer(ctx_, sizeof(gpu::TraceCounters) * kFrameSlots, VK_BUFFER_USAGE_TRANSFER_DST_BIT,
+                                     vk::MemoryUse::Readback, "counters readback");
+    std::memset(countersHost_.mapped, 0, sizeof(gpu::TraceCounters) * kFrameSlots);
 
-// Triangles as three vec4 each, v0.w carrying the material id bits, and the materials.
-// Returns the triangle array (the inline copies are made from it).
-std::vector<glm::vec4> Renderer::uploadTriangles(const Scene& scene) {
-    numTriangles_ = uint32_t(scene.triangles.size());
-    std::vector<glm::vec4> tri(3 * size_t(numTriangles_));
-    for (uint32_t i = 0; i < numTriangles_; ++i) {
-        const glm::uvec3 t = scene.triangles[i];
-        uint32_t mat = i < scene.materialIds.size() ? scene.materialIds[i] : 0;
-        if (mat >= scene.materials.size()) mat = 0;
-        float matBits;
-        std::memcpy(&matBits, &mat, 4);
-        tri[3 * i + 0] = glm::vec4(scene.vertices[t.x], matBits);
-        tri[3 * i + 1] = glm::vec4(scene.vertices[t.y], 0.0f);
-        tri[3 * i + 2] = glm::vec4(scene.vertices[t.z], 0.0f);
-    }
-    triangles_ = vk::createStorageBuffer(ctx_, tri.data(), tri.size() * sizeof(glm::vec4), "triangles");
-    std::vector<gpu::Material> mats;
-    for (const Material& m : scene.materials) mats.push_back({glm::vec4(m.albedo, 1.0f)});
-    if (mats.empty()) mats.push_back({glm::vec4(0.8f)});
-    materials_ = vk::createStorageBuffer(ctx_, mats.data(), mats.size() * sizeof(gpu::Material), "materials");
-    return tri;
-}
-
-// The grid's arrays; the other grid's bindings get 16-byte placeholders.
-void Renderer::uploadGrid() {
-    if (uniform_) {
-        cellStart_ = vk::createStorageBuffer(ctx_, uniform_->cellStart.data(), uniform_->cellStart.size() * 4, "grid cells");
-        refs_ = vk::createStorageBuffer(ctx_, uniform_->refs.data(), uniform_->refs.size() * 4, "grid references");
-        voxels_ = vk::createStorageBuffer(ctx_, nullptr, 16, "voxels (unused)");
-        tree_ = vk::createStorageBuffer(ctx_, nullptr, 16, "tree (unused)");
-        voxelMap_ = vk::createStorageBuffer(ctx_, nullptr, 16, "voxel map (unused)");
-        return;
-    }
-    static_assert(sizeof(AdaptiveNode) == 8);
-    static_assert(kAdaptiveMaxLatticePerAxis <= 0x10000, "voxel boxes are packed in 16-bit fields");
-    cellStart_ = vk::createStorageBuffer(ctx_, nullptr, 16, "grid cells (unused)");
-    refs_ = vk::createStorageBuffer(ctx_, adaptive_->refs.data(), adaptive_->refs.size() * 4, "voxel references");
-    std::vector<gpu::AdaptiveVoxel> packed;
-    packed.reserve(adaptive_->voxels.size() + 1);
-    // The GPU layout keeps only the start of each reference range, so the ranges must follow
-    // each other in voxel order (the build appends them so).
-    uint32_t next = 0;
-    for (const AdaptiveVoxel& v : adaptive_->voxels) {
-        if (v.refStart != next) throw Error("adaptive grid: voxel references are not stored in voxel order");
-        next += v.refCount;
-        // The walk box: the voxel's own, or grown over neighbours whose triangles it lists.
-        packed.push_back({gpu::packLatticePair(v.walkLo.x, v.walkLo.y), gpu::packLatticePair(v.walkLo.z, v.walkHi.x - 1),
-                          gpu::packLatticePair(v.walkHi.y - 1, v.walkHi.z - 1), v.refStart});
-    }
-    if (next != adaptive_->refs.size()) throw Error("adaptive grid: references not covered by the voxels");
-    packed.push_back({0u, 0u, 0u, next});  // sentinel: the end of the last range
-    voxels_ = vk::createStorageBuffer(ctx_, packed.data(), packed.size() * sizeof(gpu::AdaptiveVoxel), "voxels");
-    tree_ = vk::createStorageBuffer(ctx_, adaptive_->tree.data(), adaptive_->tree.size() * sizeof(AdaptiveNode), "split tree");
-    voxelMap_ = vk::createStorageBuffer(ctx_, adaptive_->voxelMap.data(), adaptive_->voxelMap.size() * 4, "voxel map");
-}
-
-// Inline copies of each reference's triangle (v0.w = triangle index), where they fit the
-// device's storage-buffer range and a 512 MiB budget; else the reference indirection only.
-void Renderer::uploadInlineTriangles(const std::vector<glm::vec4>& tri) {
-    const std::vector<uint32_t>& r = uniform_ ? uniform_->refs : adaptive_->refs;
-    const uint64_t bytes = uint64_t(r.size()) * 3 * sizeof(glm::vec4);
-    refTrisAvailable_ = bytes <= std::min<uint64_t>(ctx_.limits().maxStorageBufferRange, 512ull << 20);
-    std::vector<glm::vec4> inl;
-    if (refTrisAvailable_) {
-        inl.resize(size_t(r.size()) * 3);
-        for (size_t k = 0; k < r.size(); ++k) {
-            const uint32_t t = r[k];
-            float bits;
-            std::memcpy(&bits, &t, 4);
-            inl[3 * k] = glm::vec4(glm::vec3(tri[3 * t]), bits);
-            inl[3 * k + 1] = tri[3 * t + 1];
-            inl[3 * k + 2] = tri[3 * t + 2];
-        }
-    }
-    refTris_ = vk::createStorageBuffer(ctx_, inl.data(), inl.size() * sizeof(glm::vec4), "inline triangles");
-}
-
-// One descriptor set: binding 0 the frame's uniform buffer, the rest storage buffers.
-void Renderer::createLayouts() {
-    std::vector<VkDescriptorSetLayoutBinding> bindings;
-    for (uint32_t b = 0; b < gpu::kBindingCount; ++b)
-        bindings.push_back({b, b == gpu::kBindingFrame ? VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER : VK_DESCRIPTOR_TYPE_STORAGE_BUFFER,
-                            1, VK_SHADER_STAGE_COMPUTE_BIT, nullptr});
-    VkDescriptorSetLayoutCreateInfo lci{VK_STRUCTURE_TYPE_DESCRIPTOR_SET_LAYOUT_CREATE_INFO};
-    lci.bindingCount = uint32_t(bindings.size());
-    lci.pBindings = bindings.data();
-    VkDescriptorSetLayout sl;
-    VK_CHECK(vkCreateDescriptorSetLayout(ctx_.device(), &lci, nullptr, &sl));
-    setLayout_ = vk::UniqueDescriptorSetLayout(ctx_.device(), sl);
+    // Two sets (shared/layout.h): the frame's, allocated here, and the grid's, which each
+    // GpuGrid allocates per lookup variant from an identically defined layout.
+    frameLayout_ = createTraceSetLayout(ctx_, gpu::kSetFrame);
+    gridLayout_ = createTraceSetLayout(ctx_, gpu::kSetGrid);
+    VkDescriptorSetLayout layouts[2] = {frameLayout_.get(), gridLayout_.get()};
+    static_assert(gpu::kSetFrame == 0 && gpu::kSetGrid == 1);
     VkPipelineLayoutCreateInfo plci{VK_STRUCTURE_TYPE_PIPELINE_LAYOUT_CREATE_INFO};
-    plci.setLayoutCount = 1;
-    plci.pSetLayouts = setLayout_.ptr();
+    plci.setLayoutCount = 2;
+    plci.pSetLayouts = layouts;
     VkPipelineLayout pl;
     VK_CHECK(vkCreatePipelineLayout(ctx_.device(), &plci, nullptr, &pl));
     pipelineLayout_ = vk::UniquePipelineLayout(ctx_.device(), pl);
-    VkDescriptorPoolSize sizes[2] = {{VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, 1},
-                                     {VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, gpu::kBindingCount - 1}};
-    VkDescriptorPoolCreateInfo dpci{VK_STRUCTURE_TYPE_DESCRIPTOR_POOL_CREATE_INFO};
-    dpci.maxSets = 1;
-    dpci.poolSizeCount = 2;
-    dpci.pPoolSizes = sizes;
-    VkDescriptorPool dp;
-    VK_CHECK(vkCreateDescriptorPool(ctx_.device(), &dpci, nullptr, &dp));
-    descriptorPool_ = vk::UniqueDescriptorPool(ctx_.device(), dp);
+    framePool_ = createTracePool(ctx_, gpu::kSetFrame, 1);
     VkDescriptorSetAllocateInfo dsai{VK_STRUCTURE_TYPE_DESCRIPTOR_SET_ALLOCATE_INFO};
-    dsai.descriptorPool = dp;
+    dsai.descriptorPool = framePool_.get();
     dsai.descriptorSetCount = 1;
-    dsai.pSetLayouts = setLayout_.ptr();
-    VK_CHECK(vkAllocateDescriptorSets(ctx_.device(), &dsai, &set_));
-}
+    dsai.pSetLayouts = frameLayout_.ptr();
+    VK_CHECK(vkAllocateDescriptorSets(ctx_.device(), &dsai, &frameSet_));
 
-// Our own command pool, one command buffer re-recorded on option changes, one fence.
-void Renderer::createCommandObjects() {
+    module_ = vk::createShaderModule(ctx_, gt_spv_trace_comp, sizeof(gt_spv_trace_comp));
+    baselineModule_ = vk::createShaderModule(ctx_, gt_spv_baseline_comp, sizeof(gt_spv_baseline_comp));
+
+    // render(): our own command pool, one command buffer, one fence.
     VkCommandPoolCreateInfo cpci{VK_STRUCTURE_TYPE_COMMAND_POOL_CREATE_INFO};
     cpci.flags = VK_COMMAND_POOL_CREATE_RESET_COMMAND_BUFFER_BIT;
     cpci.queueFamilyIndex = ctx_.queueFamily();
@@ -181,250 +98,292 @@ void Renderer::createCommandObjects() {
     fence_ = vk::UniqueFence(ctx_.device(), f);
 }
 
-void Renderer::setOptions(const TraceOptions& options) {
+void Renderer::setGrid(GpuGrid& grid) {
+    grid_ = &grid;
+    if (prepared_) apply();
+}
+
+void Renderer::prepare(const TraceOptions& options) {
     TraceOptions o = options;
     if (o.baseline) {
         // The yardstick kernel: uniform grid, one workgroup per tile, no cache, primary rays.
-        if (!uniform_) throw Error("the baseline tracer walks the uniform grid only");
         o.persistent = false;
         o.sharedCache = false;
         o.shadows = false;
     }
-    if (built_ && o == opt_) return;
+    if (prepared_ && o == requested_) return;
+    requested_ = o;
     opt_ = o;
     scheduleFellBack_ = false;
-    rebuild();
+    apply();
 }
 
-void Renderer::rebuild() {
+// The options in force (opt_) on the current grid: lookup data, schedule, outputs, pipeline.
+void Renderer::apply() {
+    if (opt_.baseline && grid_->kind() != GridKind::Uniform)
+        throw Error("the baseline tracer walks the uniform grid only");
     if (opt_.width == 0 || opt_.height == 0) throw Error("image size must be at least 1x1");
-    buildLookupData();
-    chooseSchedule();
-    const VkDeviceSize pixels = VkDeviceSize(opt_.width) * opt_.height;
-    const VkDeviceSize tiles = VkDeviceSize((opt_.width + 7) / 8) * ((opt_.height + 7) / 8);
-    color_ = vk::createStorageBuffer(ctx_, nullptr, pixels * 4, "color image");
-    hitT_ = vk::createStorageBuffer(ctx_, nullptr, opt_.dumpHits ? pixels * 4 : 16, "hit distances");
-    hitPrim_ = vk::createStorageBuffer(ctx_, nullptr, opt_.dumpHits ? pixels * 4 : 16, "hit triangles");
-    tileOwners_ = vk::createStorageBuffer(ctx_, nullptr, opt_.tileOwners ? tiles * 4 : 16, "tile owners");
-    writeDescriptors();
-    createPipeline();
-    recordCommands();
-    built_ = true;
+    if (opt_.debugView >= gpu::kViewCount) throw Error("unknown debug view " + std::to_string(opt_.debugView));
+    lookup_ = &grid_->lookup(opt_.sharedCache, opt_.emptyRadii, opt_.treeLookup);
+    scheduleFor({opt_.width, opt_.height}, groupsX_, groupsY_);
+    ensureOutputs();
+    selectPipeline();
+    prepared_ = true;
 }
 
-// The lookup data the walk reads, sized for the shared-memory budget when it is cached there.
-// Uniform grid: occupancy bits of blocks of 2^shift cells (shift >= kOccupancyShift), with empty
-// radii where asked for and not cached. Adaptive grid: with the tree lookup, for each coarse cell
-// of 2^shift sub-voxels per axis the deepest split-tree node whose box contains it, where
-// descents start; the map lookup reads none, so nothing is built or cached for it.
-void Renderer::buildLookupData() {
-    const uint32_t limit = ctx_.limits().maxComputeSharedMemorySize;
-    const uint32_t budgetWords = std::max(1u, std::min(kSharedCacheBytes, limit > 1024 ? limit - 1024 : limit) / 4);
-    const bool treeLookup = adaptive_ && (opt_.treeLookup || !adaptive_->hasMap());
-    sharedCacheInUse_ = opt_.sharedCache && (uniform_ || treeLookup);
-    occ_ = {};
-    if (uniform_) {
-        occ_ = buildOccupancy(*uniform_, sharedCacheInUse_ ? budgetWords : 0u, kOccupancyShift);
-        if (opt_.emptyRadii && !sharedCacheInUse_) addEmptyRadii(occ_);
-    } else if (treeLookup) {
-        buildStartNodes(sharedCacheInUse_ ? budgetWords : kMaxStartNodes);
-    } else {
-        occ_.words = {0u};
-    }
-    sharedWords_ = sharedCacheInUse_ ? std::max<uint32_t>(1, uint32_t(occ_.words.size())) : 1;
-    if (sharedCacheInUse_ && sharedWords_ * 4 > limit)
-        throw Error("shared-memory cache needs " + std::to_string(sharedWords_ * 4) +
-                    " bytes, more than maxComputeSharedMemorySize (" + std::to_string(limit) + ")");
-    const std::vector<uint32_t>& lookup = occ_.radii.empty() ? occ_.words : occ_.radii;
-    occupancy_ = vk::createStorageBuffer(ctx_, lookup.data(), lookup.size() * 4, "grid lookup data");
-}
-
-// Adaptive tree lookup: the coarsest level of at most maxWords coarse cells, each holding the
-// deepest split-tree node whose box contains it.
-void Renderer::buildStartNodes(uint32_t maxWords) {
-    const AdaptiveGrid& g = *adaptive_;
-    auto blocksFor = [&](uint32_t s) { return (g.lattice + glm::uvec3((1u << s) - 1)) >> s; };
-    while (uint64_t(blocksFor(occ_.shift).x) * blocksFor(occ_.shift).y * blocksFor(occ_.shift).z > maxWords) ++occ_.shift;
-    occ_.blocks = blocksFor(occ_.shift);
-    occ_.words.resize(size_t(occ_.blocks.x) * occ_.blocks.y * occ_.blocks.z);
-    for (uint32_t z = 0; z < occ_.blocks.z; ++z)
-        for (uint32_t y = 0; y < occ_.blocks.y; ++y)
-            for (uint32_t x = 0; x < occ_.blocks.x; ++x) {
-                const glm::uvec3 lo = glm::uvec3(x, y, z) << occ_.shift;
-                const glm::uvec3 hi = glm::min((glm::uvec3(x, y, z) + 1u) << occ_.shift, g.lattice);
-                uint32_t node = 0;
-                for (;;) {
-                    const AdaptiveNode& n = g.tree[node];
-                    const uint32_t axis = n.axisPlane & 3u, plane = n.axisPlane >> 2;
-                    if (axis == 3u) break;
-                    if (hi[axis] <= plane) node = node + 1;
-                    else if (lo[axis] >= plane) node = n.right;
-                    else break;
-                }
-                occ_.words[x + occ_.blocks.x * (y + occ_.blocks.y * z)] = node;
-            }
-}
-
-// Persistent workgroups: a few per compute unit, laid out in the tiles' aspect ratio, or as asked.
-void Renderer::chooseSchedule() {
-    const uint32_t tilesX = (opt_.width + gpu::kTileSize - 1) / gpu::kTileSize;
-    const uint32_t tilesY = (opt_.height + gpu::kTileSize - 1) / gpu::kTileSize;
+// Workgroups for an image of this size: persistent ones (a few per compute unit, laid out in
+// the tiles' aspect ratio, or as asked), else one per tile.
+void Renderer::scheduleFor(VkExtent2D extent, uint32_t& gx, uint32_t& gy) const {
+    const uint32_t tilesX = (extent.width + gpu::kTileSize - 1) / gpu::kTileSize;
+    const uint32_t tilesY = (extent.height + gpu::kTileSize - 1) / gpu::kTileSize;
     if (opt_.persistent) {
         if (opt_.groupsX && opt_.groupsY) {
-            groupsX_ = opt_.groupsX;
-            groupsY_ = opt_.groupsY;
+            gx = opt_.groupsX;
+            gy = opt_.groupsY;
         } else {
             const uint32_t units = ctx_.computeUnits() ? ctx_.computeUnits() : 16;
             const uint32_t total = units * 16;
             const double aspect = double(tilesX) / double(tilesY);
-            groupsX_ = std::max(1u, uint32_t(std::lround(std::sqrt(total * aspect))));
-            groupsY_ = std::max(1u, (total + groupsX_ - 1) / groupsX_);
+            gx = std::max(1u, uint32_t(std::lround(std::sqrt(total * aspect))));
+            gy = std::max(1u, (total + gx - 1) / gx);
         }
-        groupsX_ = std::min(groupsX_, tilesX);
-        groupsY_ = std::min(groupsY_, tilesY);
+        gx = std::min(gx, tilesX);
+        gy = std::min(gy, tilesY);
     } else {
-        groupsX_ = tilesX;
-        groupsY_ = tilesY;
+        gx = tilesX;
+        gy = tilesY;
     }
     const auto& maxCount = ctx_.limits().maxComputeWorkGroupCount;
-    if (groupsX_ > maxCount[0] || groupsY_ > maxCount[1])
-        throw Error("image needs " + std::to_string(groupsX_) + "x" + std::to_string(groupsY_) +
+    if (gx > maxCount[0] || gy > maxCount[1])
+        throw Error("image needs " + std::to_string(gx) + "x" + std::to_string(gy) +
                     " workgroups, more than maxComputeWorkGroupCount (" + std::to_string(maxCount[0]) + "x" +
                     std::to_string(maxCount[1]) + "); use persistent workgroups");
 }
 
-void Renderer::writeDescriptors() {
+// The colour image and the optional per-pixel and per-tile outputs, and the frame set that
+// binds them: made again only when their size or kind changes.
+void Renderer::ensureOutputs() {
+    const OutputKey key{opt_.width, opt_.height, opt_.dumpHits, opt_.tileOwners};
+    if (color_.image && key == outputKey_) return;
+    if (color_.image) VK_CHECK(vkDeviceWaitIdle(ctx_.device()));  // frames in flight may still use them
+    const VkDeviceSize pixels = VkDeviceSize(opt_.width) * opt_.height;
+    const VkDeviceSize tiles = VkDeviceSize((opt_.width + 7) / 8) * ((opt_.height + 7) / 8);
+    // RGBA8 for blits and copies, written through an r32ui view (packColor's bits, exactly).
+    // Between frames it rests in TRANSFER_SRC_OPTIMAL (record() moves it to GENERAL and back).
+    color_ = vk::createImage(ctx_, opt_.width, opt_.height, VK_FORMAT_R8G8B8A8_UNORM, VK_FORMAT_R32_UINT,
+                             VK_IMAGE_USAGE_STORAGE_BIT | VK_IMAGE_USAGE_TRANSFER_SRC_BIT,
+                             VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, "color");
+    hitT_ = vk::createStorageBuffer(ctx_, nullptr, opt_.dumpHits ? pixels * 4 : 16, "hit distances");
+    hitPrim_ = vk::createStorageBuffer(ctx_, nullptr, opt_.dumpHits ? pixels * 4 : 16, "hit triangles");
+    tileOwners_ = vk::createStorageBuffer(ctx_, nullptr, opt_.tileOwners ? tiles * 4 : 16, "tile owners");
+    outputKey_ = key;
+    writeFrameSet();
+}
+
+void Renderer::writeFrameSet() {
     const vk::Buffer* bufs[gpu::kBindingCount] = {};
     bufs[gpu::kBindingFrame] = &frameUbo_;
-    bufs[gpu::kBindingTriangles] = &triangles_;
-    bufs[gpu::kBindingCellStart] = &cellStart_;
-    bufs[gpu::kBindingRefs] = &refs_;
-    bufs[gpu::kBindingOccupancy] = &occupancy_;
-    bufs[gpu::kBindingMaterials] = &materials_;
-    bufs[gpu::kBindingColor] = &color_;
+    bufs[gpu::kBindingTriangles] = &scene_->triangles();
+    bufs[gpu::kBindingMaterials] = &scene_->materials();
     bufs[gpu::kBindingHitT] = &hitT_;
     bufs[gpu::kBindingHitPrim] = &hitPrim_;
     bufs[gpu::kBindingCounters] = &counters_;
-    bufs[gpu::kBindingVoxels] = &voxels_;
-    bufs[gpu::kBindingTree] = &tree_;
-    bufs[gpu::kBindingVoxelMap] = &voxelMap_;
-    bufs[gpu::kBindingRefTris] = &refTris_;
     bufs[gpu::kBindingTileOwners] = &tileOwners_;
     VkDescriptorBufferInfo infos[gpu::kBindingCount];
+    VkDescriptorImageInfo image{VK_NULL_HANDLE, color_.view.get(), VK_IMAGE_LAYOUT_GENERAL};
     VkWriteDescriptorSet writes[gpu::kBindingCount];
-    for (uint32_t b = 0; b < gpu::kBindingCount; ++b) {
-        infos[b] = {bufs[b]->get(), 0, VK_WHOLE_SIZE};
-        writes[b] = {VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET};
-        writes[b].dstSet = set_;
-        writes[b].dstBinding = b;
-        writes[b].descriptorCount = 1;
-        writes[b].descriptorType = b == gpu::kBindingFrame ? VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER : VK_DESCRIPTOR_TYPE_STORAGE_BUFFER;
-        writes[b].pBufferInfo = &infos[b];
+    uint32_t n = 0;
+    for (const gpu::BindingDecl& b : gpu::kBindings) {
+        if (b.set != gpu::kSetFrame) continue;
+        VkWriteDescriptorSet& w = writes[n];
+        w = {VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET};
+        w.dstSet = frameSet_;
+        w.dstBinding = b.binding;
+        w.descriptorCount = 1;
+        w.descriptorType = traceDescriptorType(b.type);
+        if (b.type == gpu::BindingType::StorageImage) {
+            w.pImageInfo = &image;
+        } else {
+            // Dynamic bindings see one slot's part; the offset picks the slot.
+            const VkDeviceSize range = b.binding == gpu::kBindingFrame      ? sizeof(gpu::FrameParams)
+                                       : b.binding == gpu::kBindingCounters ? sizeof(gpu::TraceCounters)
+                                                                            : VK_WHOLE_SIZE;
+            infos[n] = {bufs[b.binding]->get(), 0, range};
+            w.pBufferInfo = &infos[n];
+        }
+        ++n;
     }
-    vkUpdateDescriptorSets(ctx_.device(), gpu::kBindingCount, writes, 0, nullptr);
+    vkUpdateDescriptorSets(ctx_.device(), n, writes, 0, nullptr);
 }
 
-// The pipeline variant for these options (specialization constants, shared/layout.h).
-void Renderer::createPipeline() {
+// The pipeline variant for the options in force (specialization constants, shared/layout.h),
+// compiled on first use and kept.
+void Renderer::selectPipeline() {
     vk::SpecConstants spec;
     spec.set(gpu::kSpecShadows, opt_.shadows);
-    spec.set(gpu::kSpecSharedCache, sharedCacheInUse_);
+    spec.set(gpu::kSpecSharedCache, lookup_->sharedCache);
     spec.set(gpu::kSpecPersistent, opt_.persistent);
     spec.set(gpu::kSpecDumpHits, opt_.dumpHits);
     spec.set(gpu::kSpecCountStats, opt_.countStats);
-    spec.set(gpu::kSpecSharedWords, sharedWords_);
+    spec.set(gpu::kSpecSharedWords, lookup_->sharedWords);
     spec.set(gpu::kSpecLoopGuard, loopGuard_);
-    spec.set(gpu::kSpecGridKind, uniform_ ? gpu::kGridUniform : gpu::kGridAdaptive);
-    spec.set(gpu::kSpecTreeLookup, adaptive_ && (opt_.treeLookup || !adaptive_->hasMap()));
-    spec.set(gpu::kSpecInlineTris, opt_.inlineTriangles && refTrisAvailable_);
-    spec.set(gpu::kSpecEmptyRadii, !occ_.radii.empty());
+    spec.set(gpu::kSpecGridKind, grid_->kind() == GridKind::Uniform ? gpu::kGridUniform : gpu::kGridAdaptive);
+    spec.set(gpu::kSpecTreeLookup, lookup_->treeLookup);
+    spec.set(gpu::kSpecInlineTris, opt_.inlineTriangles && grid_->inlineTrianglesAvailable());
+    spec.set(gpu::kSpecEmptyRadii, !lookup_->occ.radii.empty());
     spec.set(gpu::kSpecBaselineWoop, opt_.baselineWoop);
     spec.set(gpu::kSpecTileOwners, opt_.tileOwners);
-    pipeline_ = vk::createComputePipeline(ctx_, pipelineLayout_.get(), opt_.baseline ? baselineModule_.get() : module_.get(), spec);
+    spec.set(gpu::kSpecDebugView, opt_.baseline ? gpu::kViewShaded : opt_.debugView);
+    std::vector<uint32_t> key = spec.key();
+    key.insert(key.begin(), opt_.baseline ? 1u : 0u);
+    auto it = pipelines_.find(key);
+    if (it == pipelines_.end())
+        it = pipelines_
+                 .emplace(std::move(key), vk::createComputePipeline(ctx_, pipelineLayout_.get(),
+                                                                    opt_.baseline ? baselineModule_.get() : module_.get(), spec))
+                 .first;
+    pipeline_ = it->second.get();
 }
 
-// The frame's command buffer: [zero counters], timestamp, dispatch, timestamp, host barrier.
-void Renderer::recordCommands() {
-    VK_CHECK(vkResetCommandBuffer(cmd_, 0));
-    VkCommandBufferBeginInfo bi{VK_STRUCTURE_TYPE_COMMAND_BUFFER_BEGIN_INFO};
-    VK_CHECK(vkBeginCommandBuffer(cmd_, &bi));
-    if (opt_.countStats || loopGuard_ || opt_.tileOwners) {
-        // Counters from zero; tile owners from an id no workgroup has.
-        vkCmdFillBuffer(cmd_, counters_.get(), 0, VK_WHOLE_SIZE, 0);
-        if (opt_.tileOwners) vkCmdFillBuffer(cmd_, tileOwners_.get(), 0, VK_WHOLE_SIZE, 0xFFFFFFFFu);
-        VkMemoryBarrier mb{VK_STRUCTURE_TYPE_MEMORY_BARRIER};
-        mb.srcAccessMask = VK_ACCESS_TRANSFER_WRITE_BIT;
-        mb.dstAccessMask = VK_ACCESS_SHADER_READ_BIT | VK_ACCESS_SHADER_WRITE_BIT;
-        vkCmdPipelineBarrier(cmd_, VK_PIPELINE_STAGE_TRANSFER_BIT, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT, 0, 1, &mb, 0,
-                             nullptr, 0, nullptr);
-    }
-    vkCmdBindPipeline(cmd_, VK_PIPELINE_BIND_POINT_COMPUTE, pipeline_.get());
-    vkCmdBindDescriptorSets(cmd_, VK_PIPELINE_BIND_POINT_COMPUTE, pipelineLayout_.get(), 0, 1, &set_, 0, nullptr);
-    timer_.begin(cmd_);
-    vkCmdDispatch(cmd_, groupsX_, groupsY_, 1);
-    timer_.end(cmd_);
-    VkMemoryBarrier mb{VK_STRUCTURE_TYPE_MEMORY_BARRIER};
-    mb.srcAccessMask = VK_ACCESS_SHADER_WRITE_BIT;
-    mb.dstAccessMask = VK_ACCESS_HOST_READ_BIT | VK_ACCESS_TRANSFER_READ_BIT;
-    vkCmdPipelineBarrier(cmd_, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT,
-                         VK_PIPELINE_STAGE_HOST_BIT | VK_PIPELINE_STAGE_TRANSFER_BIT, 0, 1, &mb, 0, nullptr, 0, nullptr);
-    VK_CHECK(vkEndCommandBuffer(cmd_));
-}
-
-double Renderer::render(const Camera& camera) {
-    if (!built_) rebuild();
-    double ms = submitFrame(camera);
-    if (!loopGuard_) return ms;
-    uint32_t limited = readCounters().loopLimited;
-    if (limited && opt_.persistent) {
-        // Fewer tiles per invocation: each pixel's walk then gets the loop budget to itself.
-        opt_.persistent = false;
-        scheduleFellBack_ = true;
-        rebuild();
-        ms = submitFrame(camera);
-        limited = readCounters().loopLimited;
-    }
-    if (limited)
-        throw Error(std::to_string(limited) + " pixels need more loop iterations than llvmpipe allows one invocation "
-                    "(65535 in total, Mesa's LP_MAX_TGSI_LOOP_ITERATIONS); their results would be wrong. Use a "
-                    "finer grid (--lambda) or the adaptive grid");
-    return ms;
-}
-
-double Renderer::submitFrame(const Camera& camera) {
-    // Frame parameters (the previous frame has completed: render() waits for its fence).
-    const Camera::Basis b = camera.basis(opt_.width, opt_.height);
+gpu::FrameParams Renderer::frameParams(const Camera& camera, VkExtent2D extent, uint32_t gx, uint32_t gy) const {
+    const Camera::Basis b = camera.basis(extent.width, extent.height);
+    const Bounds& box = grid_->box();
+    const glm::uvec3 res = grid_->res();
+    const Occupancy& occ = lookup_->occ;
     gpu::FrameParams fp{};
+    // Camera and grid, in the coordinates the grid was built in.
     fp.eye = glm::vec4(glm::vec3(camera.eye), 0.0f);
     fp.forward = glm::vec4(glm::vec3(b.f), 0.0f);
     fp.right = glm::vec4(glm::vec3(b.r), 0.0f);
     fp.up = glm::vec4(glm::vec3(b.u), 0.0f);
-    const Bounds& box = uniform_ ? uniform_->box : adaptive_->box;
-    const glm::uvec3 res = uniform_ ? uniform_->res : adaptive_->lattice;
     fp.gridMin = glm::vec4(box.lo, 0.0f);
     fp.gridMax = glm::vec4(box.hi, 0.0f);
-    fp.cellSize = glm::vec4(uniform_ ? uniform_->cellSize : adaptive_->subSize, 0.0f);
+    fp.cellSize = glm::vec4(grid_->cellSize(), 0.0f);
     fp.invCellSize = glm::vec4(glm::vec3(res) / (box.hi - box.lo), 0.0f);
-    fp.gridRes = glm::uvec4(res, uniform_ ? uint32_t(uniform_->cellCount()) : uint32_t(adaptive_->voxels.size()));
-    fp.light = glm::vec4(light_, 1.0f);
-    fp.shading = glm::vec4(opt_.ambient, 0.0f, 0.0f, 0.0f);
-    fp.image = glm::uvec4(opt_.width, opt_.height, (opt_.width + 7) / 8, (opt_.height + 7) / 8);
-    fp.schedule = glm::uvec4(groupsX_, groupsY_, numTriangles_, uint32_t(occ_.words.size()));
-    fp.occupancy = glm::uvec4(occ_.blocks, occ_.shift);
-    std::memcpy(frameUbo_.mapped, &fp, sizeof(fp));
+    fp.gridRes = glm::uvec4(res, grid_->cellCount());
+    fp.light = glm::vec4(scene_->light(), 1.0f);
+    // Shading and the debug views' scales (the depth view's far distance: the grid box's far side).
+    float depthRange = opt_.depthRange;
+    if (!(depthRange > 0.0f)) {
+        const glm::dvec3 centre = glm::dvec3(box.lo + box.hi) * 0.5;
+        depthRange = float(glm::length(camera.eye - centre) + 0.5 * glm::length(glm::dvec3(box.hi - box.lo)));
+    }
+    fp.shading = glm::vec4(opt_.ambient, 0.0f, std::max(1.0f, opt_.heatScale), std::max(1e-30f, depthRange));
+    // Image and schedule.
+    fp.image = glm::uvec4(extent.width, extent.height, (extent.width + 7) / 8, (extent.height + 7) / 8);
+    fp.schedule = glm::uvec4(gx, gy, scene_->triangleCount(), uint32_t(occ.words.size()));
+    fp.occupancy = glm::uvec4(occ.blocks, occ.shift);
+    return fp;
+}
 
+void Renderer::record(VkCommandBuffer cmd, const Camera& camera, uint32_t slot, VkExtent2D extent) {
+    if (!prepared_) prepare(requested_);
+    if (slot >= kFrameSlots) throw Error("frame slot " + std::to_string(slot) + " out of range");
+    if (extent.width == 0 || extent.height == 0) extent = {opt_.width, opt_.height};
+    extent = {std::min(extent.width, opt_.width), std::min(extent.height, opt_.height)};
+    uint32_t gx, gy;
+    scheduleFor(extent, gx, gy);
+    const gpu::FrameParams fp = frameParams(camera, extent, gx, gy);
+    std::memcpy(static_cast<char*>(frameUbo_.mapped) + slot * uboStride_, &fp, sizeof(fp));
+    recorded_[slot] = extent;
+
+    // After the previous frames' reads and writes of the outputs (the window's blit, copies):
+    // the colour image to GENERAL for the shader, the slot's counters from zero, tile owners
+    // from an id no workgroup has.
+    VkMemoryBarrier mb{VK_STRUCTURE_TYPE_MEMORY_BARRIER};
+    mb.srcAccessMask = VK_ACCESS_SHADER_WRITE_BIT | VK_ACCESS_TRANSFER_WRITE_BIT;
+    mb.dstAccessMask = VK_ACCESS_TRANSFER_WRITE_BIT | VK_ACCESS_SHADER_READ_BIT | VK_ACCESS_SHADER_WRITE_BIT;
+    VkImageMemoryBarrier ib{VK_STRUCTURE_TYPE_IMAGE_MEMORY_BARRIER};
+    ib.srcAccessMask = 0;  // after transfer reads only: an execution dependency
+    ib.dstAccessMask = VK_ACCESS_SHADER_WRITE_BIT;
+    ib.oldLayout = VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL;
+    ib.newLayout = VK_IMAGE_LAYOUT_GENERAL;
+    ib.srcQueueFamilyIndex = ib.dstQueueFamilyIndex = VK_QUEUE_FAMILY_IGNORED;
+    ib.image = color_.get();
+    ib.subresourceRange = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 1, 0, 1};
+    vkCmdPipelineBarrier(cmd, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT | VK_PIPELINE_STAGE_TRANSFER_BIT,
+                         VK_PIPELINE_STAGE_TRANSFER_BIT | VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT, 0, 1, &mb, 0, nullptr, 1,
+                         &ib);
+    vkCmdFillBuffer(cmd, counters_.get(), slot * counterStride_, sizeof(gpu::TraceCounters), 0);
+    if (opt_.tileOwners) vkCmdFillBuffer(cmd, tileOwners_.get(), 0, VK_WHOLE_SIZE, 0xFFFFFFFFu);
+    mb.srcAccessMask = VK_ACCESS_TRANSFER_WRITE_BIT;
+    mb.dstAccessMask = VK_ACCESS_SHADER_READ_BIT | VK_ACCESS_SHADER_WRITE_BIT;
+    vkCmdPipelineBarrier(cmd, VK_PIPELINE_STAGE_TRANSFER_BIT, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT, 0, 1, &mb, 0,
+                         nullptr, 0, nullptr);
+
+    // The dispatch between the slot's timestamps.
+    vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, pipeline_);
+    const VkDescriptorSet sets[2] = {frameSet_, lookup_->set};
+    const uint32_t offsets[2] = {uint32_t(slot * uboStride_), uint32_t(slot * counterStride_)};  // binding order
+    vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, pipelineLayout_.get(), 0, 2, sets, 2, offsets);
+    timer_.begin(cmd, slot);
+    vkCmdDispatch(cmd, gx, gy, 1);
+    timer_.end(cmd, slot);
+
+    // The outputs to transfer reads (the colour image back to TRANSFER_SRC_OPTIMAL for blits and
+    // copies) and the host; the counters to the host copy.
+    mb.srcAccessMask = VK_ACCESS_SHADER_WRITE_BIT;
+    mb.dstAccessMask = VK_ACCESS_HOST_READ_BIT | VK_ACCESS_TRANSFER_READ_BIT;
+    ib.srcAccessMask = VK_ACCESS_SHADER_WRITE_BIT;
+    ib.dstAccessMask = VK_ACCESS_TRANSFER_READ_BIT;
+    ib.oldLayout = VK_IMAGE_LAYOUT_GENERAL;
+    ib.newLayout = VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL;
+    vkCmdPipelineBarrier(cmd, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT, VK_PIPELINE_STAGE_HOST_BIT | VK_PIPELINE_STAGE_TRANSFER_BIT,
+                         0, 1, &mb, 0, nullptr, 1, &ib);
+    const VkBufferCopy copy{slot * counterStride_, slot * sizeof(gpu::TraceCounters), sizeof(gpu::TraceCounters)};
+    vkCmdCopyBuffer(cmd, counters_.get(), countersHost_.get(), 1, &copy);
+    mb.srcAccessMask = VK_ACCESS_TRANSFER_WRITE_BIT;
+    mb.dstAccessMask = VK_ACCESS_HOST_READ_BIT;
+    vkCmdPipelineBarrier(cmd, VK_PIPELINE_STAGE_TRANSFER_BIT, VK_PIPELINE_STAGE_HOST_BIT, 0, 1, &mb, 0, nullptr, 0, nullptr);
+}
+
+Renderer::FrameResult Renderer::collect(uint32_t slot) {
+    FrameResult r;
+    r.extent = recorded_[slot];
+    r.gpuMs = timer_.milliseconds(slot);
+    r.loopLimited = counters(slot).loopLimited;
+    if (loopGuard_ && r.loopLimited && opt_.persistent) {
+        // Fewer tiles per invocation: each pixel's walk then gets the loop budget to itself.
+        opt_.persistent = false;
+        scheduleFellBack_ = true;
+        r.fellBack = true;
+        apply();
+    }
+    return r;
+}
+
+double Renderer::submitHeadless(const Camera& camera, FrameResult& result) {
+    VK_CHECK(vkResetCommandBuffer(cmd_, 0));
+    VkCommandBufferBeginInfo bi{VK_STRUCTURE_TYPE_COMMAND_BUFFER_BEGIN_INFO};
+    bi.flags = VK_COMMAND_BUFFER_USAGE_ONE_TIME_SUBMIT_BIT;
+    VK_CHECK(vkBeginCommandBuffer(cmd_, &bi));
+    record(cmd_, camera, kHeadlessSlot);
+    VK_CHECK(vkEndCommandBuffer(cmd_));
     VK_CHECK(vkResetFences(ctx_.device(), 1, fence_.ptr()));
     VkSubmitInfo si{VK_STRUCTURE_TYPE_SUBMIT_INFO};
     si.commandBufferCount = 1;
     si.pCommandBuffers = &cmd_;
     VK_CHECK(vkQueueSubmit(ctx_.queue(), 1, &si, fence_.get()));
     ctx_.waitFence(fence_.get(), "trace dispatch");
-    return timer_.milliseconds();
+    result = collect(kHeadlessSlot);
+    return result.gpuMs;
+}
+
+double Renderer::render(const Camera& camera) {
+    if (!prepared_) prepare(requested_);
+    FrameResult r;
+    double ms = submitHeadless(camera, r);
+    if (r.fellBack) ms = submitHeadless(camera, r);
+    if (loopGuard_ && r.loopLimited)
+        throw Error(std::to_string(r.loopLimited) + " pixels need more loop iterations than llvmpipe allows one "
+                    "invocation (65535 in total, Mesa's LP_MAX_TGSI_LOOP_ITERATIONS); their results would be wrong. "
+                    "Use a finer grid (--lambda) or the adaptive grid");
+    return ms;
 }
 
 std::vector<uint32_t> Renderer::readColor() const {
     std::vector<uint32_t> px(size_t(opt_.width) * opt_.height);
-    vk::readBuffer(ctx_, color_, px.data(), px.size() * 4);
+    vk::readImage(ctx_, color_.get(), VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, opt_.width, opt_.height, px.data());
     return px;
 }
 
@@ -442,9 +401,11 @@ std::vector<uint32_t> Renderer::readHitPrim() const {
     return p;
 }
 
-gpu::TraceCounters Renderer::readCounters() const {
+gpu::TraceCounters Renderer::readCounters() const { return counters(kHeadlessSlot); }
+
+gpu::TraceCounters Renderer::counters(uint32_t slot) const {
     gpu::TraceCounters c{};
-    vk::readBuffer(ctx_, counters_, &c, sizeof(c));
+    std::memcpy(&c, static_cast<const char*>(countersHost_.mapped) + slot * sizeof(gpu::TraceCounters), sizeof(c));
     return c;
 }
 
@@ -464,15 +425,18 @@ std::string Renderer::describe() const {
       << groupsY_ << " workgroups of 8x8 over " << (opt_.width + 7) / 8 << "x" << (opt_.height + 7) / 8 << " tiles";
     if (scheduleFellBack_) s << " (fell back from persistent: llvmpipe's loop limit)";
     s << "; ";
-    const bool treeLookup = adaptive_ && (opt_.treeLookup || !adaptive_->hasMap());
-    if (uniform_)
-        s << "occupancy blocks of " << (1u << occ_.shift) << "^3 cells" << (occ_.radii.empty() ? "" : " with empty radii");
-    else if (treeLookup)
-        s << "tree lookup from " << occ_.blocks.x << "x" << occ_.blocks.y << "x" << occ_.blocks.z << " coarse start nodes";
+    if (!lookup_) return s.str() + "not prepared";
+    const Occupancy& occ = lookup_->occ;
+    const bool uniform = grid_->kind() == GridKind::Uniform;
+    if (uniform)
+        s << "occupancy blocks of " << (1u << occ.shift) << "^3 cells" << (occ.radii.empty() ? "" : " with empty radii");
+    else if (lookup_->treeLookup)
+        s << "tree lookup from " << occ.blocks.x << "x" << occ.blocks.y << "x" << occ.blocks.z << " coarse start nodes";
     else
         s << "map lookup";
     s << "; shared cache ";
-    if (sharedCacheInUse_) s << "on (" << sharedWords_ * 4 << " bytes of " << (uniform_ ? "occupancy bits" : "start nodes") << ")";
+    if (lookup_->sharedCache)
+        s << "on (" << lookup_->sharedWords * 4 << " bytes of " << (uniform ? "occupancy bits" : "start nodes") << ")";
     else if (opt_.sharedCache) s << "off (the map lookup reads no cacheable data)";
     else s << "off";
     return s.str();

@@ -1,18 +1,31 @@
 #pragma once
-// The renderer owns the GPU copy of a scene and its grid, the trace pipeline for the current
-// options, and the output buffers. Per frame it only writes the frame parameters and submits a
-// command buffer recorded once per option change: nothing is allocated or created per frame.
+// The renderer: the trace pipeline variants and a frame's outputs, over a scene on the GPU and
+// the grid a frame binds (GpuScene, GpuGrid; both grids can stay resident and a frame binds
+// one). It is a component, in three steps:
+//   prepare(options)        the pipeline variant (cached by its specialization constants, so
+//                           toggling back is free), the grid's lookup data, the outputs;
+//   record(cmd, cam, slot)  writes a frame into a command buffer the caller owns, with the
+//                           slot's frame parameters, counters and timestamp pair;
+//   collect(slot)           once that submission has completed (a few frames later, no stall):
+//                           its GPU time and loop-guard report.
+// render() is the headless helper over them (record, submit, wait, collect) that the CLI and
+// the tests use. Per frame nothing is allocated and no pipeline or descriptor set is created.
 #include <cstdint>
+#include <map>
+#include <memory>
 #include <string>
 #include <vector>
 
 #include "accel/adaptive_grid.h"
 #include "accel/uniform_grid.h"
+#include "render/gpu_grid.h"
+#include "render/gpu_scene.h"
 #include "scene/camera.h"
 #include "scene/scene.h"
 #include "shared/layout.h"
 #include "vk/buffer.h"
 #include "vk/context.h"
+#include "vk/image.h"
 #include "vk/pipeline.h"
 
 namespace gt {
@@ -20,7 +33,7 @@ namespace gt {
 // What a frame traces and how. The defaults are the plain configuration; which of these a
 // device runs fastest is decided in one place, gt::defaultTraceOptions (render/device_policy.h).
 struct TraceOptions {
-    uint32_t width = 512, height = 512;
+    uint32_t width = 512, height = 512;  // the output image (a recorded frame may use its top-left part)
     bool shadows = true;         // one shadow ray per lit primary hit
     bool persistent = false;     // fixed set of workgroups dealt the tiles interleaved; false: one per tile
     uint32_t groupsX = 0, groupsY = 0;  // persistent workgroups; 0 = chosen from the device
@@ -38,92 +51,147 @@ struct TraceOptions {
     bool dumpHits = false;       // keep per-pixel t and triangle index
     bool countStats = false;     // count rays, cells visited, triangles tested
     bool tileOwners = false;     // record which workgroup shaded each tile (readTileOwners)
+    uint32_t debugView = gpu::kViewShaded;  // what a pixel shows (gpu::kView*)
+    float heatScale = 32.0f;     // heat maps: the count shown at the ramp's top
+    float depthRange = 0.0f;     // depth view: the distance shown black (0 = the far side of the grid box)
     float ambient = 0.12f;
     bool operator==(const TraceOptions&) const = default;
 };
 
 class Renderer {
 public:
+    // Frame slots: each has its own frame parameters, counters and timestamp pair, so that a
+    // window can keep up to kFrameSlots - 1 frames in flight; render() uses kHeadlessSlot.
+    static constexpr uint32_t kFrameSlots = 4;
+    static constexpr uint32_t kHeadlessSlot = kFrameSlots - 1;
+
+    // Headless use: uploads the scene and this one grid and owns them (the CPU grid must outlive
+    // the renderer).
     Renderer(const vk::Context& ctx, const Scene& scene, const UniformGrid& grid);
     Renderer(const vk::Context& ctx, const Scene& scene, const AdaptiveGrid& grid);
+    // Over a resident scene and grid owned by the caller, who must keep them alive (and
+    // unchanged) while frames that bind them are in flight.
+    Renderer(const vk::Context& ctx, const GpuScene& scene, GpuGrid& grid);
+    ~Renderer();
+    Renderer(const Renderer&) = delete;
+    Renderer& operator=(const Renderer&) = delete;
 
-    // Applies options: rebuilds the pipeline, command buffer and output buffers as needed.
-    void setOptions(const TraceOptions& options);
-    const TraceOptions& options() const { return opt_; }
+    // The grid the next recorded frame binds; when the renderer is prepared its pipeline
+    // variant and lookup data for the grid are selected at once (built on first use).
+    void setGrid(GpuGrid& grid);
+    GpuGrid& grid() const { return *grid_; }
+    const GpuScene& scene() const { return *scene_; }
 
-    // Renders one frame and returns its GPU time in milliseconds (timestamp queries).
-    // On llvmpipe, pixels past its loop-iteration limit are detected: a persistent schedule
-    // then falls back to one workgroup per tile (scheduleFellBack() reports it, and options()
-    // shows the schedule in force) and renders again; if pixels still fail, gt::Error names
-    // the limit.
+    // Applies options: the pipeline variant (from the cache or compiled), the grid's lookup
+    // data and the schedule; outputs are reallocated only when their size or kind changes, and
+    // then only after waiting for the device to be idle (frames in flight may still write them).
+    void prepare(const TraceOptions& options);
+    void setOptions(const TraceOptions& options) { prepare(options); }
+    const TraceOptions& options() const { return opt_; }  // as in force (the fallback below changes them)
+
+    // Records one frame into cmd (outside a render pass): zeroes the slot's counters, writes the
+    // slot's frame parameters (the slot's previous frame must have completed), timestamps around
+    // the dispatch, and leaves the colour image in TRANSFER_SRC_OPTIMAL layout with the shader's
+    // writes available to transfer reads (blit or copy). extent: the top-left part of the output to
+    // trace (0 = all of it), at most the prepared size; the camera's aspect follows it.
+    void record(VkCommandBuffer cmd, const Camera& camera, uint32_t slot, VkExtent2D extent = {0, 0});
+    struct FrameResult {
+        double gpuMs = 0;          // the dispatch's GPU time (NaN where the device has no timestamps)
+        uint32_t loopLimited = 0;  // pixels past llvmpipe's loop limit (see render())
+        bool fellBack = false;     // this frame made the persistent schedule fall back (see render())
+        VkExtent2D extent{0, 0};   // what the frame traced
+    };
+    // Reads the slot's results once its submission has completed (its fence signalled).
+    FrameResult collect(uint32_t slot);
+    // The size the slot's last recorded frame traced.
+    VkExtent2D recordedExtent(uint32_t slot) const { return recorded_[slot]; }
+
+    // Renders one frame headless (record, submit, wait) and returns its GPU time in
+    // milliseconds (timestamp queries). On llvmpipe, pixels past its loop-iteration limit are
+    // detected: a persistent schedule then falls back to one workgroup per tile
+    // (scheduleFellBack() reports it, and options() shows the schedule in force) and renders
+    // again; if pixels still fail, gt::Error names the limit.
     double render(const Camera& camera);
     bool loopGuarded() const { return loopGuard_ != 0; }
     bool scheduleFellBack() const { return scheduleFellBack_; }
 
+    // Outputs of the last headless frame (render()).
     std::vector<uint32_t> readColor() const;     // RGBA8 per pixel, row 0 = top
     std::vector<float> readHitT() const;         // needs dumpHits
     std::vector<uint32_t> readHitPrim() const;   // needs dumpHits
     gpu::TraceCounters readCounters() const;     // needs countStats
+    gpu::TraceCounters counters(uint32_t slot) const;  // the slot's last collected frame
     // Per tile (row-major, tilesX x tilesY) the workgroup that shaded it, as (x, y); needs tileOwners.
     std::vector<glm::uvec2> readTileOwners() const;
+    // The colour output: RGBA8 (R in the low byte), of the prepared size, in
+    // VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL between frames.
+    const vk::Image& colorImage() const { return color_; }
 
     // The schedule in force: workgroups, shared-memory cache size, lookup data.
     uint32_t groupsX() const { return groupsX_; }
     uint32_t groupsY() const { return groupsY_; }
-    bool sharedCacheInUse() const { return sharedCacheInUse_; }
-    uint32_t sharedWords() const { return sharedWords_; }
-    uint32_t occupancyShift() const { return occ_.shift; }
-    bool emptyRadiiInUse() const { return !occ_.radii.empty(); }
+    bool sharedCacheInUse() const { return lookup_ && lookup_->sharedCache; }
+    uint32_t sharedWords() const { return lookup_ ? lookup_->sharedWords : 1; }
+    uint32_t occupancyShift() const { return lookup_ ? lookup_->occ.shift : 0; }
+    bool emptyRadiiInUse() const { return lookup_ && !lookup_->occ.radii.empty(); }
     std::string describe() const;
     // The driver compiler's statistics of the trace pipeline (registers, ...), where offered.
-    std::string pipelineStats() const { return vk::pipelineStatistics(ctx_, pipeline_.get()); }
+    std::string pipelineStats() const { return vk::pipelineStatistics(ctx_, pipeline_); }
+    // Pipeline variants compiled so far (each kept for a later switch back).
+    size_t pipelineVariants() const { return pipelines_.size(); }
 
 private:
-    Renderer(const vk::Context& ctx, const Scene& scene, const UniformGrid* uniform, const AdaptiveGrid* adaptive);
-    // Construction, in order: scene and grid buffers, descriptor and pipeline layouts, command objects.
-    std::vector<glm::vec4> uploadTriangles(const Scene& scene);
-    void uploadGrid();
-    void uploadInlineTriangles(const std::vector<glm::vec4>& triangles);
-    void createLayouts();
-    void createCommandObjects();
-    // Per option change, in order: lookup data and schedule, outputs, descriptors, pipeline, commands.
-    void rebuild();
-    void buildLookupData();
-    void buildStartNodes(uint32_t maxWords);
-    void chooseSchedule();
-    void writeDescriptors();
-    void createPipeline();
-    void recordCommands();
-    double submitFrame(const Camera& camera);
+    Renderer(const vk::Context& ctx, std::unique_ptr<GpuScene> ownScene, const UniformGrid* uniform,
+             const AdaptiveGrid* adaptive);
+    void init();
+    void apply();
+    void ensureOutputs();
+    void writeFrameSet();
+    void selectPipeline();
+    void scheduleFor(VkExtent2D extent, uint32_t& gx, uint32_t& gy) const;
+    // The one place a frame's parameters are filled (camera, grid, light, image, schedule).
+    gpu::FrameParams frameParams(const Camera& camera, VkExtent2D extent, uint32_t gx, uint32_t gy) const;
+    double submitHeadless(const Camera& camera, FrameResult& result);
 
     const vk::Context& ctx_;
-    const UniformGrid* uniform_ = nullptr;    // exactly one of the two grids is set
-    const AdaptiveGrid* adaptive_ = nullptr;
-    uint32_t numTriangles_ = 0;
-    glm::vec3 light_{0};
-    TraceOptions opt_;
-    bool built_ = false;
+    std::unique_ptr<GpuScene> ownScene_;  // headless constructors: the renderer's own copies
+    std::unique_ptr<GpuGrid> ownGrid_;
+    const GpuScene* scene_ = nullptr;
+    GpuGrid* grid_ = nullptr;
+    TraceOptions requested_, opt_;
+    bool prepared_ = false;
+    const GpuGrid::Lookup* lookup_ = nullptr;
 
-    Occupancy occ_;                        // uniform: occupancy bits; adaptive: coarse start nodes
-                                           // in occ_.words, blocks/shift as for occupancy
-    uint32_t groupsX_ = 1, groupsY_ = 1, sharedWords_ = 1;
-    bool sharedCacheInUse_ = false;
+    uint32_t groupsX_ = 1, groupsY_ = 1;
     uint32_t loopGuard_ = 0;
     bool scheduleFellBack_ = false;
 
-    vk::Buffer frameUbo_, triangles_, cellStart_, refs_, occupancy_, materials_, voxels_, tree_, voxelMap_, refTris_;
-    bool refTrisAvailable_ = false;
-    vk::Buffer color_, hitT_, hitPrim_, counters_, tileOwners_;
-    vk::UniqueDescriptorSetLayout setLayout_;
+    // Per frame slot: frame parameters and counters at dynamic offsets, a host copy of the
+    // counters, a timestamp pair.
+    VkDeviceSize uboStride_ = 0, counterStride_ = 0;
+    vk::Buffer frameUbo_, counters_, countersHost_;
+    VkExtent2D recorded_[kFrameSlots] = {};
+    // Outputs (reallocated when their size or kind changes).
+    struct OutputKey {
+        uint32_t width = 0, height = 0;
+        bool dumpHits = false, tileOwners = false;
+        bool operator==(const OutputKey&) const = default;
+    } outputKey_;
+    vk::Image color_;
+    vk::Buffer hitT_, hitPrim_, tileOwners_;
+
+    vk::UniqueDescriptorSetLayout frameLayout_, gridLayout_;
     vk::UniquePipelineLayout pipelineLayout_;
-    vk::UniqueDescriptorPool descriptorPool_;
-    VkDescriptorSet set_ = VK_NULL_HANDLE;
+    vk::UniqueDescriptorPool framePool_;
+    VkDescriptorSet frameSet_ = VK_NULL_HANDLE;
     vk::UniqueShaderModule module_, baselineModule_;
-    vk::UniquePipeline pipeline_;
+    std::map<std::vector<uint32_t>, vk::UniquePipeline> pipelines_;  // by module and specialization
+    VkPipeline pipeline_ = VK_NULL_HANDLE;
+    vk::GpuTimer timer_;
+    // render(): its own command buffer and fence.
     vk::UniqueCommandPool cmdPool_;
     VkCommandBuffer cmd_ = VK_NULL_HANDLE;
     vk::UniqueFence fence_;
-    vk::GpuTimer timer_;
 };
 
 }  // namespace gt

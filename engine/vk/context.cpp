@@ -88,6 +88,28 @@ const char* typeName(VkPhysicalDeviceType t) {
     }
 }
 
+// The queue family to use: compute, preferably with graphics; when presentSupport is set, one
+// with compute, graphics and presentation or none (-1).
+int chooseQueueFamily(VkInstance instance, VkPhysicalDevice pd,
+                      const std::function<bool(VkInstance, VkPhysicalDevice, uint32_t)>& presentSupport) {
+    uint32_t qn = 0;
+    vkGetPhysicalDeviceQueueFamilyProperties(pd, &qn, nullptr);
+    std::vector<VkQueueFamilyProperties> qfs(qn);
+    vkGetPhysicalDeviceQueueFamilyProperties(pd, &qn, qfs.data());
+    int family = -1;
+    for (uint32_t i = 0; i < qn; ++i) {
+        const bool compute = qfs[i].queueFlags & VK_QUEUE_COMPUTE_BIT;
+        const bool graphics = qfs[i].queueFlags & VK_QUEUE_GRAPHICS_BIT;
+        if (!compute) continue;
+        if (presentSupport) {
+            if (graphics && presentSupport(instance, pd, i)) return int(i);
+            continue;
+        }
+        if (family < 0 || (graphics && !(qfs[family].queueFlags & VK_QUEUE_GRAPHICS_BIT))) family = int(i);
+    }
+    return family;
+}
+
 VkInstance createInstance(bool validation, const std::vector<const char*>& extraExts) {
     VkApplicationInfo app{VK_STRUCTURE_TYPE_APPLICATION_INFO};
     app.pApplicationName = "gridtrace";
@@ -152,7 +174,8 @@ Context::Context(const ContextOptions& options) {
         if (create) VK_CHECK(create(instance_, &mi, nullptr, &messenger_));
     }
 
-    // Physical device: by index, by name substring, or the best type.
+    // Physical device: by index, by name substring, or the best type; with a window, only
+    // devices with a queue family that can compute, draw and present.
     uint32_t n = 0;
     vkEnumeratePhysicalDevices(instance_, &n, nullptr);
     std::vector<VkPhysicalDevice> pds(n);
@@ -160,6 +183,7 @@ Context::Context(const ContextOptions& options) {
     if (n == 0) throw Error("no Vulkan physical device found (is mesa-vulkan-drivers installed?)");
     std::vector<VkPhysicalDeviceProperties> props(n);
     for (uint32_t i = 0; i < n; ++i) vkGetPhysicalDeviceProperties(pds[i], &props[i]);
+    auto queueFamilyFor = [&](VkPhysicalDevice pd) { return chooseQueueFamily(instance_, pd, options.presentSupport); };
     int chosen = -1;
     const std::string& want = options.device;
     if (!want.empty()) {
@@ -172,9 +196,16 @@ Context::Context(const ContextOptions& options) {
             for (uint32_t i = 0; i < n; ++i) list += "\n  " + std::to_string(i) + ": " + props[i].deviceName;
             throw Error("--device " + want + ": no such Vulkan device; available:" + list);
         }
+        if (options.presentSupport && queueFamilyFor(pds[chosen]) < 0)
+            throw Error(std::string("--device ") + want + ": " + props[chosen].deviceName +
+                        " has no queue that can compute, draw and present to the window");
     } else {
-        for (uint32_t i = 0; i < n; ++i)
+        for (uint32_t i = 0; i < n; ++i) {
+            if (options.presentSupport && queueFamilyFor(pds[i]) < 0) continue;
             if (chosen < 0 || typeRank(props[i].deviceType) > typeRank(props[chosen].deviceType)) chosen = int(i);
+        }
+        if (chosen < 0) throw Error("no Vulkan device can present to the window (none has a queue that can compute, "
+                                    "draw and present)");
     }
     physical_ = pds[chosen];
     props_ = props[chosen];
@@ -203,19 +234,14 @@ Context::Context(const ContextOptions& options) {
         computeUnits_ = std::max(1u, std::thread::hardware_concurrency());
     }
 
-    // One queue family with compute (prefer one that also has graphics, for presenting).
+    // One queue family with compute (prefer one that also has graphics; with a window, one that
+    // also presents).
+    const int family = queueFamilyFor(physical_);
+    if (family < 0) throw Error(std::string("device ") + props_.deviceName + " has no compute queue");
     uint32_t qn = 0;
     vkGetPhysicalDeviceQueueFamilyProperties(physical_, &qn, nullptr);
     std::vector<VkQueueFamilyProperties> qfs(qn);
     vkGetPhysicalDeviceQueueFamilyProperties(physical_, &qn, qfs.data());
-    int family = -1;
-    for (uint32_t i = 0; i < qn; ++i) {
-        if (!(qfs[i].queueFlags & VK_QUEUE_COMPUTE_BIT)) continue;
-        if (family < 0 || (qfs[i].queueFlags & VK_QUEUE_GRAPHICS_BIT)) {
-            if (family < 0 || !(qfs[family].queueFlags & VK_QUEUE_GRAPHICS_BIT)) family = int(i);
-        }
-    }
-    if (family < 0) throw Error(std::string("device ") + props_.deviceName + " has no compute queue");
     queueFamily_ = uint32_t(family);
     timestampValidBits_ = qfs[family].timestampValidBits;
 

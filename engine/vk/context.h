@@ -1,6 +1,7 @@
 #pragma once
 // Vulkan context: instance (+ validation layers and a debug messenger that counts errors),
-// physical-device choice, one compute queue, a command pool, and one-shot submissions.
+// physical-device choice, one compute queue (that can also draw and present when a window
+// asks), a command pool, and one-shot submissions.
 #include <atomic>
 #include <cstdint>
 #include <functional>
@@ -20,6 +21,10 @@ struct ContextOptions {
     bool quiet = false;              // don't print the chosen device
     std::vector<const char*> instanceExtensions;  // extra, e.g. from glfwGetRequiredInstanceExtensions
     std::vector<const char*> deviceExtensions;    // extra, e.g. VK_KHR_swapchain
+    // Set by a window (which knows how to ask, e.g. glfwGetPhysicalDevicePresentationSupport):
+    // whether queue family `family` of `device` can present to it. When set, only devices with
+    // a family offering compute, graphics and presentation are chosen, and that family is used.
+    std::function<bool(VkInstance instance, VkPhysicalDevice device, uint32_t family)> presentSupport;
 };
 
 struct DeviceInfo {

@@ -21,6 +21,15 @@ VkSpecializationInfo SpecConstants::info() const {
     return {uint32_t(entries_.size()), entries_.data(), data_.size() * 4, data_.data()};
 }
 
+std::vector<uint32_t> SpecConstants::key() const {
+    std::vector<uint32_t> k;
+    for (const VkSpecializationMapEntry& e : entries_) {
+        k.push_back(e.constantID);
+        k.push_back(data_[e.offset / 4]);
+    }
+    return k;
+}
+
 UniqueShaderModule createShaderModule(const Context& ctx, const uint32_t* code, size_t bytes) {
     VkShaderModuleCreateInfo ci{VK_STRUCTURE_TYPE_SHADER_MODULE_CREATE_INFO};
     ci.codeSize = bytes;
@@ -84,29 +93,32 @@ std::string pipelineStatistics(const Context& ctx, VkPipeline pipeline) {
     return out;
 }
 
-GpuTimer::GpuTimer(const Context& ctx) : ctx_(&ctx) {
+GpuTimer::GpuTimer(const Context& ctx, uint32_t slots) : ctx_(&ctx), slots_(slots) {
     VkQueryPoolCreateInfo ci{VK_STRUCTURE_TYPE_QUERY_POOL_CREATE_INFO};
     ci.queryType = VK_QUERY_TYPE_TIMESTAMP;
-    ci.queryCount = 2;
+    ci.queryCount = 2 * slots;
     VkQueryPool p;
     VK_CHECK(vkCreateQueryPool(ctx.device(), &ci, nullptr, &p));
     pool_ = UniqueQueryPool(ctx.device(), p);
 }
 
-void GpuTimer::begin(VkCommandBuffer cmd) const {
-    vkCmdResetQueryPool(cmd, pool_.get(), 0, 2);
-    vkCmdWriteTimestamp(cmd, VK_PIPELINE_STAGE_TOP_OF_PIPE_BIT, pool_.get(), 0);
+void GpuTimer::begin(VkCommandBuffer cmd, uint32_t slot) const {
+    vkCmdResetQueryPool(cmd, pool_.get(), 2 * slot, 2);
+    vkCmdWriteTimestamp(cmd, VK_PIPELINE_STAGE_TOP_OF_PIPE_BIT, pool_.get(), 2 * slot);
 }
 
-void GpuTimer::end(VkCommandBuffer cmd) const {
-    vkCmdWriteTimestamp(cmd, VK_PIPELINE_STAGE_BOTTOM_OF_PIPE_BIT, pool_.get(), 1);
+void GpuTimer::end(VkCommandBuffer cmd, uint32_t slot) const {
+    vkCmdWriteTimestamp(cmd, VK_PIPELINE_STAGE_BOTTOM_OF_PIPE_BIT, pool_.get(), 2 * slot + 1);
 }
 
-double GpuTimer::milliseconds() const {
-    if (!ctx_->timestampsSupported()) return std::numeric_limits<double>::quiet_NaN();
+double GpuTimer::milliseconds(uint32_t slot, bool wait) const {
+    const double nan = std::numeric_limits<double>::quiet_NaN();
+    if (!ctx_->timestampsSupported() || slot >= slots_) return nan;
     uint64_t ts[2] = {0, 0};
-    VK_CHECK(vkGetQueryPoolResults(ctx_->device(), pool_.get(), 0, 2, sizeof(ts), ts, sizeof(uint64_t),
-                                   VK_QUERY_RESULT_64_BIT | VK_QUERY_RESULT_WAIT_BIT));
+    const VkResult r = vkGetQueryPoolResults(ctx_->device(), pool_.get(), 2 * slot, 2, sizeof(ts), ts, sizeof(uint64_t),
+                                             VK_QUERY_RESULT_64_BIT | (wait ? VK_QUERY_RESULT_WAIT_BIT : 0));
+    if (r == VK_NOT_READY) return nan;
+    VK_CHECK(r);
     const uint32_t bits = ctx_->timestampValidBits();
     const uint64_t mask = bits >= 64 ? ~0ull : ((1ull << bits) - 1);
     const uint64_t ticks = (ts[1] - ts[0]) & mask;

@@ -14,6 +14,8 @@ class SpecConstants {
 public:
     void set(uint32_t id, uint32_t value);
     VkSpecializationInfo info() const;
+    // (id, value) pairs in the order set: what a pipeline cache keys variants by.
+    std::vector<uint32_t> key() const;
 
 private:
     std::vector<VkSpecializationMapEntry> entries_;
@@ -28,16 +30,22 @@ UniquePipeline createComputePipeline(const Context& ctx, VkPipelineLayout layout
 // register count; empty where VK_KHR_pipeline_executable_properties is not enabled.
 std::string pipelineStatistics(const Context& ctx, VkPipeline pipeline);
 
-// Two timestamps around a span of commands; milliseconds once the submission has completed.
+// Pairs of timestamps around a span of commands, one pair per slot, so that frames in flight
+// each time their own span and are read a few frames later without stalling (nvvk's
+// ProfilerVK does the same).
 class GpuTimer {
 public:
-    explicit GpuTimer(const Context& ctx);
-    void begin(VkCommandBuffer cmd) const;  // resets the pool and writes the first timestamp
-    void end(VkCommandBuffer cmd) const;
-    double milliseconds() const;             // NaN when the device has no timestamps
+    explicit GpuTimer(const Context& ctx, uint32_t slots = 1);
+    void begin(VkCommandBuffer cmd, uint32_t slot = 0) const;  // resets the slot's pair, writes the first
+    void end(VkCommandBuffer cmd, uint32_t slot = 0) const;
+    // The slot's span in ms once its submission has completed: with wait, blocks until the
+    // results are there; without, NaN when they are not yet. NaN when the device has no
+    // timestamps.
+    double milliseconds(uint32_t slot = 0, bool wait = true) const;
 
 private:
     const Context* ctx_;
+    uint32_t slots_;
     UniqueQueryPool pool_;
 };
 

@@ -25,29 +25,38 @@ using uvec4 = glm::uvec4;
 // ---- workgroup shape -------------------------------------------------------------------------
 GT_CONST kTileSize = 8;  // 8x8 invocations per workgroup, one pixel each
 
-// ---- descriptor bindings (set 0) -----------------------------------------------------------
-GT_CONST kBindingFrame = 0;      // uniform FrameParams
-GT_CONST kBindingTriangles = 1;  // vec4[3 * numTriangles]: v0 (w = material id bits), v1, v2
-GT_CONST kBindingCellStart = 2;  // uint[numCells + 1]: refs of cell c are [start[c], start[c+1])
-GT_CONST kBindingRefs = 3;       // uint[]: triangle indices
-GT_CONST kBindingOccupancy = 4;  // uint[]: the grid's lookup data, which kSpecSharedCache copies into
+// ---- descriptor sets and bindings ------------------------------------------------------------
+// Two sets. kSetFrame: what a frame writes and the scene it shades (one set per renderer; the
+// frame parameters and the counters take a dynamic offset per frame slot). kSetGrid: one grid's
+// arrays and lookup data (one set per resident grid and lookup variant, so a frame binds
+// whichever grid is shown). Binding numbers are unique across both sets.
+GT_CONST kSetFrame = 0;
+GT_CONST kSetGrid = 1;
+
+GT_CONST kBindingFrame = 0;      // [frame] uniform FrameParams (dynamic offset: the frame slot's)
+GT_CONST kBindingTriangles = 1;  // [frame] vec4[3 * numTriangles]: v0 (w = material id bits), v1, v2
+GT_CONST kBindingCellStart = 2;  // [grid] uint[numCells + 1]: refs of cell c are [start[c], start[c+1])
+GT_CONST kBindingRefs = 3;       // [grid] uint[]: triangle indices
+GT_CONST kBindingOccupancy = 4;  // [grid] uint[]: the grid's lookup data, which kSpecSharedCache copies into
                                  // shared memory once per workgroup:
                                  // uniform grid: one bit per block of 2^shift cells per axis
                                  // (kSpecEmptyRadii: one byte per block, gt::Occupancy::radii);
                                  // adaptive grid with the tree lookup: per coarse cell of 2^shift
                                  // sub-voxels per axis, the deepest split-tree node containing it
                                  // (where descents start); unused by the adaptive map lookup
-GT_CONST kBindingMaterials = 5;  // Material[]
-GT_CONST kBindingColor = 6;      // uint[width * height]: RGBA8, row 0 = top
-GT_CONST kBindingHitT = 7;       // float[width * height]: +inf for a miss
-GT_CONST kBindingHitPrim = 8;    // uint[width * height]: 0xFFFFFFFF for a miss
-GT_CONST kBindingCounters = 9;   // TraceCounters
-GT_CONST kBindingVoxels = 10;    // uvec4[voxels + 1]: AdaptiveVoxel, then a sentinel
-GT_CONST kBindingTree = 11;      // uvec2[]: split tree (see engine/accel/adaptive_grid.h)
-GT_CONST kBindingVoxelMap = 12;  // uint[]: voxel index per sub-voxel (map lookup)
-GT_CONST kBindingRefTris = 13;   // vec4[3 * refs]: each reference's triangle inline, in reference
+GT_CONST kBindingMaterials = 5;  // [frame] Material[]
+GT_CONST kBindingColor = 6;      // [frame] storage image, r32ui view of an RGBA8 image: packColor() per
+                                 // pixel (R in the low byte), row 0 = top; the window blits it, the
+                                 // CLI copies it to the host
+GT_CONST kBindingHitT = 7;       // [frame] float[width * height]: +inf for a miss
+GT_CONST kBindingHitPrim = 8;    // [frame] uint[width * height]: 0xFFFFFFFF for a miss
+GT_CONST kBindingCounters = 9;   // [frame] TraceCounters (dynamic offset: the frame slot's)
+GT_CONST kBindingVoxels = 10;    // [grid] uvec4[voxels + 1]: AdaptiveVoxel, then a sentinel
+GT_CONST kBindingTree = 11;      // [grid] uvec2[]: split tree (see engine/accel/adaptive_grid.h)
+GT_CONST kBindingVoxelMap = 12;  // [grid] uint[]: voxel index per sub-voxel (map lookup)
+GT_CONST kBindingRefTris = 13;   // [grid] vec4[3 * refs]: each reference's triangle inline, in reference
                                  // order: v0 (w = triangle index bits), v1, v2
-GT_CONST kBindingTileOwners = 14; // uint[tilesX * tilesY] (kSpecTileOwners): the workgroup that shaded
+GT_CONST kBindingTileOwners = 14; // [frame] uint[tilesX * tilesY] (kSpecTileOwners): the workgroup that shaded
                                  // each tile, packTileOwner(gl_WorkGroupID.xy); a debug output that
                                  // lets tests check the interleaved deal
 GT_CONST kBindingCount = 15;
@@ -66,6 +75,16 @@ GT_CONST kSpecInlineTris = 9;   // bool: read triangles from kBindingRefTris (no
 GT_CONST kSpecEmptyRadii = 10;  // bool: kBindingOccupancy holds per-block empty radii (bytes), not bits
 GT_CONST kSpecBaselineWoop = 11; // bool: baseline.comp uses the watertight test (else Moller-Trumbore)
 GT_CONST kSpecTileOwners = 12;  // bool: write kBindingTileOwners
+GT_CONST kSpecDebugView = 13;   // uint: what a pixel shows, one of kView* below; the heat maps count
+                                // per pixel, so only their variants carry the counting code
+
+// ---- debug views (kSpecDebugView) ----------------------------------------------------------
+GT_CONST kViewShaded = 0;   // Lambert + shadow (the renderer's image)
+GT_CONST kViewNormals = 1;  // the facing normal, n * 0.5 + 0.5
+GT_CONST kViewDepth = 2;    // primary hit distance, white near to black at FrameParams::shading.w
+GT_CONST kViewCells = 3;    // heat map: cells (voxels) visited by the pixel's rays
+GT_CONST kViewTris = 4;     // heat map: triangles tested by the pixel's rays
+GT_CONST kViewCount = 5;
 
 // The workgroup id as kBindingTileOwners stores it.
 GT_FN uint packTileOwner(uint groupX, uint groupY) { return groupX | (groupY << 16u); }
@@ -111,7 +130,8 @@ struct FrameParams {
     vec4 invCellSize;  // xyz: res / (max - min)
     uvec4 gridRes;     // xyz: cells per axis (adaptive: lattice), w: total cells (adaptive: voxels)
     vec4 light;        // xyz: point light position, w: intensity
-    vec4 shading;      // x: ambient term, y: shadow ray t scale, zw: unused
+    vec4 shading;      // x: ambient term, y: shadow ray t scale, z: heat-map count shown as the
+                       // ramp's top (kViewCells/kViewTris), w: depth view's far distance
     uvec4 image;       // x: width, y: height, z: tilesX, w: tilesY
     uvec4 schedule;    // x: groupsX, y: groupsY, z: numTriangles, w: unused
     uvec4 occupancy;   // xyz: blocks (coarse cells) per axis, w: log2 of their edge in cells
@@ -134,6 +154,17 @@ struct AdaptiveVoxel {
 GT_FN uint packLatticePair(uint low, uint high) { return low | (high << 16u); }
 GT_FN uint latticeLow(uint word) { return word & 0xFFFFu; }
 GT_FN uint latticeHigh(uint word) { return word >> 16u; }
+
+// The heat maps' colour ramp (kViewCells, kViewTris): x in [0, 1] from dark blue through
+// cyan, green and yellow to red, piecewise linear over five stops. The shader colours pixels
+// with it and the window's legend draws the same ramp.
+GT_FN vec4 heatRamp(float x) {
+    float s = (x < 0.0f ? 0.0f : (x > 1.0f ? 1.0f : x)) * 4.0f;
+    float r = s < 2.0f ? 0.0f : (s < 3.0f ? s - 2.0f : 1.0f);
+    float g = s < 1.0f ? s : (s < 3.0f ? 1.0f : 4.0f - s);
+    float b = s < 1.0f ? 0.35f + 0.65f * s : (s < 2.0f ? 2.0f - s : 0.0f);
+    return vec4(r, g, b, 1.0f);
+}
 
 struct Material {
     vec4 albedo;  // rgb: diffuse reflectance, a: unused
@@ -162,6 +193,38 @@ static_assert(offsetof(AdaptiveVoxel, refStart) == 12);
 static_assert(sizeof(TraceCounters) == 32);
 static_assert(offsetof(TraceCounters, loopLimited) == 16);
 static_assert(offsetof(TraceCounters, trisTested) == 8);
+
+// Each binding's set and descriptor type, in binding order: the renderer builds both set
+// layouts from this table, and the GLSL declarations (bindings.glsl) follow it.
+enum class BindingType : uint { UniformDynamic, Storage, StorageDynamic, StorageImage };
+struct BindingDecl {
+    uint binding, set;
+    BindingType type;
+};
+inline constexpr BindingDecl kBindings[kBindingCount] = {
+    {kBindingFrame, kSetFrame, BindingType::UniformDynamic},
+    {kBindingTriangles, kSetFrame, BindingType::Storage},
+    {kBindingCellStart, kSetGrid, BindingType::Storage},
+    {kBindingRefs, kSetGrid, BindingType::Storage},
+    {kBindingOccupancy, kSetGrid, BindingType::Storage},
+    {kBindingMaterials, kSetFrame, BindingType::Storage},
+    {kBindingColor, kSetFrame, BindingType::StorageImage},
+    {kBindingHitT, kSetFrame, BindingType::Storage},
+    {kBindingHitPrim, kSetFrame, BindingType::Storage},
+    {kBindingCounters, kSetFrame, BindingType::StorageDynamic},
+    {kBindingVoxels, kSetGrid, BindingType::Storage},
+    {kBindingTree, kSetGrid, BindingType::Storage},
+    {kBindingVoxelMap, kSetGrid, BindingType::Storage},
+    {kBindingRefTris, kSetGrid, BindingType::Storage},
+    {kBindingTileOwners, kSetFrame, BindingType::Storage},
+};
+constexpr bool bindingTableInOrder() {
+    for (uint b = 0; b < kBindingCount; ++b)
+        if (kBindings[b].binding != b || kBindings[b].set > kSetGrid) return false;
+    return true;
+}
+static_assert(bindingTableInOrder(), "kBindings lists every binding once, in order, in set 0 or 1");
+static_assert(kViewCount == 5 && kSpecDebugView == 13);
 }  // namespace gt::gpu
 #endif
 #undef GT_CONST

@@ -1,0 +1,201 @@
+#include "render/gpu_grid.h"
+
+#include <algorithm>
+#include <cstring>
+#include <memory>
+
+#include "render/trace_layout.h"
+#include "shared/layout.h"
+#include "vk/check.h"
+
+namespace gt {
+
+namespace {
+
+// Shared-memory budget of the lookup cache: small enough that several workgroups fit per
+// compute unit of a GPU, capped by the device's limit less room for the compiler's own use.
+constexpr uint32_t kSharedCacheBytes = 16384;
+// Uniform grid: occupancy blocks of 2^2 cells per axis (empty-space skipping), coarser only
+// where the shared-memory cache needs it to fit.
+constexpr uint32_t kOccupancyShift = 2;
+// Adaptive grid with the tree lookup and no shared-memory cache: at most this many coarse
+// start nodes in global memory.
+constexpr uint32_t kMaxStartNodes = 1u << 20;
+// Lookup variants a grid can have: uniform (bits, bits cached, radii), adaptive (map, tree,
+// tree cached).
+constexpr uint32_t kMaxLookups = 4;
+
+}  // namespace
+
+const char* gridKindName(GridKind g) { return g == GridKind::Adaptive ? "adaptive" : "uniform"; }
+
+GpuGrid::GpuGrid(const vk::Context& ctx, const GpuScene& scene, const UniformGrid& grid)
+    : GpuGrid(ctx, scene, &grid, nullptr) {}
+
+GpuGrid::GpuGrid(const vk::Context& ctx, const GpuScene& scene, const AdaptiveGrid& grid)
+    : GpuGrid(ctx, scene, nullptr, &grid) {}
+
+GpuGrid::GpuGrid(const vk::Context& ctx, const GpuScene& scene, const UniformGrid* uniform, const AdaptiveGrid* adaptive)
+    : ctx_(ctx), uniform_(uniform), adaptive_(adaptive) {
+    if (uniform_) uploadUniform();
+    else uploadAdaptive();
+    uploadInlineTriangles(scene);
+    bytes_ = cellStart_.size + refs_.size + voxels_.size + tree_.size + voxelMap_.size + refTris_.size;
+    setLayout_ = createTraceSetLayout(ctx_, gpu::kSetGrid);
+    pool_ = createTracePool(ctx_, gpu::kSetGrid, kMaxLookups);
+}
+
+// The uniform grid's arrays; the adaptive grid's bindings get 16-byte placeholders.
+void GpuGrid::uploadUniform() {
+    cellStart_ = vk::createStorageBuffer(ctx_, uniform_->cellStart.data(), uniform_->cellStart.size() * 4, "grid cells");
+    refs_ = vk::createStorageBuffer(ctx_, uniform_->refs.data(), uniform_->refs.size() * 4, "grid references");
+    voxels_ = vk::createStorageBuffer(ctx_, nullptr, 16, "voxels (unused)");
+    tree_ = vk::createStorageBuffer(ctx_, nullptr, 16, "tree (unused)");
+    voxelMap_ = vk::createStorageBuffer(ctx_, nullptr, 16, "voxel map (unused)");
+}
+
+// The adaptive grid's arrays (voxels packed to the GPU layout); the uniform grid's binding gets
+// a placeholder.
+void GpuGrid::uploadAdaptive() {
+    static_assert(sizeof(AdaptiveNode) == 8);
+    static_assert(kAdaptiveMaxLatticePerAxis <= 0x10000, "voxel boxes are packed in 16-bit fields");
+    cellStart_ = vk::createStorageBuffer(ctx_, nullptr, 16, "grid cells (unused)");
+    refs_ = vk::createStorageBuffer(ctx_, adaptive_->refs.data(), adaptive_->refs.size() * 4, "voxel references");
+    std::vector<gpu::AdaptiveVoxel> packed;
+    packed.reserve(adaptive_->voxels.size() + 1);
+    // The GPU layout keeps only the start of each reference range, so the ranges must follow
+    // each other in voxel order (the build appends them so).
+    uint32_t next = 0;
+    for (const AdaptiveVoxel& v : adaptive_->voxels) {
+        if (v.refStart != next) throw Error("adaptive grid: voxel references are not stored in voxel order");
+        next += v.refCount;
+        // The walk box: the voxel's own, or grown over neighbours whose triangles it lists.
+        packed.push_back({gpu::packLatticePair(v.walkLo.x, v.walkLo.y), gpu::packLatticePair(v.walkLo.z, v.walkHi.x - 1),
+                          gpu::packLatticePair(v.walkHi.y - 1, v.walkHi.z - 1), v.refStart});
+    }
+    if (next != adaptive_->refs.size()) throw Error("adaptive grid: references not covered by the voxels");
+    packed.push_back({0u, 0u, 0u, next});  // sentinel: the end of the last range
+    voxels_ = vk::createStorageBuffer(ctx_, packed.data(), packed.size() * sizeof(gpu::AdaptiveVoxel), "voxels");
+    tree_ = vk::createStorageBuffer(ctx_, adaptive_->tree.data(), adaptive_->tree.size() * sizeof(AdaptiveNode), "split tree");
+    voxelMap_ = vk::createStorageBuffer(ctx_, adaptive_->voxelMap.data(), adaptive_->voxelMap.size() * 4, "voxel map");
+}
+
+// Inline copies of each reference's triangle (v0.w = triangle index), where they fit the
+// device's storage-buffer range and a 512 MiB budget; else the reference indirection only.
+void GpuGrid::uploadInlineTriangles(const GpuScene& scene) {
+    const std::vector<glm::vec4>& tri = scene.packedTriangles();
+    const std::vector<uint32_t>& r = uniform_ ? uniform_->refs : adaptive_->refs;
+    const uint64_t bytes = uint64_t(r.size()) * 3 * sizeof(glm::vec4);
+    refTrisAvailable_ = bytes <= std::min<uint64_t>(ctx_.limits().maxStorageBufferRange, 512ull << 20);
+    std::vector<glm::vec4> inl;
+    if (refTrisAvailable_) {
+        inl.resize(size_t(r.size()) * 3);
+        for (size_t k = 0; k < r.size(); ++k) {
+            const uint32_t t = r[k];
+            float bits;
+            std::memcpy(&bits, &t, 4);
+            inl[3 * k] = glm::vec4(glm::vec3(tri[3 * t]), bits);
+            inl[3 * k + 1] = tri[3 * t + 1];
+            inl[3 * k + 2] = tri[3 * t + 2];
+        }
+    }
+    refTris_ = vk::createStorageBuffer(ctx_, inl.data(), inl.size() * sizeof(glm::vec4), "inline triangles");
+}
+
+// The lookup data the walk reads, sized for the shared-memory budget when it is cached there.
+// Uniform grid: occupancy bits of blocks of 2^shift cells (shift >= kOccupancyShift), with empty
+// radii where asked for and not cached. Adaptive grid: with the tree lookup, for each coarse cell
+// of 2^shift sub-voxels per axis the deepest split-tree node whose box contains it, where
+// descents start; the map lookup reads none, so nothing is built or cached for it.
+const GpuGrid::Lookup& GpuGrid::lookup(bool sharedCache, bool emptyRadii, bool treeLookup) {
+    // The variant as it takes effect on this grid.
+    Lookup want;
+    want.treeLookup = usesTreeLookup(treeLookup);
+    want.sharedCache = sharedCache && (uniform_ || want.treeLookup);
+    want.emptyRadii = uniform_ && emptyRadii && !want.sharedCache;
+    for (const std::unique_ptr<Lookup>& l : lookups_)
+        if (l->sharedCache == want.sharedCache && l->emptyRadii == want.emptyRadii && l->treeLookup == want.treeLookup)
+            return *l;
+
+    auto l = std::make_unique<Lookup>(std::move(want));
+    const uint32_t limit = ctx_.limits().maxComputeSharedMemorySize;
+    const uint32_t budgetWords = std::max(1u, std::min(kSharedCacheBytes, limit > 1024 ? limit - 1024 : limit) / 4);
+    if (uniform_) {
+        l->occ = buildOccupancy(*uniform_, l->sharedCache ? budgetWords : 0u, kOccupancyShift);
+        if (l->emptyRadii) addEmptyRadii(l->occ);
+    } else if (l->treeLookup) {
+        buildStartNodes(l->occ, l->sharedCache ? budgetWords : kMaxStartNodes);
+    } else {
+        l->occ.words = {0u};
+    }
+    l->sharedWords = l->sharedCache ? std::max<uint32_t>(1, uint32_t(l->occ.words.size())) : 1;
+    if (l->sharedCache && l->sharedWords * 4 > limit)
+        throw Error("shared-memory cache needs " + std::to_string(l->sharedWords * 4) +
+                    " bytes, more than maxComputeSharedMemorySize (" + std::to_string(limit) + ")");
+    const std::vector<uint32_t>& data = l->occ.radii.empty() ? l->occ.words : l->occ.radii;
+    l->buffer = vk::createStorageBuffer(ctx_, data.data(), data.size() * 4, "grid lookup data");
+
+    VkDescriptorSetAllocateInfo ai{VK_STRUCTURE_TYPE_DESCRIPTOR_SET_ALLOCATE_INFO};
+    ai.descriptorPool = pool_.get();
+    ai.descriptorSetCount = 1;
+    ai.pSetLayouts = setLayout_.ptr();
+    VK_CHECK(vkAllocateDescriptorSets(ctx_.device(), &ai, &l->set));
+    writeSet(*l);
+    lookups_.push_back(std::move(l));
+    return *lookups_.back();
+}
+
+// Adaptive tree lookup: the coarsest level of at most maxWords coarse cells, each holding the
+// deepest split-tree node whose box contains it.
+void GpuGrid::buildStartNodes(Occupancy& occ, uint32_t maxWords) const {
+    const AdaptiveGrid& g = *adaptive_;
+    auto blocksFor = [&](uint32_t s) { return (g.lattice + glm::uvec3((1u << s) - 1)) >> s; };
+    while (uint64_t(blocksFor(occ.shift).x) * blocksFor(occ.shift).y * blocksFor(occ.shift).z > maxWords) ++occ.shift;
+    occ.blocks = blocksFor(occ.shift);
+    occ.words.resize(size_t(occ.blocks.x) * occ.blocks.y * occ.blocks.z);
+    for (uint32_t z = 0; z < occ.blocks.z; ++z)
+        for (uint32_t y = 0; y < occ.blocks.y; ++y)
+            for (uint32_t x = 0; x < occ.blocks.x; ++x) {
+                const glm::uvec3 lo = glm::uvec3(x, y, z) << occ.shift;
+                const glm::uvec3 hi = glm::min((glm::uvec3(x, y, z) + 1u) << occ.shift, g.lattice);
+                uint32_t node = 0;
+                for (;;) {
+                    const AdaptiveNode& n = g.tree[node];
+                    const uint32_t axis = n.axisPlane & 3u, plane = n.axisPlane >> 2;
+                    if (axis == 3u) break;
+                    if (hi[axis] <= plane) node = node + 1;
+                    else if (lo[axis] >= plane) node = n.right;
+                    else break;
+                }
+                occ.words[x + occ.blocks.x * (y + occ.blocks.y * z)] = node;
+            }
+}
+
+// The grid set: this grid's arrays and the variant's lookup buffer.
+void GpuGrid::writeSet(const Lookup& l) const {
+    const vk::Buffer* bufs[gpu::kBindingCount] = {};
+    bufs[gpu::kBindingCellStart] = &cellStart_;
+    bufs[gpu::kBindingRefs] = &refs_;
+    bufs[gpu::kBindingOccupancy] = &l.buffer;
+    bufs[gpu::kBindingVoxels] = &voxels_;
+    bufs[gpu::kBindingTree] = &tree_;
+    bufs[gpu::kBindingVoxelMap] = &voxelMap_;
+    bufs[gpu::kBindingRefTris] = &refTris_;
+    VkDescriptorBufferInfo infos[gpu::kBindingCount];
+    VkWriteDescriptorSet writes[gpu::kBindingCount];
+    uint32_t n = 0;
+    for (const gpu::BindingDecl& b : gpu::kBindings) {
+        if (b.set != gpu::kSetGrid) continue;
+        infos[n] = {bufs[b.binding]->get(), 0, VK_WHOLE_SIZE};
+        writes[n] = {VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET};
+        writes[n].dstSet = l.set;
+        writes[n].dstBinding = b.binding;
+        writes[n].descriptorCount = 1;
+        writes[n].descriptorType = traceDescriptorType(b.type);
+        writes[n].pBufferInfo = &infos[n];
+        ++n;
+    }
+    vkUpdateDescriptorSets(ctx_.device(), n, writes, 0, nullptr);
+}
+
+}  // namespace gt

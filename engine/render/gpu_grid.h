@@ -1,0 +1,79 @@
+#pragma once
+// One grid on the GPU: its arrays, uploaded once, and per lookup variant a frame asks for (the
+// shared-memory cache, empty radii, the adaptive tree lookup) the lookup data and the
+// descriptor set (gpu::kSetGrid) that binds them. Several GpuGrids stay resident over one
+// GpuScene, and a frame binds one of them (Renderer::setGrid), so switching grids costs nothing.
+// The CPU grid must outlive its GpuGrid (lookup variants are built from it on first use).
+#include <cstdint>
+#include <memory>
+#include <vector>
+
+#include "accel/adaptive_grid.h"
+#include "accel/uniform_grid.h"
+#include "render/gpu_scene.h"
+#include "util/bounds.h"
+#include "vk/buffer.h"
+#include "vk/context.h"
+#include "vk/handle.h"
+
+namespace gt {
+
+enum class GridKind { Uniform, Adaptive };
+const char* gridKindName(GridKind g);
+
+class GpuGrid {
+public:
+    GpuGrid(const vk::Context& ctx, const GpuScene& scene, const UniformGrid& grid);
+    GpuGrid(const vk::Context& ctx, const GpuScene& scene, const AdaptiveGrid& grid);
+    GpuGrid(const GpuGrid&) = delete;
+    GpuGrid& operator=(const GpuGrid&) = delete;
+
+    GridKind kind() const { return uniform_ ? GridKind::Uniform : GridKind::Adaptive; }
+    const UniformGrid* uniform() const { return uniform_; }
+    const AdaptiveGrid* adaptive() const { return adaptive_; }
+    // The region box, cells per axis (adaptive: the lattice), cell size (adaptive: sub-voxel
+    // size) and number of cells (adaptive: voxels): what a frame's parameters carry.
+    const Bounds& box() const { return uniform_ ? uniform_->box : adaptive_->box; }
+    glm::uvec3 res() const { return uniform_ ? uniform_->res : adaptive_->lattice; }
+    glm::vec3 cellSize() const { return uniform_ ? uniform_->cellSize : adaptive_->subSize; }
+    uint32_t cellCount() const { return uniform_ ? uint32_t(uniform_->cellCount()) : uint32_t(adaptive_->voxels.size()); }
+    // Each reference carries an inline copy of its triangle (where they fit the device).
+    bool inlineTrianglesAvailable() const { return refTrisAvailable_; }
+    // Whether lookups descend the split tree: asked for, or the build made no map.
+    bool usesTreeLookup(bool requested) const { return adaptive_ && (requested || !adaptive_->hasMap()); }
+    // Bytes uploaded for this grid (lookup variants not counted).
+    uint64_t bytes() const { return bytes_; }
+
+    // The lookup data a walk reads, for one combination of the trace options that shape it.
+    struct Lookup {
+        bool sharedCache = false, emptyRadii = false, treeLookup = false;  // the variant, as in force
+        Occupancy occ;               // uniform: occupancy bits (+ radii); adaptive tree lookup: start
+                                     // nodes in occ.words; map lookup: one unused word
+        uint32_t sharedWords = 1;    // 32-bit words the shared-memory cache holds (1 when off)
+        vk::Buffer buffer;           // what kBindingOccupancy binds
+        VkDescriptorSet set = VK_NULL_HANDLE;  // gpu::kSetGrid: this grid's arrays and this buffer
+    };
+    // Built, uploaded and given its descriptor set on first use, then kept: toggling an option
+    // back costs nothing. Not thread-safe (the thread that records frames calls it).
+    const Lookup& lookup(bool sharedCache, bool emptyRadii, bool treeLookup);
+
+private:
+    GpuGrid(const vk::Context& ctx, const GpuScene& scene, const UniformGrid* uniform, const AdaptiveGrid* adaptive);
+    void uploadUniform();
+    void uploadAdaptive();
+    void uploadInlineTriangles(const GpuScene& scene);
+    void buildStartNodes(Occupancy& occ, uint32_t maxWords) const;
+    void writeSet(const Lookup& l) const;
+
+    const vk::Context& ctx_;
+    const UniformGrid* uniform_ = nullptr;  // exactly one of the two is set
+    const AdaptiveGrid* adaptive_ = nullptr;
+    bool refTrisAvailable_ = false;
+    uint64_t bytes_ = 0;
+    vk::Buffer cellStart_, refs_, voxels_, tree_, voxelMap_, refTris_;
+    vk::UniqueDescriptorSetLayout setLayout_;
+    vk::UniqueDescriptorPool pool_;
+    std::vector<std::unique_ptr<Lookup>> lookups_;
+};
+
+}  // namespace gt

@@ -1,0 +1,41 @@
+#pragma once
+// The scene on the GPU: its triangles (three vec4 each, v0.w carrying the material id bits) and
+// materials, uploaded once. Grids are separate objects (render/gpu_grid.h) built over it, so
+// several can stay resident over one uploaded scene.
+#include <cstdint>
+#include <vector>
+
+#include <glm/glm.hpp>
+
+#include "scene/scene.h"
+#include "util/bounds.h"
+#include "vk/buffer.h"
+#include "vk/context.h"
+
+namespace gt {
+
+class GpuScene {
+public:
+    GpuScene(const vk::Context& ctx, const Scene& scene);
+    GpuScene(const GpuScene&) = delete;
+    GpuScene& operator=(const GpuScene&) = delete;
+
+    uint32_t triangleCount() const { return numTriangles_; }
+    glm::vec3 light() const { return light_; }
+    const Bounds& bounds() const { return bounds_; }
+    const vk::Buffer& triangles() const { return triangles_; }
+    const vk::Buffer& materials() const { return materials_; }
+    // The uploaded triangle array, kept on the host: each grid makes its references' inline
+    // copies from it.
+    const std::vector<glm::vec4>& packedTriangles() const { return packed_; }
+    uint64_t bytes() const { return triangles_.size + materials_.size; }
+
+private:
+    uint32_t numTriangles_ = 0;
+    glm::vec3 light_{0};
+    Bounds bounds_;
+    std::vector<glm::vec4> packed_;
+    vk::Buffer triangles_, materials_;
+};
+
+}  // namespace gt
