@@ -9,8 +9,16 @@ add_custom_command(
   COMMENT "embed assets/bench/cases.json"
   VERBATIM)
 
+# The window's parts that need no window (fly camera, camera paths, frame statistics, the
+# resolution governor, output names): a library of their own, so tests/view links them alone.
+add_library(gt_view_logic STATIC view/fly_camera.cpp view/camera_path.cpp view/frame_stats.cpp
+  view/resolution_governor.cpp view/output_names.cpp)
+target_include_directories(gt_view_logic PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(gt_view_logic PUBLIC gt_scene)
+
 add_executable(gridtrace main.cpp cli_util.cpp scene_args.cpp trace_flags.cpp timing.cpp render_cmd.cpp bench.cpp
-  ${GT_BENCH_CASES_H})
-target_include_directories(gridtrace PRIVATE ${CMAKE_CURRENT_BINARY_DIR})
-target_link_libraries(gridtrace PRIVATE gt_render CLI11::CLI11)
+  view/view_cmd.cpp view/viewer.cpp view/panel.cpp view/window.cpp view/presenter.cpp view/overlay.cpp
+  view/grid_set.cpp ${GT_BENCH_CASES_H})
+target_include_directories(gridtrace PRIVATE ${CMAKE_CURRENT_BINARY_DIR} ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(gridtrace PRIVATE gt_render gt_view_logic CLI11::CLI11 glfw PkgConfig::IMGUI)
 set_target_properties(gridtrace PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})

@@ -1,6 +1,7 @@
-// gridtrace CLI: `render` (one headless frame -> PNG, hit dumps, GPU frame time), `bench` (the
-// benchmark matrix), `devices` (the Vulkan devices). Each command's flags and work live in its
-// own file; this one only wires them up and turns errors into one line and an exit code.
+// gridtrace CLI: `view` (the live window; also what `gridtrace` alone opens), `render` (one
+// headless frame -> PNG, hit dumps, GPU frame time), `bench` (the benchmark matrix), `devices`
+// (the Vulkan devices). Each command's flags and work live in its own file; this one only wires
+// them up and turns errors into one line and an exit code.
 #include <cstdio>
 
 #include <CLI/CLI.hpp>
@@ -9,12 +10,17 @@
 #include "cli_util.h"
 #include "render_cmd.h"
 #include "util/error.h"
+#include "view/view_cmd.h"
 #include "vk/context.h"
 
 int main(int argc, char** argv) {
     using namespace gt::app;
     CLI::App app{"gridtrace: a Vulkan compute ray tracer over uniform and adaptive grids (3DDDA)"};
     app.require_subcommand(0, 1);
+    ViewArgs va;
+    CLI::App* view = app.add_subcommand("view", "the live window: fly through the scene, switch grids, see what each costs "
+                                                "(the default command; needs a display)");
+    addViewFlags(view, va);
     RenderArgs ra;
     CLI::App* render = app.add_subcommand("render", "render one frame headless, write a PNG, print the GPU frame time");
     addRenderFlags(render, ra);
@@ -29,6 +35,7 @@ int main(int argc, char** argv) {
         return app.exit(e);
     }
     noteGiven(render, ra.camera);
+    noteGiven(view, va.camera);
     try {
         if (*devices) {
             for (const gt::vk::DeviceInfo& d : gt::vk::Context::listDevices())
@@ -40,7 +47,8 @@ int main(int argc, char** argv) {
             checkOutputPath("--json", ba.json);
             return runBench(ba);
         }
-        return runRender(ra);  // `render` is also the default command
+        if (*render) return runRender(ra);
+        return runView(va);  // `view` is also the default command
     } catch (const gt::Error& e) {
         std::fprintf(stderr, "gridtrace: error: %s\n", e.what());
         return 1;

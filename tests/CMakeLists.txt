@@ -33,3 +33,11 @@ endif()
 # Fuzz targets (tests/fuzz): libFuzzer binaries with GT_FUZZ=ON (clang), otherwise replay
 # drivers that run the seed corpus through the same entry points as ordinary tests.
 add_subdirectory(fuzz)
+
+# The window (tests/view): its logic without a window, and the built binary under a private
+# Xvfb server driven by xdotool (skipped, with the reason, where either is missing).
+gt_test_exe(view_tests gt_view_logic ${CMAKE_CURRENT_SOURCE_DIR}/view/*_test.cpp)
+if(TARGET view_tests)
+  add_dependencies(view_tests gridtrace)
+  target_compile_definitions(view_tests PRIVATE GT_GRIDTRACE="$<TARGET_FILE:gridtrace>")
+endif()

@@ -1,0 +1,178 @@
+// The UI panel (F1 toggles it): grid choice and build parameters, how frames are traced, the
+// resolution, debug views, and what each costs (GPU time from timestamp queries, grid numbers).
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+
+#include <imgui.h>
+
+#include "shared/layout.h"
+#include "view/viewer.h"
+
+namespace gt::app {
+
+namespace {
+
+std::string bytesText(uint64_t b) {
+    char buf[32];
+    if (b >= (1ull << 20)) std::snprintf(buf, sizeof buf, "%.1f MiB", double(b) / double(1ull << 20));
+    else std::snprintf(buf, sizeof buf, "%.1f KiB", double(b) / 1024.0);
+    return buf;
+}
+
+// The heat maps' ramp (gpu::heatRamp, as the shader colours them) with its scale.
+void heatLegend(float scale, const char* what) {
+    ImDrawList* dl = ImGui::GetWindowDrawList();
+    const ImVec2 p = ImGui::GetCursorScreenPos();
+    const float w = ImGui::GetContentRegionAvail().x, h = 14.0f;
+    constexpr int kSegments = 32;
+    for (int i = 0; i < kSegments; ++i) {
+        const glm::vec4 a = gpu::heatRamp(float(i) / kSegments), b = gpu::heatRamp(float(i + 1) / kSegments);
+        const ImU32 ca = ImGui::GetColorU32(ImVec4(a.r, a.g, a.b, 1.0f)), cb = ImGui::GetColorU32(ImVec4(b.r, b.g, b.b, 1.0f));
+        dl->AddRectFilledMultiColor(ImVec2(p.x + w * i / kSegments, p.y), ImVec2(p.x + w * (i + 1) / kSegments, p.y + h), ca,
+                                    cb, cb, ca);
+    }
+    ImGui::Dummy(ImVec2(w, h));
+    ImGui::Text("0");
+    char top[48];
+    std::snprintf(top, sizeof top, "%.0f+ %s", scale, what);
+    ImGui::SameLine(w - ImGui::CalcTextSize(top).x);
+    ImGui::Text("%s", top);
+}
+
+}  // namespace
+
+void Viewer::drawPanel() {
+    if (!uiVisible_) return;
+    ImGui::SetNextWindowPos(ImVec2(10, 10), ImGuiCond_FirstUseEver);
+    ImGui::SetNextWindowBgAlpha(0.85f);
+    ImGui::Begin("gridtrace", nullptr, ImGuiWindowFlags_AlwaysAutoResize);
+    ImGui::Text("%s", ctx_.deviceName().c_str());
+    if (!ctx_.driver().empty()) ImGui::TextDisabled("%s", ctx_.driver().c_str());
+    ImGui::TextDisabled("%s: %zu triangles", scene_.name.c_str(), scene_.triangles.size());
+
+    // Timing: the trace dispatch's GPU time, read a few frames late from timestamp queries.
+    const Percentiles recent = stats_.recent();
+    ImGui::Separator();
+    ImGui::Text("GPU %.2f ms  (median %.2f, p95 %.2f of %zu)", stats_.last(), recent.median, recent.p95, stats_.plot().size());
+    ImGui::Text("%.1f Mrays/s  at %ux%u", stats_.lastMrays(), lastExtent_.width, lastExtent_.height);
+    float top = 1.0f;
+    for (float v : stats_.plot()) top = std::max(top, v);
+    ImGui::PlotLines("##gpu", stats_.plot().data(), int(stats_.plot().size()), 0, "GPU ms, last 120 frames", 0.0f, top * 1.1f,
+                     ImVec2(340, 60));
+    if (loopLimited_) ImGui::TextColored(ImVec4(1, 0.4f, 0.3f, 1), "%u pixels past llvmpipe's loop limit", loopLimited_);
+
+    // Grids: which one, their numbers, their parameters and rebuilds.
+    ImGui::Separator();
+    int grid = int(shown_);
+    ImGui::Text("grid (G)");
+    ImGui::SameLine();
+    bool switched = ImGui::RadioButton("uniform", &grid, int(GridKind::Uniform));
+    ImGui::SameLine();
+    switched |= ImGui::RadioButton("adaptive", &grid, int(GridKind::Adaptive));
+    if (switched) switchGrid(GridKind(grid));
+    if (ImGui::BeginTable("grids", 3, ImGuiTableFlags_SizingFixedFit)) {
+        for (GridKind k : {GridKind::Uniform, GridKind::Adaptive}) {
+            const GridSet::Entry& e = grids_.entry(k);
+            ImGui::TableNextRow();
+            ImGui::TableNextColumn();
+            ImGui::Text("%s%s", k == shown_ ? "> " : "  ", gridKindName(k));
+            ImGui::TableNextColumn();
+            if (e.gpu)
+                ImGui::Text("%llu %s, %llu refs, %s", (unsigned long long)e.cells, k == GridKind::Uniform ? "cells" : "voxels",
+                            (unsigned long long)e.refs, bytesText(e.bytes).c_str());
+            else
+                ImGui::TextDisabled("not built yet");
+            ImGui::TableNextColumn();
+            if (e.gpu) ImGui::Text("%.0f ms build", e.buildMs);
+        }
+        ImGui::EndTable();
+    }
+    if (ImGui::CollapsingHeader("grid parameters")) {
+        GridBuildParams& p = grids_.params();
+        float lambda = float(p.uniform.lambda);
+        if (ImGui::SliderFloat("lambda (cells/triangle)", &lambda, 0.25f, 64.0f, "%.2f", ImGuiSliderFlags_Logarithmic))
+            p.uniform.lambda = lambda;
+        bool bbox = !p.uniform.exactInsertion;
+        if (ImGui::Checkbox("bounding-box insertion", &bbox)) p.uniform.exactInsertion = !bbox;
+        int k = int(p.adaptive.maxPerVoxel), expand = int(p.adaptive.expandLayers);
+        if (ImGui::SliderInt("K (triangles/voxel)", &k, 1, 64)) p.adaptive.maxPerVoxel = uint32_t(k);
+        if (ImGui::SliderInt("voxel expansion", &expand, 0, 64)) p.adaptive.expandLayers = uint32_t(expand);
+        float refine = float(p.adaptive.refineStepCost);
+        if (ImGui::SliderFloat("refinement cost", &refine, 0.0f, 4.0f, "%.2f")) p.adaptive.refineStepCost = refine;
+        for (GridKind kind : {GridKind::Uniform, GridKind::Adaptive}) {
+            ImGui::PushID(int(kind));
+            if (grids_.building(kind)) {
+                const double s = grids_.buildSeconds(kind);
+                char label[64];
+                std::snprintf(label, sizeof label, "building %s grid %.1f s", gridKindName(kind), s);
+                ImGui::ProgressBar(float(s - std::floor(s)), ImVec2(-1, 0), label);
+            } else {
+                char label[64];
+                std::snprintf(label, sizeof label, "rebuild %s grid", gridKindName(kind));
+                if (ImGui::Button(label)) grids_.startBuild(kind);
+            }
+            if (!grids_.error(kind).empty())
+                ImGui::TextColored(ImVec4(1, 0.4f, 0.3f, 1), "build failed: %s", grids_.error(kind).c_str());
+            ImGui::PopID();
+        }
+        ImGui::TextDisabled("the old grid renders until the new one is uploaded");
+    }
+
+    // How frames are traced (each combination is a pipeline variant, compiled on first use).
+    if (ImGui::CollapsingHeader("tracing", ImGuiTreeNodeFlags_DefaultOpen)) {
+        int schedule = options_.persistent ? 1 : 0;
+        ImGui::Text("schedule");
+        ImGui::SameLine();
+        if (ImGui::RadioButton("one workgroup per tile", &schedule, 0)) options_.persistent = false;
+        ImGui::SameLine();
+        if (ImGui::RadioButton("persistent", &schedule, 1)) options_.persistent = true;
+        if (options_.persistent) {
+            int groups[2] = {int(options_.groupsX), int(options_.groupsY)};
+            if (ImGui::InputInt2("workgroups (0 = auto)", groups)) {
+                options_.groupsX = uint32_t(std::max(0, groups[0]));
+                options_.groupsY = uint32_t(std::max(0, groups[1]));
+            }
+        }
+        ImGui::TextDisabled("in force: %s", renderer_->describe().c_str());
+        ImGui::Checkbox("shared-memory cache", &options_.sharedCache);
+        ImGui::Checkbox("empty radii (uniform grid)", &options_.emptyRadii);
+        ImGui::Checkbox("shadows", &options_.shadows);
+        ImGui::TextDisabled("%zu pipeline variants compiled", renderer_->pipelineVariants());
+    }
+
+    // Resolution: the scale of the traced image, and the governor's target while moving.
+    if (ImGui::CollapsingHeader("resolution", ImGuiTreeNodeFlags_DefaultOpen)) {
+        ImGui::SliderFloat("scale", &uiScale_, 0.25f, 2.0f, "%.2f");
+        if (ImGui::IsItemDeactivatedAfterEdit()) scale_ = uiScale_;
+        float target = float(governor_.target());
+        if (ImGui::SliderFloat("target ms while moving", &target, 0.0f, 200.0f, "%.0f")) governor_.setTarget(target);
+        ImGui::Text("traced %ux%u of %ux%u (step 1/%.3g per axis)", tracedExtent(governor_.step()).width,
+                    tracedExtent(governor_.step()).height, capacity().width, capacity().height, 1.0 / governor_.scale());
+        ImGui::TextDisabled("present: %s, %u images, %u frames in flight", presenter_.presentModeName(),
+                            presenter_.imageCount(), Presenter::kFramesInFlight);
+    }
+
+    // Debug views.
+    if (ImGui::CollapsingHeader("view", ImGuiTreeNodeFlags_DefaultOpen)) {
+        int view = int(options_.debugView);
+        if (ImGui::Combo("show", &view, "shaded\0normals\0depth\0cells/voxels visited\0triangles tested\0"))
+            options_.debugView = uint32_t(view);
+        if (view == int(gpu::kViewCells) || view == int(gpu::kViewTris)) {
+            ImGui::SliderFloat("heat scale", &options_.heatScale, 1.0f, 1024.0f, "%.0f", ImGuiSliderFlags_Logarithmic);
+            heatLegend(options_.heatScale, view == int(gpu::kViewCells) ? "steps per pixel" : "tests per pixel");
+        }
+    }
+
+    // Camera.
+    if (ImGui::CollapsingHeader("camera")) {
+        const Camera c = currentCamera();
+        ImGui::Text("eye %.4g, %.4g, %.4g", c.eye.x, c.eye.y, c.eye.z);
+        ImGui::Text("speed %.4g units/s (wheel; Shift x4)", fly_.speed());
+        ImGui::TextDisabled("%s", recording_ ? "recording a path (P stops)" : "P records a path, C prints the camera");
+    }
+    if (!message_.empty()) ImGui::TextWrapped("%s", message_.c_str());
+    ImGui::End();
+}
+
+}  // namespace gt::app
