@@ -3,16 +3,21 @@ BUILD ?= build
 JOBS ?= $(shell nproc)
 OUT ?= gridtrace.png
 
-.PHONY: all build run test golden clean
+.PHONY: all build configure run test golden clean
 all: build
 
-build:
+configure:
 	cmake -S . -B $(BUILD) -DCMAKE_BUILD_TYPE=Release
+
+build: configure
 	cmake --build $(BUILD) -j$(JOBS)
 
-# Headless render of the embedded default scene (Cornell box): writes $(OUT), prints the frame time.
-run: build
-	./$(BUILD)/gridtrace render --out $(OUT)
+# The window on the default scene (Cornell box) where there is a display; headless, a render of
+# it to $(OUT) with the GPU frame time. Builds only the gridtrace binary.
+run: configure
+	cmake --build $(BUILD) --target gridtrace -j$(JOBS)
+	@if [ -n "$$DISPLAY$$WAYLAND_DISPLAY" ]; then ./$(BUILD)/gridtrace view; \
+	else echo "no display: rendering headless to $(OUT)"; ./$(BUILD)/gridtrace render --out $(OUT); fi
 
 # The whole suite on lavapipe with validation layers on (any validation error fails a test).
 test: build

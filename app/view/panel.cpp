@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 
 #include <imgui.h>
 
@@ -44,12 +45,15 @@ void heatLegend(float scale, const char* what) {
 
 void Viewer::drawPanel() {
     if (!uiVisible_) return;
+    constexpr float kWidth = 380.0f;
     ImGui::SetNextWindowPos(ImVec2(10, 10), ImGuiCond_FirstUseEver);
-    ImGui::SetNextWindowBgAlpha(0.85f);
+    ImGui::SetNextWindowSizeConstraints(ImVec2(kWidth, 0), ImVec2(kWidth, 1e9f));
+    ImGui::SetNextWindowBgAlpha(0.75f);
     ImGui::Begin("gridtrace", nullptr, ImGuiWindowFlags_AlwaysAutoResize);
+    ImGui::PushTextWrapPos(0.0f);  // long lines wrap at the panel's width
     ImGui::Text("%s", ctx_.deviceName().c_str());
     if (!ctx_.driver().empty()) ImGui::TextDisabled("%s", ctx_.driver().c_str());
-    ImGui::TextDisabled("%s: %zu triangles", scene_.name.c_str(), scene_.triangles.size());
+    ImGui::TextDisabled("%s: %zu triangles", std::filesystem::path(scene_.name).filename().c_str(), scene_.triangles.size());
 
     // Timing: the trace dispatch's GPU time, read a few frames late from timestamp queries.
     const Percentiles recent = stats_.recent();
@@ -59,7 +63,7 @@ void Viewer::drawPanel() {
     float top = 1.0f;
     for (float v : stats_.plot()) top = std::max(top, v);
     ImGui::PlotLines("##gpu", stats_.plot().data(), int(stats_.plot().size()), 0, "GPU ms, last 120 frames", 0.0f, top * 1.1f,
-                     ImVec2(340, 60));
+                     ImVec2(kWidth - 2 * ImGui::GetStyle().WindowPadding.x, 60));
     if (loopLimited_) ImGui::TextColored(ImVec4(1, 0.4f, 0.3f, 1), "%u pixels past llvmpipe's loop limit", loopLimited_);
 
     // Grids: which one, their numbers, their parameters and rebuilds.
@@ -71,22 +75,15 @@ void Viewer::drawPanel() {
     ImGui::SameLine();
     switched |= ImGui::RadioButton("adaptive", &grid, int(GridKind::Adaptive));
     if (switched) switchGrid(GridKind(grid));
-    if (ImGui::BeginTable("grids", 3, ImGuiTableFlags_SizingFixedFit)) {
-        for (GridKind k : {GridKind::Uniform, GridKind::Adaptive}) {
-            const GridSet::Entry& e = grids_.entry(k);
-            ImGui::TableNextRow();
-            ImGui::TableNextColumn();
-            ImGui::Text("%s%s", k == shown_ ? "> " : "  ", gridKindName(k));
-            ImGui::TableNextColumn();
-            if (e.gpu)
-                ImGui::Text("%llu %s, %llu refs, %s", (unsigned long long)e.cells, k == GridKind::Uniform ? "cells" : "voxels",
-                            (unsigned long long)e.refs, bytesText(e.bytes).c_str());
-            else
-                ImGui::TextDisabled("not built yet");
-            ImGui::TableNextColumn();
-            if (e.gpu) ImGui::Text("%.0f ms build", e.buildMs);
+    for (GridKind k : {GridKind::Uniform, GridKind::Adaptive}) {
+        const GridSet::Entry& e = grids_.entry(k);
+        if (!e.gpu) {
+            ImGui::TextDisabled("  %s: not built yet", gridKindName(k));
+            continue;
         }
-        ImGui::EndTable();
+        ImGui::Text("%s %s: %llu %s, %llu references", k == shown_ ? ">" : " ", gridKindName(k),
+                    (unsigned long long)e.cells, k == GridKind::Uniform ? "cells" : "voxels", (unsigned long long)e.refs);
+        ImGui::TextDisabled("    %s on the GPU, built in %.0f ms", bytesText(e.bytes).c_str(), e.buildMs);
     }
     if (ImGui::CollapsingHeader("grid parameters")) {
         GridBuildParams& p = grids_.params();
@@ -172,6 +169,7 @@ void Viewer::drawPanel() {
         ImGui::TextDisabled("%s", recording_ ? "recording a path (P stops)" : "P records a path, C prints the camera");
     }
     if (!message_.empty()) ImGui::TextWrapped("%s", message_.c_str());
+    ImGui::PopTextWrapPos();
     ImGui::End();
 }
 

@@ -31,6 +31,11 @@ void addViewFlags(CLI::App* app, ViewArgs& a) {
     app->add_option("--vsync", a.vsync, "on: FIFO presentation; off: mailbox or immediate where offered")
         ->check(CLI::IsMember({"on", "off"}))
         ->capture_default_str();
+    app->add_option("--show", a.show,
+                    "what a pixel shows: shaded | normals | depth | cells (heat map of cells/voxels visited) | tris "
+                    "(heat map of triangles tested)")
+        ->check(CLI::IsMember({"shaded", "normals", "depth", "cells", "tris"}))
+        ->capture_default_str();
     app->add_option("--camera-path", a.cameraPath, "fly a recorded camera path (one frame per line, docs/view.md), then exit");
     app->add_option("--path-dir", a.pathDir, "folder for the camera paths P records (default: the screenshot folder)");
     app->add_option("--frames", a.frames, "render this many frames, print the summary line and exit (0: until closed)")

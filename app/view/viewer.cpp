@@ -77,6 +77,9 @@ Viewer::Viewer(const ViewArgs& args, Scene scene, const std::optional<Camera>& f
       scale_(float(args.scale)),
       uiScale_(float(args.scale)) {
     grids_.startBuild(shown_ == GridKind::Uniform ? GridKind::Adaptive : GridKind::Uniform);
+    const char* views[gpu::kViewCount] = {"shaded", "normals", "depth", "cells", "tris"};
+    for (uint32_t v = 0; v < gpu::kViewCount; ++v)
+        if (args.show == views[v]) options_.debugView = v;
     applyOptions();
 }
 
@@ -125,9 +128,10 @@ void Viewer::switchGrid(GridKind kind) {
     std::fflush(stdout);
 }
 
-// Keys pressed since the last frame (held keys are read in moveCamera).
-void Viewer::handleKeys() {
-    for (const Window::Key& k : window_.takeKeyPresses()) {
+// Keys pressed since the last frame (held keys are read in moveCamera); true if there were any.
+bool Viewer::handleKeys() {
+    const std::vector<Window::Key> keys = window_.takeKeyPresses();
+    for (const Window::Key& k : keys) {
         if (k.key == GLFW_KEY_ESCAPE) window_.requestClose();
         else if (k.key == GLFW_KEY_F1) uiVisible_ = !uiVisible_;
         else if (k.key == GLFW_KEY_F12) (k.mods & GLFW_MOD_SHIFT ? windowShot_ : tracedShot_) = true;
@@ -139,6 +143,7 @@ void Viewer::handleKeys() {
             std::fflush(stdout);
         } else if (k.key == GLFW_KEY_P) toggleRecording();
     }
+    return !keys.empty();
 }
 
 // The fly camera from held keys, the mouse (right button held) and the wheel; true if it moved.
@@ -152,6 +157,7 @@ bool Viewer::moveCamera(double dt) {
         in.fast = window_.keyDown(GLFW_KEY_LEFT_SHIFT) || window_.keyDown(GLFW_KEY_RIGHT_SHIFT);
     }
     const double scroll = window_.takeScroll();
+    interacting_ = scroll != 0.0;
     if (!overlay_.wantsMouse()) in.scroll = scroll;
     // Mouse look while the right button is held (started outside the panel).
     const bool down = window_.rightButtonDown();
@@ -167,6 +173,7 @@ bool Viewer::moveCamera(double dt) {
         mouseLook_ = false;
         window_.setCursorCaptured(false);
     }
+    if (overlay_.wantsMouse() && (x != lastX_ || y != lastY_)) interacting_ = true;
     lastX_ = x;
     lastY_ = y;
     if (!path_.empty()) return false;  // a replay flies the recorded cameras
@@ -303,14 +310,15 @@ void Viewer::frame() {
     if (pendingSwitch_ && grids_.gpu(shown_ == GridKind::Uniform ? GridKind::Adaptive : GridKind::Uniform))
         switchGrid(shown_ == GridKind::Uniform ? GridKind::Adaptive : GridKind::Uniform);
 
-    handleKeys();
+    const bool keys = handleKeys();
     const bool moved = moveCamera(dt);
 
     // The slot's previous frame is done: its results, then what this frame traces.
     uint32_t slot = 0;
     presenter_.waitSlot(slot);
     collect(slot);
-    const int step = path_.empty() ? governor_.update(moved || overlay_.active(), t) : 0;
+    // Lower resolution while the camera moves or the panel is in use, full when all rests.
+    const int step = path_.empty() ? governor_.update(moved || keys || interacting_ || overlay_.active(), t) : 0;
 
     overlay_.newFrame();
     drawPanel();

@@ -39,8 +39,9 @@ private:
 
     // One frame of the loop, and what it is made of.
     void frame();
-    void handleKeys();
-    bool moveCamera(double dt);
+    bool handleKeys();
+    bool moveCamera(double dt);  // true when the view changed
+    bool interacting_ = false;   // set by moveCamera: keys, wheel, or the mouse over the panel
     void collect(uint32_t slot);
     void drawPanel();
     void applyOptions();

@@ -134,9 +134,14 @@ protected:
             display_ = ":";
             display_ += std::to_string(n);  // (not ":" + ...: GCC 12 warns falsely of an overlap)
             server_.start({xvfb_, display_, "-screen", "0", "1280x800x24", "-nolisten", "tcp"}, {}, dir_ / "xvfb.log");
+            // Ours once its socket is there and the lock file holds its pid (another test's server
+            // may have taken the number meanwhile).
             const fs::path socket = "/tmp/.X11-unix/X" + std::to_string(n);
-            for (int i = 0; i < 250 && server_.running() && !fs::exists(socket); ++i) std::this_thread::sleep_for(20ms);
-            if (server_.running() && fs::exists(socket)) break;
+            const fs::path lock = "/tmp/.X" + std::to_string(n) + "-lock";
+            auto ours = [&] { return std::atoi(readFile(lock).c_str()) == server_.pid; };
+            for (int i = 0; i < 250 && server_.running() && !(fs::exists(socket) && ours()); ++i)
+                std::this_thread::sleep_for(20ms);
+            if (server_.running() && fs::exists(socket) && ours()) break;
             server_.stop();
             display_.clear();
         }
