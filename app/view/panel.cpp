@@ -51,6 +51,7 @@ void Viewer::drawPanel() {
     ImGui::SetNextWindowBgAlpha(0.75f);
     ImGui::Begin("gridtrace", nullptr, ImGuiWindowFlags_AlwaysAutoResize);
     ImGui::PushTextWrapPos(0.0f);  // long lines wrap at the panel's width
+    ImGui::PushItemWidth(150.0f);  // sliders and fields leave room for their labels
     ImGui::Text("%s", ctx_.deviceName().c_str());
     if (!ctx_.driver().empty()) ImGui::TextDisabled("%s", ctx_.driver().c_str());
     ImGui::TextDisabled("%s: %zu triangles", std::filesystem::path(scene_.name).filename().c_str(), scene_.triangles.size());
@@ -88,12 +89,12 @@ void Viewer::drawPanel() {
     if (ImGui::CollapsingHeader("grid parameters")) {
         GridBuildParams& p = grids_.params();
         float lambda = float(p.uniform.lambda);
-        if (ImGui::SliderFloat("lambda (cells/triangle)", &lambda, 0.25f, 64.0f, "%.2f", ImGuiSliderFlags_Logarithmic))
+        if (ImGui::SliderFloat("lambda (cells per triangle)", &lambda, 0.25f, 64.0f, "%.2f", ImGuiSliderFlags_Logarithmic))
             p.uniform.lambda = lambda;
         bool bbox = !p.uniform.exactInsertion;
         if (ImGui::Checkbox("bounding-box insertion", &bbox)) p.uniform.exactInsertion = !bbox;
         int k = int(p.adaptive.maxPerVoxel), expand = int(p.adaptive.expandLayers);
-        if (ImGui::SliderInt("K (triangles/voxel)", &k, 1, 64)) p.adaptive.maxPerVoxel = uint32_t(k);
+        if (ImGui::SliderInt("K (triangles per voxel)", &k, 1, 64)) p.adaptive.maxPerVoxel = uint32_t(k);
         if (ImGui::SliderInt("voxel expansion", &expand, 0, 64)) p.adaptive.expandLayers = uint32_t(expand);
         float refine = float(p.adaptive.refineStepCost);
         if (ImGui::SliderFloat("refinement cost", &refine, 0.0f, 4.0f, "%.2f")) p.adaptive.refineStepCost = refine;
@@ -169,6 +170,7 @@ void Viewer::drawPanel() {
         ImGui::TextDisabled("%s", recording_ ? "recording a path (P stops)" : "P records a path, C prints the camera");
     }
     if (!message_.empty()) ImGui::TextWrapped("%s", message_.c_str());
+    ImGui::PopItemWidth();
     ImGui::PopTextWrapPos();
     ImGui::End();
 }

@@ -306,9 +306,10 @@ void Viewer::frame() {
 
     // Finished grid builds; the grid shown, if rebuilt, is rebound.
     const unsigned changed = grids_.poll();
+    const GridKind other = shown_ == GridKind::Uniform ? GridKind::Adaptive : GridKind::Uniform;
     if (changed & (1u << int(shown_))) renderer_->setGrid(*grids_.gpu(shown_));
-    if (pendingSwitch_ && grids_.gpu(shown_ == GridKind::Uniform ? GridKind::Adaptive : GridKind::Uniform))
-        switchGrid(shown_ == GridKind::Uniform ? GridKind::Adaptive : GridKind::Uniform);
+    if (changed & (1u << int(other))) renderer_->prepareFor(*grids_.gpu(other));  // G then costs nothing
+    if (pendingSwitch_ && grids_.gpu(other)) switchGrid(other);
 
     const bool keys = handleKeys();
     const bool moved = moveCamera(dt);
@@ -345,7 +346,7 @@ void Viewer::frame() {
     slotStep_[slot] = step;
     if (!presenter_.end(f)) rebuildSwapchain_ = true;
     ++submitted_;
-    if (recording_) recorded_.push_back({t - recordStart_, fly_.camera()});
+    if (recording_) recorded_.push_back({std::max(0.0, t - recordStart_), fly_.camera()});
 
     // Screenshots after the frame (the traced one re-renders at full resolution).
     if (windowShot) {

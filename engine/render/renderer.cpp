@@ -103,6 +103,21 @@ void Renderer::setGrid(GpuGrid& grid) {
     if (prepared_) apply();
 }
 
+void Renderer::prepareFor(GpuGrid& grid) {
+    if (!prepared_ || &grid == grid_) return;
+    GpuGrid* shown = grid_;
+    grid_ = &grid;
+    try {
+        apply();
+    } catch (...) {
+        grid_ = shown;
+        apply();
+        throw;
+    }
+    grid_ = shown;
+    apply();
+}
+
 void Renderer::prepare(const TraceOptions& options) {
     TraceOptions o = options;
     if (o.baseline) {

@@ -80,6 +80,9 @@ public:
     // variant and lookup data for the grid are selected at once (built on first use).
     void setGrid(GpuGrid& grid);
     GpuGrid& grid() const { return *grid_; }
+    // Compiles (or finds) the pipeline variant and lookup data the options in force need on
+    // another grid, without binding it, so that a later setGrid(grid) costs nothing.
+    void prepareFor(GpuGrid& grid);
     const GpuScene& scene() const { return *scene_; }
 
     // Applies options: the pipeline variant (from the cache or compiled), the grid's lookup
