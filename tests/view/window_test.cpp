@@ -246,6 +246,9 @@ TEST_F(ViewWindow, OpensMovesSwitchesGridsAndQuits) {
     xdo("keyup w");
     const std::vector<uint32_t> moved = screenshot(w, 2, w2, h2);
     EXPECT_NE(moved, first) << "holding W did not move the camera";
+    // C prints the camera as render flags.
+    key(w, "c");
+    const std::string flags = waitFor("camera: (--eye [^\\n]+)\\n");
 
     // G switches the grid: the same hits, so the same image; the summary names the other grid.
     const std::vector<uint32_t> before = screenshot(w, 3, w3, h3);
@@ -257,6 +260,17 @@ TEST_F(ViewWindow, OpensMovesSwitchesGridsAndQuits) {
     key(w, "Escape");
     expectCleanExit(app_.wait(120s));
     EXPECT_NE(app_.output().find("grid=uniform"), std::string::npos) << app_.output();
+
+    // The printed flags reproduce the view: render with them gives the screenshot taken there.
+    std::vector<std::string> args = {GT_GRIDTRACE, "render", "--res", "320x240", "--frames", "1", "--out",
+                                     (dir_ / "moved.png").string()};
+    std::istringstream words(flags);
+    for (std::string word; words >> word;) args.push_back(word);
+    Child render;
+    render.start(args, {}, dir_ / "render.log");
+    ASSERT_EQ(render.wait(300s), 0) << render.output();
+    uint32_t rw, rh;
+    EXPECT_TRUE(readPng((dir_ / "moved.png").string(), rw, rh) == moved) << "render " << flags << " differs from the view";
 }
 
 TEST_F(ViewWindow, ResizeMinimiseRestoreKeepRendering) {
