@@ -332,8 +332,9 @@ void Renderer::record(VkCommandBuffer cmd, const Camera& camera, uint32_t slot, 
     const uint32_t offsets[2] = {uint32_t(slot * uboStride_), uint32_t(slot * counterStride_)};  // binding order
     vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, pipelineLayout_.get(), 0, 2, sets, 2, offsets);
     timer_.begin(cmd, slot);
-    // An execution dependency from the first timestamp to the dispatch: free on a GPU, and on
-    // lavapipe a barrier flushes llvmpipe's deferred work, which is where a timestamp binned into
+    // An execution dependency from the first timestamp to the dispatch (no memory access: it
+    // should cost next to nothing on a GPU, not measured there yet), because on lavapipe a
+    // barrier flushes llvmpipe's deferred work, which is where a timestamp binned into
     // the rasterizer's scene (once a render pass has bound a framebuffer, as the window's does)
     // gets its time; without it both timestamps would be taken after the dispatch.
     vkCmdPipelineBarrier(cmd, VK_PIPELINE_STAGE_TOP_OF_PIPE_BIT, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT, 0, 0, nullptr, 0,
