@@ -12,11 +12,12 @@ configure:
 build: configure
 	cmake --build $(BUILD) -j$(JOBS)
 
-# Headless render of the embedded default scene (Cornell box): writes $(OUT), prints the frame
-# time. Builds the program only, not the test suite.
+# The window on the default scene (Cornell box) where there is a display; headless, a render of
+# it to $(OUT) with the GPU frame time. Builds only the gridtrace binary.
 run: configure
-	cmake --build $(BUILD) -j$(JOBS) --target gridtrace
-	./$(BUILD)/gridtrace render --out $(OUT)
+	cmake --build $(BUILD) --target gridtrace -j$(JOBS)
+	@if [ -n "$$DISPLAY$$WAYLAND_DISPLAY" ]; then ./$(BUILD)/gridtrace view; \
+	else echo "no display: rendering headless to $(OUT)"; ./$(BUILD)/gridtrace render --out $(OUT); fi
 
 # The whole suite on lavapipe with validation layers on (any validation error fails a test).
 test: build

@@ -38,8 +38,6 @@ double emptyBlockEstimate(const Scene& scene) {
 
 }  // namespace
 
-const char* gridKindName(GridKind g) { return g == GridKind::Adaptive ? "adaptive" : "uniform"; }
-
 GridKind defaultGrid(const vk::Context& ctx, const Scene& scene) {
     (void)ctx;
     // The adaptive grid where the scene has empty space to exploit: with voxel expansion it was
