@@ -14,6 +14,7 @@ layout(constant_id = kSpecInlineTris) const bool INLINE_TRIS = true;
 layout(constant_id = kSpecEmptyRadii) const bool EMPTY_RADII = false;
 layout(constant_id = kSpecBaselineWoop) const bool BASELINE_WOOP = false;
 layout(constant_id = kSpecTileOwners) const bool TILE_OWNERS = false;
+layout(constant_id = kSpecOffsetMode) const uint OFFSET_MODE = kOffsetRobust;
 
 // Loop guard for Mesa's llvmpipe: it ends every loop of an invocation once the loops of that
 // invocation have run 65535 iterations in total (LP_MAX_TGSI_LOOP_ITERATIONS, shared by all

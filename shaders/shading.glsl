@@ -56,7 +56,11 @@ void shadePixel(uvec2 px) {
         vec3 l = normalize(frame.light.xyz - p);
         ndl = max(dot(n, l), 0.0);
         if (ndl <= 0.0) break;
-        o = offsetRay(p, n);
+        // The shadow ray's origin (OFFSET_MODE; the robust offset unless the accuracy sweep
+        // asks for a fixed epsilon along the normal or none).
+        if (OFFSET_MODE == kOffsetRobust) o = offsetRay(p, n);
+        else if (OFFSET_MODE == kOffsetFixed) o = p + frame.shading.z * n;
+        else o = p;
         d = normalize(frame.light.xyz - o);
         segEnd = length(frame.light.xyz - o);
         shadowRay = true;

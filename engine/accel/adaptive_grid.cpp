@@ -28,11 +28,6 @@ namespace {
 constexpr uint32_t kLeafAxis = 3;
 constexpr float kInf = std::numeric_limits<float>::infinity();
 
-// Insertion enlargement: relative to the sub-voxel, and in float ulps of the region's largest
-// coordinate magnitude (header comment).
-constexpr double kSubVoxelEpsilon = 1e-4;
-constexpr double kUlpsOfMagnitude = 4.0;
-
 // Candidate split planes per voxel (63 = the middle plane is one of them).
 constexpr uint32_t kSplitCandidates = 63;
 
@@ -488,7 +483,7 @@ AdaptiveGrid buildAdaptiveGrid(const Scene& scene, const AdaptiveBuildOptions& o
     for (int k = 0; k < 3; ++k)
         magnitude = std::max({magnitude, std::abs(double(g.box.lo[k])), std::abs(double(g.box.hi[k]))});
     for (int k = 0; k < 3; ++k)
-        g.enlarge[k] = std::max(kSubVoxelEpsilon * double(g.subSize[k]), kUlpsOfMagnitude * 0x1p-23 * magnitude);
+        g.enlarge[k] = std::max(options.cellEnlargement * double(g.subSize[k]), options.enlargementUlps * 0x1p-23 * magnitude);
 
     // Split phase. The root lists every triangle (all lie inside the padded box).
     const Splitter sp(scene, g, options.maxPerVoxel, options.maxTreeDepth, options.refineStepCost);

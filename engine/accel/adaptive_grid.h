@@ -149,6 +149,10 @@ struct AdaptiveBuildOptions {
     // triangle hit inside it lies in a voxel there, whose triangles the voxel tests, so the first
     // hit within the walk box is still the nearest.
     uint32_t expandLayers = 16;
+    // Insertion enlargement (see "Insertion" above): enlarge[k] = max(cellEnlargement · subSize[k],
+    // enlargementUlps · 2^-23 · M). Both 0 = the exact voxel boxes (measured by `gridtrace accuracy`).
+    double cellEnlargement = 1e-4;
+    double enlargementUlps = 4.0;
     unsigned threads = 0;              // 0 = hardware concurrency
 };
 

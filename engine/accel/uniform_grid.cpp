@@ -16,11 +16,6 @@ namespace gt {
 
 namespace {
 
-// Relative enlargement of a cell (per side, as a fraction of the cell size) used when deciding
-// which cells a triangle goes into. Conservative, so that float rounding in the GPU traversal
-// near a cell boundary can never lose a hit.
-constexpr double kCellEpsilon = 1e-4;
-
 constexpr uint64_t kMaxCells = uint64_t(1) << 31;
 constexpr uint64_t kMaxRefs = 0xFFFFFFFFull;
 
@@ -35,10 +30,10 @@ inline uint32_t fetchAdd(uint32_t& x, bool concurrent) {
 
 
 // Cells of one axis whose enlarged extent [lo - eps, hi + eps] overlaps [a, b], using the same
-// double formula as cellBounds(); clamped to the grid.
-void cellRange(double origin, double size, uint32_t res, double a, double b, uint32_t& first,
+// double formula as cellBounds(); clamped to the grid. enlargement: GridBuildOptions::cellEnlargement.
+void cellRange(double origin, double size, uint32_t res, double a, double b, double enlargement, uint32_t& first,
                uint32_t& last) {
-    const double eps = kCellEpsilon * size;
+    const double eps = enlargement * size;
     auto cellLo = [&](int64_t i) { return origin + double(i) * size - eps; };
     auto cellHi = [&](int64_t i) { return origin + double(i + 1) * size + eps; };
     const int64_t maxI = int64_t(res) - 1;
@@ -55,7 +50,7 @@ void cellRange(double origin, double size, uint32_t res, double a, double b, uin
 
 // Calls visit(cellIndex) for every cell triangle `tri` goes into.
 template <typename Visit>
-void forEachCell(const UniformGrid& g, const Scene& scene, uint32_t tri, bool exact, Visit&& visit) {
+void forEachCell(const UniformGrid& g, const Scene& scene, uint32_t tri, bool exact, double enlargement, Visit&& visit) {
     const glm::uvec3 t = scene.triangles[tri];
     const glm::dvec3 a(scene.vertices[t.x]), b(scene.vertices[t.y]), c(scene.vertices[t.z]);
     const glm::dvec3 tmin = glm::min(a, glm::min(b, c));
@@ -64,13 +59,13 @@ void forEachCell(const UniformGrid& g, const Scene& scene, uint32_t tri, bool ex
 
     // Candidate cells: those whose (enlarged) box overlaps the triangle's bounding box.
     glm::uvec3 c0, c1;
-    for (int k = 0; k < 3; ++k) cellRange(origin[k], size[k], g.res[k], tmin[k], tmax[k], c0[k], c1[k]);
+    for (int k = 0; k < 3; ++k) cellRange(origin[k], size[k], g.res[k], tmin[k], tmax[k], enlargement, c0[k], c1[k]);
 
     // A triangle whose candidates are a single cell lies inside that (enlarged) cell: the
     // candidates cover its bounding box, so the SAT test would only confirm it.
     if (c0 == c1) exact = false;
 
-    const glm::dvec3 half = 0.5 * size + kCellEpsilon * size;
+    const glm::dvec3 half = 0.5 * size + enlargement * size;
     for (uint32_t z = c0.z; z <= c1.z; ++z)
         for (uint32_t y = c0.y; y <= c1.y; ++y)
             for (uint32_t x = c0.x; x <= c1.x; ++x) {
@@ -162,7 +157,7 @@ UniformGrid buildUniformGrid(const Scene& scene, const GridBuildOptions& options
         std::vector<uint32_t>& list = threadCells[t];
         for (size_t i = begin; i < end; ++i) {
             const size_t before = list.size();
-            forEachCell(g, scene, uint32_t(i), exact, [&](uint32_t cell) {
+            forEachCell(g, scene, uint32_t(i), exact, options.cellEnlargement, [&](uint32_t cell) {
                 fetchAdd(counts[cell], concurrent);
                 list.push_back(cell);
             });

@@ -17,6 +17,10 @@ struct GridBuildOptions {
     double lambda = 4.0;        // target cells ≈ lambda · triangles
     bool exactInsertion = true; // triangle–box SAT; false = bounding-box insertion
     uint32_t maxResPerAxis = 1024;
+    // Insertion enlargement: a triangle goes into every cell whose box, grown by this fraction of
+    // the cell on each side, it overlaps, so float rounding in the walk near a cell boundary
+    // cannot lose a hit. 0 = the exact cell boxes (measured by `gridtrace accuracy`).
+    double cellEnlargement = 1e-4;
     unsigned threads = 0;       // 0 = hardware concurrency
 };
 

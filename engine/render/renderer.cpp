@@ -40,6 +40,7 @@ Renderer::Renderer(const vk::Context& ctx, const Scene& scene, const UniformGrid
     uploadGrid();
     uploadInlineTriangles(tri);
     light_ = scene.lightPosition();
+    sceneDiagonal_ = scene.bounds().empty() ? 0.0f : scene.bounds().diagonal();
     // llvmpipe ends all loops of an invocation after 65535 iterations in total; guard below it.
     if (ctx.deviceName().find("llvmpipe") != std::string::npos) loopGuard_ = 65535 - 2048;
     frameUbo_ = vk::createBuffer(ctx, sizeof(gpu::FrameParams), VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT,
@@ -340,6 +341,9 @@ void Renderer::createPipeline() {
     spec.set(gpu::kSpecEmptyRadii, !occ_.radii.empty());
     spec.set(gpu::kSpecBaselineWoop, opt_.baselineWoop);
     spec.set(gpu::kSpecTileOwners, opt_.tileOwners);
+    spec.set(gpu::kSpecOffsetMode, opt_.shadowOffset == TraceOptions::ShadowOffset::Fixed  ? gpu::kOffsetFixed
+                                   : opt_.shadowOffset == TraceOptions::ShadowOffset::None ? gpu::kOffsetNone
+                                                                                           : gpu::kOffsetRobust);
     pipeline_ = vk::createComputePipeline(ctx_, pipelineLayout_.get(), opt_.baseline ? baselineModule_.get() : module_.get(), spec);
 }
 
@@ -407,7 +411,7 @@ double Renderer::submitFrame(const Camera& camera) {
     fp.invCellSize = glm::vec4(glm::vec3(res) / (box.hi - box.lo), 0.0f);
     fp.gridRes = glm::uvec4(res, uniform_ ? uint32_t(uniform_->cellCount()) : uint32_t(adaptive_->voxels.size()));
     fp.light = glm::vec4(light_, 1.0f);
-    fp.shading = glm::vec4(opt_.ambient, 0.0f, 0.0f, 0.0f);
+    fp.shading = glm::vec4(opt_.ambient, 0.0f, opt_.offsetEpsilon * sceneDiagonal_, 0.0f);
     fp.image = glm::uvec4(opt_.width, opt_.height, (opt_.width + 7) / 8, (opt_.height + 7) / 8);
     fp.schedule = glm::uvec4(groupsX_, groupsY_, numTriangles_, uint32_t(occ_.words.size()));
     fp.occupancy = glm::uvec4(occ_.blocks, occ_.shift);

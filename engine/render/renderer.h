@@ -39,6 +39,13 @@ struct TraceOptions {
     bool countStats = false;     // count rays, cells visited, triangles tested
     bool tileOwners = false;     // record which workgroup shaded each tile (readTileOwners)
     float ambient = 0.12f;
+    // Where a shadow ray starts (every mode skips the triangle it leaves): the robust offset
+    // (Wächter & Binder, shading.glsl offsetRay), a fixed distance along the normal of
+    // offsetEpsilon times the scene's box diagonal, or the hit point itself. The accuracy sweep
+    // measures each; the renderer uses the robust offset.
+    enum class ShadowOffset { Robust, Fixed, None };
+    ShadowOffset shadowOffset = ShadowOffset::Robust;
+    float offsetEpsilon = 1e-4f;  // ShadowOffset::Fixed: fraction of the scene box diagonal
     bool operator==(const TraceOptions&) const = default;
 };
 
@@ -101,6 +108,7 @@ private:
     const AdaptiveGrid* adaptive_ = nullptr;
     uint32_t numTriangles_ = 0;
     glm::vec3 light_{0};
+    float sceneDiagonal_ = 0;  // the scene box's diagonal (the fixed shadow-ray offset's unit)
     TraceOptions opt_;
     bool built_ = false;
 

@@ -222,22 +222,25 @@ void addSphere(MeshBuilder& mb, const UnitMesh& unit, glm::dvec3 centre, double 
 // steps on its upper hemisphere (60 degrees above the equator, halfway between equator
 // neighbours); every child's "up" points away from its parent. Depth d gives
 // 1 + 9 + ... + 9^d spheres; larger spheres are tessellated more finely (icosphere level
-// 4 - recursion level, at least 0). The root (radius 1, at the origin, up = +Y) rests on a
-// square ground of two triangles at y = -1.
+// detail - recursion level, at least 0; detail = the root's level, default 4, the second
+// parameter: sphereflake:3:5). The root (radius 1, at the origin, up = +Y) rests on a square
+// ground of two triangles at y = -1.
 
 constexpr int kMaxFlakeDepth = 5;
+constexpr int kMaxFlakeDetail = 6;
 constexpr double kFlakeTopElevation = 60.0 * kPi / 180.0;
 
 struct FlakeContext {
     MeshBuilder& mb;
     int depth;
-    UnitMesh spheres[5];  // icosphere per subdivision level 0..4
+    int detail;                             // the root sphere's icosphere level
+    UnitMesh spheres[kMaxFlakeDetail + 1];  // icosphere per subdivision level 0..detail
     uint32_t levelMaterial[kMaxFlakeDepth + 1];
 };
 
 void addFlake(FlakeContext& ctx, glm::dvec3 centre, double radius, glm::dvec3 up, glm::dvec3 side,
               int level) {
-    const int subdiv = level < 4 ? 4 - level : 0;
+    const int subdiv = level < ctx.detail ? ctx.detail - level : 0;
     addSphere(ctx.mb, ctx.spheres[subdiv], centre, radius, ctx.levelMaterial[level]);
     if (level == ctx.depth) return;
 
@@ -261,14 +264,15 @@ void addFlake(FlakeContext& ctx, glm::dvec3 centre, double radius, glm::dvec3 up
 }
 
 Scene makeSphereflake(const SceneName& n) {
-    checkParamCount(n, 1, "sphereflake[:depth]");
+    checkParamCount(n, 2, "sphereflake[:depth[:detail]]");
     const int depth = int(param(n, 0, "depth", 3, 0, kMaxFlakeDepth));
+    const int detail = int(param(n, 1, "detail", 4, 0, kMaxFlakeDetail));
 
     Scene scene;
     MeshBuilder mb{scene};
     const uint32_t ground = mb.material("ground", {0.55f, 0.55f, 0.55f});
-    FlakeContext ctx{mb, depth, {}, {}};
-    for (int s = 0; s <= 4; ++s) ctx.spheres[s] = makeIcosphere(s);
+    FlakeContext ctx{mb, depth, detail, {}, {}};
+    for (int s = 0; s <= detail; ++s) ctx.spheres[s] = makeIcosphere(s);
     static const glm::vec3 palette[kMaxFlakeDepth + 1] = {{0.85f, 0.65f, 0.30f}, {0.30f, 0.55f, 0.85f},
                                                           {0.85f, 0.35f, 0.30f}, {0.40f, 0.75f, 0.40f},
                                                           {0.80f, 0.80f, 0.80f}, {0.65f, 0.45f, 0.80f}};
@@ -486,7 +490,7 @@ Scene makeProceduralScene(const std::string& name) {
         scene = makeRandom(n);
     } else {
         throw Error("unknown scene '" + name +
-                    "'; procedural scenes are: cornell, sphereflake[:depth], teapot-stadium[:n], "
+                    "'; procedural scenes are: cornell, sphereflake[:depth[:detail]], teapot-stadium[:n], "
                     "random[:count[:seed]]");
     }
     scene.name = name;

@@ -8,7 +8,8 @@ namespace gt {
 
 // Scenes the project generates itself, selectable by name:
 //   cornell        Cornell box from its published measurements (mm), opening toward +Z
-//   sphereflake    recursive spheres (tessellated), Haines' SPD style
+//   sphereflake    recursive spheres (tessellated), Haines' SPD style; sphereflake:depth:detail,
+//                  detail = the root sphere's icosphere level (default 4)
 //   teapot-stadium a dense small object in a huge, sparse room
 //   random         seeded random triangles in a unit cube
 // Names may carry parameters after a colon, e.g. "random:5000:7" (count, seed),

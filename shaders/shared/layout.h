@@ -66,6 +66,15 @@ GT_CONST kSpecInlineTris = 9;   // bool: read triangles from kBindingRefTris (no
 GT_CONST kSpecEmptyRadii = 10;  // bool: kBindingOccupancy holds per-block empty radii (bytes), not bits
 GT_CONST kSpecBaselineWoop = 11; // bool: baseline.comp uses the watertight test (else Moller-Trumbore)
 GT_CONST kSpecTileOwners = 12;  // bool: write kBindingTileOwners
+GT_CONST kSpecOffsetMode = 13;  // uint: where a shadow ray starts (kOffsetRobust, kOffsetFixed, kOffsetNone)
+
+// kSpecOffsetMode values: the robust offset (offsetRay, Wächter & Binder; the default), a fixed
+// distance along the normal (FrameParams.shading.z, world units), or the hit point itself. Every
+// mode skips the triangle the shadow ray leaves. The accuracy sweep (gridtrace accuracy) measures
+// what each costs in acne and light leaks.
+GT_CONST kOffsetRobust = 0;
+GT_CONST kOffsetFixed = 1;
+GT_CONST kOffsetNone = 2;
 
 // The workgroup id as kBindingTileOwners stores it.
 GT_FN uint packTileOwner(uint groupX, uint groupY) { return groupX | (groupY << 16u); }
@@ -111,7 +120,8 @@ struct FrameParams {
     vec4 invCellSize;  // xyz: res / (max - min)
     uvec4 gridRes;     // xyz: cells per axis (adaptive: lattice), w: total cells (adaptive: voxels)
     vec4 light;        // xyz: point light position, w: intensity
-    vec4 shading;      // x: ambient term, y: shadow ray t scale, zw: unused
+    vec4 shading;      // x: ambient term, y: shadow ray t scale, z: fixed shadow-ray offset
+                       // (world units, kSpecOffsetMode == kOffsetFixed), w: unused
     uvec4 image;       // x: width, y: height, z: tilesX, w: tilesY
     uvec4 schedule;    // x: groupsX, y: groupsY, z: numTriangles, w: unused
     uvec4 occupancy;   // xyz: blocks (coarse cells) per axis, w: log2 of their edge in cells

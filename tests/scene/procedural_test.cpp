@@ -129,7 +129,7 @@ TEST(Procedural, UnknownNameListsValidNames) {
 
 TEST(Procedural, BadParameters) {
     for (const char* bad :
-         {"cornell:1", "sphereflake:9", "sphereflake:-1", "sphereflake:x", "sphereflake:1:2", "random:0",
+         {"cornell:1", "sphereflake:9", "sphereflake:-1", "sphereflake:x", "sphereflake:1:7", "sphereflake:1:2:3", "sphereflake:1:x", "random:0",
           "random:abc", "random:", "random:10:", "random:10:-1", "random:1:2:3", "random:99999999999",
           "teapot-stadium:0", "teapot-stadium:1e3"}) {
         SCOPED_TRACE(bad);
@@ -147,6 +147,9 @@ TEST(Procedural, TriangleCountsAndInvariants) {
         {"sphereflake:1", 5120 + 9 * 1280 + 2},
         {"sphereflake:2", 5120 + 9 * 1280 + 81 * 320 + 2},
         {"sphereflake", 5120 + 9 * 1280 + 81 * 320 + 729 * 80 + 2},  // 100882
+        {"sphereflake:1:2", 320 + 9 * 80 + 2},                        // root icosphere level 2
+        {"sphereflake:2:0", 20 + 9 * 20 + 81 * 20 + 2},               // every sphere an icosahedron
+        {"sphereflake:0:6", 81920 + 2},
         {"teapot-stadium", 32768 + 164},
         {"teapot-stadium:1000", 16 * 64 + 164},  // rounded up to whole rings
         {"teapot-stadium:1", 3 * 64 + 164},
