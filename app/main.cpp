@@ -1,10 +1,12 @@
 // gridtrace CLI: `render` (one headless frame -> PNG, hit dumps, GPU frame time), `bench` (the
-// benchmark matrix), `devices` (the Vulkan devices). Each command's flags and work live in its
-// own file; this one only wires them up and turns errors into one line and an exit code.
+// benchmark matrix), `accuracy` (what accuracy costs in time), `devices` (the Vulkan devices).
+// Each command's flags and work live in its own file; this one only wires them up and turns
+// errors into one line and an exit code.
 #include <cstdio>
 
 #include <CLI/CLI.hpp>
 
+#include "accuracy.h"
 #include "bench.h"
 #include "cli_util.h"
 #include "render_cmd.h"
@@ -21,6 +23,10 @@ int main(int argc, char** argv) {
     BenchArgs ba;
     CLI::App* bench = app.add_subcommand("bench", "benchmark matrix (GPU timestamps): scenes x configurations");
     addBenchFlags(bench, ba);
+    AccuracyArgs aa;
+    CLI::App* accuracy = app.add_subcommand(
+        "accuracy", "sweep the knobs that trade accuracy for time: GPU time and measured error per value");
+    addAccuracyFlags(accuracy, aa);
     CLI::App* devices = app.add_subcommand("devices", "list Vulkan devices");
 
     try {
@@ -36,6 +42,7 @@ int main(int argc, char** argv) {
                             VK_API_VERSION_MINOR(d.apiVersion));
             return 0;
         }
+        if (*accuracy) return runAccuracy(aa);
         if (*bench) {
             checkOutputPath("--json", ba.json);
             return runBench(ba);

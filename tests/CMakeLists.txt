@@ -23,6 +23,9 @@ gt_test_exe(render_tests gt_render ${CMAKE_CURRENT_SOURCE_DIR}/render/*_test.cpp
 # GPU against the double-precision brute force on hard cases.
 gt_test_exe(stability_tests gt_render ${CMAKE_CURRENT_SOURCE_DIR}/stability/*_test.cpp ${CMAKE_CURRENT_SOURCE_DIR}/render/gpu_fixture.cpp)
 
+# `gridtrace accuracy`: its error metrics and the tiny sweep (tests/accuracy), on the GPU fixture.
+gt_test_exe(accuracy_tests gt_accuracy ${CMAKE_CURRENT_SOURCE_DIR}/accuracy/*_test.cpp ${CMAKE_CURRENT_SOURCE_DIR}/render/gpu_fixture.cpp)
+
 # The gridtrace binary on bad input (tests/cli): runs the binary, so it is built first.
 gt_test_exe(cli_tests gt_scene ${CMAKE_CURRENT_SOURCE_DIR}/cli/*_test.cpp)
 if(TARGET cli_tests)
