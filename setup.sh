@@ -14,6 +14,7 @@ packages=(
   libvulkan-dev mesa-vulkan-drivers vulkan-validationlayers vulkan-tools glslang-tools spirv-tools
   libglm-dev libstb-dev libtinyobjloader-dev libcli11-dev nlohmann-json3-dev libgtest-dev
   libglfw3-dev libimgui-dev xvfb xauth
+  python3-matplotlib
   assimp-testmodels
 )
 # The sanitizer + fuzz job's compiler (clang 14, its libFuzzer/sanitizer runtimes, llvm-symbolizer).
