@@ -91,17 +91,20 @@ Suite makeSuite(const std::string& name) {
     s.uniformEnlargement = {1e-4, 1e-5, 1e-6, 0.0};
     s.adaptiveEnlargement = {{1e-4, 4.0}, {1e-4, 0.0}, {0.0, 4.0}, {0.0, 0.0}};
     s.flakeDetails = {1, 2, 3, 4, 5};
+    s.speedScenes = {"sphereflake", "random"};  // random: evenly filled, where the lattice density matters
     s.knobs = {"triangle-test", "enlargement-uniform", "enlargement-adaptive", "shadow-offset", "sphereflake-detail",
                "lambda", "max-per-voxel", "expand", "lattice-lambda", "schedule", "shared-cache"};
     if (name == "tiny") {
         s.frames = 2;
         s.closedSize = 64;
         s.refScenes = {};
+        s.speedScenes = {"random:2000"};
         s.shadowW = s.shadowH = 64;
         s.placements = {four[1], four[2]};
         s.shadowCornell = false;
         s.offsets = {"robust", "none"};
-        s.knobs = {"triangle-test", "shadow-offset"};
+        s.speedScenes = {"sphereflake", "random"};  // random: evenly filled, where the lattice density matters
+    s.knobs = {"triangle-test", "shadow-offset"};
     } else if (name == "full") {
         s.frames = 9;
         s.closedSize = 257;
@@ -513,7 +516,8 @@ private:
             const Frame f = measure(*b.r, v.cam, o, s_.frames, false);
             if (refImage.empty()) refImage = f.color;
             const acc::ImageError e = acc::compareImages(f.color, refImage);
-            json cj = caseTimes(v.name, v, f.times);
+            json cj = caseTimes("sphereflake:" + std::to_string(s_.flakeDepth) + ":L", v, f.times);
+            cj["scene"] = v.name;
             cj["grid"] = gridKindName(kind);
             cj["grid_bytes"] = b.bytes;
             cj["build_ms"] = b.buildMs;

@@ -40,10 +40,14 @@ def accuracy_plot(knob, device, path):
     front = pareto(pts)
     ax.plot([pts[i]["t"] for i in front], [pts[i]["e"] for i in front], "-s", color="#2a7", lw=2, ms=11,
             zorder=1, label="Pareto front (no point both faster and more accurate)")
+    seen = {}
     for p in pts:
         ax.errorbar([p["t"]], [p["e"]], xerr=[[0], [max(0.0, p["p95"] - p["t"])]], fmt="o", color="#236",
                     ms=6, capsize=3, zorder=2)
-        ax.annotate(p["label"], (p["t"], p["e"]), textcoords="offset points", xytext=(6, 5), fontsize=7)
+        # Points of equal error get their labels stacked, not overprinted.
+        k = seen.get(p["e"], 0)
+        seen[p["e"]] = k + 1
+        ax.annotate(p["label"], (p["t"], p["e"]), textcoords="offset points", xytext=(6, 5 - 9 * k), fontsize=7)
     defaults = [p for p in pts if p["default"]]
     if defaults:
         ax.scatter([p["t"] for p in defaults], [p["e"] for p in defaults], s=260, facecolors="none",

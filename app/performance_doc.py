@@ -77,6 +77,24 @@ def knob_table(knob):
     return "\n".join(rows)
 
 
+def case_table(knob):
+    """Accuracy knobs: the primary error of every case (rows) at every value (columns)."""
+    metric = knob["metric"]["name"]
+    pts = knob["points"]
+    names = [c["case"] for c in pts[0]["cases"]]
+    if len(names) < 2:
+        return ""
+    head = "| case (%s) |" % metric + "".join(" %s%s |" % (p["key"], " (default)" if p["default"] else "") for p in pts)
+    rows = [head, "|---|" + "---:|" * len(pts)]
+    for i, n in enumerate(names):
+        cells = []
+        for p in pts:
+            c = p["cases"][i] if i < len(p["cases"]) else {}
+            cells.append(num(c["errors"][metric]) if "errors" in c else "failed")
+        rows.append("| %s | %s |" % (n, " | ".join(cells)))
+    return "\n".join(rows)
+
+
 def summary_rows(doc):
     """Per accuracy knob: the default against the fastest other point and the most accurate one."""
     rows = []
@@ -284,6 +302,10 @@ def main():
                 w("GPU figures missing until a GPU run is added.\n" if not doc else "Not swept in this run.\n")
                 continue
             w(knob_table(doc["knobs"][name]) + "\n")
+            if doc["knobs"][name]["kind"] == "accuracy":
+                ct = case_table(doc["knobs"][name])
+                if ct:
+                    w("Per case:\n\n" + ct + "\n")
             png = os.path.join(os.path.dirname(os.path.abspath(path)), name + ".png")
             if os.path.exists(png):
                 w("![%s, %s](%s)\n" % (k["title"], label, os.path.relpath(png, doc_dir)))

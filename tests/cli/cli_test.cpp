@@ -278,6 +278,13 @@ TEST_F(Cli, OtherCommands) {
     r = runGridtrace({"render", "--help"}, dir_);
     EXPECT_EQ(r.exitCode, 0);
     EXPECT_CONTAINS(r.output, "(0, 180)");
+    r = runGridtrace({"accuracy"}, dir_);
+    EXPECT_NE(r.exitCode, 0);
+    EXPECT_EQ(r.signal, 0);
+    EXPECT_CONTAINS(r.output, "--out");
+    r = runGridtrace({"accuracy", "--suite", "everything", "--out", dir_.string()}, dir_);
+    EXPECT_NE(r.exitCode, 0);
+    EXPECT_CONTAINS(r.output, "everything");
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -315,6 +322,22 @@ TEST_F(CliGpu, SceneFileCameraAndAtomicOutput) {
                      dir_, std::chrono::milliseconds(1500), /*killOnTimeoutIsExpected=*/true);
     EXPECT_TRUE(r.timedOut) << r.output;
     EXPECT_EQ(readFile(precious_), before);
+}
+
+// `accuracy` writes its JSON and Markdown (the sweep itself is tested in tests/accuracy); an
+// unknown knob is refused with the suite's knobs named.
+TEST_F(CliGpu, AccuracyWritesJsonAndMarkdown) {
+    const fs::path out = dir_ / "acc";
+    RunResult r = runGridtrace({"accuracy", "--suite", "tiny", "--knobs", "shadow-offset", "--no-plots", "--out", out.string()}, dir_);
+    ASSERT_EQ(r.exitCode, 0) << r.output;
+    EXPECT_CONTAINS(r.output, "[shadow-offset] case 2/2");
+    EXPECT_CONTAINS(r.output, "plots skipped (--no-plots)");
+    EXPECT_CONTAINS(readFile(out / "accuracy.json"), "\"format\": \"gridtrace-accuracy/1\"");
+    EXPECT_CONTAINS(readFile(out / "accuracy.md"), "## Shadow-ray origin (`shadow-offset`)");
+    EXPECT_TRUE(tempLeftovers(out).empty());
+    r = runGridtrace({"accuracy", "--suite", "tiny", "--knobs", "lambda", "--out", out.string()}, dir_);
+    EXPECT_EQ(r.exitCode, 1) << r.output;
+    EXPECT_CONTAINS(r.output, "--knobs: unknown knob 'lambda' (the tiny suite has: triangle-test, shadow-offset)");
 }
 
 }  // namespace
