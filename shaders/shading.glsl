@@ -55,7 +55,7 @@ void shadePixel(uvec2 px) {
         hitSurface(prim, d, n, albedo);
         vec3 l = normalize(frame.light.xyz - p);
         ndl = max(dot(n, l), 0.0);
-        if (ndl <= 0.0) break;
+        if (!SHADOWS || ndl <= 0.0) break;
         // The shadow ray's origin (OFFSET_MODE; the robust offset unless the accuracy sweep
         // asks for a fixed epsilon along the normal or none).
         if (OFFSET_MODE == kOffsetRobust) o = offsetRay(p, n);

@@ -66,7 +66,10 @@ GT_CONST kSpecInlineTris = 9;   // bool: read triangles from kBindingRefTris (no
 GT_CONST kSpecEmptyRadii = 10;  // bool: kBindingOccupancy holds per-block empty radii (bytes), not bits
 GT_CONST kSpecBaselineWoop = 11; // bool: baseline.comp uses the watertight test (else Moller-Trumbore)
 GT_CONST kSpecTileOwners = 12;  // bool: write kBindingTileOwners
-GT_CONST kSpecOffsetMode = 13;  // uint: where a shadow ray starts (kOffsetRobust, kOffsetFixed, kOffsetNone)
+GT_CONST kSpecSkipEmpty = 13;   // bool: uniform grid: an empty cell checks its occupancy block and crosses
+                                // empty blocks in one step (off where the grid has too few empty blocks
+                                // for the check to pay; the same cells' triangles are tested either way)
+GT_CONST kSpecOffsetMode = 14;  // uint: where a shadow ray starts (kOffsetRobust, kOffsetFixed, kOffsetNone)
 
 // kSpecOffsetMode values: the robust offset (offsetRay, Wächter & Binder; the default), a fixed
 // distance along the normal (FrameParams.shading.z, world units), or the hit point itself. Every
