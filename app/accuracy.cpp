@@ -222,7 +222,7 @@ struct Knob {
         size_t i = 0;
         for (json& p : doc["points"]) {
             index[p["key"].get<std::string>()] = i++;
-            double med = 0, p95 = 0;
+            double med = 0, p95 = 0, cpu = 0;
             uint64_t bytes = 0;
             bool failed = false;
             json sums = json::object();
@@ -234,12 +234,14 @@ struct Knob {
                 }
                 med += c["time_ms_median"].get<double>();
                 p95 += c["time_ms_p95"].get<double>();
+                cpu += c["cpu_ms_median"].get<double>();
                 bytes += c.value("grid_bytes", uint64_t(0));
                 for (const std::string& m : metrics)
                     if (c.contains("errors") && c["errors"].contains(m)) sums[m] = sums[m].get<double>() + c["errors"][m].get<double>();
             }
             p["time_ms_median"] = med;
             p["time_ms_p95"] = p95;
+            p["cpu_ms_median"] = cpu;
             if (bytes) p["grid_bytes"] = bytes;
             if (failed) p["failed_cases"] = true;
             if (!metrics.empty()) {
@@ -260,6 +262,7 @@ json caseTimes(const std::string& name, const View& v, const FrameTimes& t) {
             {"tris", v.scene.triangles.size()},
             {"time_ms_median", t.median},
             {"time_ms_p95", t.p95},
+            {"cpu_ms_median", t.cpuMedian},
             {"frame_ms", t.ms}};
 }
 
