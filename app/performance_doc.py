@@ -51,10 +51,10 @@ def run_line(doc, path):
         doc["device"], doc["driver"], doc["suite"], doc["date"], doc["frames"], doc.get("sweep_seconds", 0), path)
 
 
-def knob_table(knob):
+def knob_table(knob, cpu=False):
     metrics = knob.get("metrics", [])
-    head = "| value | time median ms | time p95 ms | time / default |"
-    sep = "|---|---:|---:|---:|"
+    head = "| value | time median ms | time p95 ms | time / default |" + (" CPU ms / frame |" if cpu else "")
+    sep = "|---|---:|---:|---:|" + ("---:|" if cpu else "")
     for m in metrics:
         head += " %s |" % m
         sep += "---:|"
@@ -70,6 +70,8 @@ def knob_table(knob):
         ratio = p["time_ms_median"] / d["time_ms_median"] if d and d["time_ms_median"] > 0 else None
         row = "| %s | %s | %s | %s |" % (label, ms(p["time_ms_median"]), ms(p["time_ms_p95"]),
                                          "%.2f" % ratio if ratio else "")
+        if cpu:
+            row += " %s |" % ms(p.get("cpu_ms_median", 0))
         for m in metrics:
             row += " %s |" % num(p["errors"][m])
         row += " %s |" % ("%.3f" % (p["grid_bytes"] / 1048576.0) if "grid_bytes" in p else "")
@@ -108,9 +110,13 @@ def summary_rows(doc):
             continue
         fastest = min(others, key=lambda p: p["time_ms_median"])
         metric = k["metric"]["name"]
-        rows.append("| %s | %s: %s ms, %s %s | %s: %.2f× the time, %s %s |" % (
+        cpu = ""
+        if doc.get("cpu_driver") and d.get("cpu_ms_median"):
+            cpu = " (CPU time %.2f×)" % (fastest["cpu_ms_median"] / d["cpu_ms_median"])
+        rows.append("| %s | %s: %s ms, %s %s | %s: %.2f× the time%s, %s %s |" % (
             k["title"], d["value"], ms(d["time_ms_median"]), num(d["error"]["value"]), metric,
-            fastest["value"], fastest["time_ms_median"] / d["time_ms_median"], num(fastest["error"]["value"]), metric))
+            fastest["value"], fastest["time_ms_median"] / d["time_ms_median"], cpu, num(fastest["error"]["value"]),
+            metric))
     return rows
 
 
@@ -178,8 +184,9 @@ def peer_section(out, tables, bench_lp, bench_gpu, lp_path, gpu_path):
     w("## Peers, on the same cameras\n")
     w("Our figures are primary rays per second over every pixel (misses included) from `gridtrace bench` "
       "JSON (the accuracy sweep has no peer cameras); the peers' are the measured figures of PEERS.md. "
-      "\"default\": the configuration `render` picks on that device; \"best grid\": the faster of the "
-      "uniform and adaptive grid in the same run. Ratio = ours (best grid) / peer.\n")
+      "\"default\": the bench run's `primary-default` variant, with the grid it built; \"best grid\": the "
+      "faster of `primary-default`, `primary-uniform` and `primary-adaptive` in the same run. Ratio = ours "
+      "(best grid) / peer.\n")
     # Embree, same two cores as lavapipe.
     h, rows = find_table(tables, "Intel Embree")
     w("### lavapipe against %s\n" % (h or "Embree"))
@@ -262,7 +269,9 @@ def main():
       "cases (closed meshes seen from inside, rays along cell planes and lattice diagonals, shadow rays at "
       "scales 1e-4 … 1e5) and ordinary scenes; every point's GPU time is measured with timestamps and its "
       "error against the double-precision brute force (engine/reference). Speed-only knobs give the same "
-      "hits at every value: time and grid bytes. %s\n" % lp["time_rule"].capitalize().rstrip(".") + ".")
+      "hits at every value: time and grid bytes. Default values are in bold; every table is the run's own "
+      "JSON (`accuracy.md` beside it has the same figures).\n")
+    w("How a point's figures add up: %s.\n" % lp["time_rule"].rstrip("."))
     w("## Runs\n")
     w("| device | run |")
     w("|---|---|")
@@ -274,7 +283,9 @@ def main():
           "docs/accuracy/h100-full`, then regenerate with `--gpu docs/accuracy/h100-full/accuracy.json` |")
     w("\nThe lavapipe machine has two cores shared with other work: the same point measured twice can "
       "differ by tens of per cent, so read times as ratios within one run (the p95 column shows the "
-      "spread). Errors are counts and do not vary between runs.\n")
+      "spread; on a CPU driver the CPU time per frame, summed over the cases like the GPU time, is the "
+      "work done, less disturbed by the neighbours' load). Errors are counts and do not vary between "
+      "runs.\n")
 
     for label, doc in (("lavapipe", lp), ("GPU", gpu)):
         if not doc:
@@ -301,7 +312,7 @@ def main():
             if not doc or name not in doc["knobs"]:
                 w("GPU figures missing until a GPU run is added.\n" if not doc else "Not swept in this run.\n")
                 continue
-            w(knob_table(doc["knobs"][name]) + "\n")
+            w(knob_table(doc["knobs"][name], cpu=doc.get("cpu_driver", False)) + "\n")
             if doc["knobs"][name]["kind"] == "accuracy":
                 ct = case_table(doc["knobs"][name])
                 if ct:
