@@ -23,6 +23,7 @@
 #include "accuracy_metrics.h"
 #include "accuracy_plot.py.h"
 #include "cli_util.h"
+#include "accel/uniform_grid_dda.h"
 #include "render/device_policy.h"
 #include "scene/procedural.h"
 #include "timing.h"
@@ -232,9 +233,9 @@ struct Knob {
                     failed = true;
                     continue;
                 }
-                med += c["time_ms_median"].get<double>();
-                p95 += c["time_ms_p95"].get<double>();
-                cpu += c["cpu_ms_median"].get<double>();
+                med += c.value("time_ms_median", 0.0);  // CPU-walk ray cases have no frame time
+                p95 += c.value("time_ms_p95", 0.0);
+                cpu += c.value("cpu_ms_median", 0.0);
                 bytes += c.value("grid_bytes", uint64_t(0));
                 for (const std::string& m : metrics)
                     if (c.contains("errors") && c["errors"].contains(m)) sums[m] = sums[m].get<double>() + c["errors"][m].get<double>();
@@ -407,17 +408,61 @@ private:
                 json cj = caseTimes(v.name, v, f.times);
                 cj["grid_bytes"] = b.bytes;
                 cj["build_ms"] = b.buildMs;
-                cj["errors"] = {{"wrong pixels", a.wrong}, {"missed", a.missed}, {"grazes", a.grazes},
-                                {"ties", a.ties + a.nearTies}};
+                cj["errors"] = {{"wrong", a.wrong},   {"wrong pixels", a.wrong}, {"wrong rays", 0},
+                                {"missed", a.missed}, {"grazes", a.grazes},      {"ties", a.ties + a.nearTies}};
                 k.point(key(val))["cases"].push_back(cj);
                 say(name, c + 1, views.size(), v, label(val), f.times,
                     "wrong " + std::to_string(a.wrong) + " (missed " + std::to_string(a.missed) + ")");
             }
         }
-        k.finish({"wrong pixels", "missed", "grazes", "ties"}, "wrong pixels");
+        // Rays no camera can make, through the CPU walk (the shader's algorithm and float arithmetic).
+        const std::vector<acc::RayCase> rayCases = acc::traversalRays(adaptive, uo_, ao_, s_.allViews);
+        for (size_t c = 0; c < rayCases.size(); ++c) {
+            const acc::RayCase& rc = rayCases[c];
+            for (const auto& val : values) {
+                GridBuildOptions uo = uo_;
+                AdaptiveBuildOptions ao = ao_;
+                uo.cellEnlargement = val.first;
+                ao.cellEnlargement = val.first;
+                ao.enlargementUlps = val.second;
+                acc::RayCounts counts;
+                uint64_t bytes = 0;
+                auto judge = [&](const CpuHit& h, size_t i) {
+                    bool refHit = false;
+                    const acc::RayVerdict v = acc::classifyRay(rc.scene, rc.origins[i], rc.dirs[i], h.prim, h.t, refHit);
+                    acc::countRay(counts, v, refHit, h.hit());
+                };
+                if (adaptive) {
+                    const AdaptiveGrid g = buildAdaptiveGrid(rc.scene, ao);
+                    bytes = g.stats.bytesVoxels + g.stats.bytesRefs + g.stats.bytesTree + g.stats.bytesMap;
+                    for (size_t i = 0; i < rc.origins.size(); ++i) judge(traceAdaptiveCpu(rc.scene, g, rc.origins[i], rc.dirs[i]), i);
+                } else {
+                    const UniformGrid g = buildUniformGrid(rc.scene, uo);
+                    const Occupancy occ = buildOccupancy(g, 0, 2);
+                    bytes = g.stats.bytes;
+                    for (size_t i = 0; i < rc.origins.size(); ++i)
+                        judge(traceUniformCpu(rc.scene, g, occ, rc.origins[i], rc.dirs[i]), i);
+                }
+                json cj = {{"case", rc.name},
+                           {"cpu_walk", true},
+                           {"rays", counts.rays},
+                           {"reference_hits", counts.referenceHits},
+                           {"tris", rc.scene.triangles.size()},
+                           {"grid_bytes", bytes}};
+                cj["errors"] = {{"wrong", counts.wrong},    {"wrong pixels", 0},           {"wrong rays", counts.wrong},
+                                {"missed", counts.missed}, {"grazes", counts.grazes}, {"ties", counts.ties}};
+                k.point(key(val))["cases"].push_back(cj);
+                progress_("[" + name + "] ray case " + std::to_string(c + 1) + "/" + std::to_string(rayCases.size()) + " '" +
+                          rc.name + "', " + std::to_string(counts.rays) + " rays, " + label(val) + ": wrong " +
+                          std::to_string(counts.wrong) + " (missed " + std::to_string(counts.missed) + "), grazes " +
+                          std::to_string(counts.grazes));
+            }
+        }
+        k.finish({"wrong", "wrong pixels", "wrong rays", "missed", "grazes", "ties"}, "wrong");
         k.doc["metric"]["description"] =
-            "pixels whose primary hit disagrees with the double brute force (a missed hit or a farther triangle; "
-            "grazes confirmed by a nudged reference ray excluded); missed: the reference hits, the GPU misses";
+            "primary hits that disagree with the double brute force (a missed hit or a farther triangle; grazes "
+            "confirmed by a nudged reference ray excluded): GPU pixels of the camera cases plus CPU-walk rays of the "
+            "ray cases (no frame time); missed: the reference hits, the traced ray misses";
         return k.doc;
     }
 
@@ -754,6 +799,7 @@ std::string accuracyMarkdown(const json& doc) {
             const json& c = first[i];
             md << (i ? "; " : " ") << c["case"].get<std::string>();
             if (c.contains("width")) md << " " << c["width"].get<uint32_t>() << "x" << c["height"].get<uint32_t>();
+            if (c.contains("rays")) md << " (" << c["rays"].get<uint64_t>() << " rays)";
         }
         md << ".\n";
     }

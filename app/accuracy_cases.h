@@ -31,6 +31,13 @@ struct Rng {
     glm::vec3 inBox(const glm::vec3& lo, const glm::vec3& hi) {
         return {range(lo.x, hi.x), range(lo.y, hi.y), range(lo.z, hi.z)};
     }
+    glm::vec3 dir() {
+        for (;;) {
+            const glm::vec3 d(range(-1, 1), range(-1, 1), range(-1, 1));
+            const float l = glm::length(d);
+            if (l > 0.1f && l <= 1.0f) return d / l;
+        }
+    }
 };
 
 Scene emptyScene(const char* name);
@@ -74,5 +81,16 @@ View shadowView(const Placement& p, uint32_t width, uint32_t height);
 // triangles lying in cell (sub-voxel) planes seen with rows of rays running along a plane.
 std::vector<View> traversalViews(bool adaptive, const GridBuildOptions& uo, const AdaptiveBuildOptions& ao,
                                  uint32_t size, bool all);
+
+// The same hard cases as rays no camera can make (traversal_test.cpp): origins on cell planes,
+// lattice points and edge midpoints, directions with exact +0 / -0 components, 1e-7 off a plane,
+// (±1, ±1, ±1) and cell diagonals, and rays aimed at the triangles lying in cell planes. Traced
+// by the CPU walk, the shaders' algorithm in the same float arithmetic.
+struct RayCase {
+    std::string name;
+    Scene scene;
+    std::vector<glm::vec3> origins, dirs;
+};
+std::vector<RayCase> traversalRays(bool adaptive, const GridBuildOptions& uo, const AdaptiveBuildOptions& ao, bool all);
 
 }  // namespace gt::acc

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <limits>
 
+#include "accel/uniform_grid_dda.h"
 #include "util/error.h"
 
 namespace gt::acc {
@@ -86,6 +87,80 @@ HitAgreement compareHits(const Scene& scene, const Camera& cam, uint32_t w, uint
             a.missed += r.hit() && prim[i] == kMissPrim;
         }
     return a;
+}
+
+RayVerdict classifyRay(const Scene& s, const glm::vec3& o, const glm::vec3& d, uint32_t prim, float t,
+                       bool& referenceHit) {
+    constexpr double kRelT = 1e-4, kFloatTie = 1e-6;
+    const glm::dvec3 od(o), dd(d);
+    const RefHit ref = traceBruteForce(s, od, dd);
+    referenceHit = ref.hit();
+    const Bounds box = s.bounds();
+    const double diag = box.empty() ? 1.0 : double(box.diagonal());
+    const double mag = box.empty() ? 0.0 : std::max(maxAbs(glm::dvec3(box.lo)), maxAbs(glm::dvec3(box.hi)));
+    const double slack = 1e-6 * diag + 1e-6 * std::max(mag, maxAbs(od));
+    // The float brute force: every triangle through the traversal's own test.
+    auto floatBrute = [&]() {
+        uint32_t best = kMissPrim;
+        float bestT = std::numeric_limits<float>::infinity();
+        for (uint32_t i = 0; i < s.triangles.size(); ++i) {
+            const glm::uvec3 tr = s.triangles[i];
+            float ti;
+            if (intersectTriangleF(o, d, s.vertices[tr.x], s.vertices[tr.y], s.vertices[tr.z], 0.0f, bestT, ti)) {
+                best = i;
+                bestT = ti;
+            }
+        }
+        return std::make_pair(best, bestT);
+    };
+    if (prim == ref.prim) {
+        if (!ref.hit() || std::abs(double(t) - ref.t) <= kRelT * ref.t + slack) return RayVerdict::Same;
+        const glm::uvec3 tr = s.triangles[prim];
+        float tf;
+        if (intersectTriangleF(o, d, s.vertices[tr.x], s.vertices[tr.y], s.vertices[tr.z], 0.0f,
+                               std::numeric_limits<float>::infinity(), tf) && tf == t)
+            return RayVerdict::FloatTie;
+        return RayVerdict::Wrong;
+    }
+    if (ref.hit() && prim != kMissPrim && std::abs(double(t) - ref.t) <= kFloatTie * ref.t + slack) return RayVerdict::Tie;
+    if (ref.hit() && prim != kMissPrim && std::abs(double(t) - ref.t) <= kRelT * ref.t + slack) {
+        const auto [fp, ft] = floatBrute();
+        if (fp == prim && ft == t) return RayVerdict::FloatTie;
+    }
+    // A ray starting on a surface: a hit at t ~ 0 may be reported by either precision.
+    if ((prim != kMissPrim && double(t) <= slack) || (ref.hit() && ref.t <= slack)) {
+        if (prim != kMissPrim && double(t) <= slack) return RayVerdict::Tie;
+        const RefHit beyond = traceBruteForce(s, od, dd, 2.0 * slack);
+        if (beyond.prim == prim || (beyond.hit() && prim != kMissPrim && std::abs(double(t) - beyond.t) <= kRelT * beyond.t + slack))
+            return RayVerdict::Tie;
+    }
+    // Graze: the reference ray nudged.
+    const glm::dvec3 a = std::abs(dd.x) < 0.9 ? glm::dvec3(1, 0, 0) : glm::dvec3(0, 1, 0);
+    const glm::dvec3 p1 = glm::normalize(glm::cross(dd, a)), p2 = glm::cross(dd, p1);
+    for (int k = 0; k < 8; ++k) {
+        const double sgn = (k & 1) ? -1.0 : 1.0;
+        const glm::dvec3 pk = (k & 2) ? p2 : p1;
+        glm::dvec3 o2 = od, d2 = dd;
+        if (k & 4) o2 += sgn * 1e-6 * diag * pk;
+        else d2 = glm::normalize(dd + sgn * 1e-6 * pk);
+        if (traceBruteForce(s, o2, d2).prim == prim) return RayVerdict::Graze;
+    }
+    return RayVerdict::Wrong;
+}
+
+void countRay(RayCounts& c, RayVerdict v, bool referenceHit, bool tracedHit) {
+    ++c.rays;
+    c.referenceHits += referenceHit;
+    switch (v) {
+        case RayVerdict::Same: ++c.same; break;
+        case RayVerdict::Tie:
+        case RayVerdict::FloatTie: ++c.ties; break;
+        case RayVerdict::Graze: ++c.grazes; break;
+        case RayVerdict::Wrong:
+            ++c.wrong;
+            c.missed += referenceHit && !tracedHit;
+            break;
+    }
 }
 
 namespace {

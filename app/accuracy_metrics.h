@@ -39,6 +39,21 @@ HitAgreement compareHits(const Scene& scene, const Camera& cam, uint32_t width, 
                          const std::vector<RefHit>& reference, const std::vector<uint32_t>& prim,
                          const std::vector<float>& t);
 
+// One ray's traced answer (triangle, t; tMin = 0, no tMax) against the double brute force, by the
+// stability suite's per-ray rule (tests/stability/stability_common.h judge): the same triangle
+// with t within 1e-4 relative (+ slack), a tie (another triangle at the same depth, or a hit at
+// the origin of a ray starting on a surface), a float tie (the float brute force through the
+// traversal's own triangle test gives the same answer: the test's precision, not the walk's), a
+// graze (the reference ray nudged by 1e-6 in direction or origin sees the traced answer), or
+// wrong. `missed`: wrong, and the traced ray misses where the reference hits.
+enum class RayVerdict { Same, Tie, FloatTie, Graze, Wrong };
+struct RayCounts {
+    size_t rays = 0, referenceHits = 0, same = 0, ties = 0, grazes = 0, wrong = 0, missed = 0;
+};
+RayVerdict classifyRay(const Scene& scene, const glm::vec3& o, const glm::vec3& d, uint32_t prim, float t,
+                       bool& referenceHit);
+void countRay(RayCounts& c, RayVerdict v, bool referenceHit, bool tracedHit);
+
 // Per-pixel reference shading state in double (tests/stability/robustness_test.cpp): the primary
 // hit, and whether the light is visible from the exact hit point. `valid` only away from shadow
 // and silhouette boundaries (every 8-neighbour a valid hit with the same state) and where the

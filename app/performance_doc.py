@@ -305,7 +305,8 @@ def main():
         w(k["setup"] + "." + (" Error: %s." % k["metric"].get("description", k["metric"]["name"])
                              if k["kind"] == "accuracy" else ""))
         cases = k["points"][0]["cases"]
-        w("Cases: " + "; ".join("%s%s" % (c["case"], " %dx%d" % (c["width"], c["height"]) if "width" in c else "")
+        w("Cases: " + "; ".join("%s%s%s" % (c["case"], " %dx%d" % (c["width"], c["height"]) if "width" in c else "",
+                                            " (%d rays)" % c["rays"] if "rays" in c else "")
                                 for c in cases) + ".\n")
         for label, doc, path in (("lavapipe", lp, a.lavapipe), ("GPU", gpu, a.gpu)):
             w("**%s**%s\n" % (label, " (%s)" % doc["device"] if doc else ""))
