@@ -117,6 +117,35 @@ TEST(AccuracyMetrics, HitsAgainstTheBruteForce) {
     EXPECT_EQ(a.ties, 1u);
 }
 
+TEST(AccuracyMetrics, RaysAgainstTheBruteForce) {
+    Scene s = acc::emptyScene("quad");
+    acc::addQuad(s, {-1, -1, 0}, {1, -1, 0}, {1, 1, 0}, {-1, 1, 0});
+    const glm::vec3 o(0.2f, 0.3f, 2.0f), d(0, 0, -1);
+    bool refHit = false;
+    // Triangle 0 is (a, b, c): the lower right half, which (0.2, 0.3) is not in; the hit is triangle 1 at t = 2.
+    EXPECT_EQ(acc::classifyRay(s, o, d, 1, 2.0f, refHit), acc::RayVerdict::Same);
+    EXPECT_TRUE(refHit);
+    EXPECT_EQ(acc::classifyRay(s, o, d, acc::kMissPrim, std::numeric_limits<float>::infinity(), refHit), acc::RayVerdict::Wrong);
+    EXPECT_EQ(acc::classifyRay(s, o, d, 1, 2.5f, refHit), acc::RayVerdict::Wrong);
+    // On the shared diagonal both triangles are at the same depth: a tie.
+    EXPECT_EQ(acc::classifyRay(s, {0.25f, 0.25f, 2.0f}, d, 0, 2.0f, refHit), acc::RayVerdict::Same);
+    EXPECT_NE(acc::classifyRay(s, {0.25f, 0.25f, 2.0f}, d, 1, 2.0f, refHit), acc::RayVerdict::Wrong);
+    // A ray that misses everything, traced as a miss.
+    EXPECT_EQ(acc::classifyRay(s, {3, 3, 2}, d, acc::kMissPrim, std::numeric_limits<float>::infinity(), refHit),
+              acc::RayVerdict::Same);
+    EXPECT_FALSE(refHit);
+    acc::RayCounts c;
+    acc::countRay(c, acc::RayVerdict::Same, true, true);
+    acc::countRay(c, acc::RayVerdict::Wrong, true, false);
+    acc::countRay(c, acc::RayVerdict::Wrong, false, true);
+    acc::countRay(c, acc::RayVerdict::Graze, true, true);
+    EXPECT_EQ(c.rays, 4u);
+    EXPECT_EQ(c.referenceHits, 3u);
+    EXPECT_EQ(c.wrong, 2u);
+    EXPECT_EQ(c.missed, 1u);
+    EXPECT_EQ(c.grazes, 1u);
+}
+
 TEST(Accuracy, TinySweepMeetsItsBounds) {
     std::vector<std::string> lines;
     const nlohmann::json doc =
