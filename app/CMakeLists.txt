@@ -9,6 +9,21 @@ add_custom_command(
   COMMENT "embed assets/bench/cases.json"
   VERBATIM)
 
+# `gridtrace accuracy` (the sweep, its cases and error metrics) is a library, so that tests/accuracy
+# runs the same code; its plot script app/accuracy_plot.py is compiled in like the bench cases.
+set(GT_ACCURACY_PLOT ${CMAKE_CURRENT_SOURCE_DIR}/accuracy_plot.py)
+set(GT_ACCURACY_PLOT_H ${CMAKE_CURRENT_BINARY_DIR}/accuracy_plot.py.h)
+add_custom_command(
+  OUTPUT ${GT_ACCURACY_PLOT_H}
+  COMMAND ${CMAKE_COMMAND} -DIN=${GT_ACCURACY_PLOT} -DOUT=${GT_ACCURACY_PLOT_H} -P ${CMAKE_CURRENT_SOURCE_DIR}/embed_text.cmake
+  DEPENDS ${GT_ACCURACY_PLOT} ${CMAKE_CURRENT_SOURCE_DIR}/embed_text.cmake
+  COMMENT "embed app/accuracy_plot.py"
+  VERBATIM)
+add_library(gt_accuracy STATIC accuracy.cpp accuracy_cases.cpp accuracy_metrics.cpp cli_util.cpp timing.cpp
+  ${GT_ACCURACY_PLOT_H})
+target_include_directories(gt_accuracy PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} PRIVATE ${CMAKE_CURRENT_BINARY_DIR})
+target_link_libraries(gt_accuracy PUBLIC gt_render CLI11::CLI11)
+
 # The window's parts that need no window (fly camera, camera paths, frame statistics, the
 # resolution governor, output names): a library of their own, so tests/view links them alone.
 add_library(gt_view_logic STATIC view/fly_camera.cpp view/camera_path.cpp view/frame_stats.cpp
@@ -16,9 +31,9 @@ add_library(gt_view_logic STATIC view/fly_camera.cpp view/camera_path.cpp view/f
 target_include_directories(gt_view_logic PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(gt_view_logic PUBLIC gt_scene)
 
-add_executable(gridtrace main.cpp cli_util.cpp scene_args.cpp trace_flags.cpp timing.cpp render_cmd.cpp bench.cpp
+add_executable(gridtrace main.cpp scene_args.cpp trace_flags.cpp render_cmd.cpp bench.cpp
   view/view_cmd.cpp view/viewer.cpp view/panel.cpp view/window.cpp view/presenter.cpp view/overlay.cpp
   view/grid_set.cpp ${GT_BENCH_CASES_H})
 target_include_directories(gridtrace PRIVATE ${CMAKE_CURRENT_BINARY_DIR} ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(gridtrace PRIVATE gt_render gt_view_logic CLI11::CLI11 glfw PkgConfig::IMGUI)
+target_link_libraries(gridtrace PRIVATE gt_accuracy gt_view_logic glfw PkgConfig::IMGUI)
 set_target_properties(gridtrace PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})

@@ -18,6 +18,7 @@ layout(constant_id = kSpecSkipEmpty) const bool SKIP_EMPTY = true;
 layout(constant_id = kSpecDebugView) const uint DEBUG_VIEW = kViewShaded;
 // Per-pixel counting of cells and triangles: for the counters, and in the heat-map variants.
 const bool COUNT_PIXEL = COUNT_STATS || DEBUG_VIEW == kViewCells || DEBUG_VIEW == kViewTris;
+layout(constant_id = kSpecOffsetMode) const uint OFFSET_MODE = kOffsetRobust;
 
 // Loop guard for Mesa's llvmpipe: it ends every loop of an invocation once the loops of that
 // invocation have run 65535 iterations in total (LP_MAX_TGSI_LOOP_ITERATIONS, shared by all

@@ -250,6 +250,9 @@ void Renderer::selectPipeline() {
     spec.set(gpu::kSpecTileOwners, opt_.tileOwners);
     spec.set(gpu::kSpecSkipEmpty, lookup_->skipEmpty);
     spec.set(gpu::kSpecDebugView, opt_.baseline ? gpu::kViewShaded : opt_.debugView);
+    spec.set(gpu::kSpecOffsetMode, opt_.shadowOffset == TraceOptions::ShadowOffset::Fixed  ? gpu::kOffsetFixed
+                                   : opt_.shadowOffset == TraceOptions::ShadowOffset::None ? gpu::kOffsetNone
+                                                                                           : gpu::kOffsetRobust);
     std::vector<uint32_t> key = spec.key();
     key.insert(key.begin(), opt_.baseline ? 1u : 0u);
     auto it = pipelines_.find(key);
@@ -284,7 +287,9 @@ gpu::FrameParams Renderer::frameParams(const Camera& camera, VkExtent2D extent, 
         const glm::dvec3 centre = glm::dvec3(box.lo + box.hi) * 0.5;
         depthRange = float(glm::length(camera.eye - centre) + 0.5 * glm::length(glm::dvec3(box.hi - box.lo)));
     }
-    fp.shading = glm::vec4(opt_.ambient, 0.0f, std::max(1.0f, opt_.heatScale), std::max(1e-30f, depthRange));
+    const float diagonal = scene_->bounds().empty() ? 0.0f : scene_->bounds().diagonal();
+    fp.shading = glm::vec4(opt_.ambient, opt_.offsetEpsilon * diagonal, std::max(1.0f, opt_.heatScale),
+                           std::max(1e-30f, depthRange));
     // Image and schedule.
     fp.image = glm::uvec4(extent.width, extent.height, (extent.width + 7) / 8, (extent.height + 7) / 8);
     fp.schedule = glm::uvec4(gx, gy, scene_->triangleCount(), uint32_t(occ.words.size()));

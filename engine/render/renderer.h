@@ -55,6 +55,13 @@ struct TraceOptions {
     float heatScale = 32.0f;     // heat maps: the count shown at the ramp's top
     float depthRange = 0.0f;     // depth view: the distance shown black (0 = the far side of the grid box)
     float ambient = 0.12f;
+    // Where a shadow ray starts (every mode skips the triangle it leaves): the robust offset
+    // (Wächter & Binder, shading.glsl offsetRay), a fixed distance along the normal of
+    // offsetEpsilon times the scene's box diagonal, or the hit point itself. The accuracy sweep
+    // measures each; the renderer uses the robust offset.
+    enum class ShadowOffset { Robust, Fixed, None };
+    ShadowOffset shadowOffset = ShadowOffset::Robust;
+    float offsetEpsilon = 1e-4f;  // ShadowOffset::Fixed: fraction of the scene box diagonal
     bool operator==(const TraceOptions&) const = default;
 };
 

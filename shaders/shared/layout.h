@@ -89,6 +89,16 @@ GT_CONST kViewCells = 3;    // heat map: cells (voxels) visited by the pixel's r
 GT_CONST kViewTris = 4;     // heat map: triangles tested by the pixel's rays
 GT_CONST kViewCount = 5;
 
+GT_CONST kSpecOffsetMode = 15;  // uint: where a shadow ray starts (kOffsetRobust, kOffsetFixed, kOffsetNone)
+
+// kSpecOffsetMode values: the robust offset (offsetRay, Wächter & Binder; the default), a fixed
+// distance along the normal (FrameParams.shading.y, world units), or the hit point itself. Every
+// mode skips the triangle the shadow ray leaves. The accuracy sweep (gridtrace accuracy) measures
+// what each costs in acne and light leaks.
+GT_CONST kOffsetRobust = 0;
+GT_CONST kOffsetFixed = 1;
+GT_CONST kOffsetNone = 2;
+
 // The workgroup id as kBindingTileOwners stores it.
 GT_FN uint packTileOwner(uint groupX, uint groupY) { return groupX | (groupY << 16u); }
 
@@ -133,8 +143,9 @@ struct FrameParams {
     vec4 invCellSize;  // xyz: res / (max - min)
     uvec4 gridRes;     // xyz: cells per axis (adaptive: lattice), w: total cells (adaptive: voxels)
     vec4 light;        // xyz: point light position, w: intensity
-    vec4 shading;      // x: ambient term, y: shadow ray t scale, z: heat-map count shown as the
-                       // ramp's top (kViewCells/kViewTris), w: depth view's far distance
+    vec4 shading;      // x: ambient term, y: fixed shadow-ray offset (world units, kSpecOffsetMode ==
+                       // kOffsetFixed), z: heat-map count shown as the ramp's top (kViewCells/kViewTris),
+                       // w: depth view's far distance
     uvec4 image;       // x: width, y: height, z: tilesX, w: tilesY
     uvec4 schedule;    // x: groupsX, y: groupsY, z: numTriangles, w: unused
     uvec4 occupancy;   // xyz: blocks (coarse cells) per axis, w: log2 of their edge in cells
