@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <condition_variable>
 #include <deque>
+#include <memory>
 #include <mutex>
 #include <queue>
 #include <thread>
@@ -26,6 +27,11 @@ static_assert(sizeof(AdaptiveNode) == 8);
 namespace {
 
 constexpr uint32_t kLeafAxis = 3;
+constexpr uint32_t kAdaptiveMaxTreeDepth = 63;  // the options' maxTreeDepth is clamped to it
+// Voxel expansion keeps occupancy bits of the lattice where they take at most this many bytes a
+// triangle (or kExpandBitsMinBytes): 16 sub-voxels a triangle and more, twice the lattice's floor.
+constexpr uint64_t kExpandBitsBytesPerTriangle = 32;
+constexpr uint64_t kExpandBitsMinBytes = uint64_t(16) << 20;
 constexpr float kInf = std::numeric_limits<float>::infinity();
 
 // Insertion enlargement: relative to the sub-voxel, and in float ulps of the region's largest
@@ -405,11 +411,88 @@ glm::uvec3 adaptiveLatticeResolution(const Scene& scene, const AdaptiveBuildOpti
 
 namespace {
 
+// Which sub-voxels lie in voxels that list triangles, one bit each, stored twice: in rows along
+// x (for layers across y or z) and in rows along y (for layers across x), so that testing a
+// layer for any such sub-voxel reads whole 64-bit words along its rows.
+class OccupiedBits {
+public:
+    static uint64_t bytesFor(glm::uvec3 l) {
+        return 8 * (uint64_t(words(l.x)) * l.y * l.z + uint64_t(words(l.y)) * l.z * l.x);
+    }
+
+    explicit OccupiedBits(const AdaptiveGrid& g) : l_(g.lattice), wx_(words(l_.x)), wy_(words(l_.y)) {
+        alongX_.assign(size_t(wx_) * l_.y * l_.z, 0);
+        alongY_.assign(size_t(wy_) * l_.z * l_.x, 0);
+        for (const AdaptiveVoxel& v : g.voxels) {
+            if (v.refCount == 0) continue;
+            for (uint32_t z = v.lo.z; z < v.hi.z; ++z) {
+                for (uint32_t y = v.lo.y; y < v.hi.y; ++y) set(&alongX_[rowX(y, z)], v.lo.x, v.hi.x);
+                for (uint32_t x = v.lo.x; x < v.hi.x; ++x) set(&alongY_[rowY(z, x)], v.lo.y, v.hi.y);
+            }
+        }
+    }
+
+    // Any occupied sub-voxel in the layer [lo, hi) across `axis` (hi[axis] = lo[axis] + 1)?
+    bool any(const glm::uvec3& lo, const glm::uvec3& hi, int axis) const {
+        if (axis == 0) {
+            for (uint32_t z = lo.z; z < hi.z; ++z)
+                if (test(&alongY_[rowY(z, lo.x)], lo.y, hi.y)) return true;
+        } else if (axis == 1) {
+            for (uint32_t z = lo.z; z < hi.z; ++z)
+                if (test(&alongX_[rowX(lo.y, z)], lo.x, hi.x)) return true;
+        } else {
+            for (uint32_t y = lo.y; y < hi.y; ++y)
+                if (test(&alongX_[rowX(y, lo.z)], lo.x, hi.x)) return true;
+        }
+        return false;
+    }
+
+private:
+    static uint32_t words(uint32_t n) { return (n + 63) / 64; }
+    size_t rowX(uint32_t y, uint32_t z) const { return (size_t(z) * l_.y + y) * wx_; }
+    size_t rowY(uint32_t z, uint32_t x) const { return (size_t(x) * l_.z + z) * wy_; }
+    // Bits [a, b) of a row, a < b.
+    static uint64_t mask(uint32_t a, uint32_t b) {  // within one word: 0 <= a < b <= 64
+        return (b == 64 ? ~0ull : (1ull << b) - 1) & ~((1ull << a) - 1);
+    }
+    static void set(uint64_t* row, uint32_t a, uint32_t b) {
+        for (uint32_t w = a / 64; w <= (b - 1) / 64; ++w)
+            row[w] |= mask(w == a / 64 ? a % 64 : 0, w == (b - 1) / 64 ? (b - 1) % 64 + 1 : 64);
+    }
+    static bool test(const uint64_t* row, uint32_t a, uint32_t b) {
+        for (uint32_t w = a / 64; w <= (b - 1) / 64; ++w)
+            if (row[w] & mask(w == a / 64 ? a % 64 : 0, w == (b - 1) / 64 ? (b - 1) % 64 + 1 : 64)) return true;
+        return false;
+    }
+
+    glm::uvec3 l_;
+    uint32_t wx_, wy_;
+    std::vector<uint64_t> alongX_, alongY_;
+};
+
+// A split-tree node with its lattice box (boxes follow from the planes on the way down).
+struct NodeBox {
+    uint32_t node;
+    glm::uvec3 lo, hi;
+};
+
 // Voxel expansion (AdaptiveBuildOptions::expandLayers): per voxel, rounds of one-layer growth
 // of its walk box on each face in turn (-x, +x, -y, +y, -z, +z) while every voxel meeting the
 // new layer lists a subset of the voxel's triangles. Each voxel grows on its own from the
 // voxels' own boxes and lists, so the result does not depend on the order or the threads.
-void expandWalkBoxes(AdaptiveGrid& g, uint32_t rounds, unsigned threads) {
+//
+// How a layer is tested (each shortcut gives the answer the full test gives):
+//   - a face that fails once fails for good: its coordinate stays, and the layer across it only
+//     widens as the other faces grow, so it still meets the voxel that failed;
+//   - with the occupancy bits (lattices up to kExpandBitsBytesPerTriangle bytes a triangle): a
+//     layer of empty sub-voxels passes for every voxel, and any occupied sub-voxel fails it for
+//     an empty voxel;
+//   - otherwise the voxels meeting the layer are checked one by one, found through the map
+//     (one lookup per voxel along a row, rows skipped up to the lowest far side among the
+//     voxels met) or through a range query of the tree started at the deepest node on the
+//     voxel's own path whose box holds the layer; both stop at the first voxel that lists
+//     another triangle.
+void expandWalkBoxes(AdaptiveGrid& g, uint32_t rounds, unsigned threads, const OccupiedBits* bits) {
     auto listed = [&](uint32_t w, uint32_t v) {
         const AdaptiveVoxel& a = g.voxels[w];
         const AdaptiveVoxel& b = g.voxels[v];
@@ -418,17 +501,14 @@ void expandWalkBoxes(AdaptiveGrid& g, uint32_t rounds, unsigned threads) {
         const auto ab = g.refs.begin() + a.refStart, bb = g.refs.begin() + b.refStart;
         return std::includes(bb, bb + b.refCount, ab, ab + a.refCount);  // refs ascend within a voxel
     };
-    // True if every voxel meeting the layer [lo, hi) lists only triangles of voxel v: one lookup
-    // per voxel along a row of the layer (skipping to the end of each voxel found), and the rows
-    // after it that meet the same voxels skipped (up to the lowest far side among them).
-    auto layerListed = [&](uint32_t v, glm::uvec3 lo, glm::uvec3 hi, int axis) {
+    auto layerListedMap = [&](uint32_t v, glm::uvec3 lo, glm::uvec3 hi, int axis) {
         const int a1 = axis == 0 ? 1 : 0, a2 = axis == 2 ? 1 : 2;
         glm::uvec3 c;
         c[axis] = lo[axis];
         for (c[a2] = lo[a2]; c[a2] < hi[a2];) {
             uint32_t rowEnd = hi[a2];
             for (c[a1] = lo[a1]; c[a1] < hi[a1];) {
-                const uint32_t w = g.lookup(c);
+                const uint32_t w = g.lookupMap(c);
                 if (!listed(w, v)) return false;
                 c[a1] = g.voxels[w].hi[a1];
                 rowEnd = std::min(rowEnd, g.voxels[w].hi[a2]);
@@ -437,34 +517,96 @@ void expandWalkBoxes(AdaptiveGrid& g, uint32_t rounds, unsigned threads) {
         }
         return true;
     };
-    // Growth reads only the voxels' own boxes and lists, so each voxel's walk box is written in
-    // place; chunks are taken in turn (big empty voxels cost far more than small ones).
+    auto layerListedTree = [&](uint32_t v, const NodeBox& from, glm::uvec3 lo, glm::uvec3 hi) {
+        uint32_t stack[kAdaptiveMaxTreeDepth + 2];
+        uint32_t top = 0;
+        stack[top++] = from.node;
+        while (top != 0) {
+            uint32_t n = stack[--top];
+            for (;;) {
+                const AdaptiveNode node = g.tree[n];
+                const uint32_t axis = node.axisPlane & 3u;
+                if (axis == kLeafAxis) {
+                    if (!listed(node.right, v)) return false;
+                    break;
+                }
+                const uint32_t plane = node.axisPlane >> 2;
+                const bool left = lo[axis] < plane, right = hi[axis] > plane;
+                if (left && right) stack[top++] = node.right;
+                n = left ? n + 1 : node.right;
+            }
+        }
+        return true;
+    };
+    // Chunks are taken in turn (big empty voxels cost far more than small ones); each voxel's
+    // walk box is written in place, as growth reads only the voxels' own boxes and lists.
     parallelChunks(g.voxels.size(), 64, threads, [&](size_t begin, size_t end) {
+        NodeBox path[kAdaptiveMaxTreeDepth + 1];
         for (size_t vi = begin; vi < end; ++vi) {
-            glm::uvec3 lo = g.voxels[vi].lo, hi = g.voxels[vi].hi;
-            for (uint32_t r = 0; r < rounds; ++r) {
-                bool grew = false;
+            const uint32_t v = uint32_t(vi);
+            const bool empty = g.voxels[v].refCount == 0;
+            glm::uvec3 lo = g.voxels[v].lo, hi = g.voxels[v].hi;
+            uint32_t depth = ~0u;  // the path to the voxel's leaf, found on first use
+            auto findPath = [&] {
+                depth = 0;
+                path[0] = {0, glm::uvec3(0), g.lattice};
+                for (;;) {
+                    const NodeBox& e = path[depth];
+                    const AdaptiveNode node = g.tree[e.node];
+                    const uint32_t axis = node.axisPlane & 3u;
+                    if (axis == kLeafAxis) break;
+                    const uint32_t plane = node.axisPlane >> 2;
+                    NodeBox c = e;
+                    if (g.voxels[v].lo[axis] < plane) {
+                        c.node = e.node + 1;
+                        c.hi[axis] = plane;
+                    } else {
+                        c.node = node.right;
+                        c.lo[axis] = plane;
+                    }
+                    path[++depth] = c;
+                }
+            };
+            auto layerListed = [&](const glm::uvec3& llo, const glm::uvec3& lhi, int axis) {
+                if (bits) {
+                    if (!bits->any(llo, lhi, axis)) return true;
+                    if (empty) return false;
+                }
+                if (g.hasMap()) return layerListedMap(v, llo, lhi, axis);
+                if (depth == ~0u) findPath();
+                uint32_t j = depth;
+                while (!(glm::all(glm::greaterThanEqual(llo, path[j].lo)) && glm::all(glm::lessThanEqual(lhi, path[j].hi))))
+                    --j;
+                return layerListedTree(v, path[j], llo, lhi);
+            };
+            uint32_t dead = 0;  // faces that failed: bit 2·axis + positive
+            for (uint32_t r = 0; r < rounds && dead != 0x3F; ++r) {
                 for (int axis = 0; axis < 3; ++axis)
                     for (int positive = 0; positive < 2; ++positive) {
+                        const uint32_t bit = 1u << (2 * axis + positive);
+                        if (dead & bit) continue;
+                        if (positive ? hi[axis] >= g.lattice[axis] : lo[axis] == 0) {
+                            dead |= bit;
+                            continue;
+                        }
                         glm::uvec3 llo = lo, lhi = hi;
                         if (positive) {
-                            if (hi[axis] >= g.lattice[axis]) continue;
                             llo[axis] = hi[axis];
                             lhi[axis] = hi[axis] + 1;
                         } else {
-                            if (lo[axis] == 0) continue;
                             llo[axis] = lo[axis] - 1;
                             lhi[axis] = lo[axis];
                         }
-                        if (!layerListed(uint32_t(vi), llo, lhi, axis)) continue;
+                        if (!layerListed(llo, lhi, axis)) {
+                            dead |= bit;
+                            continue;
+                        }
                         if (positive) hi[axis] = lhi[axis];
                         else lo[axis] = llo[axis];
-                        grew = true;
                     }
-                if (!grew) break;
             }
-            g.voxels[vi].walkLo = lo;
-            g.voxels[vi].walkHi = hi;
+            g.voxels[v].walkLo = lo;
+            g.voxels[v].walkHi = hi;
         }
     });
 }
@@ -473,6 +615,13 @@ void expandWalkBoxes(AdaptiveGrid& g, uint32_t rounds, unsigned threads) {
 
 AdaptiveGrid buildAdaptiveGrid(const Scene& scene, const AdaptiveBuildOptions& options) {
     const auto start = std::chrono::steady_clock::now();
+    auto last = start;
+    std::vector<std::pair<std::string, double>> phases;
+    auto mark = [&](const char* name) {
+        const auto now = std::chrono::steady_clock::now();
+        phases.emplace_back(name, std::chrono::duration<double, std::milli>(now - last).count());
+        last = now;
+    };
     const size_t numTris = scene.triangleCount();
     if (numTris > 0xFFFFFFFFull) throw Error("adaptive grid build: too many triangles");
     const Bounds sceneBox = scene.bounds();
@@ -489,11 +638,14 @@ AdaptiveGrid buildAdaptiveGrid(const Scene& scene, const AdaptiveBuildOptions& o
         magnitude = std::max({magnitude, std::abs(double(g.box.lo[k])), std::abs(double(g.box.hi[k]))});
     for (int k = 0; k < 3; ++k)
         g.enlarge[k] = std::max(kSubVoxelEpsilon * double(g.subSize[k]), kUlpsOfMagnitude * 0x1p-23 * magnitude);
+    mark("lattice");
 
     // Split phase. The root lists every triangle (all lie inside the padded box).
-    const Splitter sp(scene, g, options.maxPerVoxel, options.maxTreeDepth, options.refineStepCost);
+    const Splitter sp(scene, g, options.maxPerVoxel, std::min(options.maxTreeDepth, kAdaptiveMaxTreeDepth),
+                      options.refineStepCost);
     const uint32_t maxVoxels = std::max<uint32_t>(1, options.maxVoxels);
     const unsigned threads = resolveThreads(options.threads);
+    mark("triangle boxes");
     auto makeRoot = [&] {
         BuildNode root;
         root.lo = glm::uvec3(0);
@@ -510,6 +662,7 @@ AdaptiveGrid buildAdaptiveGrid(const Scene& scene, const AdaptiveBuildOptions& o
         root = makeRoot();
         buildPriority(sp, &root, maxVoxels, store[0]);
     }
+    mark("splits");
 
     // Flatten the tree depth first (left subtree right after its parent, the right child's
     // index patched in once it is emitted); leaves become voxels in that order, taking their
@@ -554,6 +707,7 @@ AdaptiveGrid buildAdaptiveGrid(const Scene& scene, const AdaptiveBuildOptions& o
         std::vector<uint32_t>().swap(b.tris);
     }
     store.clear();
+    mark("flatten");
 
     // Per-sub-voxel map, where the lattice is small enough.
     if (g.latticeCount() <= options.maxMapSubVoxels) {
@@ -568,7 +722,16 @@ AdaptiveGrid buildAdaptiveGrid(const Scene& scene, const AdaptiveBuildOptions& o
         }
     }
 
-    if (options.expandLayers > 0) expandWalkBoxes(g, options.expandLayers, threads);
+    mark("map");
+    if (options.expandLayers > 0) {
+        const uint64_t bitsBytes = OccupiedBits::bytesFor(g.lattice);
+        std::unique_ptr<OccupiedBits> bits;
+        if (bitsBytes <= std::max(kExpandBitsMinBytes, kExpandBitsBytesPerTriangle * numTris))
+            bits = std::make_unique<OccupiedBits>(g);
+        mark("occupancy bits");
+        expandWalkBoxes(g, options.expandLayers, threads, bits.get());
+    }
+    mark("expansion");
 
     // Face links: the one voxel across each face where a single voxel covers the whole face
     // (it then holds the sub-voxel across every point of the face). Voxels tile the lattice, so
@@ -599,6 +762,8 @@ AdaptiveGrid buildAdaptiveGrid(const Scene& scene, const AdaptiveBuildOptions& o
                 }
             }
     }
+
+    mark("face links");
 
     // Statistics.
     AdaptiveStats& s = g.stats;
@@ -638,6 +803,8 @@ AdaptiveGrid buildAdaptiveGrid(const Scene& scene, const AdaptiveBuildOptions& o
     s.bytesMap = g.voxelMap.size() * sizeof(uint32_t);
     s.bytesTree = g.tree.size() * sizeof(AdaptiveNode);
     s.bytesLinks = g.faceLinks.size() * sizeof(uint32_t);
+    mark("statistics");
+    s.phaseMs = std::move(phases);
     s.buildMs = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
     return g;
 }

@@ -113,6 +113,7 @@
 #include <functional>
 #include <limits>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <glm/glm.hpp>
@@ -141,7 +142,7 @@ struct AdaptiveBuildOptions {
     uint32_t maxLatticePerAxis = 1u << 16;  // clamped to 2^16 (the tree's planes and float voxel faces)
     uint64_t maxMapSubVoxels = 1u << 22;    // build voxelMap (4 bytes a sub-voxel) only up to this many
     uint32_t maxVoxels = 1u << 22;     // budget: stop splitting beyond this many voxels
-    uint32_t maxTreeDepth = 63;        // voxels at this depth are not split: a descent reads <= 64 nodes
+    uint32_t maxTreeDepth = 63;        // voxels at this depth are not split: a descent reads <= 64 nodes (at most 63)
     // Voxel expansion (hagrid's cell expansion, Perard-Gayot et al. 2017), 0 = off: up to this many
     // rounds, each growing every voxel's walk box by one lattice layer on each of its six faces
     // where every voxel meeting that layer lists only triangles the voxel lists too (empty
@@ -150,6 +151,7 @@ struct AdaptiveBuildOptions {
     // hit within the walk box is still the nearest.
     uint32_t expandLayers = 16;
     unsigned threads = 0;              // 0 = hardware concurrency
+    uint64_t maxBuildBytes = 0;        // absolute limit on the build's memory (0 = none)
 };
 
 // AdaptiveGrid::faceLinks uses the GPU layout (shared/layout.h): gpu::voxelLinkIndex, and this
@@ -176,6 +178,7 @@ struct AdaptiveStats {
     double expandedVoxels = 0;         // fraction of voxels whose walk box grew (expandLayers)
     double walkVolumeRatio = 1;        // mean walk-box volume / voxel volume
     double buildMs = 0;
+    std::vector<std::pair<std::string, double>> phaseMs;  // build phases in order, wall-clock ms
     std::string summary() const;       // multi-line, human readable (includes the histogram)
 };
 

@@ -134,6 +134,13 @@ glm::uvec3 gridResolution(const Bounds& box, size_t triangles, double lambda, ui
 
 UniformGrid buildUniformGrid(const Scene& scene, const GridBuildOptions& options) {
     const auto start = std::chrono::steady_clock::now();
+    auto last = start;
+    std::vector<std::pair<std::string, double>> phases;
+    auto mark = [&](const char* name) {
+        const auto now = std::chrono::steady_clock::now();
+        phases.emplace_back(name, std::chrono::duration<double, std::milli>(now - last).count());
+        last = now;
+    };
     const size_t numTris = scene.triangleCount();
     if (numTris > kMaxRefs) throw Error("grid build: too many triangles (" + std::to_string(numTris) + ")");
 
@@ -169,6 +176,7 @@ UniformGrid buildUniformGrid(const Scene& scene, const GridBuildOptions& options
             cellsPerTri[i] = uint32_t(list.size() - before);
         }
     });
+    mark("count");
     uint64_t totalRefs = 0;
     for (const std::vector<uint32_t>& list : threadCells) totalRefs += list.size();
     if (totalRefs > kMaxRefs)
@@ -186,6 +194,7 @@ UniformGrid buildUniformGrid(const Scene& scene, const GridBuildOptions& options
         nonEmpty += counts[c] != 0;
     }
     g.cellStart[numCells] = uint32_t(running);
+    mark("prefix sum");
 
     // Pass 3: insert triangle indices through per-cell atomic cursors (reusing `counts`),
     // replaying the cell lists of pass 1 (same split of triangles over threads), then sort each
@@ -204,11 +213,14 @@ UniformGrid buildUniformGrid(const Scene& scene, const GridBuildOptions& options
     });
     cellsPerTri = {};
     counts = {};
+    mark("insert");
     parallelRanges(numCells, threads, [&](unsigned, size_t begin, size_t end) {
         for (size_t c = begin; c < end; ++c)
             if (g.cellStart[c + 1] - g.cellStart[c] > 1)
                 std::sort(g.refs.begin() + g.cellStart[c], g.refs.begin() + g.cellStart[c + 1]);
     });
+
+    mark("sort");
 
     // Statistics.
     GridStats& s = g.stats;
@@ -220,6 +232,8 @@ UniformGrid buildUniformGrid(const Scene& scene, const GridBuildOptions& options
     s.meanPerNonEmptyCell = nonEmpty ? double(totalRefs) / double(nonEmpty) : 0.0;
     s.bytes = (g.cellStart.size() + g.refs.size()) * sizeof(uint32_t) +
               buildOccupancy(g, 0).words.size() * sizeof(uint32_t);
+    mark("statistics");
+    s.phaseMs = std::move(phases);
     s.buildMs = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
     return g;
 }

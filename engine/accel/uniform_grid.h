@@ -3,6 +3,7 @@
 // Built on the CPU in three passes (count, prefix sum, insert), each threaded over triangles.
 #include <cstdint>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <glm/glm.hpp>
@@ -18,6 +19,7 @@ struct GridBuildOptions {
     bool exactInsertion = true; // triangle–box SAT; false = bounding-box insertion
     uint32_t maxResPerAxis = 1024;
     unsigned threads = 0;       // 0 = hardware concurrency
+    uint64_t maxBuildBytes = 0; // absolute limit on the build's memory (0 = none)
 };
 
 struct GridStats {
@@ -29,6 +31,7 @@ struct GridStats {
     double meanPerNonEmptyCell = 0;
     uint64_t bytes = 0;  // cellStart + refs + occupancy
     double buildMs = 0;
+    std::vector<std::pair<std::string, double>> phaseMs;  // build phases in order, wall-clock ms
     std::string summary() const;  // multi-line human-readable
 };
 
