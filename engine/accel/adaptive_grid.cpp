@@ -421,6 +421,8 @@ public:
     }
 
     explicit OccupiedBits(const AdaptiveGrid& g) : l_(g.lattice), wx_(words(l_.x)), wy_(words(l_.y)) {
+        reserveHuge(alongX_, size_t(wx_) * l_.y * l_.z);
+        reserveHuge(alongY_, size_t(wy_) * l_.z * l_.x);
         alongX_.assign(size_t(wx_) * l_.y * l_.z, 0);
         alongY_.assign(size_t(wy_) * l_.z * l_.x, 0);
         for (const AdaptiveVoxel& v : g.voxels) {
@@ -672,8 +674,12 @@ AdaptiveGrid buildAdaptiveGrid(const Scene& scene, const AdaptiveBuildOptions& o
         uint32_t parent;  // tree index whose `right` is this node, or ~0u
         uint32_t depth;
     };
+    size_t nodes = 1;
+    for (const std::deque<BuildNode>& d : store) nodes += d.size();
+    reserveHuge(g.tree, nodes);
     std::vector<Pending> stack{{&root, ~0u, 0}};
     std::vector<BuildNode*> leaves;
+    leaves.reserve(nodes / 2 + 1);
     uint32_t depth = 0;
     uint64_t totalRefs = 0;
     while (!stack.empty()) {
@@ -694,8 +700,9 @@ AdaptiveGrid buildAdaptiveGrid(const Scene& scene, const AdaptiveBuildOptions& o
         }
     }
     if (totalRefs > 0xFFFFFFFFull) throw Error("adaptive grid build: references exceed 2^32-1");
+    reserveHuge(g.voxels, leaves.size());
     g.voxels.resize(leaves.size());
-    g.refs.reserve(totalRefs);
+    reserveHuge(g.refs, totalRefs);
     for (uint32_t vi = 0; vi < leaves.size(); ++vi) {
         BuildNode& b = *leaves[vi];
         AdaptiveVoxel& v = g.voxels[vi];
@@ -711,6 +718,7 @@ AdaptiveGrid buildAdaptiveGrid(const Scene& scene, const AdaptiveBuildOptions& o
 
     // Per-sub-voxel map, where the lattice is small enough.
     if (g.latticeCount() <= options.maxMapSubVoxels) {
+        reserveHuge(g.voxelMap, g.latticeCount());
         g.voxelMap.assign(g.latticeCount(), 0u);
         for (uint32_t vi = 0; vi < g.voxels.size(); ++vi) {
             const AdaptiveVoxel& b = g.voxels[vi];

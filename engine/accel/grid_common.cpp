@@ -6,6 +6,10 @@
 #include <thread>
 #include <vector>
 
+#if defined(__linux__)
+#include <sys/mman.h>
+#endif
+
 namespace gt {
 
 namespace {
@@ -67,6 +71,19 @@ bool clipRayToBox(const Bounds& box, const glm::vec3& o, const glm::vec3& d, flo
         tLeave = std::min(tLeave, std::max(t0, t1));
     }
     return tEnter <= tLeave;
+}
+
+void adviseHugePages(void* p, size_t bytes) {
+#if defined(__linux__) && defined(MADV_HUGEPAGE)
+    constexpr uintptr_t kHuge = uintptr_t(2) << 20, kPage = 4096;
+    if (p == nullptr || bytes < kHuge) return;
+    const uintptr_t a = (reinterpret_cast<uintptr_t>(p) + kPage - 1) & ~(kPage - 1);
+    const uintptr_t b = (reinterpret_cast<uintptr_t>(p) + bytes) & ~(kPage - 1);
+    if (b > a) madvise(reinterpret_cast<void*>(a), b - a, MADV_HUGEPAGE);  // advice only: errors ignored
+#else
+    (void)p;
+    (void)bytes;
+#endif
 }
 
 unsigned resolveThreads(unsigned requested) {

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstddef>
 #include <functional>
+#include <vector>
 
 #include <glm/glm.hpp>
 
@@ -32,5 +33,18 @@ void parallelRanges(size_t count, unsigned threads, const std::function<void(uns
 // Runs fn(begin, end) over [0, count) in chunks of `chunk` that threads take in turn, for work
 // whose cost varies along the range; inline when one thread suffices.
 void parallelChunks(size_t count, size_t chunk, unsigned threads, const std::function<void(size_t, size_t)>& fn);
+
+// Asks the kernel to back [p, p + bytes) with transparent huge pages where it can: one page
+// fault per 2 MiB instead of one per 4 KiB when fresh memory is first written, which on the
+// virtual machines measured (docs/build-time.md) is most of the cost of filling a big array.
+// No effect below 2 MiB, where the system has no transparent huge pages, or off Linux.
+void adviseHugePages(void* p, size_t bytes);
+
+// v.reserve(n), advised for huge pages (for arrays filled right after).
+template <typename T>
+void reserveHuge(std::vector<T>& v, size_t n) {
+    v.reserve(n);
+    adviseHugePages(v.data(), v.capacity() * sizeof(T));
+}
 
 }  // namespace gt
