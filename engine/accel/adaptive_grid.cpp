@@ -741,41 +741,9 @@ AdaptiveGrid buildAdaptiveGrid(const Scene& scene, const AdaptiveBuildOptions& o
     }
     mark("expansion");
 
-    // Face links: the one voxel across each face where a single voxel covers the whole face
-    // (it then holds the sub-voxel across every point of the face). Voxels tile the lattice, so
-    // the voxel across the face's low corner is the only candidate.
-    g.faceLinks.assign(6 * g.voxels.size(), kNoFaceLink);
-    uint32_t linked = 0;
-    for (uint32_t vi = 0; vi < g.voxels.size(); ++vi) {
-        const AdaptiveVoxel& v = g.voxels[vi];
-        for (int axis = 0; axis < 3; ++axis)
-            for (int positive = 0; positive < 2; ++positive) {
-                // Across the walk box's face (the voxel's own without expansion): the walk leaves by it.
-                glm::uvec3 c = v.walkLo;
-                if (positive) {
-                    if (v.walkHi[axis] >= g.lattice[axis]) continue;
-                    c[axis] = v.walkHi[axis];
-                } else {
-                    if (v.walkLo[axis] == 0) continue;
-                    c[axis] = v.walkLo[axis] - 1;
-                }
-                const uint32_t n = g.lookup(c);
-                const AdaptiveVoxel& nb = g.voxels[n];
-                bool covers = true;
-                for (int b = 0; b < 3; ++b)
-                    if (b != axis) covers = covers && nb.lo[b] <= v.walkLo[b] && nb.hi[b] >= v.walkHi[b];
-                if (covers) {
-                    g.faceLinks[gpu::voxelLinkIndex(vi, uint32_t(axis), positive != 0)] = n;
-                    ++linked;
-                }
-            }
-    }
-
-    mark("face links");
 
     // Statistics.
     AdaptiveStats& s = g.stats;
-    s.linkedFaces = g.voxels.empty() ? 0.0 : linked / (6.0 * double(g.voxels.size()));
     {
         uint32_t grown = 0;
         double ratio = 0.0;
@@ -810,7 +778,6 @@ AdaptiveGrid buildAdaptiveGrid(const Scene& scene, const AdaptiveBuildOptions& o
     s.bytesRefs = g.refs.size() * sizeof(uint32_t);
     s.bytesMap = g.voxelMap.size() * sizeof(uint32_t);
     s.bytesTree = g.tree.size() * sizeof(AdaptiveNode);
-    s.bytesLinks = g.faceLinks.size() * sizeof(uint32_t);
     mark("statistics");
     s.phaseMs = std::move(phases);
     s.buildMs = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
@@ -829,15 +796,14 @@ std::string AdaptiveStats::summary() const {
                   "empty voxels       %.1f %%\n"
                   "refs per triangle  %.3f\n"
                   "refs per voxel     min %u, max %u, mean %.3f, mean non-empty %.3f\n"
-                  "memory             voxels %.3f MiB, refs %.3f MiB, map %s, tree %.3f MiB, face links %.3f MiB\n"
-                  "linked faces       %.1f %% (one neighbour across)\n"
+                  "memory             voxels %.3f MiB, refs %.3f MiB, map %s, tree %.3f MiB\n"
                   "expanded voxels    %.1f %% (walk box / voxel volume, mean %.2f)\n"
                   "build time         %.2f ms\n",
                   lattice.x, lattice.y, lattice.z,
                   (unsigned long long)(uint64_t(lattice.x) * lattice.y * lattice.z), voxels, treeNodes, treeDepth,
                   100.0 * emptyFraction, refsPerTriangle, minPerVoxel, maxPerVoxel, meanPerVoxel,
                   meanPerNonEmptyVoxel, double(bytesVoxels) / MiB, double(bytesRefs) / MiB, map,
-                  double(bytesTree) / MiB, double(bytesLinks) / MiB, 100.0 * linkedFaces, 100.0 * expandedVoxels,
+                  double(bytesTree) / MiB, 100.0 * expandedVoxels,
                   walkVolumeRatio, buildMs);
     std::string out = buf;
     out += "voxels by refs    ";

@@ -154,10 +154,6 @@ struct AdaptiveBuildOptions {
     uint64_t maxBuildBytes = 0;        // absolute limit on the build's memory (0 = none)
 };
 
-// AdaptiveGrid::faceLinks uses the GPU layout (shared/layout.h): gpu::voxelLinkIndex, and this
-// for a face without a single neighbour.
-inline constexpr uint32_t kNoFaceLink = gpu::kNoLink;
-
 // Largest lattice resolution per axis the build accepts.
 constexpr uint32_t kAdaptiveMaxLatticePerAxis = 1u << 16;
 
@@ -173,8 +169,6 @@ struct AdaptiveStats {
     double refsPerTriangle = 0;
     std::vector<uint32_t> histogram;   // voxels by triangle count: [0], [1], [2-3], [4-7], [8-15], ... powers of two
     uint64_t bytesVoxels = 0, bytesRefs = 0, bytesMap = 0, bytesTree = 0;  // bytesMap = 0: no map
-    uint64_t bytesLinks = 0;
-    double linkedFaces = 0;            // fraction of voxel faces with a single neighbour (faceLinks)
     double expandedVoxels = 0;         // fraction of voxels whose walk box grew (expandLayers)
     double walkVolumeRatio = 1;        // mean walk-box volume / voxel volume
     double buildMs = 0;
@@ -209,10 +203,6 @@ struct AdaptiveGrid {
     std::vector<uint32_t> refs;          // triangle indices, sorted ascending within a voxel
     std::vector<uint32_t> voxelMap;      // per sub-voxel: voxel index (x fastest); empty for large lattices
     std::vector<AdaptiveNode> tree;      // depth-first, root = 0
-    // Per voxel and face (-x, +x, -y, +y, -z, +z): the voxel across it where one voxel covers the
-    // whole face, else kNoFaceLink (several neighbours, or the lattice boundary). A walk leaving
-    // through a linked face enters that voxel without a lookup (same voxel as the lookup gives).
-    std::vector<uint32_t> faceLinks;
     AdaptiveStats stats;
 
     bool hasMap() const { return !voxelMap.empty(); }

@@ -81,10 +81,7 @@ Renderer::Renderer(const vk::Context& ctx, const Scene& scene, const UniformGrid
         tree_ = vk::createStorageBuffer(ctx, adaptive_->tree.data(), adaptive_->tree.size() * sizeof(AdaptiveNode),
                                         "split tree");
         voxelMap_ = vk::createStorageBuffer(ctx, adaptive_->voxelMap.data(), adaptive_->voxelMap.size() * 4, "voxel map");
-        if (adaptive_->faceLinks.size() != 6 * adaptive_->voxels.size())
-            throw Error("adaptive grid: face links missing (6 per voxel expected)");
-        voxelLinks_ = vk::createStorageBuffer(ctx, adaptive_->faceLinks.data(), adaptive_->faceLinks.size() * 4,
-                                              "voxel face links");
+        voxelLinks_ = vk::createStorageBuffer(ctx, nullptr, 16, "voxel links (unused)");
     }
     // Inline copies of each reference's triangle (v0.w = triangle index), where they fit the
     // device's storage-buffer range and a 512 MiB budget; else the reference indirection only.

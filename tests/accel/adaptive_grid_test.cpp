@@ -370,40 +370,6 @@ AdaptiveVoxel walkBox(const AdaptiveVoxel& v) {
     return w;
 }
 
-// Face links: exactly where one voxel lies across the whole face of the walk box (found
-// independently, by a descent over the slab of sub-voxels across it), the link names it;
-// elsewhere kNoFaceLink.
-void checkFaceLinks(const AdaptiveGrid& g) {
-    ASSERT_EQ(g.faceLinks.size(), 6 * g.voxels.size());
-    std::vector<uint32_t> across;
-    uint32_t linked = 0;
-    for (uint32_t vi = 0; vi < g.voxels.size(); ++vi) {
-        const AdaptiveVoxel v = walkBox(g.voxels[vi]);
-        for (int axis = 0; axis < 3; ++axis)
-            for (int positive = 0; positive < 2; ++positive) {
-                const uint32_t link = g.faceLinks[gpu::voxelLinkIndex(vi, uint32_t(axis), positive != 0)];
-                const bool boundary = positive ? v.hi[axis] >= g.lattice[axis] : v.lo[axis] == 0;
-                if (boundary) {
-                    ASSERT_EQ(link, kNoFaceLink) << "voxel " << vi << " axis " << axis << " boundary face";
-                    continue;
-                }
-                uvec3 lo = v.lo, hi = v.hi - 1u;
-                lo[axis] = hi[axis] = positive ? v.hi[axis] : v.lo[axis] - 1;
-                voxelsInRange(g, lo, hi, across);
-                ASSERT_FALSE(across.empty());
-                if (across.size() == 1) {
-                    ASSERT_EQ(link, across[0]) << "voxel " << vi << " axis " << axis << " positive " << positive;
-                    ++linked;
-                } else {
-                    ASSERT_EQ(link, kNoFaceLink) << "voxel " << vi << " axis " << axis << ": " << across.size()
-                                                 << " voxels across";
-                }
-            }
-    }
-    EXPECT_DOUBLE_EQ(g.stats.linkedFaces, g.voxels.empty() ? 0.0 : linked / (6.0 * g.voxels.size()));
-    EXPECT_EQ(g.stats.bytesLinks, g.faceLinks.size() * 4);
-}
-
 // Walk boxes: each holds the voxel's own box, lies in the lattice, and every voxel meeting it
 // (found independently, by a descent of the split tree) lists only triangles the voxel lists;
 // without expansion it is the voxel's own box.
@@ -439,7 +405,6 @@ void checkAll(const AdaptiveGrid& g, const Scene& s, const AdaptiveBuildOptions&
     if (testing::Test::HasFatalFailure()) return;
     checkWalkBoxes(g, opt);
     if (testing::Test::HasFatalFailure()) return;
-    checkFaceLinks(g);
     if (testing::Test::HasFatalFailure()) return;
     checkRefs(g, s);
     checkSplitLimits(g, opt);

@@ -244,7 +244,6 @@ TEST(GpuVariants, AdaptiveVariantsAgreeExactly) {
         o.persistent = variant & 4;
         o.flatLoop = (variant & 8) ? 1 : 0;
         o.mailbox = (variant % 3) * 4;  // 0, 4, 8: repeats of a triangle skipped
-        o.voxelLinks = variant % 5 != 1;    // single-neighbour faces crossed by their link
         o.lateBary = variant % 3 != 2;
         if (!o.treeLookup && !grid.hasMap()) continue;
         const AdaptiveGrid& which = (variant & 8) && (variant & 1) ? refinedGrid : variant % 3 == 0 ? plainGrid : grid;
