@@ -14,6 +14,7 @@
 
 #include "accel/grid_common.h"
 #include "accel/tri_box.h"
+#include "accel/triangle.h"
 #include "accel/uniform_grid.h"
 #include "util/error.h"
 
@@ -381,7 +382,7 @@ Boundsd AdaptiveGrid::voxelBounds(uint32_t v) const {
 
 glm::uvec3 adaptiveLatticeResolution(const Scene& scene, const AdaptiveBuildOptions& options) {
     const uint32_t cap = std::clamp<uint32_t>(options.maxLatticePerAxis, 1, kAdaptiveMaxLatticePerAxis);
-    const Bounds sceneBox = scene.bounds();
+    const Bounds sceneBox = scene.localBounds();
     const size_t n = scene.triangleCount();
     glm::uvec3 res = gridResolution(sceneBox, n, options.latticeLambda, cap);
     if (n == 0 || sceneBox.empty() || !(options.subVoxelsPerTriangle > 0.0)) return res;
@@ -626,7 +627,7 @@ AdaptiveGrid buildAdaptiveGrid(const Scene& scene, const AdaptiveBuildOptions& o
     };
     const size_t numTris = scene.triangleCount();
     if (numTris > 0xFFFFFFFFull) throw Error("adaptive grid build: too many triangles");
-    const Bounds sceneBox = scene.bounds();
+    const Bounds sceneBox = scene.localBounds();
     if (!sceneBox.empty() && !(allFinite(sceneBox.lo) && allFinite(sceneBox.hi)))
         throw Error("adaptive grid build: scene has non-finite vertex coordinates");
 
@@ -869,6 +870,7 @@ uint32_t walkAdaptiveGrid(const AdaptiveGrid& grid, const glm::vec3& o, const gl
 CpuHit traceAdaptiveCpu(const Scene& scene, const AdaptiveGrid& grid, const glm::vec3& o, const glm::vec3& d,
                         float tMin, float tMax, bool anyHit, uint32_t skipPrim) {
     CpuHit hit;
+    const RayShear sh = makeShear(d);
     hit.cellsVisited = walkAdaptiveGrid(grid, o, d, tMin, tMax, [&](uint32_t vi, float tExit) {
         const AdaptiveVoxel& v = grid.voxels[vi];
         for (uint32_t k = v.refStart; k < v.refStart + v.refCount; ++k) {
@@ -877,7 +879,7 @@ CpuHit traceAdaptiveCpu(const Scene& scene, const AdaptiveGrid& grid, const glm:
             ++hit.trisTested;
             const glm::uvec3 t = scene.triangles[tri];
             float th;
-            if (intersectTriangleF(o, d, scene.vertices[t.x], scene.vertices[t.y], scene.vertices[t.z], tMin,
+            if (intersectTriangle(sh, o, scene.vertices[t.x], scene.vertices[t.y], scene.vertices[t.z], tMin,
                                    std::min(hit.t, tMax), th)) {
                 hit.t = th;
                 hit.prim = tri;

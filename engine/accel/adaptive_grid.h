@@ -228,7 +228,7 @@ uint32_t walkAdaptiveGrid(const AdaptiveGrid& grid, const glm::vec3& o, const gl
 inline uint32_t adaptiveGridStepBound(const AdaptiveGrid& g) { return g.lattice.x + g.lattice.y + g.lattice.z + 3; }
 
 // Nearest hit (or any hit) through the adaptive grid, as traceUniformCpu does for the uniform
-// grid: the triangles of each voxel walked are tested with intersectTriangleF, and the walk
+// grid: the triangles of each voxel walked are tested with intersectTriangle (triangle.h), and the walk
 // stops at the first voxel whose exit distance is not below the best hit. cellsVisited counts
 // voxels.
 CpuHit traceAdaptiveCpu(const Scene& scene, const AdaptiveGrid& grid, const glm::vec3& o, const glm::vec3& d,

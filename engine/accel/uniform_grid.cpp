@@ -146,7 +146,7 @@ UniformGrid buildUniformGrid(const Scene& scene, const GridBuildOptions& options
 
     // Grid box and resolution (from the unpadded scene bounds, so flat axes get one cell).
     UniformGrid g;
-    const Bounds sceneBox = scene.bounds();
+    const Bounds sceneBox = scene.localBounds();
     if (!sceneBox.empty() && !(allFinite(sceneBox.lo) && allFinite(sceneBox.hi)))
         throw Error("grid build: scene has non-finite vertex coordinates");
     g.box = gridRegionBox(sceneBox);

@@ -1,6 +1,7 @@
 #include "accel/uniform_grid_dda.h"
 
 #include "accel/grid_common.h"
+#include "accel/triangle.h"
 
 #include <algorithm>
 #include <cmath>
@@ -9,53 +10,7 @@ namespace gt {
 
 namespace {
 constexpr float kInf = std::numeric_limits<float>::infinity();
-
-// The shear of triangle.glsl: per ray the axis rotation putting the largest |d| component
-// last (kz; kx, ky the next two, cyclically) and the factors Sx = d[kx]/d[kz], Sy = d[ky]/d[kz],
-// Sz = 1/d[kz]. Woop et al. swap kx and ky when d[kz] < 0 to keep the winding; that only
-// negates u, v, w and det together, which neither the inside test nor t = (...)/det sees, so
-// the rotation stays cyclic (as in triangle.glsl, whose rows of the shear map give the same
-// values: x' = A[kx] - Sx·A[kz] and so on, with exact zeros and ones elsewhere).
-struct Shear {
-    int kz;
-    glm::vec3 s;
-};
-
-glm::vec3 rotate(const glm::vec3& v, int kz) {
-    return kz == 0 ? glm::vec3(v.y, v.z, v.x) : kz == 1 ? glm::vec3(v.z, v.x, v.y) : v;
-}
-
-Shear makeShear(const glm::vec3& d) {
-    const glm::vec3 ad = glm::abs(d);
-    const int kz = (ad.x > ad.y) ? ((ad.x > ad.z) ? 0 : 2) : ((ad.y > ad.z) ? 1 : 2);
-    const glm::vec3 dr = rotate(d, kz);
-    const float sz = 1.0f / dr.z;
-    return {kz, glm::vec3(dr.x * sz, dr.y * sz, sz)};
-}
-
-bool intersectSheared(const Shear& s, const glm::vec3& o, const glm::vec3& v0, const glm::vec3& v1,
-                      const glm::vec3& v2, float tMin, float tMax, float& t) {
-    const glm::vec3 a = rotate(v0 - o, s.kz), b = rotate(v1 - o, s.kz), c = rotate(v2 - o, s.kz);
-    const float ax = a.x - s.s.x * a.z, ay = a.y - s.s.y * a.z;
-    const float bx = b.x - s.s.x * b.z, by = b.y - s.s.y * b.z;
-    const float cx = c.x - s.s.x * c.z, cy = c.y - s.s.y * c.z;
-    const float u = cx * by - cy * bx;
-    const float v = ax * cy - ay * cx;
-    const float w = bx * ay - by * ax;
-    if ((u < 0.0f || v < 0.0f || w < 0.0f) && (u > 0.0f || v > 0.0f || w > 0.0f)) return false;
-    const float det = u + v + w;
-    if (det == 0.0f) return false;
-    const float tt = (u * (s.s.z * a.z) + v * (s.s.z * b.z) + w * (s.s.z * c.z)) / det;
-    if (!(tt > tMin && tt < tMax)) return false;
-    t = tt;
-    return true;
-}
 }  // namespace
-
-bool intersectTriangleF(const glm::vec3& o, const glm::vec3& d, const glm::vec3& a, const glm::vec3& b,
-                        const glm::vec3& c, float tMin, float tMax, float& t) {
-    return intersectSheared(makeShear(d), o, a, b, c, tMin, tMax, t);
-}
 
 uint32_t walkUniformGrid(const UniformGrid& grid, const Occupancy& occ, const glm::vec3& o, const glm::vec3& d,
                          float tMin, float tMax, const std::function<bool(const glm::ivec3&, float)>& visit) {
@@ -124,7 +79,7 @@ uint32_t walkUniformGrid(const UniformGrid& grid, const Occupancy& occ, const gl
 CpuHit traceUniformCpu(const Scene& scene, const UniformGrid& grid, const Occupancy& occ, const glm::vec3& o,
                        const glm::vec3& d, float tMin, float tMax, bool anyHit, uint32_t skipPrim) {
     CpuHit hit;
-    const Shear sh = makeShear(d);
+    const RayShear sh = makeShear(d);
     hit.cellsVisited = walkUniformGrid(grid, occ, o, d, tMin, tMax, [&](const glm::ivec3& c, float tExit) {
         const uint32_t ci = grid.cellIndex(glm::uvec3(c));
         for (uint32_t k = grid.cellStart[ci]; k < grid.cellStart[ci + 1]; ++k) {
@@ -133,7 +88,7 @@ CpuHit traceUniformCpu(const Scene& scene, const UniformGrid& grid, const Occupa
             ++hit.trisTested;
             const glm::uvec3 t = scene.triangles[tri];
             float th;
-            if (intersectSheared(sh, o, scene.vertices[t.x], scene.vertices[t.y], scene.vertices[t.z], tMin,
+            if (intersectTriangle(sh, o, scene.vertices[t.x], scene.vertices[t.y], scene.vertices[t.z], tMin,
                                  std::min(hit.t, tMax), th)) {
                 hit.t = th;
                 hit.prim = tri;

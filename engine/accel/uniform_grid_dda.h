@@ -8,6 +8,7 @@
 
 #include <glm/glm.hpp>
 
+#include "accel/triangle.h"  // the triangle test of both walks
 #include "accel/uniform_grid.h"
 #include "scene/scene.h"
 
@@ -32,10 +33,6 @@ struct CpuHit {
     uint32_t trisTested = 0;
     bool hit() const { return prim != 0xFFFFFFFFu; }
 };
-
-// Watertight ray/triangle test in float, as triangle.glsl computes it.
-bool intersectTriangleF(const glm::vec3& o, const glm::vec3& d, const glm::vec3& a, const glm::vec3& b,
-                        const glm::vec3& c, float tMin, float tMax, float& t);
 
 // Nearest hit (or any hit) through the grid, exactly as the shader's traceUniform.
 CpuHit traceUniformCpu(const Scene& scene, const UniformGrid& grid, const Occupancy& occ, const glm::vec3& o,

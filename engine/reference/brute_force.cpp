@@ -95,6 +95,7 @@ std::vector<RefHit> renderBruteForce(const Scene& scene, const Camera& cam, uint
     std::vector<RefHit> hits(size_t(width) * height);
     if (width == 0 || height == 0) return hits;
     const Camera::Basis basis = cam.basis(width, height);
+    const glm::dvec3 eye = scene.toLocal(cam.eye);
 
     // Rows handed out through an atomic counter to however many threads the machine has.
     std::atomic<uint32_t> nextRow{0};
@@ -102,7 +103,7 @@ std::vector<RefHit> renderBruteForce(const Scene& scene, const Camera& cam, uint
         for (uint32_t y = nextRow++; y < height; y = nextRow++)
             for (uint32_t x = 0; x < width; ++x)
                 hits[size_t(y) * width + x] =
-                    traceBruteForce(scene, cam.eye, cam.direction(basis, x, y, width, height));
+                    traceBruteForce(scene, eye, cam.direction(basis, x, y, width, height));
     };
     const unsigned hw = std::max(1u, std::thread::hardware_concurrency());
     const unsigned n = std::min<unsigned>(hw, height);

@@ -1,6 +1,8 @@
 #pragma once
 // The oracle: brute force over all triangles, double precision, watertight ray–triangle test
-// (Woop, Benthin, Wald 2013). Used by tests; slow by design.
+// (Woop, Benthin, Wald 2013). Used by tests; slow by design. Rays are in the scene's local frame
+// (scene.h), where the vertices are; renderBruteForce takes a world camera and moves its eye
+// into the local frame in double, as the renderer does.
 #include <cstdint>
 #include <limits>
 #include <vector>
@@ -22,11 +24,12 @@ struct RefHit {
 bool intersectTriangleD(const glm::dvec3& o, const glm::dvec3& d, const glm::dvec3& a,
                         const glm::dvec3& b, const glm::dvec3& c, double tMin, double tMax, double& t);
 
-// Nearest hit of a ray (d normalized); ties keep the lower triangle index.
+// Nearest hit of a ray (local frame, d normalized); ties keep the lower triangle index.
 RefHit traceBruteForce(const Scene& scene, const glm::dvec3& o, const glm::dvec3& d,
                        double tMin = 0.0, double tMax = std::numeric_limits<double>::infinity());
 
-// Every primary ray of the image, threaded over rows. Row-major from the top row.
+// Every primary ray of the image of a world camera, threaded over rows. Row-major from the top
+// row. The rays start at cam.eye − scene.origin (double).
 std::vector<RefHit> renderBruteForce(const Scene& scene, const Camera& cam, uint32_t width,
                                      uint32_t height);
 

@@ -104,6 +104,7 @@ Renderer::Renderer(const vk::Context& ctx, const Scene& scene, const UniformGrid
         refTris_ = vk::createStorageBuffer(ctx, inl.data(), inl.size() * sizeof(glm::vec4), "inline triangles");
     }
     light_ = scene.lightPosition();
+    origin_ = scene.origin;
     // llvmpipe ends all loops of an invocation after 65535 iterations in total; guard below it.
     if (ctx.deviceName().find("llvmpipe") != std::string::npos) loopGuard_ = 65535 - 2048;
     if (const char* e = std::getenv("GT_NO_LOOP_GUARD"); e && std::string(e) == "1") loopGuard_ = 0;  // experiments
@@ -333,7 +334,7 @@ double Renderer::submitFrame(const Camera& camera) {
     // Frame parameters (the previous frame has completed: render() waits for its fence).
     const Camera::Basis b = camera.basis(opt_.width, opt_.height);
     gpu::FrameParams fp{};
-    fp.eye = glm::vec4(glm::vec3(camera.eye), 0.0f);
+    fp.eye = glm::vec4(glm::vec3(camera.eye - origin_), 0.0f);  // local frame, moved in double
     fp.forward = glm::vec4(glm::vec3(b.f), 0.0f);
     fp.right = glm::vec4(glm::vec3(b.r), 0.0f);
     fp.up = glm::vec4(glm::vec3(b.u), 0.0f);
@@ -344,7 +345,7 @@ double Renderer::submitFrame(const Camera& camera) {
     fp.cellSize = glm::vec4(uniform_ ? uniform_->cellSize : adaptive_->subSize, 0.0f);
     fp.invCellSize = glm::vec4(glm::vec3(res) / (box.hi - box.lo), 0.0f);
     fp.gridRes = glm::uvec4(res, uniform_ ? uint32_t(uniform_->cellCount()) : uint32_t(adaptive_->voxels.size()));
-    fp.light = glm::vec4(light_, 1.0f);
+    fp.light = glm::vec4(glm::vec3(light_ - origin_), 1.0f);
     fp.shading = glm::vec4(opt_.ambient, 0.0f, 0.0f, 0.0f);
     fp.image = glm::uvec4(opt_.width, opt_.height, (opt_.width + 7) / 8, (opt_.height + 7) / 8);
     fp.schedule = glm::uvec4(groupsX_, groupsY_, numTriangles_, uint32_t(occ_.words.size()));

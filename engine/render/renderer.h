@@ -89,7 +89,7 @@ private:
     const UniformGrid* uniform_ = nullptr;    // exactly one of the two grids is set
     const AdaptiveGrid* adaptive_ = nullptr;
     uint32_t numTriangles_ = 0;
-    glm::vec3 light_{0};
+    glm::dvec3 light_{0}, origin_{0};  // world light and the scene's local origin (scene.h)
     TraceOptions opt_;
     bool built_ = false;
 

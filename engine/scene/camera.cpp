@@ -1,15 +1,16 @@
 #include "scene/camera.h"
 
+#include <algorithm>
 #include <cmath>
 
 namespace gt {
 
-Camera Camera::defaultFor(const Bounds& box, uint32_t width, uint32_t height, double fovDeg) {
+namespace {
+
+Camera lookAtFromPlusZ(const glm::dvec3& c, double radius, uint32_t width, uint32_t height, double fovDeg) {
     Camera cam;
     cam.fovDeg = fovDeg;
-    if (box.empty()) return cam;
-    const glm::dvec3 c = glm::dvec3(box.center());
-    const double radius = std::max(0.5 * glm::length(glm::dvec3(box.extent())), 1e-30);
+    radius = std::max(radius, 1e-30);
     const double halfV = 0.5 * fovDeg * M_PI / 180.0;
     const double aspect = double(width) / double(height);
     const double halfH = std::atan(std::tan(halfV) * aspect);
@@ -18,6 +19,25 @@ Camera Camera::defaultFor(const Bounds& box, uint32_t width, uint32_t height, do
     cam.eye = c + glm::dvec3(0.0, 0.0, radius / std::sin(half));
     cam.up = {0.0, 1.0, 0.0};
     return cam;
+}
+
+Camera emptyBoxCamera(double fovDeg) {
+    Camera cam;
+    cam.fovDeg = fovDeg;
+    return cam;
+}
+
+}  // namespace
+
+// Centre and extent in the box's own precision (a float box as it always was: the same camera).
+Camera Camera::defaultFor(const Bounds& box, uint32_t width, uint32_t height, double fovDeg) {
+    if (box.empty()) return emptyBoxCamera(fovDeg);
+    return lookAtFromPlusZ(glm::dvec3(box.center()), 0.5 * glm::length(glm::dvec3(box.extent())), width, height, fovDeg);
+}
+
+Camera Camera::defaultFor(const Boundsd& box, uint32_t width, uint32_t height, double fovDeg) {
+    if (box.empty()) return emptyBoxCamera(fovDeg);
+    return lookAtFromPlusZ(box.center(), 0.5 * glm::length(box.extent()), width, height, fovDeg);
 }
 
 Camera::Basis Camera::basis(uint32_t width, uint32_t height) const {

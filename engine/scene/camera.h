@@ -16,7 +16,9 @@ struct Camera {
     double fovDeg = 45.0;
 
     // Look at the box centre from +Z at the distance where the bounding sphere fits the smaller
-    // field of view (vertical when W >= H, horizontal otherwise).
+    // field of view (vertical when W >= H, horizontal otherwise). The camera is in the frame of
+    // the box: give it a scene's bounds() or worldBounds() for a world camera (scene.h).
+    static Camera defaultFor(const Boundsd& box, uint32_t width, uint32_t height, double fovDeg = 45.0);
     static Camera defaultFor(const Bounds& box, uint32_t width, uint32_t height, double fovDeg = 45.0);
 
     struct Basis {

@@ -362,18 +362,21 @@ Scene buildScene(const std::string& path, const ObjSummary& summary, const tinyo
     Scene scene;
     scene.name = path;
 
-    // Vertices. The validator bounded every coordinate; tinyobjloader's own (less exact)
-    // number parser is checked once more here.
+    // Vertices, in world coordinates and double precision (tinyobjloader's double build): they
+    // become local, world − origin rounded to float once, when the triangles are known. The
+    // validator bounded every coordinate; tinyobjloader's own (less exact) number parser is
+    // checked once more here.
     const size_t nv = attrib.vertices.size() / 3;
     if (nv != summary.vertexCount) internal("vertex count");
-    scene.vertices.resize(nv);
+    static_assert(sizeof(tinyobj::real_t) == sizeof(double), "tinyobjloader's double-precision build expected");
+    std::vector<glm::dvec3> world(nv);
+    constexpr double kFloatMax = double(std::numeric_limits<float>::max());
     for (size_t i = 0; i < nv; ++i) {
-        const glm::vec3 p(attrib.vertices[3 * i], attrib.vertices[3 * i + 1],
-                          attrib.vertices[3 * i + 2]);
-        if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z))
+        const glm::dvec3 p(attrib.vertices[3 * i], attrib.vertices[3 * i + 1], attrib.vertices[3 * i + 2]);
+        if (!(std::abs(p.x) <= kFloatMax && std::abs(p.y) <= kFloatMax && std::abs(p.z) <= kFloatMax))
             throw Error(at(path, summary.vertexLines[i]) +
                         ": vertex coordinate is out of single-precision range");
-        scene.vertices[i] = p;
+        world[i] = p;
     }
 
     // Materials, in MTL order; the default material is appended only if some face needs it.
@@ -438,6 +441,7 @@ Scene buildScene(const std::string& path, const ObjSummary& summary, const tinyo
     }
     if (face != summary.faceSizes.size()) internal("face count");
     if (scene.materials.empty()) scene.materials.push_back(Material{});
+    scene.setWorldVertices(world);
     return scene;
 }
 

@@ -490,6 +490,7 @@ Scene makeProceduralScene(const std::string& name) {
                     "random[:count[:seed]]");
     }
     scene.name = name;
+    scene.recentre();  // the local frame (scene.h); the generators build near the world origin, where it is 0
     return scene;
 }
 

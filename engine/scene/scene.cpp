@@ -1,23 +1,59 @@
 #include "scene/scene.h"
 
+#include <algorithm>
+#include <cmath>
+
 namespace gt {
 
-Bounds Scene::bounds() const {
+glm::dvec3 chooseLocalOrigin(const Boundsd& worldBox) {
+    if (worldBox.empty()) return glm::dvec3(0.0);
+    const glm::dvec3 c = worldBox.center(), e = worldBox.extent();
+    const double largest = std::max({e.x, e.y, e.z});
+    glm::dvec3 o(0.0);
+    for (int k = 0; k < 3; ++k)
+        if (std::abs(c[k]) > largest) o[k] = double(float(c[k]));
+    return o;
+}
+
+Bounds Scene::localBounds() const {
     Bounds b;
     for (const glm::uvec3& t : triangles)
         for (int k = 0; k < 3; ++k) b.extend(vertices[t[k]]);
     return b;
 }
 
-glm::vec3 Scene::defaultLight() const {
-    const Bounds b = bounds();
-    if (b.empty()) return glm::vec3(0.0f, 1.0f, 1.0f);
-    const glm::vec3 c = b.center(), e = b.extent();
-    const float s = glm::max(glm::max(e.x, e.y), e.z);
-    return c + glm::vec3(0.0f, 0.5f * e.y + 0.5f * s, 0.5f * e.z + 0.5f * s);
+Boundsd Scene::worldBounds() const {
+    const Bounds l = localBounds();
+    Boundsd b;
+    if (l.empty()) return b;
+    b.lo = origin + glm::dvec3(l.lo);
+    b.hi = origin + glm::dvec3(l.hi);
+    return b;
 }
 
-glm::vec3 Scene::lightPosition() const { return hasLight ? light : defaultLight(); }
+Bounds Scene::bounds() const {
+    const Boundsd w = worldBounds();
+    Bounds b;
+    if (w.empty()) return b;
+    for (int k = 0; k < 3; ++k) {
+        float lo = float(w.lo[k]), hi = float(w.hi[k]);
+        if (double(lo) > w.lo[k]) lo = std::nextafter(lo, -INFINITY);
+        if (double(hi) < w.hi[k]) hi = std::nextafter(hi, INFINITY);
+        b.lo[k] = lo;
+        b.hi[k] = hi;
+    }
+    return b;
+}
+
+glm::dvec3 Scene::defaultLight() const {
+    const Bounds b = localBounds();
+    if (b.empty()) return origin + glm::dvec3(0.0, 1.0, 1.0);
+    const glm::vec3 c = b.center(), e = b.extent();
+    const float s = glm::max(glm::max(e.x, e.y), e.z);
+    return toWorld(c + glm::vec3(0.0f, 0.5f * e.y + 0.5f * s, 0.5f * e.z + 0.5f * s));
+}
+
+glm::dvec3 Scene::lightPosition() const { return hasLight ? light : defaultLight(); }
 
 void Scene::addTriangle(glm::vec3 a, glm::vec3 b, glm::vec3 c, uint32_t material) {
     const uint32_t base = uint32_t(vertices.size());
@@ -26,6 +62,34 @@ void Scene::addTriangle(glm::vec3 a, glm::vec3 b, glm::vec3 c, uint32_t material
     vertices.push_back(c);
     triangles.emplace_back(base, base + 1, base + 2);
     materialIds.push_back(material);
+}
+
+void Scene::setWorldVertices(const std::vector<glm::dvec3>& world) {
+    Boundsd box;
+    if (triangles.empty()) {
+        for (const glm::dvec3& p : world) box.extend(p);
+    } else {
+        for (const glm::uvec3& t : triangles)
+            for (int k = 0; k < 3; ++k)
+                if (t[k] < world.size()) box.extend(world[t[k]]);
+    }
+    origin = chooseLocalOrigin(box);
+    vertices.resize(world.size());
+    for (size_t i = 0; i < world.size(); ++i) vertices[i] = glm::vec3(world[i] - origin);
+}
+
+void Scene::setOrigin(const glm::dvec3& o) {
+    if (o == origin) return;
+    const glm::dvec3 shift = origin - o;
+    for (glm::vec3& v : vertices) v = glm::vec3(shift + glm::dvec3(v));
+    origin = o;
+}
+
+bool Scene::recentre() {
+    const glm::dvec3 o = chooseLocalOrigin(worldBounds());
+    if (o == origin) return false;
+    setOrigin(o);
+    return true;
 }
 
 }  // namespace gt

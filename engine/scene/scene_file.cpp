@@ -333,27 +333,36 @@ void dropUnusedVertices(Scene& s) {
     for (glm::uvec3& t : s.triangles) t = glm::uvec3(remap[t.x], remap[t.y], remap[t.z]);
 }
 
-// Appends `part` to `out`: vertices p * scale + translate, triangles re-indexed, materials
-// either part's own or the single `override`.
-void appendMesh(Scene& out, const Scene& part, glm::dvec3 scale, glm::dvec3 translate,
-                const std::optional<Material>& override, const Node& where) {
+// A mesh placed by the scene file: world position p' = p * scale + translate (scale > 0).
+struct Placement {
+    const Scene* part;
+    glm::dvec3 scale, translate;
+    std::optional<Material> material;  // replaces the mesh's own materials
+    Node where;                        // for errors
+};
+
+// Appends a placed mesh to `out`, whose local frame has origin out.origin: each vertex's world
+// position (part.origin + p) * scale + translate in double, then minus out.origin, rounded to
+// float once; triangles re-indexed; materials either the part's own or the single override.
+void appendMesh(Scene& out, const Placement& pl) {
+    const Scene& part = *pl.part;
     // (No exact reserve() here: placing many meshes would then copy the arrays each time.)
     const size_t vBase = out.vertices.size();
     const size_t mBase = out.materials.size();
     if (vBase + part.vertices.size() > size_t(std::numeric_limits<uint32_t>::max()))
-        where.fail("too many vertices in the scene");
+        pl.where.fail("too many vertices in the scene");
     for (const glm::vec3& p : part.vertices) {
-        const glm::dvec3 q = glm::dvec3(p) * scale + translate;
+        const glm::dvec3 q = part.toWorld(p) * pl.scale + pl.translate;
         const double lim = double(std::numeric_limits<float>::max());
         if (!(std::fabs(q.x) <= lim && std::fabs(q.y) <= lim && std::fabs(q.z) <= lim))
-            where.fail("transform moves vertex coordinates out of single-precision range");
-        out.vertices.emplace_back(q);
+            pl.where.fail("transform moves vertex coordinates out of single-precision range");
+        out.vertices.emplace_back(out.toLocal(q));
     }
-    if (override) out.materials.push_back(*override);
+    if (pl.material) out.materials.push_back(*pl.material);
     else out.materials.insert(out.materials.end(), part.materials.begin(), part.materials.end());
     for (size_t i = 0; i < part.triangles.size(); ++i) {
         out.triangles.push_back(part.triangles[i] + glm::uvec3(uint32_t(vBase)));
-        out.materialIds.push_back(uint32_t(mBase + (override ? 0 : part.materialIds[i])));
+        out.materialIds.push_back(uint32_t(mBase + (pl.material ? 0 : part.materialIds[i])));
     }
 }
 
@@ -381,7 +390,7 @@ public:
         if (out.scene.materials.empty()) out.scene.materials.push_back(Material{});
 
         if (auto l = root_.optional("light")) {
-            out.scene.light = glm::vec3(l->vec3(kCoordinateRange));
+            out.scene.light = l->vec3(kCoordinateRange);  // world
             out.scene.hasLight = true;
         }
         if (auto c = root_.optional("camera")) out.camera = readCamera(*c);
@@ -394,6 +403,8 @@ private:
         if (meshes.value().size() > kMaxSceneMeshes)
             meshes.fail(std::to_string(meshes.value().size()) + " meshes; at most " +
                         std::to_string(kMaxSceneMeshes) + " are allowed");
+        std::vector<Placement> placed;
+        size_t triangles = scene.triangles.size();
         for (size_t i = 0; i < meshes.value().size(); ++i) {
             const Node mesh = meshes.element(i);
             mesh.expectObject({"file", "material", "transform"});
@@ -428,11 +439,24 @@ private:
             }
 
             const Scene& part = loadMesh(file, fileName);
-            if (scene.triangles.size() + part.triangles.size() > kMaxSceneTriangles)
+            triangles += part.triangles.size();
+            if (triangles > kMaxSceneTriangles)
                 mesh.fail("the scene would have more than " + std::to_string(kMaxSceneTriangles) +
                           " triangles, the limit for a scene file");
-            appendMesh(scene, part, scale, translate, material, t ? *t : mesh);
+            placed.push_back({&part, scale, translate, material, t ? *t : mesh});
         }
+
+        // The local frame of the whole scene: its origin from the world box of everything
+        // placed (each mesh's box, transformed), then the vertices appended in that frame.
+        Boundsd box = scene.worldBounds();
+        for (const Placement& pl : placed) {
+            const Boundsd b = pl.part->worldBounds();
+            if (b.empty()) continue;
+            box.extend(b.lo * pl.scale + pl.translate);
+            box.extend(b.hi * pl.scale + pl.translate);
+        }
+        scene.setOrigin(chooseLocalOrigin(box));
+        for (const Placement& pl : placed) appendMesh(scene, pl);
     }
 
     // loadObj() of a mesh path relative to the scene file; each file is loaded once however

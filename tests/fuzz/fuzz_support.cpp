@@ -58,7 +58,7 @@ void checkScene(const Scene& s) {
         GT_FUZZ_CHECK(std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z));
     for (const Material& m : s.materials)
         for (int k = 0; k < 3; ++k) GT_FUZZ_CHECK(m.albedo[k] >= 0.0f && m.albedo[k] <= 1.0f);
-    const glm::vec3 light = s.lightPosition();
+    const glm::dvec3 light = s.lightPosition();
     GT_FUZZ_CHECK(std::isfinite(light.x) && std::isfinite(light.y) && std::isfinite(light.z));
 }
 

@@ -336,7 +336,7 @@ TEST(TeapotStadium, DenseSmallObjectInHugeSparseRoom) {
 
     // The light is near the object, above and in front of it (toward the +Z camera).
     ASSERT_TRUE(s.hasLight);
-    const glm::vec3 toLight = s.light - knot.center();
+    const glm::vec3 toLight = glm::vec3(s.light) - knot.center();
     EXPECT_LT(glm::length(toLight), 10.0f);
     EXPECT_GT(toLight.y, 1.0f);
     EXPECT_GT(toLight.z, 1.0f);

@@ -124,7 +124,7 @@ TEST_F(SceneFileTest, ProceduralMergedFirstWithLightAndCamera) {
     }
     EXPECT_EQ(s.vertices[s.triangles.back()[1]], glm::vec3(101, 100, 100));
     EXPECT_TRUE(s.hasLight);
-    EXPECT_EQ(s.light, glm::vec3(278, 500, 279.5f));
+    EXPECT_EQ(s.light, glm::dvec3(278, 500, 279.5));
     ASSERT_TRUE(f.camera.has_value());
     EXPECT_EQ(f.camera->eye, glm::dvec3(278, 273, 800));
     EXPECT_EQ(f.camera->target, glm::dvec3(278, 273, 0));

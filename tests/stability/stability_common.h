@@ -131,7 +131,7 @@ inline Scene tessellatedCube(float lo, float hi, int n) {
 inline Scene transformed(const Scene& in, double scale, glm::dvec3 offset) {
     Scene s = in;
     for (auto& v : s.vertices) v = glm::vec3(glm::dvec3(v) * scale + offset);
-    if (s.hasLight) s.light = glm::vec3(glm::dvec3(s.light) * scale + offset);
+    if (s.hasLight) s.light = s.light * scale + offset;
     return s;
 }
 
