@@ -46,42 +46,119 @@ constexpr uint32_t kSplitCandidates = 63;
 
 
 
+// ---------------------------------------------------------------------------------------------
+// Build state.
+
+// The triangles as the split phase sees them.
+struct TriangleSet {
+    std::vector<glm::vec3> lo, hi;  // bounding boxes
+    std::vector<uint8_t> weight;    // 1: has area; 0: zero area (listed where it overlaps, counts for nothing)
+    std::vector<uint32_t> listed;   // what the grid lists, ascending: all but those with a repeated vertex
+    uint64_t bytes() const { return lo.size() * (2 * sizeof(glm::vec3) + 1) + listed.size() * 4; }
+};
+
+TriangleSet classifyTriangles(const Scene& scene, unsigned threads) {
+    const size_t n = scene.triangleCount();
+    TriangleSet ts;
+    ts.lo.resize(n);
+    ts.hi.resize(n);
+    ts.weight.resize(n);
+    std::vector<uint8_t> keep(n);
+    parallelRanges(n, threads, [&](unsigned, size_t begin, size_t end) {
+        for (size_t i = begin; i < end; ++i) {
+            const glm::uvec3 t = scene.triangles[i];
+            const glm::vec3 a = scene.vertices[t.x], b = scene.vertices[t.y], c = scene.vertices[t.z];
+            ts.lo[i] = glm::min(a, glm::min(b, c));
+            ts.hi[i] = glm::max(a, glm::max(b, c));
+            ts.weight[i] = !hasZeroArea(a, b, c);
+            keep[i] = !hasRepeatedVertex(a, b, c);
+        }
+    });
+    ts.listed.reserve(n);
+    for (size_t i = 0; i < n; ++i)
+        if (keep[i]) ts.listed.push_back(uint32_t(i));
+    return ts;
+}
+
 // A voxel while the build runs: its lattice box, its triangle list (ascending) and, once split,
 // its plane and children. Lists of split voxels are released.
 struct BuildNode {
     glm::uvec3 lo, hi;
     std::vector<uint32_t> tris;
-    uint32_t count = 0;  // tris.size(), kept after the list moves to the output
-    uint32_t id = 0;     // creation order (the priority queue's tie rule)
-    uint32_t depth = 0;  // root = 0
+    uint32_t count = 0;   // tris.size(), kept after the list moves to the output
+    uint32_t weight = 0;  // triangles of the list that have area: what K, the cost and the queue count
+    uint32_t id = 0;      // creation order (the priority queue's tie rule)
+    uint32_t depth = 0;   // root = 0
     uint32_t axis = kLeafAxis, plane = 0;
-    bool final = false;  // a refinement split was tried and rejected: stays a leaf
+    bool final = false;   // a refinement split was tried and rejected: stays a leaf
     BuildNode* left = nullptr;
     BuildNode* right = nullptr;
+};
+
+// The build's memory, as it accounts it (adaptiveBuildByteBound): per triangle the boxes, class
+// and index lists (and the root's list); per voxel two split nodes with the priority build's
+// index and queue entries, then the output voxel, two tree nodes and the flattening's leaf
+// pointer; per reference its list entry and its output entry (lists are sized exactly).
+struct BuildBytes {
+    static constexpr uint64_t kPerTriangle = 2 * sizeof(glm::vec3) + 1 + 1 + 4 + 4;
+    static constexpr uint64_t kPerSplit = 2 * (sizeof(BuildNode) + 2 * sizeof(uint64_t));
+    static constexpr uint64_t kPerOutputVoxel = sizeof(AdaptiveVoxel) + 2 * sizeof(AdaptiveNode) + sizeof(void*);
+    static constexpr uint64_t kPerVoxel = kPerSplit + kPerOutputVoxel;
+    static constexpr uint64_t kPerRef = 8;
+};
+
+// What the split phase may hold (header: "Bounded builds"): voxels, references in the lists of
+// unsplit voxels, and bytes. Shared by the threads; a split is accounted once its children's
+// lists exist and before it is kept.
+class SplitBudget {
+public:
+
+    SplitBudget(uint64_t maxVoxels, uint64_t maxRefs, uint64_t byteLimit, uint64_t bytes, uint64_t rootRefs)
+        : maxVoxels_(maxVoxels), maxRefs_(maxRefs), limit_(byteLimit), voxels_(1), refs_(rootRefs), bytes_(bytes) {}
+
+    enum class Result { Kept, OverCount, OverBytes };
+    // Accounts the split of n into l and r unless it would pass a budget (then nothing changes).
+    Result trySplit(const BuildNode& n, const BuildNode& l, const BuildNode& r) {
+        const uint64_t addRefs = uint64_t(l.count) + r.count - n.count;  // >= 0: every listed triangle goes to a side
+        const uint64_t addBytes = BuildBytes::kPerSplit + 4 * (uint64_t(l.tris.capacity()) + r.tris.capacity());
+        if (voxels_.fetch_add(1, std::memory_order_relaxed) + 1 > maxVoxels_ ||
+            refs_.fetch_add(addRefs, std::memory_order_relaxed) + addRefs > maxRefs_) {
+            voxels_.fetch_sub(1, std::memory_order_relaxed);
+            refs_.fetch_sub(addRefs, std::memory_order_relaxed);
+            return Result::OverCount;
+        }
+        const uint64_t now = bytes_.fetch_add(addBytes, std::memory_order_relaxed) + addBytes;
+        if (overBuildLimit(now, limit_)) {
+            voxels_.fetch_sub(1, std::memory_order_relaxed);
+            refs_.fetch_sub(addRefs, std::memory_order_relaxed);
+            bytes_.fetch_sub(addBytes, std::memory_order_relaxed);
+            return Result::OverBytes;
+        }
+        return Result::Kept;
+    }
+    void released(uint64_t bytes) { bytes_.fetch_sub(bytes, std::memory_order_relaxed); }  // a parent's list
+    uint64_t voxels() const { return voxels_.load(); }
+    uint64_t refs() const { return refs_.load(); }
+    uint64_t bytes() const { return bytes_.load(); }
+
+private:
+    uint64_t maxVoxels_, maxRefs_, limit_;
+    std::atomic<uint64_t> voxels_, refs_, bytes_;
 };
 
 // Scratch space of one thread.
 struct SplitScratch {
     std::vector<double> planeX;
-    std::vector<uint32_t> planes, loHist, hiHist;
+    std::vector<uint32_t> planes, loHist, hiHist, left, right;
 };
 
 // Split axis and plane choice and the children's lists (header comment).
 class Splitter {
 public:
-    Splitter(const Scene& scene, const AdaptiveGrid& g, uint32_t maxPerVoxel, uint32_t maxDepth, double refineStepCost)
-        : scene_(scene), origin_(g.box.lo), sub_(g.subSize), eps_(g.enlarge), k_(maxPerVoxel), maxDepth_(maxDepth),
-          refine_(refineStepCost) {
-        const size_t n = scene.triangleCount();
-        blo_.resize(n);
-        bhi_.resize(n);
-        for (size_t i = 0; i < n; ++i) {
-            const glm::uvec3 t = scene.triangles[i];
-            const glm::vec3 a = scene.vertices[t.x], b = scene.vertices[t.y], c = scene.vertices[t.z];
-            blo_[i] = glm::min(a, glm::min(b, c));
-            bhi_[i] = glm::max(a, glm::max(b, c));
-        }
-    }
+    Splitter(const Scene& scene, const TriangleSet& ts, const AdaptiveGrid& g, uint32_t maxPerVoxel, uint32_t maxDepth,
+             double refineStepCost)
+        : scene_(scene), ts_(ts), origin_(g.box.lo), sub_(g.subSize), eps_(g.enlarge), k_(maxPerVoxel),
+          maxDepth_(maxDepth), refine_(refineStepCost) {}
 
     double coord(int k, uint32_t c) const { return origin_[k] + double(c) * sub_[k]; }
 
@@ -101,16 +178,17 @@ public:
         return axis;
     }
 
-    // Smallest count the build still splits: K + 1, or 2 with refinement.
+    // Smallest weight the build still splits: K + 1, or 2 with refinement.
     uint32_t splitFloor() const { return refine_ > 0.0 ? std::min(2u, k_ + 1u) : k_ + 1u; }
 
     bool wantsSplit(const BuildNode& n) const {
-        return n.count >= splitFloor() && !n.final && n.depth < maxDepth_ && splitAxis(n.lo, n.hi) >= 0;
+        return n.weight >= splitFloor() && !n.final && n.depth < maxDepth_ && splitAxis(n.lo, n.hi) >= 0;
     }
 
-    // Splits n (which wantsSplit) into l and r: boxes, lists, counts; sets n's axis and plane.
-    // A refinement split (n holds <= K) that does not lower the surface-area cost is undone:
-    // n stays a leaf (final) with its list, and false is returned.
+    // Splits n (which wantsSplit) into l and r: boxes, lists (sized exactly), counts; sets n's
+    // axis and plane. A refinement split (n weighs <= K) that does not lower the surface-area
+    // cost is undone: n stays a leaf (final), and false is returned. n keeps its list until
+    // commit() (the caller may still undo() the split for a budget).
     bool split(BuildNode& n, BuildNode& l, BuildNode& r, SplitScratch& s) const {
         const int axis = splitAxis(n.lo, n.hi);
         const uint32_t plane = choosePlane(n, axis, s);
@@ -130,10 +208,11 @@ public:
         glm::dvec3 lc, lh, rc, rh;
         boxOf(l.lo, l.hi, lc, lh);
         boxOf(r.lo, r.hi, rc, rh);
-        l.tris.clear();
-        r.tris.clear();
+        s.left.clear();
+        s.right.clear();
+        uint32_t wl = 0, wr = 0;
         for (uint32_t t : n.tris) {
-            const double tlo = blo_[t][axis], thi = bhi_[t][axis];
+            const double tlo = ts_.lo[t][axis], thi = ts_.hi[t][axis];
             // t overlaps n's enlarged box; wholly on one side of the band's far edge, it overlaps
             // that child's enlarged box (n's box restricted there), no test needed.
             bool inL, inR;
@@ -143,19 +222,37 @@ public:
             if (tlo >= bandLo) inR = true;
             else if (thi < bandLo) inR = false;
             else inR = overlaps(t, rc, rh);
-            if (inL) l.tris.push_back(t);
-            if (inR) r.tris.push_back(t);
+            if (inL) {
+                s.left.push_back(t);
+                wl += ts_.weight[t];
+            }
+            if (inR) {
+                s.right.push_back(t);
+                wr += ts_.weight[t];
+            }
         }
-        l.count = uint32_t(l.tris.size());
-        r.count = uint32_t(r.tris.size());
-        if (n.count <= k_ && !lowersCost(n, l, r)) {
-            n.axis = kLeafAxis;
-            n.plane = 0;
+        l.count = uint32_t(s.left.size());
+        r.count = uint32_t(s.right.size());
+        l.weight = wl;
+        r.weight = wr;
+        if (n.weight <= k_ && !lowersCost(n, l, r)) {
+            undo(n);
             n.final = true;
             return false;
         }
-        std::vector<uint32_t>().swap(n.tris);
+        l.tris.assign(s.left.begin(), s.left.end());
+        r.tris.assign(s.right.begin(), s.right.end());
         return true;
+    }
+    static void undo(BuildNode& n) {
+        n.axis = kLeafAxis;
+        n.plane = 0;
+    }
+    // The split is kept: n's list is released; returns its bytes.
+    static uint64_t commit(BuildNode& n) {
+        const uint64_t bytes = 4 * uint64_t(n.tris.capacity());
+        std::vector<uint32_t>().swap(n.tris);
+        return bytes;
     }
 
 private:
@@ -167,7 +264,7 @@ private:
     bool lowersCost(const BuildNode& n, const BuildNode& l, const BuildNode& r) const {
         const double a = area(n.lo, n.hi);
         if (!(a > 0.0)) return false;
-        return refine_ + (area(l.lo, l.hi) * l.count + area(r.lo, r.hi) * r.count) / a < double(n.count);
+        return refine_ + (area(l.lo, l.hi) * l.weight + area(r.lo, r.hi) * r.weight) / a < double(n.weight);
     }
 
     void boxOf(const glm::uvec3& lo, const glm::uvec3& hi, glm::dvec3& centre, glm::dvec3& half) const {
@@ -184,7 +281,8 @@ private:
                                    glm::dvec3(scene_.vertices[v.z]));
     }
 
-    // The candidate plane that best balances bounding-box counts (header comment).
+    // The candidate plane that best balances bounding-box counts of the triangles with area
+    // (header comment).
     uint32_t choosePlane(const BuildNode& n, int axis, SplitScratch& s) const {
         const uint32_t a = n.lo[axis], b = n.hi[axis], width = b - a;
         const uint32_t m = std::min(width - 1, kSplitCandidates);
@@ -201,14 +299,15 @@ private:
         s.hiHist.assign(m + 1, 0);
         const double* px = s.planeX.data();
         for (uint32_t t : n.tris) {
-            const double tlo = blo_[t][axis], thi = bhi_[t][axis];
+            if (!ts_.weight[t]) continue;
+            const double tlo = ts_.lo[t][axis], thi = ts_.hi[t][axis];
             ++s.loHist[std::upper_bound(px, px + m, tlo) - px];
             ++s.hiHist[std::lower_bound(px, px + m, thi) - px];
         }
         uint32_t best = s.planes[0];
         uint64_t bestImbalance = ~uint64_t(0), bestDist = ~uint64_t(0);
         uint64_t left = 0, rightEnded = 0;
-        const uint64_t total = n.tris.size(), mid2 = uint64_t(a) + b;
+        const uint64_t total = n.weight, mid2 = uint64_t(a) + b;
         for (uint32_t j = 0; j < m; ++j) {
             left += s.loHist[j];
             rightEnded += s.hiHist[j];
@@ -226,17 +325,17 @@ private:
     }
 
     const Scene& scene_;
+    const TriangleSet& ts_;
     glm::dvec3 origin_, sub_, eps_;
     uint32_t k_, maxDepth_;
     double refine_;
-    std::vector<glm::vec3> blo_, bhi_;
 };
 
 // Depth-first build of the whole tree on a pool of threads: every voxel that wantsSplit is
-// split. Returns false (tree incomplete, to be discarded) if it would exceed maxVoxels.
+// split. Returns false (tree incomplete, to be discarded) if a split would pass a budget.
 // Nodes live in per-thread deques (stable addresses); idle threads take work from a shared
 // stack that busy threads feed while someone is waiting.
-bool buildParallel(const Splitter& sp, BuildNode* root, unsigned threads, uint32_t maxVoxels,
+bool buildParallel(const Splitter& sp, BuildNode* root, unsigned threads, SplitBudget& budget,
                    std::vector<std::deque<BuildNode>>& store) {
     std::mutex mutex;
     std::condition_variable cv;
@@ -244,13 +343,41 @@ bool buildParallel(const Splitter& sp, BuildNode* root, unsigned threads, uint32
     unsigned active = 0, waiting = 0;
     std::atomic<unsigned> waitingHint{0};
     std::atomic<bool> abort{false};
-    std::atomic<uint64_t> splits{0};
     store.assign(threads, {});
 
+    // Splits a node and then its left child and so on, handing right children to idle threads.
+    auto descend = [&](BuildNode* n, std::deque<BuildNode>& mine, std::vector<BuildNode*>& local, SplitScratch& scratch) {
+        while (sp.wantsSplit(*n)) {
+            mine.emplace_back();
+            BuildNode* l = &mine.back();
+            mine.emplace_back();
+            BuildNode* r = &mine.back();
+            const bool kept = sp.split(*n, *l, *r, scratch);
+            if (!kept || budget.trySplit(*n, *l, *r) != SplitBudget::Result::Kept) {
+                if (kept) {  // a budget would be passed: the sequential build decides
+                    Splitter::undo(*n);
+                    abort.store(true);
+                }
+                mine.pop_back();
+                mine.pop_back();
+                return;
+            }
+            budget.released(Splitter::commit(*n));
+            n->left = l;
+            n->right = r;
+            if (waitingHint.load(std::memory_order_relaxed) != 0) {
+                std::lock_guard<std::mutex> lock(mutex);
+                shared.push_back(r);
+                cv.notify_one();
+            } else {
+                local.push_back(r);
+            }
+            n = l;
+        }
+    };
     auto worker = [&](unsigned t) {
         SplitScratch scratch;
         std::vector<BuildNode*> local;
-        std::deque<BuildNode>& mine = store[t];
         for (;;) {
             {
                 std::unique_lock<std::mutex> lock(mutex);
@@ -270,32 +397,7 @@ bool buildParallel(const Splitter& sp, BuildNode* root, unsigned threads, uint32
             while (!local.empty() && !abort.load(std::memory_order_relaxed)) {
                 BuildNode* n = local.back();
                 local.pop_back();
-                while (sp.wantsSplit(*n)) {
-                    if (splits.fetch_add(1, std::memory_order_relaxed) + 2 > maxVoxels) {
-                        abort.store(true);
-                        break;
-                    }
-                    mine.emplace_back();
-                    BuildNode* l = &mine.back();
-                    mine.emplace_back();
-                    BuildNode* r = &mine.back();
-                    if (!sp.split(*n, *l, *r, scratch)) {  // refinement rejected: n stays a leaf
-                        mine.pop_back();
-                        mine.pop_back();
-                        splits.fetch_sub(1, std::memory_order_relaxed);
-                        break;
-                    }
-                    n->left = l;
-                    n->right = r;
-                    if (waitingHint.load(std::memory_order_relaxed) != 0) {
-                        std::lock_guard<std::mutex> lock(mutex);
-                        shared.push_back(r);
-                        cv.notify_one();
-                    } else {
-                        local.push_back(r);
-                    }
-                    n = l;
-                }
+                descend(n, store[t], local, scratch);
             }
             local.clear();
             std::lock_guard<std::mutex> lock(mutex);
@@ -313,40 +415,47 @@ bool buildParallel(const Splitter& sp, BuildNode* root, unsigned threads, uint32
     return !abort.load();
 }
 
-// The sequential rule: a max-priority queue on the triangle count (equal counts: the earlier
-// created voxel first); every split adds one voxel, so the budget is checked there.
-void buildPriority(const Splitter& sp, BuildNode* root, uint32_t maxVoxels,
-                   std::deque<BuildNode>& store) {
-    auto key = [](uint32_t count, uint32_t id) { return (uint64_t(count) << 32) | uint32_t(~id); };
+// The sequential rule: a max-priority queue on the weight (equal weights: the earlier created
+// voxel first). Splitting stops at the first split that would pass the voxel or reference
+// budget (the rest stay leaves); one that would pass the byte limit throws.
+void buildPriority(const Splitter& sp, BuildNode* root, SplitBudget& budget, std::deque<BuildNode>& store,
+                   uint64_t byteLimit) {
+    auto key = [](uint32_t weight, uint32_t id) { return (uint64_t(weight) << 32) | uint32_t(~id); };
     std::vector<BuildNode*> byId{root};
     std::priority_queue<uint64_t> queue;
-    queue.push(key(root->count, 0));
-    uint32_t numVoxels = 1;
+    queue.push(key(root->weight, 0));
     SplitScratch scratch;
     while (!queue.empty()) {
         BuildNode* n = byId[~uint32_t(queue.top())];
-        if (n->count < sp.splitFloor()) break;  // the rest hold fewer: all leaves
+        if (n->weight < sp.splitFloor()) break;  // the rest weigh less: all leaves
         queue.pop();
-        if (!sp.wantsSplit(*n)) continue;     // one sub-voxel (or the depth limit): stays a leaf
-        if (numVoxels >= maxVoxels) break;    // budget spent: the rest stay leaves
+        if (!sp.wantsSplit(*n)) continue;      // one sub-voxel (or the depth limit): stays a leaf
         store.emplace_back();
         BuildNode* l = &store.back();
         store.emplace_back();
         BuildNode* r = &store.back();
         l->id = uint32_t(byId.size());
         r->id = l->id + 1;
-        if (!sp.split(*n, *l, *r, scratch)) {  // refinement rejected: n stays a leaf
+        const bool kept = sp.split(*n, *l, *r, scratch);
+        const SplitBudget::Result res = kept ? budget.trySplit(*n, *l, *r) : SplitBudget::Result::Kept;
+        if (!kept || res != SplitBudget::Result::Kept) {
             store.pop_back();
             store.pop_back();
-            continue;
+            if (!kept) continue;  // refinement rejected: n stays a leaf
+            Splitter::undo(*n);
+            if (res == SplitBudget::Result::OverBytes)
+                throwBuildLimit("adaptive grid build", byteLimit,
+                                "splitting voxels (" + std::to_string(budget.voxels()) + " voxels, " +
+                                    std::to_string(budget.refs()) + " references so far)");
+            break;  // a budget spent: the rest stay leaves
         }
+        budget.released(Splitter::commit(*n));
         n->left = l;
         n->right = r;
         byId.push_back(l);
         byId.push_back(r);
-        queue.push(key(l->count, l->id));
-        queue.push(key(r->count, r->id));
-        ++numVoxels;
+        queue.push(key(l->weight, l->id));
+        queue.push(key(r->weight, r->id));
     }
 }
 
@@ -380,18 +489,22 @@ Boundsd AdaptiveGrid::voxelBounds(uint32_t v) const {
     return b;
 }
 
-glm::uvec3 adaptiveLatticeResolution(const Scene& scene, const AdaptiveBuildOptions& options) {
+namespace {
+
+// The lattice rule (header comment) before the precision cap.
+glm::uvec3 latticeBeforeCap(const Scene& scene, const AdaptiveBuildOptions& options) {
     const uint32_t cap = std::clamp<uint32_t>(options.maxLatticePerAxis, 1, kAdaptiveMaxLatticePerAxis);
     const Bounds sceneBox = scene.localBounds();
     const size_t n = scene.triangleCount();
     glm::uvec3 res = gridResolution(sceneBox, n, options.latticeLambda, cap);
     if (n == 0 || sceneBox.empty() || !(options.subVoxelsPerTriangle > 0.0)) return res;
 
-    // Triangle size quantile (bounding box's largest extent; zero-size triangles ignored).
+    // Triangle size quantile (bounding box's largest extent; triangles without area ignored).
     std::vector<float> sizes;
     sizes.reserve(n);
     for (const glm::uvec3& t : scene.triangles) {
         const glm::vec3 a = scene.vertices[t.x], b = scene.vertices[t.y], c = scene.vertices[t.z];
+        if (hasZeroArea(a, b, c)) continue;
         const glm::vec3 e = glm::max(a, glm::max(b, c)) - glm::min(a, glm::min(b, c));
         const float s = std::max({e.x, e.y, e.z});
         if (s > 0.0f) sizes.push_back(s);
@@ -408,6 +521,32 @@ glm::uvec3 adaptiveLatticeResolution(const Scene& scene, const AdaptiveBuildOpti
         res[k] = std::max(res[k], uint32_t(std::clamp(want, 1.0, double(cap))));
     }
     return res;
+}
+
+}  // namespace
+
+glm::uvec3 adaptiveLatticeResolution(const Scene& scene, const AdaptiveBuildOptions& options, bool* precisionCapped) {
+    bool capped = false;
+    const glm::uvec3 res =
+        capResolutionForPrecision(latticeBeforeCap(scene, options), gridRegionBox(scene.localBounds()), capped);
+    if (precisionCapped) *precisionCapped = capped;
+    return res;
+}
+
+uint64_t adaptiveBuildByteBound(size_t triangles, const AdaptiveBuildOptions& options) {
+    const AdaptiveBudgets b = adaptiveBudgets(triangles, options);
+    const uint64_t n = triangles;
+    const uint64_t perVoxel = BuildBytes::kPerVoxel, perRef = BuildBytes::kPerRef;
+    const uint64_t bits = options.expandLayers ? std::max(kExpandBitsMinBytes, kExpandBitsBytesPerTriangle * n) : 0;
+    return BuildBytes::kPerTriangle * n + perVoxel * b.voxels + perRef * b.refs + 4 * options.maxMapSubVoxels + bits;
+}
+
+AdaptiveBudgets adaptiveBudgets(size_t triangles, const AdaptiveBuildOptions& options) {
+    AdaptiveBudgets b;
+    b.voxels = std::min<uint64_t>(std::max<uint32_t>(1, options.maxVoxels),
+                                  kAdaptiveVoxelsPerTriangle * uint64_t(triangles) + kAdaptiveVoxelFloor);
+    b.refs = kAdaptiveRefsPerTriangle * uint64_t(triangles) + kAdaptiveRefFloor;
+    return b;
 }
 
 namespace {
@@ -616,69 +755,88 @@ void expandWalkBoxes(AdaptiveGrid& g, uint32_t rounds, unsigned threads, const O
 
 }  // namespace
 
-AdaptiveGrid buildAdaptiveGrid(const Scene& scene, const AdaptiveBuildOptions& options) {
-    const auto start = std::chrono::steady_clock::now();
-    auto last = start;
-    std::vector<std::pair<std::string, double>> phases;
-    auto mark = [&](const char* name) {
+namespace {
+
+// Wall-clock milliseconds of each named phase, in order (AdaptiveStats::phaseMs).
+class PhaseClock {
+public:
+    void mark(const char* name) {
         const auto now = std::chrono::steady_clock::now();
-        phases.emplace_back(name, std::chrono::duration<double, std::milli>(now - last).count());
-        last = now;
-    };
-    const size_t numTris = scene.triangleCount();
-    if (numTris > 0xFFFFFFFFull) throw Error("adaptive grid build: too many triangles");
-    const Bounds sceneBox = scene.localBounds();
-    if (!sceneBox.empty() && !(allFinite(sceneBox.lo) && allFinite(sceneBox.hi)))
-        throw Error("adaptive grid build: scene has non-finite vertex coordinates");
-
-    // Region, implicit lattice and insertion enlargement.
-    AdaptiveGrid g;
-    g.box = gridRegionBox(sceneBox);
-    g.lattice = adaptiveLatticeResolution(scene, options);
-    g.subSize = (g.box.hi - g.box.lo) / glm::vec3(g.lattice);
-    double magnitude = 0.0;
-    for (int k = 0; k < 3; ++k)
-        magnitude = std::max({magnitude, std::abs(double(g.box.lo[k])), std::abs(double(g.box.hi[k]))});
-    for (int k = 0; k < 3; ++k)
-        g.enlarge[k] = std::max(kSubVoxelEpsilon * double(g.subSize[k]), kUlpsOfMagnitude * 0x1p-23 * magnitude);
-    mark("lattice");
-
-    // Split phase. The root lists every triangle (all lie inside the padded box).
-    const Splitter sp(scene, g, options.maxPerVoxel, std::min(options.maxTreeDepth, kAdaptiveMaxTreeDepth),
-                      options.refineStepCost);
-    const uint32_t maxVoxels = std::max<uint32_t>(1, options.maxVoxels);
-    const unsigned threads = resolveThreads(options.threads);
-    mark("triangle boxes");
-    auto makeRoot = [&] {
-        BuildNode root;
-        root.lo = glm::uvec3(0);
-        root.hi = g.lattice;
-        root.tris.resize(numTris);
-        for (size_t i = 0; i < numTris; ++i) root.tris[i] = uint32_t(i);
-        root.count = uint32_t(numTris);
-        return root;
-    };
-    BuildNode root = makeRoot();
-    std::vector<std::deque<BuildNode>> store;
-    if (!buildParallel(sp, &root, threads, maxVoxels, store)) {
-        store.assign(1, {});
-        root = makeRoot();
-        buildPriority(sp, &root, maxVoxels, store[0]);
+        phases.emplace_back(name, std::chrono::duration<double, std::milli>(now - last_).count());
+        last_ = now;
     }
-    mark("splits");
+    double totalMs() const {
+        return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start_).count();
+    }
+    std::vector<std::pair<std::string, double>> phases;
 
-    // Flatten the tree depth first (left subtree right after its parent, the right child's
-    // index patched in once it is emitted); leaves become voxels in that order, taking their
-    // lists (ascending: each list is a filtered copy of its parent's).
+private:
+    std::chrono::steady_clock::time_point start_ = std::chrono::steady_clock::now(), last_ = start_;
+};
+
+// Step 1: the region box (the uniform grid's), the lattice (capped for precision) and the
+// insertion enlargement: max(1e-4 sub-voxel, kInsertionUlps ulps of the largest coordinate).
+void layLattice(AdaptiveGrid& g, const Scene& scene, const AdaptiveBuildOptions& options) {
+    g.box = gridRegionBox(scene.localBounds());
+    g.lattice = adaptiveLatticeResolution(scene, options, &g.stats.precisionCapped);
+    g.subSize = (g.box.hi - g.box.lo) / glm::vec3(g.lattice);
+    const double magnitude = coordinateMagnitude(g.box);
+    for (int k = 0; k < 3; ++k)
+        g.enlarge[k] = std::max(kSubVoxelEpsilon * double(g.subSize[k]), floatUlps(magnitude, kInsertionUlps));
+}
+
+// The split tree while it is built: the root and the nodes below it.
+struct SplitTree {
+    BuildNode root;
+    std::vector<std::deque<BuildNode>> store;
+    uint64_t bytes = 0;          // held at the end of the phase (SplitBudget)
+    bool budgetLimited = false;  // a voxel or reference budget stopped splitting
+};
+
+// Step 2: splits. Every voxel that wants a split is split, depth first on the threads; if a
+// budget would be passed on the way, the tree is built again by the sequential rule (most
+// weight first), which stops at the budget, so the result never depends on the threads.
+void splitVoxels(SplitTree& t, const Splitter& sp, const TriangleSet& ts, const AdaptiveGrid& g,
+                 const AdaptiveBuildOptions& options, uint64_t heldBytes, unsigned threads) {
+    const AdaptiveBudgets budgets = adaptiveBudgets(ts.lo.size(), options);
+    auto makeRoot = [&] {
+        t.root = BuildNode{};
+        t.root.lo = glm::uvec3(0);
+        t.root.hi = g.lattice;
+        t.root.tris = ts.listed;
+        t.root.count = uint32_t(ts.listed.size());
+        for (uint32_t i : ts.listed) t.root.weight += ts.weight[i];
+    };
+    const uint64_t rootBytes = 4 * uint64_t(ts.listed.size());
+    makeRoot();
+    {
+        SplitBudget budget(budgets.voxels, budgets.refs, options.maxBuildBytes, heldBytes + rootBytes, t.root.count);
+        if (buildParallel(sp, &t.root, threads, budget, t.store)) {
+            t.bytes = budget.bytes();
+            return;
+        }
+    }
+    t.store.assign(1, {});
+    makeRoot();
+    SplitBudget budget(budgets.voxels, budgets.refs, options.maxBuildBytes, heldBytes + rootBytes, t.root.count);
+    buildPriority(sp, &t.root, budget, t.store[0], options.maxBuildBytes);
+    t.bytes = budget.bytes();
+    t.budgetLimited = true;
+}
+
+// Step 3: flatten the tree depth first (left subtree right after its parent, the right child's
+// index patched in once it is emitted); leaves become voxels in that order, taking their lists
+// (ascending: each list is a filtered copy of its parent's). Returns the tree depth.
+uint32_t flattenTree(AdaptiveGrid& g, SplitTree& t) {
     struct Pending {
         BuildNode* node;
         uint32_t parent;  // tree index whose `right` is this node, or ~0u
         uint32_t depth;
     };
     size_t nodes = 1;
-    for (const std::deque<BuildNode>& d : store) nodes += d.size();
+    for (const std::deque<BuildNode>& d : t.store) nodes += d.size();
     reserveHuge(g.tree, nodes);
-    std::vector<Pending> stack{{&root, ~0u, 0}};
+    std::vector<Pending> stack{{&t.root, ~0u, 0}};
     std::vector<BuildNode*> leaves;
     leaves.reserve(nodes / 2 + 1);
     uint32_t depth = 0;
@@ -714,48 +872,36 @@ AdaptiveGrid buildAdaptiveGrid(const Scene& scene, const AdaptiveBuildOptions& o
         g.refs.insert(g.refs.end(), b.tris.begin(), b.tris.end());
         std::vector<uint32_t>().swap(b.tris);
     }
-    store.clear();
-    mark("flatten");
+    t.store.clear();
+    return depth;
+}
 
-    // Per-sub-voxel map, where the lattice is small enough.
-    if (g.latticeCount() <= options.maxMapSubVoxels) {
-        reserveHuge(g.voxelMap, g.latticeCount());
-        g.voxelMap.assign(g.latticeCount(), 0u);
-        for (uint32_t vi = 0; vi < g.voxels.size(); ++vi) {
-            const AdaptiveVoxel& b = g.voxels[vi];
-            for (uint32_t z = b.lo.z; z < b.hi.z; ++z)
-                for (uint32_t y = b.lo.y; y < b.hi.y; ++y) {
-                    const uint32_t row = g.latticeIndex({0, y, z});
-                    std::fill(g.voxelMap.begin() + row + b.lo.x, g.voxelMap.begin() + row + b.hi.x, vi);
-                }
-        }
+// Step 4: the per-sub-voxel map (voxel index per sub-voxel, x fastest).
+void buildVoxelMap(AdaptiveGrid& g) {
+    reserveHuge(g.voxelMap, g.latticeCount());
+    g.voxelMap.assign(g.latticeCount(), 0u);
+    for (uint32_t vi = 0; vi < g.voxels.size(); ++vi) {
+        const AdaptiveVoxel& b = g.voxels[vi];
+        for (uint32_t z = b.lo.z; z < b.hi.z; ++z)
+            for (uint32_t y = b.lo.y; y < b.hi.y; ++y) {
+                const uint32_t row = g.latticeIndex({0, y, z});
+                std::fill(g.voxelMap.begin() + row + b.lo.x, g.voxelMap.begin() + row + b.hi.x, vi);
+            }
     }
+}
 
-    mark("map");
-    if (options.expandLayers > 0) {
-        const uint64_t bitsBytes = OccupiedBits::bytesFor(g.lattice);
-        std::unique_ptr<OccupiedBits> bits;
-        if (bitsBytes <= std::max(kExpandBitsMinBytes, kExpandBitsBytesPerTriangle * numTris))
-            bits = std::make_unique<OccupiedBits>(g);
-        mark("occupancy bits");
-        expandWalkBoxes(g, options.expandLayers, threads, bits.get());
-    }
-    mark("expansion");
-
-
-    // Statistics.
+// Step 6: statistics.
+void fillStats(AdaptiveGrid& g, size_t numTris, uint32_t depth) {
     AdaptiveStats& s = g.stats;
-    {
-        uint32_t grown = 0;
-        double ratio = 0.0;
-        for (const AdaptiveVoxel& v : g.voxels) {
-            const glm::dvec3 own(v.hi - v.lo), walk(v.walkHi - v.walkLo);
-            grown += v.walkLo != v.lo || v.walkHi != v.hi;
-            ratio += (walk.x * walk.y * walk.z) / (own.x * own.y * own.z);
-        }
-        s.expandedVoxels = g.voxels.empty() ? 0.0 : grown / double(g.voxels.size());
-        s.walkVolumeRatio = g.voxels.empty() ? 1.0 : ratio / double(g.voxels.size());
+    uint32_t grown = 0;
+    double ratio = 0.0;
+    for (const AdaptiveVoxel& v : g.voxels) {
+        const glm::dvec3 own(v.hi - v.lo), walk(v.walkHi - v.walkLo);
+        grown += v.walkLo != v.lo || v.walkHi != v.hi;
+        ratio += (walk.x * walk.y * walk.z) / (own.x * own.y * own.z);
     }
+    s.expandedVoxels = g.voxels.empty() ? 0.0 : grown / double(g.voxels.size());
+    s.walkVolumeRatio = g.voxels.empty() ? 1.0 : ratio / double(g.voxels.size());
     s.lattice = g.lattice;
     s.voxels = uint32_t(g.voxels.size());
     s.treeNodes = uint32_t(g.tree.size());
@@ -779,9 +925,91 @@ AdaptiveGrid buildAdaptiveGrid(const Scene& scene, const AdaptiveBuildOptions& o
     s.bytesRefs = g.refs.size() * sizeof(uint32_t);
     s.bytesMap = g.voxelMap.size() * sizeof(uint32_t);
     s.bytesTree = g.tree.size() * sizeof(AdaptiveNode);
-    mark("statistics");
-    s.phaseMs = std::move(phases);
-    s.buildMs = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+}
+
+}  // namespace
+
+AdaptiveGrid buildAdaptiveGrid(const Scene& scene, const AdaptiveBuildOptions& options) {
+    PhaseClock clock;
+    const size_t numTris = scene.triangleCount();
+    if (numTris > 0xFFFFFFFFull) throw Error("adaptive grid build: too many triangles");
+    const Bounds sceneBox = scene.localBounds();
+    if (!sceneBox.empty() && !(allFinite(sceneBox.lo) && allFinite(sceneBox.hi)))
+        throw Error("adaptive grid build: scene has non-finite vertex coordinates");
+    const uint64_t limit = options.maxBuildBytes;
+    const unsigned threads = resolveThreads(options.threads);
+    AdaptiveGrid g;
+
+    // 1. Region, implicit lattice and insertion enlargement.
+    layLattice(g, scene, options);
+    clock.mark("lattice");
+
+    // 2. Triangles: boxes, which have area, which are listed at all. What the build holds is
+    //    accounted from here on against maxBuildBytes.
+    uint64_t peak = BuildBytes::kPerTriangle * numTris;
+    if (overBuildLimit(peak, limit))
+        throwBuildLimit("adaptive grid build", limit, std::to_string(numTris) + " triangles (" + mebibytes(peak) + ")");
+    SplitTree tree;
+    {
+        const TriangleSet ts = classifyTriangles(scene, threads);
+        clock.mark("triangle boxes");
+
+        // 3. Splits.
+        const Splitter sp(scene, ts, g, options.maxPerVoxel, std::min(options.maxTreeDepth, kAdaptiveMaxTreeDepth),
+                          options.refineStepCost);
+        splitVoxels(tree, sp, ts, g, options, ts.bytes(), threads);
+        g.stats.budgetLimited = tree.budgetLimited;
+        peak = std::max(peak, tree.bytes);
+    }
+    clock.mark("splits");
+
+    // 4. Flatten into the output arrays (checked before they are allocated).
+    {
+        uint64_t voxels = 1, refs = tree.root.tris.size();
+        for (const std::deque<BuildNode>& d : tree.store)
+            for (const BuildNode& n : d)
+                if (n.left == nullptr) ++voxels, refs += n.tris.size();
+        if (tree.root.left != nullptr) --voxels, refs -= tree.root.tris.size();
+        const uint64_t output = BuildBytes::kPerOutputVoxel * voxels + 4 * refs;
+        if (overBuildLimit(tree.bytes + output, limit))
+            throwBuildLimit("adaptive grid build", limit,
+                            std::to_string(voxels) + " voxels and " + std::to_string(refs) + " references (" +
+                                mebibytes(tree.bytes + output) + ")");
+        peak = std::max(peak, tree.bytes + output);
+    }
+    const uint32_t depth = flattenTree(g, tree);
+    uint64_t held = g.voxels.size() * sizeof(AdaptiveVoxel) + g.tree.size() * sizeof(AdaptiveNode) + 4 * g.refs.size();
+    clock.mark("flatten");
+
+    // 5. Per-sub-voxel map, where the lattice is small enough and it fits the byte limit (else
+    //    lookups descend the tree).
+    if (g.latticeCount() <= options.maxMapSubVoxels && !overBuildLimit(held + 4 * g.latticeCount(), limit)) {
+        buildVoxelMap(g);
+        held += 4 * g.latticeCount();
+        peak = std::max(peak, held);
+    }
+    clock.mark("map");
+
+    // 6. Voxel expansion, with the occupancy bits where they are small enough and fit.
+    if (options.expandLayers > 0) {
+        const uint64_t bitsBytes = OccupiedBits::bytesFor(g.lattice);
+        std::unique_ptr<OccupiedBits> bits;
+        if (bitsBytes <= std::max(kExpandBitsMinBytes, kExpandBitsBytesPerTriangle * numTris) &&
+            !overBuildLimit(held + bitsBytes, limit)) {
+            bits = std::make_unique<OccupiedBits>(g);
+            peak = std::max(peak, held + bitsBytes);
+        }
+        clock.mark("occupancy bits");
+        expandWalkBoxes(g, options.expandLayers, threads, bits.get());
+    }
+    clock.mark("expansion");
+
+    // 7. Statistics.
+    fillStats(g, numTris, depth);
+    g.stats.peakBuildBytes = peak;
+    clock.mark("statistics");
+    g.stats.phaseMs = std::move(clock.phases);
+    g.stats.buildMs = clock.totalMs();
     return g;
 }
 

@@ -171,6 +171,9 @@ struct AdaptiveStats {
     uint64_t bytesVoxels = 0, bytesRefs = 0, bytesMap = 0, bytesTree = 0;  // bytesMap = 0: no map
     double expandedVoxels = 0;         // fraction of voxels whose walk box grew (expandLayers)
     double walkVolumeRatio = 1;        // mean walk-box volume / voxel volume
+    bool precisionCapped = false;      // the lattice was reduced: sub-voxels >= kMinCellUlps float ulps wide
+    bool budgetLimited = false;        // the voxel or reference budget stopped splitting (adaptiveBudgets)
+    uint64_t peakBuildBytes = 0;       // the most the build held at once, by its own accounting
     double buildMs = 0;
     std::vector<std::pair<std::string, double>> phaseMs;  // build phases in order, wall-clock ms
     std::string summary() const;       // multi-line, human readable (includes the histogram)
@@ -215,8 +218,21 @@ struct AdaptiveGrid {
     Boundsd voxelBounds(uint32_t v) const;        // world box in double
 };
 
-// The lattice the build lays over the scene (rule in the header comment).
-glm::uvec3 adaptiveLatticeResolution(const Scene& scene, const AdaptiveBuildOptions& options = {});
+// The lattice the build lays over the scene (rule in the header comment, then the precision
+// cap; *precisionCapped, where given, says whether the cap bound).
+glm::uvec3 adaptiveLatticeResolution(const Scene& scene, const AdaptiveBuildOptions& options = {},
+                                     bool* precisionCapped = nullptr);
+
+// Bounded builds: the most voxels and references the build makes for a scene of `triangles`
+// (header comment), and the most bytes it then holds at once by its own accounting
+// (stats.peakBuildBytes never exceeds it).
+inline constexpr uint64_t kAdaptiveVoxelsPerTriangle = 8, kAdaptiveVoxelFloor = uint64_t(1) << 16;
+inline constexpr uint64_t kAdaptiveRefsPerTriangle = 32, kAdaptiveRefFloor = uint64_t(1) << 20;
+struct AdaptiveBudgets {
+    uint64_t voxels = 0, refs = 0;
+};
+AdaptiveBudgets adaptiveBudgets(size_t triangles, const AdaptiveBuildOptions& options = {});
+uint64_t adaptiveBuildByteBound(size_t triangles, const AdaptiveBuildOptions& options = {});
 
 AdaptiveGrid buildAdaptiveGrid(const Scene& scene, const AdaptiveBuildOptions& options = {});
 

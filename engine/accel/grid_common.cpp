@@ -3,8 +3,11 @@
 #include <algorithm>
 #include <atomic>
 #include <cmath>
+#include <cstdio>
 #include <thread>
 #include <vector>
+
+#include "util/error.h"
 
 #if defined(__linux__)
 #include <sys/mman.h>
@@ -56,6 +59,25 @@ Bounds gridRegionBox(const Bounds& sceneBox) {
     return box;
 }
 
+double coordinateMagnitude(const Bounds& box) {
+    double m = 0.0;
+    for (int k = 0; k < 3; ++k) m = std::max({m, std::abs(double(box.lo[k])), std::abs(double(box.hi[k]))});
+    return m;
+}
+
+glm::uvec3 capResolutionForPrecision(glm::uvec3 res, const Bounds& region, bool& capped) {
+    const double minCell = floatUlps(coordinateMagnitude(region), kMinCellUlps);
+    if (!(minCell > 0.0)) return res;
+    for (int k = 0; k < 3; ++k) {
+        const double most = std::max(1.0, std::floor((double(region.hi[k]) - double(region.lo[k])) / minCell));
+        if (double(res[k]) > most) {
+            res[k] = uint32_t(most);
+            capped = true;
+        }
+    }
+    return res;
+}
+
 bool clipRayToBox(const Bounds& box, const glm::vec3& o, const glm::vec3& d, float tMin, float tMax,
                   float& tEnter, float& tLeave, glm::vec3& invD) {
     tEnter = tMin;
@@ -84,6 +106,17 @@ void adviseHugePages(void* p, size_t bytes) {
     (void)p;
     (void)bytes;
 #endif
+}
+
+std::string mebibytes(uint64_t bytes) {
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "%.1f MiB", double(bytes) / 1048576.0);
+    return buf;
+}
+
+void throwBuildLimit(const char* grid, uint64_t limitBytes, const std::string& what) {
+    throw Error(std::string(grid) + ": " + what + " would exceed the build limit of " + mebibytes(limitBytes) + " (" +
+                std::to_string(limitBytes) + " bytes, maxBuildBytes / --max-build-mb)");
 }
 
 unsigned resolveThreads(unsigned requested) {

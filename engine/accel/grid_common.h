@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstddef>
 #include <functional>
+#include <string>
 #include <vector>
 
 #include <glm/glm.hpp>
@@ -16,12 +17,37 @@ namespace gt {
 // margin and rounded outward in float so every vertex is strictly inside.
 Bounds gridRegionBox(const Bounds& sceneBox);
 
+// Resolution bounded by precision. The walks compute cell faces (lo + c·size), entry and exit
+// points (o + t·d) and their cells in float: each such value is off by up to a few float ulps
+// of the coordinates' magnitude M, whatever the cell size. Insertion enlarges every cell and
+// voxel box by kInsertionUlps ulps of M on each side, which covers that error; and no cell or
+// sub-voxel is narrower than kMinCellUlps ulps of M, so the error and the enlargement stay
+// within 1/16 of a cell. Below that a walk can step into the wrong cell (the uniform grid's
+// wrong hits far from the origin), and the enlarged halves of a split voxel would both cover
+// nearly all of it, so splits would stop separating triangles (the adaptive build's memory
+// blow-up far from the origin). One ulp is taken as 2^-23·M (at least the spacing of floats of
+// magnitude M). With local coordinates (scene.h) M is about half the scene's extent, and the
+// cap binds only beyond 2^18 cells per axis, past both grids' own limits.
+inline constexpr double kMinCellUlps = 64.0;
+inline constexpr double kInsertionUlps = 4.0;
+double coordinateMagnitude(const Bounds& box);  // the largest |coordinate| of the box
+inline double floatUlps(double magnitude, double n) { return n * std::ldexp(magnitude, -23); }
+// Each axis at most floor(extent / (kMinCellUlps ulps of the box's magnitude)), at least 1;
+// `capped` is set when an axis had to be reduced.
+glm::uvec3 capResolutionForPrecision(glm::uvec3 res, const Bounds& region, bool& capped);
+
 // Clips [tMin, tMax] to the box in float, as the shader does (invD = 1/d; an axis with
 // d == +-0 only checks that the origin lies in its slab). False when the ray misses.
 bool clipRayToBox(const Bounds& box, const glm::vec3& o, const glm::vec3& d, float tMin, float tMax,
                   float& tEnter, float& tLeave, glm::vec3& invD);
 
 inline bool allFinite(const glm::vec3& v) { return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z); }
+
+// Absolute memory limit of a build (GridBuildOptions / AdaptiveBuildOptions::maxBuildBytes,
+// 0 = none): throws gt::Error "GRID: WHAT would exceed the build limit of N MiB (B bytes; ...)".
+[[noreturn]] void throwBuildLimit(const char* grid, uint64_t limitBytes, const std::string& what);
+inline bool overBuildLimit(uint64_t bytes, uint64_t limitBytes) { return limitBytes != 0 && bytes > limitBytes; }
+std::string mebibytes(uint64_t bytes);  // "12.3 MiB"
 
 // 0 = hardware concurrency (at least 1).
 unsigned resolveThreads(unsigned requested);

@@ -10,15 +10,17 @@
 
 #include "accel/grid_common.h"
 #include "accel/tri_box.h"
+#include "accel/triangle.h"
 #include "util/error.h"
 
 namespace gt {
 
 namespace {
 
-// Relative enlargement of a cell (per side, as a fraction of the cell size) used when deciding
-// which cells a triangle goes into. Conservative, so that float rounding in the GPU traversal
-// near a cell boundary can never lose a hit.
+// Enlargement of a cell (per side) used when deciding which cells a triangle goes into: a
+// fraction of the cell size, and at least kInsertionUlps float ulps of the box's largest
+// coordinate (header comment). Conservative, so that float rounding in the GPU traversal near a
+// cell boundary can never lose a hit.
 constexpr double kCellEpsilon = 1e-4;
 
 constexpr uint64_t kMaxCells = uint64_t(1) << 31;
@@ -36,9 +38,8 @@ inline uint32_t fetchAdd(uint32_t& x, bool concurrent) {
 
 // Cells of one axis whose enlarged extent [lo - eps, hi + eps] overlaps [a, b], using the same
 // double formula as cellBounds(); clamped to the grid.
-void cellRange(double origin, double size, uint32_t res, double a, double b, uint32_t& first,
+void cellRange(double origin, double size, double eps, uint32_t res, double a, double b, uint32_t& first,
                uint32_t& last) {
-    const double eps = kCellEpsilon * size;
     auto cellLo = [&](int64_t i) { return origin + double(i) * size - eps; };
     auto cellHi = [&](int64_t i) { return origin + double(i + 1) * size + eps; };
     const int64_t maxI = int64_t(res) - 1;
@@ -64,13 +65,13 @@ void forEachCell(const UniformGrid& g, const Scene& scene, uint32_t tri, bool ex
 
     // Candidate cells: those whose (enlarged) box overlaps the triangle's bounding box.
     glm::uvec3 c0, c1;
-    for (int k = 0; k < 3; ++k) cellRange(origin[k], size[k], g.res[k], tmin[k], tmax[k], c0[k], c1[k]);
+    for (int k = 0; k < 3; ++k) cellRange(origin[k], size[k], g.enlarge[k], g.res[k], tmin[k], tmax[k], c0[k], c1[k]);
 
     // A triangle whose candidates are a single cell lies inside that (enlarged) cell: the
     // candidates cover its bounding box, so the SAT test would only confirm it.
     if (c0 == c1) exact = false;
 
-    const glm::dvec3 half = 0.5 * size + kCellEpsilon * size;
+    const glm::dvec3 half = 0.5 * size + g.enlarge;
     for (uint32_t z = c0.z; z <= c1.z; ++z)
         for (uint32_t y = c0.y; y <= c1.y; ++y)
             for (uint32_t x = c0.x; x <= c1.x; ++x) {
@@ -150,39 +151,75 @@ UniformGrid buildUniformGrid(const Scene& scene, const GridBuildOptions& options
     if (!sceneBox.empty() && !(allFinite(sceneBox.lo) && allFinite(sceneBox.hi)))
         throw Error("grid build: scene has non-finite vertex coordinates");
     g.box = gridRegionBox(sceneBox);
-    g.res = gridResolution(sceneBox, numTris, options.lambda, options.maxResPerAxis);
+    g.res = capResolutionForPrecision(gridResolution(sceneBox, numTris, options.lambda, options.maxResPerAxis), g.box,
+                                      g.stats.precisionCapped);
     g.cellSize = (g.box.hi - g.box.lo) / glm::vec3(g.res);
+    const double magnitude = coordinateMagnitude(g.box);
+    for (int k = 0; k < 3; ++k)
+        g.enlarge[k] = std::max(kCellEpsilon * double(g.cellSize[k]), floatUlps(magnitude, kInsertionUlps));
     const uint64_t numCells = g.cellCount();
     if (numCells > kMaxCells)
         throw Error("grid build: " + std::to_string(numCells) + " cells exceed the limit of 2^31");
+
+    // Memory: counts and cellStart (4 bytes a cell each) and a count per triangle, before any
+    // of it is allocated; references below, as they are found.
+    const uint64_t limit = options.maxBuildBytes;
+    const uint64_t fixedBytes = 8 * numCells + 4 + 4 * uint64_t(numTris);
+    if (overBuildLimit(fixedBytes, limit))
+        throwBuildLimit("uniform grid build", limit,
+                        std::to_string(g.res.x) + " x " + std::to_string(g.res.y) + " x " + std::to_string(g.res.z) +
+                            " cells (" + mebibytes(fixedBytes) + ")");
 
     const unsigned threads = resolveThreads(options.threads);
     const bool exact = options.exactInsertion;
     const bool concurrent = std::min<size_t>(threads, numTris) > 1;  // else plain increments
 
     // Pass 1: find each triangle's cells once (the SAT tests are the expensive part), keep
-    // them per thread for pass 3, and count references per cell with atomic counters.
-    std::vector<uint32_t> counts(numCells, 0);
+    // them per thread for pass 3, and count references per cell with atomic counters. The
+    // build's memory while it runs: the lists' capacity and, later, the reference array; a
+    // thread that sees the total pass the limit stops them all.
+    std::vector<uint32_t> counts;
+    reserveHuge(counts, numCells);
+    counts.assign(numCells, 0);
     std::vector<uint32_t> cellsPerTri(numTris, 0);
     std::vector<std::vector<uint32_t>> threadCells(threads);
+    std::atomic<uint64_t> listBytes{0}, refsFound{0};
+    std::atomic<bool> overLimit{false};
     parallelRanges(numTris, threads, [&](unsigned t, size_t begin, size_t end) {
         std::vector<uint32_t>& list = threadCells[t];
-        for (size_t i = begin; i < end; ++i) {
-            const size_t before = list.size();
+        for (size_t i = begin; i < end && !overLimit.load(std::memory_order_relaxed); ++i) {
+            const glm::uvec3 tri = scene.triangles[i];
+            if (hasRepeatedVertex(scene.vertices[tri.x], scene.vertices[tri.y], scene.vertices[tri.z])) continue;
+            const size_t before = list.size(), capacity = list.capacity();
             forEachCell(g, scene, uint32_t(i), exact, [&](uint32_t cell) {
                 fetchAdd(counts[cell], concurrent);
                 list.push_back(cell);
             });
             cellsPerTri[i] = uint32_t(list.size() - before);
+            if (limit != 0) {
+                const uint64_t found = refsFound.fetch_add(list.size() - before, std::memory_order_relaxed) + list.size() - before;
+                const uint64_t held = listBytes.fetch_add(4 * (list.capacity() - capacity), std::memory_order_relaxed) +
+                                      4 * (list.capacity() - capacity);
+                if (overBuildLimit(fixedBytes + held + 4 * found, limit)) overLimit.store(true);
+            }
         }
     });
     mark("count");
-    uint64_t totalRefs = 0;
-    for (const std::vector<uint32_t>& list : threadCells) totalRefs += list.size();
+    uint64_t totalRefs = 0, listCapacity = 0;
+    for (const std::vector<uint32_t>& list : threadCells) {
+        totalRefs += list.size();
+        listCapacity += list.capacity();
+    }
+    g.stats.peakBuildBytes = fixedBytes + 4 * listCapacity + 4 * totalRefs;
+    if (overLimit.load() || overBuildLimit(g.stats.peakBuildBytes, limit))
+        throwBuildLimit("uniform grid build", limit,
+                        std::string(overLimit.load() ? "more than " : "") + std::to_string(totalRefs) +
+                            " references in " + std::to_string(numCells) + " cells");
     if (totalRefs > kMaxRefs)
         throw Error("grid build: " + std::to_string(totalRefs) + " references exceed 2^32-1");
 
     // Pass 2: exclusive prefix sum into cellStart (numCells + 1 entries).
+    reserveHuge(g.cellStart, numCells + 1);
     g.cellStart.resize(numCells + 1);
     uint64_t running = 0;
     uint32_t maxPerCell = 0;
@@ -200,6 +237,7 @@ UniformGrid buildUniformGrid(const Scene& scene, const GridBuildOptions& options
     // replaying the cell lists of pass 1 (same split of triangles over threads), then sort each
     // cell so the output does not depend on thread interleaving.
     for (uint64_t c = 0; c < numCells; ++c) counts[c] = g.cellStart[c];
+    reserveHuge(g.refs, totalRefs);
     g.refs.resize(totalRefs);
     parallelRanges(numTris, threads, [&](unsigned t, size_t begin, size_t end) {
         const std::vector<uint32_t>& list = threadCells[t];
@@ -251,7 +289,10 @@ std::string GridStats::summary() const {
                   res.x, res.y, res.z, (unsigned long long)cells, 100.0 * emptyFraction,
                   refsPerTriangle, maxPerCell, meanPerNonEmptyCell, double(bytes) / (1024.0 * 1024.0),
                   buildMs);
-    return buf;
+    std::string out = buf;
+    if (precisionCapped)
+        out += "precision cap     resolution reduced: cells no narrower than 64 float ulps of the largest coordinate\n";
+    return out;
 }
 
 void addEmptyRadii(Occupancy& occ) {

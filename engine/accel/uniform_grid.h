@@ -1,6 +1,18 @@
 #pragma once
 // Uniform grid in the compact layout: cellStart[numCells + 1] offsets into one reference array.
 // Built on the CPU in three passes (count, prefix sum, insert), each threaded over triangles.
+//
+// Cells: about lambda·N (gridResolution), at most maxResPerAxis per axis, and never narrower
+// than kMinCellUlps float ulps of the grid box's largest coordinate (grid_common.h; the stats
+// record precisionCapped when that cap binds). A triangle is listed in every cell whose box,
+// enlarged per side by max(1e-4 of a cell, kInsertionUlps ulps of that coordinate), it
+// overlaps (exact SAT); triangles with two equal vertex positions are listed nowhere (the
+// watertight test never reports them, triangle.h).
+//
+// Memory: the cell arrays (8 bytes a cell) are checked against maxBuildBytes before they are
+// allocated, the references while they are found (12 bytes each while the build runs: the
+// per-thread lists, grown by doubling, and the reference array); a build that would pass the
+// limit throws gt::Error naming it.
 #include <cstdint>
 #include <string>
 #include <utility>
@@ -19,7 +31,9 @@ struct GridBuildOptions {
     bool exactInsertion = true; // triangle–box SAT; false = bounding-box insertion
     uint32_t maxResPerAxis = 1024;
     unsigned threads = 0;       // 0 = hardware concurrency
-    uint64_t maxBuildBytes = 0; // absolute limit on the build's memory (0 = none)
+    // Absolute limit on the memory the build allocates, in bytes (0 = none: the caller decides,
+    // e.g. defaultBuildByteLimit() in util/memory.h or --max-build-mb).
+    uint64_t maxBuildBytes = 0;
 };
 
 struct GridStats {
@@ -30,6 +44,8 @@ struct GridStats {
     uint32_t maxPerCell = 0;
     double meanPerNonEmptyCell = 0;
     uint64_t bytes = 0;  // cellStart + refs + occupancy
+    uint64_t peakBuildBytes = 0;   // the most the build held at once (its own accounting)
+    bool precisionCapped = false;  // the resolution was reduced to keep cells >= kMinCellUlps ulps wide
     double buildMs = 0;
     std::vector<std::pair<std::string, double>> phaseMs;  // build phases in order, wall-clock ms
     std::string summary() const;  // multi-line human-readable
@@ -39,6 +55,7 @@ struct UniformGrid {
     Bounds box;               // grid box (scene bounds, padded so no axis has zero extent)
     glm::uvec3 res{1};        // cells per axis
     glm::vec3 cellSize{1};    // box extent / res
+    glm::dvec3 enlarge{0};    // enlargement of cell boxes per side used for insertion
     std::vector<uint32_t> cellStart;  // numCells + 1
     std::vector<uint32_t> refs;       // triangle indices
     GridStats stats;

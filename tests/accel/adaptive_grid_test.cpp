@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "accel/adaptive_grid.h"
+#include "accel/grid_common.h"
 #include "accel/tri_box.h"
 #include "accel/uniform_grid.h"
 #include "accel/uniform_grid_dda.h"
@@ -290,6 +291,12 @@ void checkRefs(const AdaptiveGrid& g, const Scene& s) {
         dvec3 a, b, c;
         triangle(s, i, a, b, c);
         const std::vector<uint32_t>& listed = voxelsOf[i];  // ascending
+        // A triangle with a repeated vertex is listed nowhere (never reported, triangle.h).
+        const glm::uvec3 t = s.triangles[i];
+        if (hasRepeatedVertex(s.vertices[t.x], s.vertices[t.y], s.vertices[t.z])) {
+            ASSERT_TRUE(listed.empty()) << "triangle " << i << " has a repeated vertex but is listed";
+            continue;
+        }
         ASSERT_FALSE(listed.empty()) << "triangle " << i << " in no voxel";
         // (1) completeness: the voxels meeting the sub-voxels near the bounding box (one
         // sub-voxel generous on each side).
@@ -316,11 +323,24 @@ void checkRefs(const AdaptiveGrid& g, const Scene& s) {
     }
 }
 
-// A voxel holds more than K triangles only when it is one sub-voxel, or when the budget
-// stopped the build; a split voxel held more than K.
-void checkSplitLimits(const AdaptiveGrid& g, const AdaptiveBuildOptions& opt) {
-    const bool budgetHit = g.voxels.size() >= std::max<uint32_t>(1, opt.maxVoxels);
-    EXPECT_LE(g.voxels.size(), std::max<uint32_t>(1, opt.maxVoxels));
+// Triangles with area in a voxel's list: what K counts (zero-area ones ride along).
+uint32_t weightOf(const AdaptiveGrid& g, const Scene& s, uint32_t v) {
+    uint32_t w = 0;
+    for (uint32_t r = g.voxels[v].refStart; r < g.voxels[v].refStart + g.voxels[v].refCount; ++r) {
+        const glm::uvec3 t = s.triangles[g.refs[r]];
+        w += !hasZeroArea(s.vertices[t.x], s.vertices[t.y], s.vertices[t.z]);
+    }
+    return w;
+}
+
+// A voxel holds more than K triangles with area only when it is one sub-voxel, or when the
+// budget stopped the build; a split voxel held more than K.
+void checkSplitLimits(const AdaptiveGrid& g, const Scene& s, const AdaptiveBuildOptions& opt) {
+    const AdaptiveBudgets budgets = adaptiveBudgets(s.triangleCount(), opt);
+    const bool budgetHit = g.stats.budgetLimited;
+    EXPECT_LE(g.voxels.size(), budgets.voxels);
+    EXPECT_LE(g.refs.size(), budgets.refs);
+    EXPECT_LE(g.stats.peakBuildBytes, adaptiveBuildByteBound(s.triangleCount(), opt));
     // Leaf depths, for the depth limit.
     std::vector<uint32_t> depthOf(g.voxels.size(), 0);
     {
@@ -340,8 +360,8 @@ void checkSplitLimits(const AdaptiveGrid& g, const AdaptiveBuildOptions& opt) {
     EXPECT_EQ(g.stats.treeDepth, *std::max_element(depthOf.begin(), depthOf.end()));
     EXPECT_LE(g.stats.treeDepth, opt.maxTreeDepth);
     for (uint32_t v = 0; v < g.voxels.size(); ++v)
-        if (g.voxels[v].refCount > opt.maxPerVoxel && !budgetHit && depthOf[v] < opt.maxTreeDepth) {
-            EXPECT_TRUE(oneSubVoxel(g.voxels[v])) << "voxel " << v << " holds " << g.voxels[v].refCount;
+        if (weightOf(g, s, v) > opt.maxPerVoxel && !budgetHit && depthOf[v] < opt.maxTreeDepth) {
+            EXPECT_TRUE(oneSubVoxel(g.voxels[v])) << "voxel " << v << " holds " << weightOf(g, s, v);
         }
     // Every inner node covers more than K distinct triangles (else it would be a leaf). The
     // distinct count of a node is that of the union of its leaves' lists.
@@ -407,7 +427,7 @@ void checkAll(const AdaptiveGrid& g, const Scene& s, const AdaptiveBuildOptions&
     if (testing::Test::HasFatalFailure()) return;
     if (testing::Test::HasFatalFailure()) return;
     checkRefs(g, s);
-    checkSplitLimits(g, opt);
+    checkSplitLimits(g, s, opt);
 }
 
 // Two voxels share a face: touching along one axis, overlapping with positive area on the others.
@@ -591,10 +611,11 @@ TEST(AdaptiveGrid, SmallKAndLargeK) {
         SCOPED_TRACE("K = " + std::to_string(k));
         checkAll(g, s, opt);
         if (k == 0) {
-            // Split until every non-empty voxel is a single sub-voxel.
-            for (const AdaptiveVoxel& v : g.voxels)
-                if (v.refCount > 0) {
-                    ASSERT_TRUE(oneSubVoxel(v));
+            // Split until every voxel holding a triangle with area is a single sub-voxel (the
+            // scene's zero-area triangles drive no split).
+            for (uint32_t v = 0; v < g.voxels.size(); ++v)
+                if (weightOf(g, s, v) > 0) {
+                    ASSERT_TRUE(oneSubVoxel(g.voxels[v]));
                 }
         }
         if (k == 100000u) {
@@ -613,6 +634,7 @@ TEST(AdaptiveGrid, VoxelBudget) {
         const AdaptiveGrid g = buildAdaptiveGrid(s, opt);
         SCOPED_TRACE("budget " + std::to_string(budget));
         EXPECT_EQ(g.voxels.size(), std::clamp(budget, 1u, unlimited));
+        EXPECT_EQ(g.stats.budgetLimited, budget < unlimited);
         checkAll(g, s, opt);
     }
 }
@@ -704,11 +726,12 @@ TEST(AdaptiveGrid, SingleTriangleAndPoint) {
     checkAll(g, s, opt);
     checkHits(s, g, 400, 3, 20);
 
+    // A point triangle is never reported by the triangle test, so it is listed nowhere.
     Scene p;
     p.addTriangle({1000, -2000, 3}, {1000, -2000, 3}, {1000, -2000, 3}, 0);
     const AdaptiveGrid gp = buildAdaptiveGrid(p);
     EXPECT_EQ(gp.lattice, uvec3(1));
-    EXPECT_EQ(gp.refs, std::vector<uint32_t>({0}));
+    EXPECT_TRUE(gp.refs.empty());
     checkAll(gp, p, {});
 }
 
@@ -1104,9 +1127,19 @@ TEST(AdaptiveGrid, LatticeFollowsTriangleSize) {
     EXPECT_EQ(adaptiveLatticeResolution(s, opt), uvec3(100, 1, 76));
     opt.maxLatticePerAxis = ~0u;  // clamped to 2^16
     opt.subVoxelsPerTriangle = 1e6;
-    EXPECT_EQ(adaptiveLatticeResolution(s, opt), uvec3(kAdaptiveMaxLatticePerAxis, 1, kAdaptiveMaxLatticePerAxis));
+    // x reaches 2^16; z is held by the precision cap: sub-voxels of at least 64 float ulps of
+    // the largest coordinate (about 99.5 here), 9.5 / (64 · 2^-23 · M) of them.
+    bool capped = false;
+    const uvec3 fine = adaptiveLatticeResolution(s, opt, &capped);
     const AdaptiveGrid g = buildAdaptiveGrid(s, opt);
-    EXPECT_EQ(g.lattice, uvec3(kAdaptiveMaxLatticePerAxis, 1, kAdaptiveMaxLatticePerAxis));
+    const double minSub = 64.0 * std::ldexp(double(coordinateMagnitude(g.box)), -23);
+    EXPECT_TRUE(capped);
+    EXPECT_EQ(fine, uvec3(kAdaptiveMaxLatticePerAxis, 1,
+                          uint32_t(std::floor((double(g.box.hi.z) - double(g.box.lo.z)) / minSub))));
+    EXPECT_LT(fine.z, kAdaptiveMaxLatticePerAxis);
+    EXPECT_EQ(g.lattice, fine);
+    EXPECT_TRUE(g.stats.precisionCapped);
+    EXPECT_GE(double(g.subSize.z), minSub * (1.0 - 1e-6));
     checkAll(g, s, opt);
 }
 

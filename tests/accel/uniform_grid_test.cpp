@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "accel/tri_box.h"
+#include "accel/triangle.h"
 #include "accel/uniform_grid.h"
 
 namespace {
@@ -112,6 +113,12 @@ void checkExactInsertion(const gt::UniformGrid& g, const gt::Scene& s) {
         dvec3 a, b, c;
         triangle(s, i, a, b, c);
         const std::vector<uint32_t>& listed = cellsOf[i];  // ascending (cells visited in order)
+        // A triangle with a repeated vertex is listed nowhere (never reported, triangle.h).
+        const glm::uvec3 t = s.triangles[i];
+        if (gt::hasRepeatedVertex(s.vertices[t.x], s.vertices[t.y], s.vertices[t.z])) {
+            EXPECT_TRUE(listed.empty()) << "triangle " << i << " has a repeated vertex but is listed";
+            continue;
+        }
         // (1) completeness over all cells near the bounding box.
         uvec3 f, l;
         candidateRange(g, glm::min(a, glm::min(b, c)), glm::max(a, glm::max(b, c)), f, l);
@@ -123,11 +130,11 @@ void checkExactInsertion(const gt::UniformGrid& g, const gt::Scene& s) {
                     ASSERT_TRUE(std::binary_search(listed.begin(), listed.end(), g.cellIndex({x, y, z})))
                         << "triangle " << i << " missing from cell " << x << "," << y << "," << z;
                 }
-        // (2) soundness: a listed cell is overlapped once enlarged by 2 * 1e-4 cell sizes.
+        // (2) soundness: a listed cell is overlapped once enlarged by twice the enlargement.
         for (uint32_t cell : listed) {
             const uvec3 ci(cell % g.res.x, (cell / g.res.x) % g.res.y, cell / (g.res.x * g.res.y));
             const gt::Boundsd cb = g.cellBounds(ci);
-            const dvec3 half = 0.5 * (cb.hi - cb.lo) + 2e-4 * dvec3(g.cellSize);
+            const dvec3 half = 0.5 * (cb.hi - cb.lo) + 2.0 * g.enlarge;
             ASSERT_TRUE(gt::triangleOverlapsBox(cb.center(), half, a, b, c))
                 << "triangle " << i << " listed in far cell " << ci.x << "," << ci.y << "," << ci.z;
         }
@@ -230,10 +237,12 @@ TEST(UniformGrid, BoundingBoxInsertionContainsExact) {
         ASSERT_TRUE(std::includes(gb.refs.begin() + gb.cellStart[c], gb.refs.begin() + gb.cellStart[c + 1],
                                   ge.refs.begin() + ge.cellStart[c], ge.refs.begin() + ge.cellStart[c + 1]))
             << "cell " << c;
-    // Bounding-box insertion lists each triangle in every cell its bounding box touches.
+    // Bounding-box insertion lists each triangle in every cell its bounding box touches (but
+    // for those with a repeated vertex, which are listed nowhere).
     for (uint32_t i = 0; i < s.triangleCount(); i += 7) {
         dvec3 a, b, c;
         triangle(s, i, a, b, c);
+        if (a == b || b == c || a == c) continue;
         const dvec3 lo = glm::min(a, glm::min(b, c)), hi = glm::max(a, glm::max(b, c));
         uvec3 f, l;
         candidateRange(gb, lo, hi, f, l);
@@ -299,13 +308,14 @@ TEST(UniformGrid, SingleTriangleAndPoint) {
     checkExactInsertion(g, s);
     EXPECT_GE(g.refs.size(), 1u);
 
-    // One degenerate triangle at a single point, far from the origin.
+    // One degenerate triangle at a single point, far from the origin: never reported by the
+    // triangle test, so listed nowhere.
     gt::Scene p;
     p.addTriangle({1000, -2000, 3}, {1000, -2000, 3}, {1000, -2000, 3}, 0);
     const gt::UniformGrid gp = gt::buildUniformGrid(p);
     EXPECT_EQ(gp.res, uvec3(1));
     checkBox(gp, p);
-    EXPECT_EQ(gp.refs, std::vector<uint32_t>({0}));
+    EXPECT_TRUE(gp.refs.empty());
 }
 
 TEST(UniformGrid, TriangleOnCellBoundaries) {
