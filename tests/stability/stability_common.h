@@ -197,8 +197,9 @@ inline glm::dvec3 floatRounded(const glm::dvec3& v) {
 
 inline double maxAbs(const glm::dvec3& v) { return std::max({std::abs(v.x), std::abs(v.y), std::abs(v.z)}); }
 
+// Rays, vertices and grids are in the scene's local frame (scene/scene.h); o is local.
 inline double absSlack(const Scene& s, const glm::dvec3& o) {
-    const Bounds b = s.bounds();
+    const Bounds b = s.localBounds();
     const double diag = b.empty() ? 1.0 : double(b.diagonal());
     const double mag = b.empty() ? 0.0 : std::max(maxAbs(glm::dvec3(b.lo)), maxAbs(glm::dvec3(b.hi)));
     return 1e-6 * diag + 1e-6 * std::max(mag, maxAbs(o));
@@ -233,7 +234,7 @@ inline Verdict judge(const Scene& s, const glm::vec3& o, const glm::vec3& d, flo
     // Graze: nudge the reference ray.
     glm::dvec3 a = std::abs(dd.x) < 0.9 ? glm::dvec3(1, 0, 0) : glm::dvec3(0, 1, 0);
     const glm::dvec3 p1 = glm::normalize(glm::cross(dd, a)), p2 = glm::cross(dd, p1);
-    const Bounds b = s.bounds();
+    const Bounds b = s.localBounds();
     const double diag = b.empty() ? 1.0 : double(b.diagonal());
     for (int k = 0; k < 8; ++k) {
         const double sgn = (k & 1) ? -1.0 : 1.0;
@@ -521,9 +522,10 @@ GpuStats gpuVsReference(const Scene& s, const Grid& grid, const Camera& cam, uin
     const std::vector<RefHit> ref = renderBruteForce(s, cam, w, h);
     const Camera::Basis b = cam.basis(w, h);
     GpuStats st;
-    const Bounds box = s.bounds();
+    const Bounds box = s.localBounds();
     const double diag = box.empty() ? 1.0 : double(box.diagonal());
-    const double slack = absSlack(s, cam.eye);
+    const glm::dvec3 eye = s.toLocal(cam.eye);  // the camera is world, the rays local
+    const double slack = absSlack(s, eye);
     for (uint32_t y = 0; y < h; ++y)
         for (uint32_t x = 0; x < w; ++x) {
             const size_t i = size_t(y) * w + x;
@@ -544,7 +546,7 @@ GpuStats gpuVsReference(const Scene& s, const Grid& grid, const Camera& cam, uin
                 bool graze = false;
                 for (int k = 0; k < 4 && !graze; ++k) {
                     const double dx = (k == 0) ? 1e-4 : (k == 1) ? -1e-4 : 0, dy = (k == 2) ? 1e-4 : (k == 3) ? -1e-4 : 0;
-                    graze = traceBruteForce(s, cam.eye, pixelDir(b, x + dx, y + dy, w, h)).prim == f.prim[i];
+                    graze = traceBruteForce(s, eye, pixelDir(b, x + dx, y + dy, w, h)).prim == f.prim[i];
                 }
                 if (graze) {
                     ++st.grazes;
