@@ -22,6 +22,7 @@
 #include "scene/procedural.h"
 #include "util/error.h"
 #include "util/io.h"
+#include "util/memory.h"
 #include "vk/context.h"
 
 namespace {
@@ -115,6 +116,7 @@ int runRender(const RenderArgs& a) {
     ao.refineStepCost = a.refineCost >= 0 ? a.refineCost : defaultRefineCost(ctx);
     ao.latticeLambda = a.latticeLambda;
     ao.maxMapSubVoxels = kMapSubVoxels;
+    go.maxBuildBytes = ao.maxBuildBytes = defaultBuildByteLimit();  // half of MemAvailable
     std::unique_ptr<UniformGrid> ugrid;
     std::unique_ptr<AdaptiveGrid> agrid;
     if (adaptive) agrid = std::make_unique<AdaptiveGrid>(buildAdaptiveGrid(scene, ao));

@@ -495,20 +495,22 @@ namespace {
 glm::uvec3 latticeBeforeCap(const Scene& scene, const AdaptiveBuildOptions& options) {
     const uint32_t cap = std::clamp<uint32_t>(options.maxLatticePerAxis, 1, kAdaptiveMaxLatticePerAxis);
     const Bounds sceneBox = scene.localBounds();
-    const size_t n = scene.triangleCount();
-    glm::uvec3 res = gridResolution(sceneBox, n, options.latticeLambda, cap);
-    if (n == 0 || sceneBox.empty() || !(options.subVoxelsPerTriangle > 0.0)) return res;
-
-    // Triangle size quantile (bounding box's largest extent; triangles without area ignored).
+    // Sizes of the triangles with area (bounding box's largest extent): zero-area ones count
+    // neither here nor in the density.
     std::vector<float> sizes;
-    sizes.reserve(n);
+    sizes.reserve(scene.triangleCount());
     for (const glm::uvec3& t : scene.triangles) {
         const glm::vec3 a = scene.vertices[t.x], b = scene.vertices[t.y], c = scene.vertices[t.z];
         if (hasZeroArea(a, b, c)) continue;
         const glm::vec3 e = glm::max(a, glm::max(b, c)) - glm::min(a, glm::min(b, c));
-        const float s = std::max({e.x, e.y, e.z});
-        if (s > 0.0f) sizes.push_back(s);
+        sizes.push_back(std::max({e.x, e.y, e.z}));
     }
+    const size_t n = sizes.size();
+    glm::uvec3 res = gridResolution(sceneBox, n, options.latticeLambda, cap);
+    if (n == 0 || sceneBox.empty() || !(options.subVoxelsPerTriangle > 0.0)) return res;
+
+    // Triangle size quantile.
+    sizes.erase(std::remove(sizes.begin(), sizes.end(), 0.0f), sizes.end());
     if (sizes.empty()) return res;
     const double q = std::clamp(options.triangleSizeQuantile, 0.0, 1.0);
     const size_t idx = std::min(sizes.size() - 1, size_t(q * double(sizes.size() - 1)));
@@ -1035,6 +1037,10 @@ std::string AdaptiveStats::summary() const {
                   double(bytesTree) / MiB, 100.0 * expandedVoxels,
                   walkVolumeRatio, buildMs);
     std::string out = buf;
+    if (precisionCapped)
+        out += "precision cap      lattice reduced: sub-voxels no narrower than " + std::to_string(int(kMinCellUlps)) +
+               " float ulps of the largest coordinate\n";
+    if (budgetLimited) out += "budget             splitting stopped at the voxel or reference budget\n";
     out += "voxels by refs    ";
     for (size_t bin = 0; bin < histogram.size(); ++bin) {
         if (bin == 0) std::snprintf(buf, sizeof(buf), " [0] %u", histogram[bin]);

@@ -150,8 +150,13 @@ UniformGrid buildUniformGrid(const Scene& scene, const GridBuildOptions& options
     const Bounds sceneBox = scene.localBounds();
     if (!sceneBox.empty() && !(allFinite(sceneBox.lo) && allFinite(sceneBox.hi)))
         throw Error("grid build: scene has non-finite vertex coordinates");
+    // The density counts the triangles with area: zero-area ones (which real files hold by the
+    // ten thousand) are listed where they overlap but do not make the grid finer.
+    size_t withArea = 0;
+    for (const glm::uvec3& t : scene.triangles)
+        withArea += !hasZeroArea(scene.vertices[t.x], scene.vertices[t.y], scene.vertices[t.z]);
     g.box = gridRegionBox(sceneBox);
-    g.res = capResolutionForPrecision(gridResolution(sceneBox, numTris, options.lambda, options.maxResPerAxis), g.box,
+    g.res = capResolutionForPrecision(gridResolution(sceneBox, withArea, options.lambda, options.maxResPerAxis), g.box,
                                       g.stats.precisionCapped);
     g.cellSize = (g.box.hi - g.box.lo) / glm::vec3(g.res);
     const double magnitude = coordinateMagnitude(g.box);
@@ -291,7 +296,8 @@ std::string GridStats::summary() const {
                   buildMs);
     std::string out = buf;
     if (precisionCapped)
-        out += "precision cap     resolution reduced: cells no narrower than 64 float ulps of the largest coordinate\n";
+        out += "precision cap     resolution reduced: cells no narrower than " + std::to_string(int(kMinCellUlps)) +
+               " float ulps of the largest coordinate\n";
     return out;
 }
 

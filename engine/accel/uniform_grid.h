@@ -2,7 +2,8 @@
 // Uniform grid in the compact layout: cellStart[numCells + 1] offsets into one reference array.
 // Built on the CPU in three passes (count, prefix sum, insert), each threaded over triangles.
 //
-// Cells: about lambda·N (gridResolution), at most maxResPerAxis per axis, and never narrower
+// Cells: about lambda·N (gridResolution; N the triangles with area, triangle.h), at most
+// maxResPerAxis per axis, and never narrower
 // than kMinCellUlps float ulps of the grid box's largest coordinate (grid_common.h; the stats
 // record precisionCapped when that cap binds). A triangle is listed in every cell whose box,
 // enlarged per side by max(1e-4 of a cell, kInsertionUlps ulps of that coordinate), it

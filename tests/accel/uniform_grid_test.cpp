@@ -203,8 +203,11 @@ TEST(UniformGrid, RandomSceneInvariants) {
     checkBox(g, s);
     checkLayout(g, s.triangleCount());
     checkExactInsertion(g, s);
-    // Resolution as the heuristic says, from the scene bounds.
-    EXPECT_EQ(g.res, gt::gridResolution(s.bounds(), s.triangleCount(), opt.lambda, opt.maxResPerAxis));
+    // Resolution as the heuristic says, from the scene bounds and the triangles with area.
+    size_t withArea = 0;
+    for (const glm::uvec3& t : s.triangles) withArea += !gt::hasZeroArea(s.vertices[t.x], s.vertices[t.y], s.vertices[t.z]);
+    EXPECT_LT(withArea, s.triangleCount());  // the scene has zero-area triangles
+    EXPECT_EQ(g.res, gt::gridResolution(s.localBounds(), withArea, opt.lambda, opt.maxResPerAxis));
     for (int k = 0; k < 3; ++k) EXPECT_NEAR(g.cellSize[k] * g.res[k], g.box.hi[k] - g.box.lo[k], 1e-5);
     // Statistics consistent with the arrays.
     EXPECT_EQ(g.stats.res, g.res);
