@@ -582,8 +582,12 @@ TEST(AdaptiveGrid, RandomSceneInvariants) {
     EXPECT_EQ(g.box.lo, u.box.lo);
     EXPECT_EQ(g.box.hi, u.box.hi);
     EXPECT_EQ(g.lattice, adaptiveLatticeResolution(s, opt));
+    // (The heuristic counts the triangles with area: the scene's zero-area ones drive nothing.)
+    size_t withArea = 0;
+    for (const glm::uvec3& t : s.triangles) withArea += !hasZeroArea(s.vertices[t.x], s.vertices[t.y], s.vertices[t.z]);
+    EXPECT_LT(withArea, s.triangleCount());
     EXPECT_TRUE(glm::all(glm::greaterThanEqual(
-        g.lattice, gridResolution(s.bounds(), s.triangleCount(), opt.latticeLambda, opt.maxLatticePerAxis))));
+        g.lattice, gridResolution(s.localBounds(), withArea, opt.latticeLambda, opt.maxLatticePerAxis))));
     EXPECT_GT(g.voxels.size(), 100u);
     checkAll(g, s, opt);
 }

@@ -339,7 +339,8 @@ TEST(UniformGrid, TriangleOnCellBoundaries) {
 }
 
 TEST(UniformGrid, InsertionIsConservativeByEpsilon) {
-    // Two point triangles fix the bounds to about [0, 8]^3 and lambda gives 8^3 cells; a small
+    // Two point triangles fix the bounds to about [0, 8]^3 (they count for nothing else: no
+    // area) and lambda gives 8^3 cells for the one triangle with area; a small
     // probe triangle just left of the plane between cells x = 3 and x = 4 must also go into
     // cell 4 when it is within the 1e-4 cell-size epsilon, and not when it is 3e-4 away.
     auto build = [](double probeX) {
@@ -349,7 +350,7 @@ TEST(UniformGrid, InsertionIsConservativeByEpsilon) {
         const float x = float(probeX);
         s.addTriangle({x, 1.2f, 1.2f}, {x - 0.3f, 1.7f, 1.3f}, {x - 0.2f, 1.3f, 1.8f}, 0);
         gt::GridBuildOptions opt;
-        opt.lambda = 512.0 / 3.0;
+        opt.lambda = 512.0;
         return gt::buildUniformGrid(s, opt);
     };
     const gt::UniformGrid g0 = build(2.0);
