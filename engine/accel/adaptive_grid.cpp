@@ -1,6 +1,7 @@
 #include "accel/adaptive_grid.h"
 
 #include <algorithm>
+#include <array>
 #include <atomic>
 #include <chrono>
 #include <cmath>
@@ -51,15 +52,17 @@ constexpr uint32_t kSplitCandidates = 63;
 
 // The triangles as the split phase sees them.
 struct TriangleSet {
+    std::vector<std::array<glm::vec3, 3>> corners;  // the vertices, together (the SAT reads them)
     std::vector<glm::vec3> lo, hi;  // bounding boxes
     std::vector<uint8_t> weight;    // 1: has area; 0: zero area (listed where it overlaps, counts for nothing)
     std::vector<uint32_t> listed;   // what the grid lists, ascending: all but those with a repeated vertex
-    uint64_t bytes() const { return lo.size() * (2 * sizeof(glm::vec3) + 1) + listed.size() * 4; }
+    uint64_t bytes() const { return lo.size() * (5 * sizeof(glm::vec3) + 1) + listed.size() * 4; }
 };
 
 TriangleSet classifyTriangles(const Scene& scene, unsigned threads) {
     const size_t n = scene.triangleCount();
     TriangleSet ts;
+    ts.corners.resize(n);
     ts.lo.resize(n);
     ts.hi.resize(n);
     ts.weight.resize(n);
@@ -68,6 +71,7 @@ TriangleSet classifyTriangles(const Scene& scene, unsigned threads) {
         for (size_t i = begin; i < end; ++i) {
             const glm::uvec3 t = scene.triangles[i];
             const glm::vec3 a = scene.vertices[t.x], b = scene.vertices[t.y], c = scene.vertices[t.z];
+            ts.corners[i] = {a, b, c};
             ts.lo[i] = glm::min(a, glm::min(b, c));
             ts.hi[i] = glm::max(a, glm::max(b, c));
             ts.weight[i] = !hasZeroArea(a, b, c);
@@ -100,7 +104,7 @@ struct BuildNode {
 // index and queue entries, then the output voxel, two tree nodes and the flattening's leaf
 // pointer; per reference its list entry and its output entry (lists are sized exactly).
 struct BuildBytes {
-    static constexpr uint64_t kPerTriangle = 2 * sizeof(glm::vec3) + 1 + 1 + 4 + 4;
+    static constexpr uint64_t kPerTriangle = 5 * sizeof(glm::vec3) + 1 + 1 + 4 + 4;
     static constexpr uint64_t kPerSplit = 2 * (sizeof(BuildNode) + 2 * sizeof(uint64_t));
     static constexpr uint64_t kPerOutputVoxel = sizeof(AdaptiveVoxel) + 2 * sizeof(AdaptiveNode) + sizeof(void*);
     static constexpr uint64_t kPerVoxel = kPerSplit + kPerOutputVoxel;
@@ -155,9 +159,8 @@ struct SplitScratch {
 // Split axis and plane choice and the children's lists (header comment).
 class Splitter {
 public:
-    Splitter(const Scene& scene, const TriangleSet& ts, const AdaptiveGrid& g, uint32_t maxPerVoxel, uint32_t maxDepth,
-             double refineStepCost)
-        : scene_(scene), ts_(ts), origin_(g.box.lo), sub_(g.subSize), eps_(g.enlarge), k_(maxPerVoxel),
+    Splitter(const TriangleSet& ts, const AdaptiveGrid& g, uint32_t maxPerVoxel, uint32_t maxDepth, double refineStepCost)
+        : ts_(ts), origin_(g.box.lo), sub_(g.subSize), eps_(g.enlarge), k_(maxPerVoxel),
           maxDepth_(maxDepth), refine_(refineStepCost) {}
 
     double coord(int k, uint32_t c) const { return origin_[k] + double(c) * sub_[k]; }
@@ -276,9 +279,8 @@ private:
     }
 
     bool overlaps(uint32_t t, const glm::dvec3& centre, const glm::dvec3& half) const {
-        const glm::uvec3 v = scene_.triangles[t];
-        return triangleOverlapsBox(centre, half, glm::dvec3(scene_.vertices[v.x]), glm::dvec3(scene_.vertices[v.y]),
-                                   glm::dvec3(scene_.vertices[v.z]));
+        const std::array<glm::vec3, 3>& v = ts_.corners[t];
+        return triangleOverlapsBox(centre, half, glm::dvec3(v[0]), glm::dvec3(v[1]), glm::dvec3(v[2]));
     }
 
     // The candidate plane that best balances bounding-box counts of the triangles with area
@@ -324,7 +326,6 @@ private:
         return best;
     }
 
-    const Scene& scene_;
     const TriangleSet& ts_;
     glm::dvec3 origin_, sub_, eps_;
     uint32_t k_, maxDepth_;
@@ -957,7 +958,7 @@ AdaptiveGrid buildAdaptiveGrid(const Scene& scene, const AdaptiveBuildOptions& o
         clock.mark("triangle boxes");
 
         // 3. Splits.
-        const Splitter sp(scene, ts, g, options.maxPerVoxel, std::min(options.maxTreeDepth, kAdaptiveMaxTreeDepth),
+        const Splitter sp(ts, g, options.maxPerVoxel, std::min(options.maxTreeDepth, kAdaptiveMaxTreeDepth),
                           options.refineStepCost);
         splitVoxels(tree, sp, ts, g, options, ts.bytes(), threads);
         g.stats.budgetLimited = tree.budgetLimited;

@@ -39,19 +39,21 @@ bool triangleOverlapsBox(const glm::dvec3& boxCenter, const glm::dvec3& boxHalf,
         if (lo > boxHalf[k] || hi < -boxHalf[k]) return false;
     }
 
-    // 2. The nine cross products of the box axes with the triangle edges.
+    // 2. The triangle normal (zero for a degenerate triangle: then it cannot separate, and the
+    //    other axes are complete for a segment or a point). Tested before the edge axes: it
+    //    separates most often (the order does not change the answer, only how soon it comes).
     const glm::dvec3 edges[3] = {v1 - v0, v2 - v1, v0 - v2};
+    const glm::dvec3 n = glm::cross(edges[0], edges[1]);
+    if (separatedOn(n, boxHalf, v0, v1, v2)) return false;
+
+    // 3. The nine cross products of the box axes with the triangle edges.
     for (const glm::dvec3& e : edges) {
         // unit_x × e, unit_y × e, unit_z × e, written out.
         if (separatedOn({0.0, -e.z, e.y}, boxHalf, v0, v1, v2)) return false;
         if (separatedOn({e.z, 0.0, -e.x}, boxHalf, v0, v1, v2)) return false;
         if (separatedOn({-e.y, e.x, 0.0}, boxHalf, v0, v1, v2)) return false;
     }
-
-    // 3. The triangle normal (zero for a degenerate triangle: then it cannot separate, and the
-    //    axes above are already complete for a segment or a point).
-    const glm::dvec3 n = glm::cross(edges[0], edges[1]);
-    return !separatedOn(n, boxHalf, v0, v1, v2);
+    return true;
 }
 
 }  // namespace gt
