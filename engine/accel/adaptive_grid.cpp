@@ -54,19 +54,36 @@ constexpr uint32_t kSplitCandidates = 63;
 struct TriangleSet {
     std::vector<std::array<glm::vec3, 3>> corners;  // the vertices, together (the SAT reads them)
     std::vector<glm::vec3> lo, hi;  // bounding boxes
+    // Per axis, the lattice planes the box spans: loPlane = the last plane c whose coordinate
+    // (lattice origin + c·subSize, in double) is <= lo, hiPlane = the last one < hi.
+    std::vector<glm::uvec3> loPlane, hiPlane;
     std::vector<uint8_t> weight;    // 1: has area; 0: zero area (listed where it overlaps, counts for nothing)
     std::vector<uint32_t> listed;   // what the grid lists, ascending: all but those with a repeated vertex
-    uint64_t bytes() const { return lo.size() * (5 * sizeof(glm::vec3) + 1) + listed.size() * 4; }
+    uint64_t bytes() const { return lo.size() * (7 * sizeof(glm::vec3) + 1) + listed.size() * 4; }
 };
 
-TriangleSet classifyTriangles(const Scene& scene, unsigned threads) {
+TriangleSet classifyTriangles(const Scene& scene, const AdaptiveGrid& g, unsigned threads) {
     const size_t n = scene.triangleCount();
     TriangleSet ts;
     ts.corners.resize(n);
     ts.lo.resize(n);
     ts.hi.resize(n);
+    ts.loPlane.resize(n);
+    ts.hiPlane.resize(n);
     ts.weight.resize(n);
     std::vector<uint8_t> keep(n);
+    const glm::dvec3 origin(g.box.lo), sub(g.subSize);
+    auto coord = [&](int k, int64_t c) { return origin[k] + double(c) * sub[k]; };
+    // The last plane c in [0, lattice] with coord(c) <= x (strict: < x), from the division and
+    // then checked against the exact comparisons.
+    auto lastPlane = [&](int k, double x, bool strict) {
+        const int64_t last = g.lattice[k];
+        int64_t c = std::clamp<int64_t>(int64_t(std::floor((x - origin[k]) / sub[k])), 0, last);
+        auto below = [&](int64_t q) { return strict ? coord(k, q) < x : coord(k, q) <= x; };
+        while (c < last && below(c + 1)) ++c;
+        while (c > 0 && !below(c)) --c;
+        return uint32_t(c);
+    };
     parallelRanges(n, threads, [&](unsigned, size_t begin, size_t end) {
         for (size_t i = begin; i < end; ++i) {
             const glm::uvec3 t = scene.triangles[i];
@@ -74,6 +91,10 @@ TriangleSet classifyTriangles(const Scene& scene, unsigned threads) {
             ts.corners[i] = {a, b, c};
             ts.lo[i] = glm::min(a, glm::min(b, c));
             ts.hi[i] = glm::max(a, glm::max(b, c));
+            for (int k = 0; k < 3; ++k) {
+                ts.loPlane[i][k] = lastPlane(k, double(ts.lo[i][k]), false);
+                ts.hiPlane[i][k] = lastPlane(k, double(ts.hi[i][k]), true);
+            }
             ts.weight[i] = !hasZeroArea(a, b, c);
             keep[i] = !hasRepeatedVertex(a, b, c);
         }
@@ -104,7 +125,7 @@ struct BuildNode {
 // index and queue entries, then the output voxel, two tree nodes and the flattening's leaf
 // pointer; per reference its list entry and its output entry (lists are sized exactly).
 struct BuildBytes {
-    static constexpr uint64_t kPerTriangle = 5 * sizeof(glm::vec3) + 1 + 1 + 4 + 4;
+    static constexpr uint64_t kPerTriangle = 7 * sizeof(glm::vec3) + 1 + 1 + 4 + 4;
     static constexpr uint64_t kPerSplit = 2 * (sizeof(BuildNode) + 2 * sizeof(uint64_t));
     static constexpr uint64_t kPerOutputVoxel = sizeof(AdaptiveVoxel) + 2 * sizeof(AdaptiveNode) + sizeof(void*);
     static constexpr uint64_t kPerVoxel = kPerSplit + kPerOutputVoxel;
@@ -152,7 +173,6 @@ private:
 
 // Scratch space of one thread.
 struct SplitScratch {
-    std::vector<double> planeX;
     std::vector<uint32_t> planes, loHist, hiHist, left, right;
 };
 
@@ -211,20 +231,28 @@ public:
         glm::dvec3 lc, lh, rc, rh;
         boxOf(l.lo, l.hi, lc, lh);
         boxOf(r.lo, r.hi, rc, rh);
+        // n's enlarged box on the other two axes (the children's too).
+        const int b1 = axis == 0 ? 1 : 0, b2 = axis == 2 ? 1 : 2;
+        const double lo1 = lc[b1] - lh[b1], hi1 = lc[b1] + lh[b1], lo2 = lc[b2] - lh[b2], hi2 = lc[b2] + lh[b2];
         s.left.clear();
         s.right.clear();
         uint32_t wl = 0, wr = 0;
         for (uint32_t t : n.tris) {
             const double tlo = ts_.lo[t][axis], thi = ts_.hi[t][axis];
             // t overlaps n's enlarged box; wholly on one side of the band's far edge, it overlaps
-            // that child's enlarged box (n's box restricted there), no test needed.
+            // that child's enlarged box (n's box restricted there), no test needed. Neither is
+            // one needed where t's bounding box lies within n's enlarged box on the other two
+            // axes: t reaches every coordinate between tlo and thi on the split axis, and so a
+            // point of each child's enlarged box it reaches the range of.
+            const bool within = double(ts_.lo[t][b1]) >= lo1 && double(ts_.hi[t][b1]) <= hi1 &&
+                                double(ts_.lo[t][b2]) >= lo2 && double(ts_.hi[t][b2]) <= hi2;
             bool inL, inR;
             if (thi <= bandHi) inL = true;
             else if (tlo > bandHi) inL = false;
-            else inL = overlaps(t, lc, lh);
+            else inL = within || overlaps(t, lc, lh);
             if (tlo >= bandLo) inR = true;
             else if (thi < bandLo) inR = false;
-            else inR = overlaps(t, rc, rh);
+            else inR = within || overlaps(t, rc, rh);
             if (inL) {
                 s.left.push_back(t);
                 wl += ts_.weight[t];
@@ -289,22 +317,26 @@ private:
         const uint32_t a = n.lo[axis], b = n.hi[axis], width = b - a;
         const uint32_t m = std::min(width - 1, kSplitCandidates);
         s.planes.resize(m);
-        s.planeX.resize(m);
         const bool all = width - 1 <= kSplitCandidates;
-        for (uint32_t j = 0; j < m; ++j) {
+        for (uint32_t j = 0; j < m; ++j)
             s.planes[j] = all ? a + 1 + j : a + uint32_t(uint64_t(j + 1) * width / (kSplitCandidates + 1));
-            s.planeX[j] = coord(axis, s.planes[j]);
-        }
         // loHist[i]: triangles whose box starts above exactly i planes (left of planes >= i);
         // hiHist[i]: triangles whose box ends above exactly i planes (right of planes < i).
+        // Candidates at or below lattice plane c: c − a of them when all interior planes are
+        // candidates, else the j with a + floor((j + 1)·width / 64) <= c, i.e. (j + 1)·width <
+        // 64·(c − a + 1). (The same counts as searching the planes' coordinates.)
         s.loHist.assign(m + 1, 0);
         s.hiHist.assign(m + 1, 0);
-        const double* px = s.planeX.data();
+        auto planesUpTo = [&](uint32_t c) -> uint32_t {
+            if (c <= a) return 0;
+            const uint64_t k = c - a;
+            if (all) return uint32_t(std::min<uint64_t>(k, m));
+            return uint32_t(std::min<uint64_t>(m, ((kSplitCandidates + 1) * (k + 1) - 1) / width));
+        };
         for (uint32_t t : n.tris) {
             if (!ts_.weight[t]) continue;
-            const double tlo = ts_.lo[t][axis], thi = ts_.hi[t][axis];
-            ++s.loHist[std::upper_bound(px, px + m, tlo) - px];
-            ++s.hiHist[std::lower_bound(px, px + m, thi) - px];
+            ++s.loHist[planesUpTo(ts_.loPlane[t][axis])];
+            ++s.hiHist[planesUpTo(ts_.hiPlane[t][axis])];
         }
         uint32_t best = s.planes[0];
         uint64_t bestImbalance = ~uint64_t(0), bestDist = ~uint64_t(0);
@@ -954,7 +986,7 @@ AdaptiveGrid buildAdaptiveGrid(const Scene& scene, const AdaptiveBuildOptions& o
         throwBuildLimit("adaptive grid build", limit, std::to_string(numTris) + " triangles (" + mebibytes(peak) + ")");
     SplitTree tree;
     {
-        const TriangleSet ts = classifyTriangles(scene, threads);
+        const TriangleSet ts = classifyTriangles(scene, g, threads);
         clock.mark("triangle boxes");
 
         // 3. Splits.
