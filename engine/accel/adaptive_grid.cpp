@@ -7,7 +7,8 @@
 #include <cmath>
 #include <cstdio>
 #include <condition_variable>
-#include <deque>
+#include <cstdlib>
+#include <new>
 #include <memory>
 #include <mutex>
 #include <queue>
@@ -118,6 +119,56 @@ struct BuildNode {
     bool final = false;   // a refinement split was tried and rejected: stays a leaf
     BuildNode* left = nullptr;
     BuildNode* right = nullptr;
+};
+
+// The split nodes of one thread: stable addresses (children point at them), in blocks of a few
+// MiB advised for huge pages (as small heap blocks, the nodes' first touches were the largest
+// cost of the split phase on the VM measured, docs/build-time.md).
+class NodeStore {
+public:
+    static constexpr size_t kBlock = (size_t(4) << 20) / sizeof(BuildNode);
+    NodeStore() = default;
+    NodeStore(const NodeStore&) = delete;
+    NodeStore& operator=(const NodeStore&) = delete;
+    NodeStore(NodeStore&& o) noexcept : blocks_(std::move(o.blocks_)), size_(o.size_) { o.size_ = 0; }
+    NodeStore& operator=(NodeStore&& o) noexcept {
+        clear();
+        blocks_ = std::move(o.blocks_);
+        size_ = o.size_;
+        o.size_ = 0;
+        return *this;
+    }
+    ~NodeStore() { clear(); }
+
+    BuildNode* add() {
+        if (size_ == blocks_.size() * kBlock) {
+            void* p = std::aligned_alloc(size_t(2) << 20, kBlock * sizeof(BuildNode));
+            if (p == nullptr) throw std::bad_alloc();
+            adviseHugePages(p, kBlock * sizeof(BuildNode));
+            blocks_.push_back(static_cast<BuildNode*>(p));
+        }
+        BuildNode* n = new (blocks_[size_ / kBlock] + size_ % kBlock) BuildNode();
+        ++size_;
+        return n;
+    }
+    void removeLast() {  // the last node added
+        --size_;
+        (blocks_[size_ / kBlock] + size_ % kBlock)->~BuildNode();
+    }
+    size_t size() const { return size_; }
+    template <typename F>
+    void forEach(F&& f) const {
+        for (size_t i = 0; i < size_; ++i) f(blocks_[i / kBlock][i % kBlock]);
+    }
+    void clear() {
+        while (size_ != 0) removeLast();
+        for (BuildNode* b : blocks_) std::free(b);
+        blocks_.clear();
+    }
+
+private:
+    std::vector<BuildNode*> blocks_;
+    size_t size_ = 0;
 };
 
 // The build's memory, as it accounts it (adaptiveBuildByteBound): per triangle the boxes, class
@@ -366,33 +417,32 @@ private:
 
 // Depth-first build of the whole tree on a pool of threads: every voxel that wantsSplit is
 // split. Returns false (tree incomplete, to be discarded) if a split would pass a budget.
-// Nodes live in per-thread deques (stable addresses); idle threads take work from a shared
+// Nodes live in per-thread stores (stable addresses); idle threads take work from a shared
 // stack that busy threads feed while someone is waiting.
 bool buildParallel(const Splitter& sp, BuildNode* root, unsigned threads, SplitBudget& budget,
-                   std::vector<std::deque<BuildNode>>& store) {
+                   std::vector<NodeStore>& store) {
     std::mutex mutex;
     std::condition_variable cv;
     std::vector<BuildNode*> shared{root};
     unsigned active = 0, waiting = 0;
     std::atomic<unsigned> waitingHint{0};
     std::atomic<bool> abort{false};
-    store.assign(threads, {});
+    store.clear();
+    store.resize(threads);
 
     // Splits a node and then its left child and so on, handing right children to idle threads.
-    auto descend = [&](BuildNode* n, std::deque<BuildNode>& mine, std::vector<BuildNode*>& local, SplitScratch& scratch) {
+    auto descend = [&](BuildNode* n, NodeStore& mine, std::vector<BuildNode*>& local, SplitScratch& scratch) {
         while (sp.wantsSplit(*n)) {
-            mine.emplace_back();
-            BuildNode* l = &mine.back();
-            mine.emplace_back();
-            BuildNode* r = &mine.back();
+            BuildNode* l = mine.add();
+            BuildNode* r = mine.add();
             const bool kept = sp.split(*n, *l, *r, scratch);
             if (!kept || budget.trySplit(*n, *l, *r) != SplitBudget::Result::Kept) {
                 if (kept) {  // a budget would be passed: the sequential build decides
                     Splitter::undo(*n);
                     abort.store(true);
                 }
-                mine.pop_back();
-                mine.pop_back();
+                mine.removeLast();
+                mine.removeLast();
                 return;
             }
             budget.released(Splitter::commit(*n));
@@ -451,7 +501,7 @@ bool buildParallel(const Splitter& sp, BuildNode* root, unsigned threads, SplitB
 // The sequential rule: a max-priority queue on the weight (equal weights: the earlier created
 // voxel first). Splitting stops at the first split that would pass the voxel or reference
 // budget (the rest stay leaves); one that would pass the byte limit throws.
-void buildPriority(const Splitter& sp, BuildNode* root, SplitBudget& budget, std::deque<BuildNode>& store,
+void buildPriority(const Splitter& sp, BuildNode* root, SplitBudget& budget, NodeStore& store,
                    uint64_t byteLimit) {
     auto key = [](uint32_t weight, uint32_t id) { return (uint64_t(weight) << 32) | uint32_t(~id); };
     std::vector<BuildNode*> byId{root};
@@ -463,17 +513,15 @@ void buildPriority(const Splitter& sp, BuildNode* root, SplitBudget& budget, std
         if (n->weight < sp.splitFloor()) break;  // the rest weigh less: all leaves
         queue.pop();
         if (!sp.wantsSplit(*n)) continue;      // one sub-voxel (or the depth limit): stays a leaf
-        store.emplace_back();
-        BuildNode* l = &store.back();
-        store.emplace_back();
-        BuildNode* r = &store.back();
+        BuildNode* l = store.add();
+        BuildNode* r = store.add();
         l->id = uint32_t(byId.size());
         r->id = l->id + 1;
         const bool kept = sp.split(*n, *l, *r, scratch);
         const SplitBudget::Result res = kept ? budget.trySplit(*n, *l, *r) : SplitBudget::Result::Kept;
         if (!kept || res != SplitBudget::Result::Kept) {
-            store.pop_back();
-            store.pop_back();
+            store.removeLast();
+            store.removeLast();
             if (!kept) continue;  // refinement rejected: n stays a leaf
             Splitter::undo(*n);
             if (res == SplitBudget::Result::OverBytes)
@@ -823,7 +871,7 @@ void layLattice(AdaptiveGrid& g, const Scene& scene, const AdaptiveBuildOptions&
 // The split tree while it is built: the root and the nodes below it.
 struct SplitTree {
     BuildNode root;
-    std::vector<std::deque<BuildNode>> store;
+    std::vector<NodeStore> store;
     uint64_t bytes = 0;          // held at the end of the phase (SplitBudget)
     bool budgetLimited = false;  // a voxel or reference budget stopped splitting
 };
@@ -851,7 +899,8 @@ void splitVoxels(SplitTree& t, const Splitter& sp, const TriangleSet& ts, const 
             return;
         }
     }
-    t.store.assign(1, {});
+    t.store.clear();
+    t.store.resize(1);
     makeRoot();
     SplitBudget budget(budgets.voxels, budgets.refs, options.maxBuildBytes, heldBytes + rootBytes, t.root.count);
     buildPriority(sp, &t.root, budget, t.store[0], options.maxBuildBytes);
@@ -869,7 +918,7 @@ uint32_t flattenTree(AdaptiveGrid& g, SplitTree& t) {
         uint32_t depth;
     };
     size_t nodes = 1;
-    for (const std::deque<BuildNode>& d : t.store) nodes += d.size();
+    for (const NodeStore& d : t.store) nodes += d.size();
     reserveHuge(g.tree, nodes);
     std::vector<Pending> stack{{&t.root, ~0u, 0}};
     std::vector<BuildNode*> leaves;
@@ -1001,9 +1050,10 @@ AdaptiveGrid buildAdaptiveGrid(const Scene& scene, const AdaptiveBuildOptions& o
     // 4. Flatten into the output arrays (checked before they are allocated).
     {
         uint64_t voxels = 1, refs = tree.root.tris.size();
-        for (const std::deque<BuildNode>& d : tree.store)
-            for (const BuildNode& n : d)
+        for (const NodeStore& d : tree.store)
+            d.forEach([&](const BuildNode& n) {
                 if (n.left == nullptr) ++voxels, refs += n.tris.size();
+            });
         if (tree.root.left != nullptr) --voxels, refs -= tree.root.tris.size();
         const uint64_t output = BuildBytes::kPerOutputVoxel * voxels + 4 * refs;
         if (overBuildLimit(tree.bytes + output, limit))
