@@ -113,13 +113,17 @@ long peakRssMiB() {
 
 template <typename Stats>
 void printPhases(const std::vector<Stats>& runs) {
-    // Median per phase over the runs (phases in the first run's order).
-    for (size_t i = 0; i < runs[0].phaseMs.size(); ++i) {
-        std::vector<double> v;
+    // Median per phase over the runs (phases in the first run's order): wall and CPU time.
+    for (size_t i = 0; i < runs[0].phases.size(); ++i) {
+        std::vector<double> w, c;
         for (const Stats& r : runs)
-            if (i < r.phaseMs.size()) v.push_back(r.phaseMs[i].second);
-        std::sort(v.begin(), v.end());
-        std::printf("    %-16s %9.2f ms\n", runs[0].phaseMs[i].first.c_str(), v[v.size() / 2]);
+            if (i < r.phases.size()) {
+                w.push_back(r.phases[i].ms);
+                c.push_back(r.phases[i].cpuMs);
+            }
+        std::sort(w.begin(), w.end());
+        std::sort(c.begin(), c.end());
+        std::printf("    %-16s %9.2f ms  cpu %9.2f ms\n", runs[0].phases[i].name.c_str(), w[w.size() / 2], c[c.size() / 2]);
     }
 }
 

@@ -672,8 +672,51 @@ public:
         return false;
     }
 
+    // Calls next = f(c) for the occupied sub-voxels c of that layer, row by row (rows along y
+    // for a layer across x, else along x), where `next` is the coordinate along the row to go
+    // on from (past the voxel found at c), or kStop to end the scan, which then returns false.
+    static constexpr uint32_t kStop = ~0u;
+    template <typename F>
+    bool forEachOccupied(const glm::uvec3& lo, const glm::uvec3& hi, int axis, F&& f) const {
+        auto scanRow = [&](const uint64_t* row, uint32_t a, uint32_t b, auto&& at) {
+            for (uint32_t p = nextSet(row, a, b); p < b; p = nextSet(row, p, b)) {
+                const uint32_t next = f(at(p));
+                if (next == kStop) return false;
+                p = std::max(next, p + 1);
+                if (p >= b) break;
+            }
+            return true;
+        };
+        if (axis == 0) {
+            for (uint32_t z = lo.z; z < hi.z; ++z)
+                if (!scanRow(&alongY_[rowY(z, lo.x)], lo.y, hi.y, [&](uint32_t p) { return glm::uvec3(lo.x, p, z); }))
+                    return false;
+        } else if (axis == 1) {
+            for (uint32_t z = lo.z; z < hi.z; ++z)
+                if (!scanRow(&alongX_[rowX(lo.y, z)], lo.x, hi.x, [&](uint32_t p) { return glm::uvec3(p, lo.y, z); }))
+                    return false;
+        } else {
+            for (uint32_t y = lo.y; y < hi.y; ++y)
+                if (!scanRow(&alongX_[rowX(y, lo.z)], lo.x, hi.x, [&](uint32_t p) { return glm::uvec3(p, y, lo.z); }))
+                    return false;
+        }
+        return true;
+    }
+
 private:
     static uint32_t words(uint32_t n) { return (n + 63) / 64; }
+    // The first set bit of the row in [a, b), or b.
+    static uint32_t nextSet(const uint64_t* row, uint32_t a, uint32_t b) {
+        if (a >= b) return b;
+        uint32_t w = a / 64;
+        uint64_t bits = row[w] & (~0ull << (a % 64));
+        const uint32_t last = (b - 1) / 64;
+        while (bits == 0) {
+            if (++w > last) return b;
+            bits = row[w];
+        }
+        return std::min(b, w * 64 + uint32_t(__builtin_ctzll(bits)));
+    }
     size_t rowX(uint32_t y, uint32_t z) const { return (size_t(z) * l_.y + y) * wx_; }
     size_t rowY(uint32_t z, uint32_t x) const { return (size_t(x) * l_.z + z) * wy_; }
     // Bits [a, b) of a row, a < b.
@@ -792,10 +835,21 @@ void expandWalkBoxes(AdaptiveGrid& g, uint32_t rounds, unsigned threads, const O
                     path[++depth] = c;
                 }
             };
+            uint32_t lastListed = ~0u;  // the last voxel found listing only v's triangles
             auto layerListed = [&](const glm::uvec3& llo, const glm::uvec3& lhi, int axis) {
                 if (bits) {
                     if (!bits->any(llo, lhi, axis)) return true;
                     if (empty) return false;
+                    // With the map: only the voxels at the layer's occupied sub-voxels.
+                    if (g.hasMap()) {
+                        const int along = axis == 0 ? 1 : 0;
+                        return bits->forEachOccupied(llo, lhi, axis, [&](const glm::uvec3& c) {
+                            const uint32_t w = g.lookupMap(c);
+                            if (w != lastListed && !listed(w, v)) return OccupiedBits::kStop;
+                            lastListed = w;
+                            return g.voxels[w].hi[along];
+                        });
+                    }
                 }
                 if (g.hasMap()) return layerListedMap(v, llo, lhi, axis);
                 if (depth == ~0u) findPath();
@@ -839,23 +893,6 @@ void expandWalkBoxes(AdaptiveGrid& g, uint32_t rounds, unsigned threads, const O
 }  // namespace
 
 namespace {
-
-// Wall-clock milliseconds of each named phase, in order (AdaptiveStats::phaseMs).
-class PhaseClock {
-public:
-    void mark(const char* name) {
-        const auto now = std::chrono::steady_clock::now();
-        phases.emplace_back(name, std::chrono::duration<double, std::milli>(now - last_).count());
-        last_ = now;
-    }
-    double totalMs() const {
-        return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start_).count();
-    }
-    std::vector<std::pair<std::string, double>> phases;
-
-private:
-    std::chrono::steady_clock::time_point start_ = std::chrono::steady_clock::now(), last_ = start_;
-};
 
 // Step 1: the region box (the uniform grid's), the lattice (capped for precision) and the
 // insertion enlargement: max(1e-4 sub-voxel, kInsertionUlps ulps of the largest coordinate).
@@ -1093,7 +1130,7 @@ AdaptiveGrid buildAdaptiveGrid(const Scene& scene, const AdaptiveBuildOptions& o
     fillStats(g, numTris, depth);
     g.stats.peakBuildBytes = peak;
     clock.mark("statistics");
-    g.stats.phaseMs = std::move(clock.phases);
+    g.stats.phases = std::move(clock.phases);
     g.stats.buildMs = clock.totalMs();
     return g;
 }

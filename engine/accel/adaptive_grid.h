@@ -118,6 +118,7 @@
 
 #include <glm/glm.hpp>
 
+#include "accel/grid_common.h"
 #include "accel/uniform_grid_dda.h"
 #include "scene/scene.h"
 #include "shared/layout.h"
@@ -175,7 +176,7 @@ struct AdaptiveStats {
     bool budgetLimited = false;        // the voxel or reference budget stopped splitting (adaptiveBudgets)
     uint64_t peakBuildBytes = 0;       // the most the build held at once, by its own accounting
     double buildMs = 0;
-    std::vector<std::pair<std::string, double>> phaseMs;  // build phases in order, wall-clock ms
+    std::vector<BuildPhase> phases;    // build phases in order (grid_common.h)
     std::string summary() const;       // multi-line, human readable (includes the histogram)
 };
 

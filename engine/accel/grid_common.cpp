@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <atomic>
+#include <chrono>
+#include <ctime>
 #include <cmath>
 #include <cstdio>
 #include <thread>
@@ -107,6 +109,28 @@ void adviseHugePages(void* p, size_t bytes) {
     (void)bytes;
 #endif
 }
+
+namespace {
+double wallMs() {
+    return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now().time_since_epoch()).count();
+}
+double cpuMs() {
+    timespec t{};
+    clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
+    return 1e3 * double(t.tv_sec) + 1e-6 * double(t.tv_nsec);
+}
+}  // namespace
+
+PhaseClock::PhaseClock() : startWall_(wallMs()), lastWall_(startWall_), lastCpu_(cpuMs()) {}
+
+void PhaseClock::mark(const char* name) {
+    const double w = wallMs(), c = cpuMs();
+    phases.push_back({name, w - lastWall_, c - lastCpu_});
+    lastWall_ = w;
+    lastCpu_ = c;
+}
+
+double PhaseClock::totalMs() const { return wallMs() - startWall_; }
 
 std::string mebibytes(uint64_t bytes) {
     char buf[32];

@@ -43,6 +43,25 @@ bool clipRayToBox(const Bounds& box, const glm::vec3& o, const glm::vec3& d, flo
 
 inline bool allFinite(const glm::vec3& v) { return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z); }
 
+// One phase of a build: wall-clock and process CPU milliseconds (all threads; under contention
+// for the cores the CPU time is the steadier measure of the work).
+struct BuildPhase {
+    std::string name;
+    double ms = 0, cpuMs = 0;
+};
+
+// Times the phases of a build in order: mark(name) ends the phase begun at the previous mark.
+class PhaseClock {
+public:
+    PhaseClock();
+    void mark(const char* name);
+    double totalMs() const;
+    std::vector<BuildPhase> phases;
+
+private:
+    double startWall_, lastWall_, lastCpu_;
+};
+
 // Absolute memory limit of a build (GridBuildOptions / AdaptiveBuildOptions::maxBuildBytes,
 // 0 = none): throws gt::Error "GRID: WHAT would exceed the build limit of N MiB (B bytes; ...)".
 [[noreturn]] void throwBuildLimit(const char* grid, uint64_t limitBytes, const std::string& what);

@@ -134,14 +134,8 @@ glm::uvec3 gridResolution(const Bounds& box, size_t triangles, double lambda, ui
 }
 
 UniformGrid buildUniformGrid(const Scene& scene, const GridBuildOptions& options) {
-    const auto start = std::chrono::steady_clock::now();
-    auto last = start;
-    std::vector<std::pair<std::string, double>> phases;
-    auto mark = [&](const char* name) {
-        const auto now = std::chrono::steady_clock::now();
-        phases.emplace_back(name, std::chrono::duration<double, std::milli>(now - last).count());
-        last = now;
-    };
+    PhaseClock clock;
+    auto mark = [&](const char* name) { clock.mark(name); };
     const size_t numTris = scene.triangleCount();
     if (numTris > kMaxRefs) throw Error("grid build: too many triangles (" + std::to_string(numTris) + ")");
 
@@ -276,8 +270,8 @@ UniformGrid buildUniformGrid(const Scene& scene, const GridBuildOptions& options
     s.bytes = (g.cellStart.size() + g.refs.size()) * sizeof(uint32_t) +
               buildOccupancy(g, 0).words.size() * sizeof(uint32_t);
     mark("statistics");
-    s.phaseMs = std::move(phases);
-    s.buildMs = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+    s.phases = std::move(clock.phases);
+    s.buildMs = clock.totalMs();
     return g;
 }
 

@@ -21,6 +21,7 @@
 
 #include <glm/glm.hpp>
 
+#include "accel/grid_common.h"
 #include "scene/scene.h"
 #include "shared/layout.h"
 #include "util/bounds.h"
@@ -48,7 +49,7 @@ struct GridStats {
     uint64_t peakBuildBytes = 0;   // the most the build held at once (its own accounting)
     bool precisionCapped = false;  // the resolution was reduced to keep cells >= kMinCellUlps ulps wide
     double buildMs = 0;
-    std::vector<std::pair<std::string, double>> phaseMs;  // build phases in order, wall-clock ms
+    std::vector<BuildPhase> phases;  // build phases in order (grid_common.h)
     std::string summary() const;  // multi-line human-readable
 };
 
