@@ -52,26 +52,29 @@ constexpr uint32_t kSplitCandidates = 63;
 // Build state.
 
 // The triangles as the split phase sees them.
-struct TriangleSet {
-    std::vector<std::array<glm::vec3, 3>> corners;  // the vertices, together (the SAT reads them)
-    std::vector<glm::vec3> lo, hi;  // bounding boxes
+// One triangle's box as the split loop reads it: one cache line per triangle.
+struct alignas(64) TriangleBox {
+    glm::vec3 lo, hi;
     // Per axis, the lattice planes the box spans: loPlane = the last plane c whose coordinate
     // (lattice origin + c·subSize, in double) is <= lo, hiPlane = the last one < hi.
-    std::vector<glm::uvec3> loPlane, hiPlane;
-    std::vector<uint8_t> weight;    // 1: has area; 0: zero area (listed where it overlaps, counts for nothing)
+    glm::uvec3 loPlane, hiPlane;
+    uint32_t weight;  // 1: has area; 0: zero area (listed where it overlaps, counts for nothing)
+};
+
+struct TriangleSet {
+    std::vector<TriangleBox> box;
+    std::vector<std::array<glm::vec3, 3>> corners;  // the vertices, together (the SAT reads them)
     std::vector<uint32_t> listed;   // what the grid lists, ascending: all but those with a repeated vertex
-    uint64_t bytes() const { return lo.size() * (7 * sizeof(glm::vec3) + 1) + listed.size() * 4; }
+    size_t size() const { return box.size(); }
+    uint64_t bytes() const { return box.size() * (sizeof(TriangleBox) + 3 * sizeof(glm::vec3) + 1) + listed.size() * 4; }
 };
 
 TriangleSet classifyTriangles(const Scene& scene, const AdaptiveGrid& g, unsigned threads) {
     const size_t n = scene.triangleCount();
     TriangleSet ts;
+    reserveHuge(ts.box, n);
+    ts.box.resize(n);
     ts.corners.resize(n);
-    ts.lo.resize(n);
-    ts.hi.resize(n);
-    ts.loPlane.resize(n);
-    ts.hiPlane.resize(n);
-    ts.weight.resize(n);
     std::vector<uint8_t> keep(n);
     const glm::dvec3 origin(g.box.lo), sub(g.subSize);
     auto coord = [&](int k, int64_t c) { return origin[k] + double(c) * sub[k]; };
@@ -90,13 +93,14 @@ TriangleSet classifyTriangles(const Scene& scene, const AdaptiveGrid& g, unsigne
             const glm::uvec3 t = scene.triangles[i];
             const glm::vec3 a = scene.vertices[t.x], b = scene.vertices[t.y], c = scene.vertices[t.z];
             ts.corners[i] = {a, b, c};
-            ts.lo[i] = glm::min(a, glm::min(b, c));
-            ts.hi[i] = glm::max(a, glm::max(b, c));
+            TriangleBox& tb = ts.box[i];
+            tb.lo = glm::min(a, glm::min(b, c));
+            tb.hi = glm::max(a, glm::max(b, c));
             for (int k = 0; k < 3; ++k) {
-                ts.loPlane[i][k] = lastPlane(k, double(ts.lo[i][k]), false);
-                ts.hiPlane[i][k] = lastPlane(k, double(ts.hi[i][k]), true);
+                tb.loPlane[k] = lastPlane(k, double(tb.lo[k]), false);
+                tb.hiPlane[k] = lastPlane(k, double(tb.hi[k]), true);
             }
-            ts.weight[i] = !hasZeroArea(a, b, c);
+            tb.weight = !hasZeroArea(a, b, c);
             keep[i] = !hasRepeatedVertex(a, b, c);
         }
     });
@@ -176,7 +180,7 @@ private:
 // index and queue entries, then the output voxel, two tree nodes and the flattening's leaf
 // pointer; per reference its list entry and its output entry (lists are sized exactly).
 struct BuildBytes {
-    static constexpr uint64_t kPerTriangle = 7 * sizeof(glm::vec3) + 1 + 1 + 4 + 4;
+    static constexpr uint64_t kPerTriangle = sizeof(TriangleBox) + 3 * sizeof(glm::vec3) + 1 + 4 + 4;
     static constexpr uint64_t kPerSplit = 2 * (sizeof(BuildNode) + 2 * sizeof(uint64_t));
     static constexpr uint64_t kPerOutputVoxel = sizeof(AdaptiveVoxel) + 2 * sizeof(AdaptiveNode) + sizeof(void*);
     static constexpr uint64_t kPerVoxel = kPerSplit + kPerOutputVoxel;
@@ -289,14 +293,15 @@ public:
         s.right.clear();
         uint32_t wl = 0, wr = 0;
         for (uint32_t t : n.tris) {
-            const double tlo = ts_.lo[t][axis], thi = ts_.hi[t][axis];
+            const TriangleBox& tb = ts_.box[t];
+            const double tlo = tb.lo[axis], thi = tb.hi[axis];
             // t overlaps n's enlarged box; wholly on one side of the band's far edge, it overlaps
             // that child's enlarged box (n's box restricted there), no test needed. Neither is
             // one needed where t's bounding box lies within n's enlarged box on the other two
             // axes: t reaches every coordinate between tlo and thi on the split axis, and so a
             // point of each child's enlarged box it reaches the range of.
-            const bool within = double(ts_.lo[t][b1]) >= lo1 && double(ts_.hi[t][b1]) <= hi1 &&
-                                double(ts_.lo[t][b2]) >= lo2 && double(ts_.hi[t][b2]) <= hi2;
+            const bool within = double(tb.lo[b1]) >= lo1 && double(tb.hi[b1]) <= hi1 && double(tb.lo[b2]) >= lo2 &&
+                                double(tb.hi[b2]) <= hi2;
             bool inL, inR;
             if (thi <= bandHi) inL = true;
             else if (tlo > bandHi) inL = false;
@@ -306,11 +311,11 @@ public:
             else inR = within || overlaps(t, rc, rh);
             if (inL) {
                 s.left.push_back(t);
-                wl += ts_.weight[t];
+                wl += tb.weight;
             }
             if (inR) {
                 s.right.push_back(t);
-                wr += ts_.weight[t];
+                wr += tb.weight;
             }
         }
         l.count = uint32_t(s.left.size());
@@ -385,9 +390,10 @@ private:
             return uint32_t(std::min<uint64_t>(m, ((kSplitCandidates + 1) * (k + 1) - 1) / width));
         };
         for (uint32_t t : n.tris) {
-            if (!ts_.weight[t]) continue;
-            ++s.loHist[planesUpTo(ts_.loPlane[t][axis])];
-            ++s.hiHist[planesUpTo(ts_.hiPlane[t][axis])];
+            const TriangleBox& tb = ts_.box[t];
+            if (!tb.weight) continue;
+            ++s.loHist[planesUpTo(tb.loPlane[axis])];
+            ++s.hiHist[planesUpTo(tb.hiPlane[axis])];
         }
         uint32_t best = s.planes[0];
         uint64_t bestImbalance = ~uint64_t(0), bestDist = ~uint64_t(0);
@@ -918,14 +924,14 @@ struct SplitTree {
 // weight first), which stops at the budget, so the result never depends on the threads.
 void splitVoxels(SplitTree& t, const Splitter& sp, const TriangleSet& ts, const AdaptiveGrid& g,
                  const AdaptiveBuildOptions& options, uint64_t heldBytes, unsigned threads) {
-    const AdaptiveBudgets budgets = adaptiveBudgets(ts.lo.size(), options);
+    const AdaptiveBudgets budgets = adaptiveBudgets(ts.size(), options);
     auto makeRoot = [&] {
         t.root = BuildNode{};
         t.root.lo = glm::uvec3(0);
         t.root.hi = g.lattice;
         t.root.tris = ts.listed;
         t.root.count = uint32_t(ts.listed.size());
-        for (uint32_t i : ts.listed) t.root.weight += ts.weight[i];
+        for (uint32_t i : ts.listed) t.root.weight += ts.box[i].weight;
     };
     const uint64_t rootBytes = 4 * uint64_t(ts.listed.size());
     makeRoot();
