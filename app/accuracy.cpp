@@ -63,7 +63,6 @@ struct Suite {
     std::vector<acc::Placement> placements;
     bool shadowCornell = true;
     std::vector<std::string> offsets;       // "robust", "none", "fixed:EPS"
-    std::vector<double> uniformEnlargement;
     std::vector<std::pair<double, double>> adaptiveEnlargement;  // relative, ulps
     int flakeDepth = 2;
     std::vector<int> flakeDetails;          // the largest is the reference
@@ -89,7 +88,6 @@ Suite makeSuite(const std::string& name) {
     s.placements.push_back({"tilted, scale 1e4", 1e4, {0, 0, 0}, true});
     s.placements.push_back({"tilted, translated 1e5", 1.0, {1e5, 1e5, 1e5}, true});
     s.offsets = {"robust", "fixed:1e-2", "fixed:1e-3", "fixed:1e-4", "fixed:1e-5", "fixed:1e-6", "none"};
-    s.uniformEnlargement = {1e-4, 1e-5, 1e-6, 0.0};
     s.adaptiveEnlargement = {{1e-4, 4.0}, {1e-4, 0.0}, {0.0, 4.0}, {0.0, 0.0}};
     s.flakeDetails = {1, 2, 3, 4, 5};
     s.speedScenes = {"sphereflake", "random"};  // random: evenly filled, where the lattice density matters
@@ -125,7 +123,6 @@ Suite makeSuite(const std::string& name) {
             s.placements.push_back(t);
         }
         s.offsets = {"robust", "fixed:1e-2", "fixed:1e-3", "fixed:1e-4", "fixed:1e-5", "fixed:1e-6", "fixed:1e-7", "none"};
-        s.uniformEnlargement = {1e-3, 1e-4, 1e-5, 1e-6, 1e-7, 0.0};
         s.adaptiveEnlargement = {{1e-3, 4.0}, {1e-4, 4.0}, {1e-4, 0.0}, {1e-6, 0.0}, {0.0, 4.0}, {0.0, 1.0}, {0.0, 0.0}};
         s.flakeDepth = 3;
         s.flakeDetails = {1, 2, 3, 4, 5, 6};
@@ -369,23 +366,19 @@ private:
                adaptive ? "primary rays, adaptive grid (the device's build) with AdaptiveBuildOptions::cellEnlargement "
                           "(fraction of a sub-voxel) and enlargementUlps (float ulps of the largest coordinate)"
                         : "primary rays, uniform grid (the device's build) with GridBuildOptions::cellEnlargement "
-                          "(fraction of a cell per side)",
+                          "(fraction of a cell per side) and enlargementUlps (float ulps of the largest coordinate)",
                "pixels");
         const GridKind kind = adaptive ? GridKind::Adaptive : GridKind::Uniform;
-        std::vector<std::pair<double, double>> values;
-        if (adaptive) values = s_.adaptiveEnlargement;
-        else for (double e : s_.uniformEnlargement) values.push_back({e, 0.0});
-        auto key = [&](const std::pair<double, double>& v) {
-            return adaptive ? fmtNum(v.first) + "+" + fmtNum(v.second) + "ulps" : fmtNum(v.first);
-        };
+        // Both grids enlarge by max(fraction of a cell, ulps of the largest coordinate).
+        const std::vector<std::pair<double, double>> values = s_.adaptiveEnlargement;
+        auto key = [&](const std::pair<double, double>& v) { return fmtNum(v.first) + "+" + fmtNum(v.second) + "ulps"; };
         auto label = [&](const std::pair<double, double>& v) {
-            if (!adaptive) return v.first == 0 ? std::string("0 (exact cell boxes)") : fmtNum(v.first) + " of a cell";
-            if (v.first == 0 && v.second == 0) return std::string("0 (exact voxel boxes)");
-            return fmtNum(v.first) + " of a sub-voxel, " + fmtNum(v.second) + " ulps";
+            if (v.first == 0 && v.second == 0) return std::string(adaptive ? "0 (exact voxel boxes)" : "0 (exact cell boxes)");
+            return fmtNum(v.first) + (adaptive ? " of a sub-voxel, " : " of a cell, ") + fmtNum(v.second) + " ulps";
         };
         for (const auto& v : values) {
             const bool def = adaptive ? v.first == ao_.cellEnlargement && v.second == ao_.enlargementUlps
-                                      : v.first == uo_.cellEnlargement;
+                                      : v.first == uo_.cellEnlargement && v.second == uo_.enlargementUlps;
             k.addPoint(key(v), label(v), def, {{"enlargement", v.first}, {"ulps", v.second}});
         }
         std::vector<View> views = acc::traversalViews(adaptive, uo_, ao_, s_.traversalSize, s_.allViews);
@@ -397,6 +390,7 @@ private:
                 GridBuildOptions uo = uo_;
                 AdaptiveBuildOptions ao = ao_;
                 uo.cellEnlargement = val.first;
+                uo.enlargementUlps = val.second;
                 ao.cellEnlargement = val.first;
                 ao.enlargementUlps = val.second;
                 Built b = buildGrid(ctx_, v.scene, kind, uo, ao);
@@ -423,6 +417,7 @@ private:
                 GridBuildOptions uo = uo_;
                 AdaptiveBuildOptions ao = ao_;
                 uo.cellEnlargement = val.first;
+                uo.enlargementUlps = val.second;
                 ao.cellEnlargement = val.first;
                 ao.enlargementUlps = val.second;
                 acc::RayCounts counts;

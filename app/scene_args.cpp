@@ -81,7 +81,7 @@ Camera resolveCamera(const CameraFlags& f, const Scene& scene, const std::option
 
 void applyLight(const CameraFlags& f, Scene& scene) {
     if (f.light.empty()) return;
-    scene.light = glm::vec3(parseVec3("--light", f.light));
+    scene.light = parseVec3("--light", f.light);  // world coordinates
     scene.hasLight = true;
 }
 

@@ -7,6 +7,7 @@
 
 #include "cli_util.h"
 #include "util/error.h"
+#include "util/memory.h"
 
 namespace gt::app {
 
@@ -34,7 +35,8 @@ void addBuildFlags(CLI::App* app, TraceFlags& f) {
                     "costing C triangle tests (0 = off; default: the device's)")
         ->check(numberIn(0.0, 1000.0, false, false));
     app->add_option("--max-build-mb", f.maxBuildMb,
-                    "refuse a grid build that would need more than this many MiB of memory (default: no extra limit)")
+                    "refuse a grid build that would need more than this many MiB of memory (default: half of the "
+                    "machine's available memory)")
         ->check(numberIn(0.0, 1e9, true, false));
 }
 
@@ -89,7 +91,9 @@ TraceConfig resolveConfig(const TraceFlags& f, const vk::Context& ctx, const Sce
     if (f.latticeLambda > 0) c.adaptive.latticeLambda = f.latticeLambda;
     if (f.expand >= 0) c.adaptive.expandLayers = uint32_t(f.expand);
     if (f.refineCost >= 0) c.adaptive.refineStepCost = f.refineCost;
-    (void)f.maxBuildMb;  // build memory limit: applied where the builds take one
+    // The builds' absolute memory limit: --max-build-mb, else half of the machine's available memory.
+    const uint64_t limit = f.maxBuildMb > 0 ? uint64_t(f.maxBuildMb * 1048576.0) : defaultBuildByteLimit();
+    c.uniform.maxBuildBytes = c.adaptive.maxBuildBytes = limit;
 
     const bool shadows = !f.noShadows;
     c.trace = defaultTraceOptions(ctx, c.grid, shadows);

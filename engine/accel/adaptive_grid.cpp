@@ -1,18 +1,22 @@
 #include "accel/adaptive_grid.h"
 
 #include <algorithm>
+#include <array>
 #include <atomic>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <condition_variable>
-#include <deque>
+#include <cstdlib>
+#include <new>
+#include <memory>
 #include <mutex>
 #include <queue>
 #include <thread>
 
 #include "accel/grid_common.h"
 #include "accel/tri_box.h"
+#include "accel/triangle.h"
 #include "accel/uniform_grid.h"
 #include "util/error.h"
 
@@ -26,7 +30,14 @@ static_assert(sizeof(AdaptiveNode) == 8);
 namespace {
 
 constexpr uint32_t kLeafAxis = 3;
+constexpr uint32_t kAdaptiveMaxTreeDepth = 63;  // the options' maxTreeDepth is clamped to it
+// Voxel expansion keeps occupancy bits of the lattice where they take at most this many bytes a
+// triangle (or kExpandBitsMinBytes): 16 sub-voxels a triangle and more, twice the lattice's floor.
+constexpr uint64_t kExpandBitsBytesPerTriangle = 32;
+constexpr uint64_t kExpandBitsMinBytes = uint64_t(16) << 20;
 constexpr float kInf = std::numeric_limits<float>::infinity();
+
+constexpr double kUlpsOfMagnitude = 4.0;
 
 // Candidate split planes per voxel (63 = the middle plane is one of them).
 constexpr uint32_t kSplitCandidates = 63;
@@ -34,42 +45,195 @@ constexpr uint32_t kSplitCandidates = 63;
 
 
 
+// ---------------------------------------------------------------------------------------------
+// Build state.
+
+// The triangles as the split phase sees them.
+// One triangle's box as the split loop reads it: one cache line per triangle.
+struct alignas(64) TriangleBox {
+    glm::vec3 lo, hi;
+    // Per axis, the lattice planes the box spans: loPlane = the last plane c whose coordinate
+    // (lattice origin + c·subSize, in double) is <= lo, hiPlane = the last one < hi.
+    glm::uvec3 loPlane, hiPlane;
+    uint32_t weight;  // 1: has area; 0: zero area (listed where it overlaps, counts for nothing)
+};
+
+struct TriangleSet {
+    std::vector<TriangleBox> box;
+    std::vector<std::array<glm::vec3, 3>> corners;  // the vertices, together (the SAT reads them)
+    std::vector<uint32_t> listed;   // what the grid lists, ascending: all but those with a repeated vertex
+    size_t size() const { return box.size(); }
+    uint64_t bytes() const { return box.size() * (sizeof(TriangleBox) + 3 * sizeof(glm::vec3) + 1) + listed.size() * 4; }
+};
+
+TriangleSet classifyTriangles(const Scene& scene, const AdaptiveGrid& g, unsigned threads) {
+    const size_t n = scene.triangleCount();
+    TriangleSet ts;
+    reserveHuge(ts.box, n);
+    ts.box.resize(n);
+    ts.corners.resize(n);
+    std::vector<uint8_t> keep(n);
+    const glm::dvec3 origin(g.box.lo), sub(g.subSize);
+    auto coord = [&](int k, int64_t c) { return origin[k] + double(c) * sub[k]; };
+    // The last plane c in [0, lattice] with coord(c) <= x (strict: < x), from the division and
+    // then checked against the exact comparisons.
+    auto lastPlane = [&](int k, double x, bool strict) {
+        const int64_t last = g.lattice[k];
+        int64_t c = std::clamp<int64_t>(int64_t(std::floor((x - origin[k]) / sub[k])), 0, last);
+        auto below = [&](int64_t q) { return strict ? coord(k, q) < x : coord(k, q) <= x; };
+        while (c < last && below(c + 1)) ++c;
+        while (c > 0 && !below(c)) --c;
+        return uint32_t(c);
+    };
+    parallelRanges(n, threads, [&](unsigned, size_t begin, size_t end) {
+        for (size_t i = begin; i < end; ++i) {
+            const glm::uvec3 t = scene.triangles[i];
+            const glm::vec3 a = scene.vertices[t.x], b = scene.vertices[t.y], c = scene.vertices[t.z];
+            ts.corners[i] = {a, b, c};
+            TriangleBox& tb = ts.box[i];
+            tb.lo = glm::min(a, glm::min(b, c));
+            tb.hi = glm::max(a, glm::max(b, c));
+            for (int k = 0; k < 3; ++k) {
+                tb.loPlane[k] = lastPlane(k, double(tb.lo[k]), false);
+                tb.hiPlane[k] = lastPlane(k, double(tb.hi[k]), true);
+            }
+            tb.weight = !hasZeroArea(a, b, c);
+            keep[i] = !hasRepeatedVertex(a, b, c);
+        }
+    });
+    ts.listed.reserve(n);
+    for (size_t i = 0; i < n; ++i)
+        if (keep[i]) ts.listed.push_back(uint32_t(i));
+    return ts;
+}
+
 // A voxel while the build runs: its lattice box, its triangle list (ascending) and, once split,
 // its plane and children. Lists of split voxels are released.
 struct BuildNode {
     glm::uvec3 lo, hi;
     std::vector<uint32_t> tris;
-    uint32_t count = 0;  // tris.size(), kept after the list moves to the output
-    uint32_t id = 0;     // creation order (the priority queue's tie rule)
-    uint32_t depth = 0;  // root = 0
+    uint32_t count = 0;   // tris.size(), kept after the list moves to the output
+    uint32_t weight = 0;  // triangles of the list that have area: what K, the cost and the queue count
+    uint32_t id = 0;      // creation order (the priority queue's tie rule)
+    uint32_t depth = 0;   // root = 0
     uint32_t axis = kLeafAxis, plane = 0;
-    bool final = false;  // a refinement split was tried and rejected: stays a leaf
+    bool final = false;   // a refinement split was tried and rejected: stays a leaf
     BuildNode* left = nullptr;
     BuildNode* right = nullptr;
 };
 
+// The split nodes of one thread: stable addresses (children point at them), in blocks of a few
+// MiB advised for huge pages (as small heap blocks, the nodes' first touches were the largest
+// cost of the split phase on the VM measured, docs/build-time.md).
+class NodeStore {
+public:
+    static constexpr size_t kBlock = (size_t(4) << 20) / sizeof(BuildNode);
+    NodeStore() = default;
+    NodeStore(const NodeStore&) = delete;
+    NodeStore& operator=(const NodeStore&) = delete;
+    NodeStore(NodeStore&& o) noexcept : blocks_(std::move(o.blocks_)), size_(o.size_) { o.size_ = 0; }
+    NodeStore& operator=(NodeStore&& o) noexcept {
+        clear();
+        blocks_ = std::move(o.blocks_);
+        size_ = o.size_;
+        o.size_ = 0;
+        return *this;
+    }
+    ~NodeStore() { clear(); }
+
+    BuildNode* add() {
+        if (size_ == blocks_.size() * kBlock) {
+            void* p = std::aligned_alloc(size_t(2) << 20, kBlock * sizeof(BuildNode));
+            if (p == nullptr) throw std::bad_alloc();
+            adviseHugePages(p, kBlock * sizeof(BuildNode));
+            blocks_.push_back(static_cast<BuildNode*>(p));
+        }
+        BuildNode* n = new (blocks_[size_ / kBlock] + size_ % kBlock) BuildNode();
+        ++size_;
+        return n;
+    }
+    void removeLast() {  // the last node added
+        --size_;
+        (blocks_[size_ / kBlock] + size_ % kBlock)->~BuildNode();
+    }
+    size_t size() const { return size_; }
+    template <typename F>
+    void forEach(F&& f) const {
+        for (size_t i = 0; i < size_; ++i) f(blocks_[i / kBlock][i % kBlock]);
+    }
+    void clear() {
+        while (size_ != 0) removeLast();
+        for (BuildNode* b : blocks_) std::free(b);
+        blocks_.clear();
+    }
+
+private:
+    std::vector<BuildNode*> blocks_;
+    size_t size_ = 0;
+};
+
+// The build's memory, as it accounts it (adaptiveBuildByteBound): per triangle the boxes, class
+// and index lists (and the root's list); per voxel two split nodes with the priority build's
+// index and queue entries, then the output voxel, two tree nodes and the flattening's leaf
+// pointer; per reference its list entry and its output entry (lists are sized exactly).
+struct BuildBytes {
+    static constexpr uint64_t kPerTriangle = sizeof(TriangleBox) + 3 * sizeof(glm::vec3) + 1 + 4 + 4;
+    static constexpr uint64_t kPerSplit = 2 * (sizeof(BuildNode) + 2 * sizeof(uint64_t));
+    static constexpr uint64_t kPerOutputVoxel = sizeof(AdaptiveVoxel) + 2 * sizeof(AdaptiveNode) + sizeof(void*);
+    static constexpr uint64_t kPerVoxel = kPerSplit + kPerOutputVoxel;
+    static constexpr uint64_t kPerRef = 8;
+};
+
+// What the split phase may hold (header: "Bounded builds"): voxels, references in the lists of
+// unsplit voxels, and bytes. Shared by the threads; a split is accounted once its children's
+// lists exist and before it is kept.
+class SplitBudget {
+public:
+
+    SplitBudget(uint64_t maxVoxels, uint64_t maxRefs, uint64_t byteLimit, uint64_t bytes, uint64_t rootRefs)
+        : maxVoxels_(maxVoxels), maxRefs_(maxRefs), limit_(byteLimit), voxels_(1), refs_(rootRefs), bytes_(bytes) {}
+
+    enum class Result { Kept, OverCount, OverBytes };
+    // Accounts the split of n into l and r unless it would pass a budget (then nothing changes).
+    Result trySplit(const BuildNode& n, const BuildNode& l, const BuildNode& r) {
+        const uint64_t addRefs = uint64_t(l.count) + r.count - n.count;  // >= 0: every listed triangle goes to a side
+        const uint64_t addBytes = BuildBytes::kPerSplit + 4 * (uint64_t(l.tris.capacity()) + r.tris.capacity());
+        if (voxels_.fetch_add(1, std::memory_order_relaxed) + 1 > maxVoxels_ ||
+            refs_.fetch_add(addRefs, std::memory_order_relaxed) + addRefs > maxRefs_) {
+            voxels_.fetch_sub(1, std::memory_order_relaxed);
+            refs_.fetch_sub(addRefs, std::memory_order_relaxed);
+            return Result::OverCount;
+        }
+        const uint64_t now = bytes_.fetch_add(addBytes, std::memory_order_relaxed) + addBytes;
+        if (overBuildLimit(now, limit_)) {
+            voxels_.fetch_sub(1, std::memory_order_relaxed);
+            refs_.fetch_sub(addRefs, std::memory_order_relaxed);
+            bytes_.fetch_sub(addBytes, std::memory_order_relaxed);
+            return Result::OverBytes;
+        }
+        return Result::Kept;
+    }
+    void released(uint64_t bytes) { bytes_.fetch_sub(bytes, std::memory_order_relaxed); }  // a parent's list
+    uint64_t voxels() const { return voxels_.load(); }
+    uint64_t refs() const { return refs_.load(); }
+    uint64_t bytes() const { return bytes_.load(); }
+
+private:
+    uint64_t maxVoxels_, maxRefs_, limit_;
+    std::atomic<uint64_t> voxels_, refs_, bytes_;
+};
+
 // Scratch space of one thread.
 struct SplitScratch {
-    std::vector<double> planeX;
-    std::vector<uint32_t> planes, loHist, hiHist;
+    std::vector<uint32_t> planes, loHist, hiHist, left, right;
 };
 
 // Split axis and plane choice and the children's lists (header comment).
 class Splitter {
 public:
-    Splitter(const Scene& scene, const AdaptiveGrid& g, uint32_t maxPerVoxel, uint32_t maxDepth, double refineStepCost)
-        : scene_(scene), origin_(g.box.lo), sub_(g.subSize), eps_(g.enlarge), k_(maxPerVoxel), maxDepth_(maxDepth),
-          refine_(refineStepCost) {
-        const size_t n = scene.triangleCount();
-        blo_.resize(n);
-        bhi_.resize(n);
-        for (size_t i = 0; i < n; ++i) {
-            const glm::uvec3 t = scene.triangles[i];
-            const glm::vec3 a = scene.vertices[t.x], b = scene.vertices[t.y], c = scene.vertices[t.z];
-            blo_[i] = glm::min(a, glm::min(b, c));
-            bhi_[i] = glm::max(a, glm::max(b, c));
-        }
-    }
+    Splitter(const TriangleSet& ts, const AdaptiveGrid& g, uint32_t maxPerVoxel, uint32_t maxDepth, double refineStepCost)
+        : ts_(ts), origin_(g.box.lo), sub_(g.subSize), eps_(g.enlarge), k_(maxPerVoxel),
+          maxDepth_(maxDepth), refine_(refineStepCost) {}
 
     double coord(int k, uint32_t c) const { return origin_[k] + double(c) * sub_[k]; }
 
@@ -89,16 +253,17 @@ public:
         return axis;
     }
 
-    // Smallest count the build still splits: K + 1, or 2 with refinement.
+    // Smallest weight the build still splits: K + 1, or 2 with refinement.
     uint32_t splitFloor() const { return refine_ > 0.0 ? std::min(2u, k_ + 1u) : k_ + 1u; }
 
     bool wantsSplit(const BuildNode& n) const {
-        return n.count >= splitFloor() && !n.final && n.depth < maxDepth_ && splitAxis(n.lo, n.hi) >= 0;
+        return n.weight >= splitFloor() && !n.final && n.depth < maxDepth_ && splitAxis(n.lo, n.hi) >= 0;
     }
 
-    // Splits n (which wantsSplit) into l and r: boxes, lists, counts; sets n's axis and plane.
-    // A refinement split (n holds <= K) that does not lower the surface-area cost is undone:
-    // n stays a leaf (final) with its list, and false is returned.
+    // Splits n (which wantsSplit) into l and r: boxes, lists (sized exactly), counts; sets n's
+    // axis and plane. A refinement split (n weighs <= K) that does not lower the surface-area
+    // cost is undone: n stays a leaf (final), and false is returned. n keeps its list until
+    // commit() (the caller may still undo() the split for a budget).
     bool split(BuildNode& n, BuildNode& l, BuildNode& r, SplitScratch& s) const {
         const int axis = splitAxis(n.lo, n.hi);
         const uint32_t plane = choosePlane(n, axis, s);
@@ -118,32 +283,60 @@ public:
         glm::dvec3 lc, lh, rc, rh;
         boxOf(l.lo, l.hi, lc, lh);
         boxOf(r.lo, r.hi, rc, rh);
-        l.tris.clear();
-        r.tris.clear();
+        // n's enlarged box on the other two axes (the children's too).
+        const int b1 = axis == 0 ? 1 : 0, b2 = axis == 2 ? 1 : 2;
+        const double lo1 = lc[b1] - lh[b1], hi1 = lc[b1] + lh[b1], lo2 = lc[b2] - lh[b2], hi2 = lc[b2] + lh[b2];
+        s.left.clear();
+        s.right.clear();
+        uint32_t wl = 0, wr = 0;
         for (uint32_t t : n.tris) {
-            const double tlo = blo_[t][axis], thi = bhi_[t][axis];
+            const TriangleBox& tb = ts_.box[t];
+            const double tlo = tb.lo[axis], thi = tb.hi[axis];
             // t overlaps n's enlarged box; wholly on one side of the band's far edge, it overlaps
-            // that child's enlarged box (n's box restricted there), no test needed.
+            // that child's enlarged box (n's box restricted there), no test needed. Neither is
+            // one needed where t's bounding box lies within n's enlarged box on the other two
+            // axes: t reaches every coordinate between tlo and thi on the split axis, and so a
+            // point of each child's enlarged box it reaches the range of.
+            const bool within = double(tb.lo[b1]) >= lo1 && double(tb.hi[b1]) <= hi1 && double(tb.lo[b2]) >= lo2 &&
+                                double(tb.hi[b2]) <= hi2;
             bool inL, inR;
             if (thi <= bandHi) inL = true;
             else if (tlo > bandHi) inL = false;
-            else inL = overlaps(t, lc, lh);
+            else inL = within || overlaps(t, lc, lh);
             if (tlo >= bandLo) inR = true;
             else if (thi < bandLo) inR = false;
-            else inR = overlaps(t, rc, rh);
-            if (inL) l.tris.push_back(t);
-            if (inR) r.tris.push_back(t);
+            else inR = within || overlaps(t, rc, rh);
+            if (inL) {
+                s.left.push_back(t);
+                wl += tb.weight;
+            }
+            if (inR) {
+                s.right.push_back(t);
+                wr += tb.weight;
+            }
         }
-        l.count = uint32_t(l.tris.size());
-        r.count = uint32_t(r.tris.size());
-        if (n.count <= k_ && !lowersCost(n, l, r)) {
-            n.axis = kLeafAxis;
-            n.plane = 0;
+        l.count = uint32_t(s.left.size());
+        r.count = uint32_t(s.right.size());
+        l.weight = wl;
+        r.weight = wr;
+        if (n.weight <= k_ && !lowersCost(n, l, r)) {
+            undo(n);
             n.final = true;
             return false;
         }
-        std::vector<uint32_t>().swap(n.tris);
+        l.tris.assign(s.left.begin(), s.left.end());
+        r.tris.assign(s.right.begin(), s.right.end());
         return true;
+    }
+    static void undo(BuildNode& n) {
+        n.axis = kLeafAxis;
+        n.plane = 0;
+    }
+    // The split is kept: n's list is released; returns its bytes.
+    static uint64_t commit(BuildNode& n) {
+        const uint64_t bytes = 4 * uint64_t(n.tris.capacity());
+        std::vector<uint32_t>().swap(n.tris);
+        return bytes;
     }
 
 private:
@@ -155,7 +348,7 @@ private:
     bool lowersCost(const BuildNode& n, const BuildNode& l, const BuildNode& r) const {
         const double a = area(n.lo, n.hi);
         if (!(a > 0.0)) return false;
-        return refine_ + (area(l.lo, l.hi) * l.count + area(r.lo, r.hi) * r.count) / a < double(n.count);
+        return refine_ + (area(l.lo, l.hi) * l.weight + area(r.lo, r.hi) * r.weight) / a < double(n.weight);
     }
 
     void boxOf(const glm::uvec3& lo, const glm::uvec3& hi, glm::dvec3& centre, glm::dvec3& half) const {
@@ -167,36 +360,42 @@ private:
     }
 
     bool overlaps(uint32_t t, const glm::dvec3& centre, const glm::dvec3& half) const {
-        const glm::uvec3 v = scene_.triangles[t];
-        return triangleOverlapsBox(centre, half, glm::dvec3(scene_.vertices[v.x]), glm::dvec3(scene_.vertices[v.y]),
-                                   glm::dvec3(scene_.vertices[v.z]));
+        const std::array<glm::vec3, 3>& v = ts_.corners[t];
+        return triangleOverlapsBox(centre, half, glm::dvec3(v[0]), glm::dvec3(v[1]), glm::dvec3(v[2]));
     }
 
-    // The candidate plane that best balances bounding-box counts (header comment).
+    // The candidate plane that best balances bounding-box counts of the triangles with area
+    // (header comment).
     uint32_t choosePlane(const BuildNode& n, int axis, SplitScratch& s) const {
         const uint32_t a = n.lo[axis], b = n.hi[axis], width = b - a;
         const uint32_t m = std::min(width - 1, kSplitCandidates);
         s.planes.resize(m);
-        s.planeX.resize(m);
         const bool all = width - 1 <= kSplitCandidates;
-        for (uint32_t j = 0; j < m; ++j) {
+        for (uint32_t j = 0; j < m; ++j)
             s.planes[j] = all ? a + 1 + j : a + uint32_t(uint64_t(j + 1) * width / (kSplitCandidates + 1));
-            s.planeX[j] = coord(axis, s.planes[j]);
-        }
         // loHist[i]: triangles whose box starts above exactly i planes (left of planes >= i);
         // hiHist[i]: triangles whose box ends above exactly i planes (right of planes < i).
+        // Candidates at or below lattice plane c: c − a of them when all interior planes are
+        // candidates, else the j with a + floor((j + 1)·width / 64) <= c, i.e. (j + 1)·width <
+        // 64·(c − a + 1). (The same counts as searching the planes' coordinates.)
         s.loHist.assign(m + 1, 0);
         s.hiHist.assign(m + 1, 0);
-        const double* px = s.planeX.data();
+        auto planesUpTo = [&](uint32_t c) -> uint32_t {
+            if (c <= a) return 0;
+            const uint64_t k = c - a;
+            if (all) return uint32_t(std::min<uint64_t>(k, m));
+            return uint32_t(std::min<uint64_t>(m, ((kSplitCandidates + 1) * (k + 1) - 1) / width));
+        };
         for (uint32_t t : n.tris) {
-            const double tlo = blo_[t][axis], thi = bhi_[t][axis];
-            ++s.loHist[std::upper_bound(px, px + m, tlo) - px];
-            ++s.hiHist[std::lower_bound(px, px + m, thi) - px];
+            const TriangleBox& tb = ts_.box[t];
+            if (!tb.weight) continue;
+            ++s.loHist[planesUpTo(tb.loPlane[axis])];
+            ++s.hiHist[planesUpTo(tb.hiPlane[axis])];
         }
         uint32_t best = s.planes[0];
         uint64_t bestImbalance = ~uint64_t(0), bestDist = ~uint64_t(0);
         uint64_t left = 0, rightEnded = 0;
-        const uint64_t total = n.tris.size(), mid2 = uint64_t(a) + b;
+        const uint64_t total = n.weight, mid2 = uint64_t(a) + b;
         for (uint32_t j = 0; j < m; ++j) {
             left += s.loHist[j];
             rightEnded += s.hiHist[j];
@@ -213,32 +412,58 @@ private:
         return best;
     }
 
-    const Scene& scene_;
+    const TriangleSet& ts_;
     glm::dvec3 origin_, sub_, eps_;
     uint32_t k_, maxDepth_;
     double refine_;
-    std::vector<glm::vec3> blo_, bhi_;
 };
 
 // Depth-first build of the whole tree on a pool of threads: every voxel that wantsSplit is
-// split. Returns false (tree incomplete, to be discarded) if it would exceed maxVoxels.
-// Nodes live in per-thread deques (stable addresses); idle threads take work from a shared
+// split. Returns false (tree incomplete, to be discarded) if a split would pass a budget.
+// Nodes live in per-thread stores (stable addresses); idle threads take work from a shared
 // stack that busy threads feed while someone is waiting.
-bool buildParallel(const Splitter& sp, BuildNode* root, unsigned threads, uint32_t maxVoxels,
-                   std::vector<std::deque<BuildNode>>& store) {
+bool buildParallel(const Splitter& sp, BuildNode* root, unsigned threads, SplitBudget& budget,
+                   std::vector<NodeStore>& store) {
     std::mutex mutex;
     std::condition_variable cv;
     std::vector<BuildNode*> shared{root};
     unsigned active = 0, waiting = 0;
     std::atomic<unsigned> waitingHint{0};
     std::atomic<bool> abort{false};
-    std::atomic<uint64_t> splits{0};
-    store.assign(threads, {});
+    store.clear();
+    store.resize(threads);
 
+    // Splits a node and then its left child and so on, handing right children to idle threads.
+    auto descend = [&](BuildNode* n, NodeStore& mine, std::vector<BuildNode*>& local, SplitScratch& scratch) {
+        while (sp.wantsSplit(*n)) {
+            BuildNode* l = mine.add();
+            BuildNode* r = mine.add();
+            const bool kept = sp.split(*n, *l, *r, scratch);
+            if (!kept || budget.trySplit(*n, *l, *r) != SplitBudget::Result::Kept) {
+                if (kept) {  // a budget would be passed: the sequential build decides
+                    Splitter::undo(*n);
+                    abort.store(true);
+                }
+                mine.removeLast();
+                mine.removeLast();
+                return;
+            }
+            budget.released(Splitter::commit(*n));
+            n->left = l;
+            n->right = r;
+            if (waitingHint.load(std::memory_order_relaxed) != 0) {
+                std::lock_guard<std::mutex> lock(mutex);
+                shared.push_back(r);
+                cv.notify_one();
+            } else {
+                local.push_back(r);
+            }
+            n = l;
+        }
+    };
     auto worker = [&](unsigned t) {
         SplitScratch scratch;
         std::vector<BuildNode*> local;
-        std::deque<BuildNode>& mine = store[t];
         for (;;) {
             {
                 std::unique_lock<std::mutex> lock(mutex);
@@ -258,32 +483,7 @@ bool buildParallel(const Splitter& sp, BuildNode* root, unsigned threads, uint32
             while (!local.empty() && !abort.load(std::memory_order_relaxed)) {
                 BuildNode* n = local.back();
                 local.pop_back();
-                while (sp.wantsSplit(*n)) {
-                    if (splits.fetch_add(1, std::memory_order_relaxed) + 2 > maxVoxels) {
-                        abort.store(true);
-                        break;
-                    }
-                    mine.emplace_back();
-                    BuildNode* l = &mine.back();
-                    mine.emplace_back();
-                    BuildNode* r = &mine.back();
-                    if (!sp.split(*n, *l, *r, scratch)) {  // refinement rejected: n stays a leaf
-                        mine.pop_back();
-                        mine.pop_back();
-                        splits.fetch_sub(1, std::memory_order_relaxed);
-                        break;
-                    }
-                    n->left = l;
-                    n->right = r;
-                    if (waitingHint.load(std::memory_order_relaxed) != 0) {
-                        std::lock_guard<std::mutex> lock(mutex);
-                        shared.push_back(r);
-                        cv.notify_one();
-                    } else {
-                        local.push_back(r);
-                    }
-                    n = l;
-                }
+                descend(n, store[t], local, scratch);
             }
             local.clear();
             std::lock_guard<std::mutex> lock(mutex);
@@ -301,40 +501,45 @@ bool buildParallel(const Splitter& sp, BuildNode* root, unsigned threads, uint32
     return !abort.load();
 }
 
-// The sequential rule: a max-priority queue on the triangle count (equal counts: the earlier
-// created voxel first); every split adds one voxel, so the budget is checked there.
-void buildPriority(const Splitter& sp, BuildNode* root, uint32_t maxVoxels,
-                   std::deque<BuildNode>& store) {
-    auto key = [](uint32_t count, uint32_t id) { return (uint64_t(count) << 32) | uint32_t(~id); };
+// The sequential rule: a max-priority queue on the weight (equal weights: the earlier created
+// voxel first). Splitting stops at the first split that would pass the voxel or reference
+// budget (the rest stay leaves); one that would pass the byte limit throws.
+void buildPriority(const Splitter& sp, BuildNode* root, SplitBudget& budget, NodeStore& store,
+                   uint64_t byteLimit) {
+    auto key = [](uint32_t weight, uint32_t id) { return (uint64_t(weight) << 32) | uint32_t(~id); };
     std::vector<BuildNode*> byId{root};
     std::priority_queue<uint64_t> queue;
-    queue.push(key(root->count, 0));
-    uint32_t numVoxels = 1;
+    queue.push(key(root->weight, 0));
     SplitScratch scratch;
     while (!queue.empty()) {
         BuildNode* n = byId[~uint32_t(queue.top())];
-        if (n->count < sp.splitFloor()) break;  // the rest hold fewer: all leaves
+        if (n->weight < sp.splitFloor()) break;  // the rest weigh less: all leaves
         queue.pop();
-        if (!sp.wantsSplit(*n)) continue;     // one sub-voxel (or the depth limit): stays a leaf
-        if (numVoxels >= maxVoxels) break;    // budget spent: the rest stay leaves
-        store.emplace_back();
-        BuildNode* l = &store.back();
-        store.emplace_back();
-        BuildNode* r = &store.back();
+        if (!sp.wantsSplit(*n)) continue;      // one sub-voxel (or the depth limit): stays a leaf
+        BuildNode* l = store.add();
+        BuildNode* r = store.add();
         l->id = uint32_t(byId.size());
         r->id = l->id + 1;
-        if (!sp.split(*n, *l, *r, scratch)) {  // refinement rejected: n stays a leaf
-            store.pop_back();
-            store.pop_back();
-            continue;
+        const bool kept = sp.split(*n, *l, *r, scratch);
+        const SplitBudget::Result res = kept ? budget.trySplit(*n, *l, *r) : SplitBudget::Result::Kept;
+        if (!kept || res != SplitBudget::Result::Kept) {
+            store.removeLast();
+            store.removeLast();
+            if (!kept) continue;  // refinement rejected: n stays a leaf
+            Splitter::undo(*n);
+            if (res == SplitBudget::Result::OverBytes)
+                throwBuildLimit("adaptive grid build", byteLimit,
+                                "splitting voxels (" + std::to_string(budget.voxels()) + " voxels, " +
+                                    std::to_string(budget.refs()) + " references so far)");
+            break;  // a budget spent: the rest stay leaves
         }
+        budget.released(Splitter::commit(*n));
         n->left = l;
         n->right = r;
         byId.push_back(l);
         byId.push_back(r);
-        queue.push(key(l->count, l->id));
-        queue.push(key(r->count, r->id));
-        ++numVoxels;
+        queue.push(key(l->weight, l->id));
+        queue.push(key(r->weight, r->id));
     }
 }
 
@@ -368,22 +573,28 @@ Boundsd AdaptiveGrid::voxelBounds(uint32_t v) const {
     return b;
 }
 
-glm::uvec3 adaptiveLatticeResolution(const Scene& scene, const AdaptiveBuildOptions& options) {
+namespace {
+
+// The lattice rule (header comment) before the precision cap.
+glm::uvec3 latticeBeforeCap(const Scene& scene, const AdaptiveBuildOptions& options) {
     const uint32_t cap = std::clamp<uint32_t>(options.maxLatticePerAxis, 1, kAdaptiveMaxLatticePerAxis);
-    const Bounds sceneBox = scene.bounds();
-    const size_t n = scene.triangleCount();
+    const Bounds sceneBox = scene.localBounds();
+    // Sizes of the triangles with area (bounding box's largest extent): zero-area ones count
+    // neither here nor in the density.
+    std::vector<float> sizes;
+    sizes.reserve(scene.triangleCount());
+    for (const glm::uvec3& t : scene.triangles) {
+        const glm::vec3 a = scene.vertices[t.x], b = scene.vertices[t.y], c = scene.vertices[t.z];
+        if (hasZeroArea(a, b, c)) continue;
+        const glm::vec3 e = glm::max(a, glm::max(b, c)) - glm::min(a, glm::min(b, c));
+        sizes.push_back(std::max({e.x, e.y, e.z}));
+    }
+    const size_t n = sizes.size();
     glm::uvec3 res = gridResolution(sceneBox, n, options.latticeLambda, cap);
     if (n == 0 || sceneBox.empty() || !(options.subVoxelsPerTriangle > 0.0)) return res;
 
-    // Triangle size quantile (bounding box's largest extent; zero-size triangles ignored).
-    std::vector<float> sizes;
-    sizes.reserve(n);
-    for (const glm::uvec3& t : scene.triangles) {
-        const glm::vec3 a = scene.vertices[t.x], b = scene.vertices[t.y], c = scene.vertices[t.z];
-        const glm::vec3 e = glm::max(a, glm::max(b, c)) - glm::min(a, glm::min(b, c));
-        const float s = std::max({e.x, e.y, e.z});
-        if (s > 0.0f) sizes.push_back(s);
-    }
+    // Triangle size quantile.
+    sizes.erase(std::remove(sizes.begin(), sizes.end(), 0.0f), sizes.end());
     if (sizes.empty()) return res;
     const double q = std::clamp(options.triangleSizeQuantile, 0.0, 1.0);
     const size_t idx = std::min(sizes.size() - 1, size_t(q * double(sizes.size() - 1)));
@@ -398,13 +609,161 @@ glm::uvec3 adaptiveLatticeResolution(const Scene& scene, const AdaptiveBuildOpti
     return res;
 }
 
+}  // namespace
+
+glm::uvec3 adaptiveLatticeResolution(const Scene& scene, const AdaptiveBuildOptions& options, bool* precisionCapped) {
+    bool capped = false;
+    const glm::uvec3 res =
+        capResolutionForPrecision(latticeBeforeCap(scene, options), gridRegionBox(scene.localBounds()), capped);
+    if (precisionCapped) *precisionCapped = capped;
+    return res;
+}
+
+uint64_t adaptiveBuildByteBound(size_t triangles, const AdaptiveBuildOptions& options) {
+    const AdaptiveBudgets b = adaptiveBudgets(triangles, options);
+    const uint64_t n = triangles;
+    const uint64_t perVoxel = BuildBytes::kPerVoxel, perRef = BuildBytes::kPerRef;
+    const uint64_t bits = options.expandLayers ? std::max(kExpandBitsMinBytes, kExpandBitsBytesPerTriangle * n) : 0;
+    return BuildBytes::kPerTriangle * n + perVoxel * b.voxels + perRef * b.refs + 4 * options.maxMapSubVoxels + bits;
+}
+
+AdaptiveBudgets adaptiveBudgets(size_t triangles, const AdaptiveBuildOptions& options) {
+    AdaptiveBudgets b;
+    b.voxels = std::min<uint64_t>(std::max<uint32_t>(1, options.maxVoxels),
+                                  kAdaptiveVoxelsPerTriangle * uint64_t(triangles) + kAdaptiveVoxelFloor);
+    b.refs = kAdaptiveRefsPerTriangle * uint64_t(triangles) + kAdaptiveRefFloor;
+    return b;
+}
+
 namespace {
+
+// Which sub-voxels lie in voxels that list triangles, one bit each, stored twice: in rows along
+// x (for layers across y or z) and in rows along y (for layers across x), so that testing a
+// layer for any such sub-voxel reads whole 64-bit words along its rows.
+class OccupiedBits {
+public:
+    static uint64_t bytesFor(glm::uvec3 l) {
+        return 8 * (uint64_t(words(l.x)) * l.y * l.z + uint64_t(words(l.y)) * l.z * l.x);
+    }
+
+    explicit OccupiedBits(const AdaptiveGrid& g) : l_(g.lattice), wx_(words(l_.x)), wy_(words(l_.y)) {
+        reserveHuge(alongX_, size_t(wx_) * l_.y * l_.z);
+        reserveHuge(alongY_, size_t(wy_) * l_.z * l_.x);
+        alongX_.assign(size_t(wx_) * l_.y * l_.z, 0);
+        alongY_.assign(size_t(wy_) * l_.z * l_.x, 0);
+        for (const AdaptiveVoxel& v : g.voxels) {
+            if (v.refCount == 0) continue;
+            for (uint32_t z = v.lo.z; z < v.hi.z; ++z) {
+                for (uint32_t y = v.lo.y; y < v.hi.y; ++y) set(&alongX_[rowX(y, z)], v.lo.x, v.hi.x);
+                for (uint32_t x = v.lo.x; x < v.hi.x; ++x) set(&alongY_[rowY(z, x)], v.lo.y, v.hi.y);
+            }
+        }
+    }
+
+    // Any occupied sub-voxel in the layer [lo, hi) across `axis` (hi[axis] = lo[axis] + 1)?
+    bool any(const glm::uvec3& lo, const glm::uvec3& hi, int axis) const {
+        if (axis == 0) {
+            for (uint32_t z = lo.z; z < hi.z; ++z)
+                if (test(&alongY_[rowY(z, lo.x)], lo.y, hi.y)) return true;
+        } else if (axis == 1) {
+            for (uint32_t z = lo.z; z < hi.z; ++z)
+                if (test(&alongX_[rowX(lo.y, z)], lo.x, hi.x)) return true;
+        } else {
+            for (uint32_t y = lo.y; y < hi.y; ++y)
+                if (test(&alongX_[rowX(y, lo.z)], lo.x, hi.x)) return true;
+        }
+        return false;
+    }
+
+    // Calls next = f(c) for the occupied sub-voxels c of that layer, row by row (rows along y
+    // for a layer across x, else along x), where `next` is the coordinate along the row to go
+    // on from (past the voxel found at c), or kStop to end the scan, which then returns false.
+    static constexpr uint32_t kStop = ~0u;
+    template <typename F>
+    bool forEachOccupied(const glm::uvec3& lo, const glm::uvec3& hi, int axis, F&& f) const {
+        auto scanRow = [&](const uint64_t* row, uint32_t a, uint32_t b, auto&& at) {
+            for (uint32_t p = nextSet(row, a, b); p < b; p = nextSet(row, p, b)) {
+                const uint32_t next = f(at(p));
+                if (next == kStop) return false;
+                p = std::max(next, p + 1);
+                if (p >= b) break;
+            }
+            return true;
+        };
+        if (axis == 0) {
+            for (uint32_t z = lo.z; z < hi.z; ++z)
+                if (!scanRow(&alongY_[rowY(z, lo.x)], lo.y, hi.y, [&](uint32_t p) { return glm::uvec3(lo.x, p, z); }))
+                    return false;
+        } else if (axis == 1) {
+            for (uint32_t z = lo.z; z < hi.z; ++z)
+                if (!scanRow(&alongX_[rowX(lo.y, z)], lo.x, hi.x, [&](uint32_t p) { return glm::uvec3(p, lo.y, z); }))
+                    return false;
+        } else {
+            for (uint32_t y = lo.y; y < hi.y; ++y)
+                if (!scanRow(&alongX_[rowX(y, lo.z)], lo.x, hi.x, [&](uint32_t p) { return glm::uvec3(p, y, lo.z); }))
+                    return false;
+        }
+        return true;
+    }
+
+private:
+    static uint32_t words(uint32_t n) { return (n + 63) / 64; }
+    // The first set bit of the row in [a, b), or b.
+    static uint32_t nextSet(const uint64_t* row, uint32_t a, uint32_t b) {
+        if (a >= b) return b;
+        uint32_t w = a / 64;
+        uint64_t bits = row[w] & (~0ull << (a % 64));
+        const uint32_t last = (b - 1) / 64;
+        while (bits == 0) {
+            if (++w > last) return b;
+            bits = row[w];
+        }
+        return std::min(b, w * 64 + uint32_t(__builtin_ctzll(bits)));
+    }
+    size_t rowX(uint32_t y, uint32_t z) const { return (size_t(z) * l_.y + y) * wx_; }
+    size_t rowY(uint32_t z, uint32_t x) const { return (size_t(x) * l_.z + z) * wy_; }
+    // Bits [a, b) of a row, a < b.
+    static uint64_t mask(uint32_t a, uint32_t b) {  // within one word: 0 <= a < b <= 64
+        return (b == 64 ? ~0ull : (1ull << b) - 1) & ~((1ull << a) - 1);
+    }
+    static void set(uint64_t* row, uint32_t a, uint32_t b) {
+        for (uint32_t w = a / 64; w <= (b - 1) / 64; ++w)
+            row[w] |= mask(w == a / 64 ? a % 64 : 0, w == (b - 1) / 64 ? (b - 1) % 64 + 1 : 64);
+    }
+    static bool test(const uint64_t* row, uint32_t a, uint32_t b) {
+        for (uint32_t w = a / 64; w <= (b - 1) / 64; ++w)
+            if (row[w] & mask(w == a / 64 ? a % 64 : 0, w == (b - 1) / 64 ? (b - 1) % 64 + 1 : 64)) return true;
+        return false;
+    }
+
+    glm::uvec3 l_;
+    uint32_t wx_, wy_;
+    std::vector<uint64_t> alongX_, alongY_;
+};
+
+// A split-tree node with its lattice box (boxes follow from the planes on the way down).
+struct NodeBox {
+    uint32_t node;
+    glm::uvec3 lo, hi;
+};
 
 // Voxel expansion (AdaptiveBuildOptions::expandLayers): per voxel, rounds of one-layer growth
 // of its walk box on each face in turn (-x, +x, -y, +y, -z, +z) while every voxel meeting the
 // new layer lists a subset of the voxel's triangles. Each voxel grows on its own from the
 // voxels' own boxes and lists, so the result does not depend on the order or the threads.
-void expandWalkBoxes(AdaptiveGrid& g, uint32_t rounds, unsigned threads) {
+//
+// How a layer is tested (each shortcut gives the answer the full test gives):
+//   - a face that fails once fails for good: its coordinate stays, and the layer across it only
+//     widens as the other faces grow, so it still meets the voxel that failed;
+//   - with the occupancy bits (lattices up to kExpandBitsBytesPerTriangle bytes a triangle): a
+//     layer of empty sub-voxels passes for every voxel, and any occupied sub-voxel fails it for
+//     an empty voxel;
+//   - otherwise the voxels meeting the layer are checked one by one, found through the map
+//     (one lookup per voxel along a row, rows skipped up to the lowest far side among the
+//     voxels met) or through a range query of the tree started at the deepest node on the
+//     voxel's own path whose box holds the layer; both stop at the first voxel that lists
+//     another triangle.
+void expandWalkBoxes(AdaptiveGrid& g, uint32_t rounds, unsigned threads, const OccupiedBits* bits) {
     auto listed = [&](uint32_t w, uint32_t v) {
         const AdaptiveVoxel& a = g.voxels[w];
         const AdaptiveVoxel& b = g.voxels[v];
@@ -413,17 +772,14 @@ void expandWalkBoxes(AdaptiveGrid& g, uint32_t rounds, unsigned threads) {
         const auto ab = g.refs.begin() + a.refStart, bb = g.refs.begin() + b.refStart;
         return std::includes(bb, bb + b.refCount, ab, ab + a.refCount);  // refs ascend within a voxel
     };
-    // True if every voxel meeting the layer [lo, hi) lists only triangles of voxel v: one lookup
-    // per voxel along a row of the layer (skipping to the end of each voxel found), and the rows
-    // after it that meet the same voxels skipped (up to the lowest far side among them).
-    auto layerListed = [&](uint32_t v, glm::uvec3 lo, glm::uvec3 hi, int axis) {
+    auto layerListedMap = [&](uint32_t v, glm::uvec3 lo, glm::uvec3 hi, int axis) {
         const int a1 = axis == 0 ? 1 : 0, a2 = axis == 2 ? 1 : 2;
         glm::uvec3 c;
         c[axis] = lo[axis];
         for (c[a2] = lo[a2]; c[a2] < hi[a2];) {
             uint32_t rowEnd = hi[a2];
             for (c[a1] = lo[a1]; c[a1] < hi[a1];) {
-                const uint32_t w = g.lookup(c);
+                const uint32_t w = g.lookupMap(c);
                 if (!listed(w, v)) return false;
                 c[a1] = g.voxels[w].hi[a1];
                 rowEnd = std::min(rowEnd, g.voxels[w].hi[a2]);
@@ -432,90 +788,182 @@ void expandWalkBoxes(AdaptiveGrid& g, uint32_t rounds, unsigned threads) {
         }
         return true;
     };
-    // Growth reads only the voxels' own boxes and lists, so each voxel's walk box is written in
-    // place; chunks are taken in turn (big empty voxels cost far more than small ones).
+    auto layerListedTree = [&](uint32_t v, const NodeBox& from, glm::uvec3 lo, glm::uvec3 hi) {
+        uint32_t stack[kAdaptiveMaxTreeDepth + 2];
+        uint32_t top = 0;
+        stack[top++] = from.node;
+        while (top != 0) {
+            uint32_t n = stack[--top];
+            for (;;) {
+                const AdaptiveNode node = g.tree[n];
+                const uint32_t axis = node.axisPlane & 3u;
+                if (axis == kLeafAxis) {
+                    if (!listed(node.right, v)) return false;
+                    break;
+                }
+                const uint32_t plane = node.axisPlane >> 2;
+                const bool left = lo[axis] < plane, right = hi[axis] > plane;
+                if (left && right) stack[top++] = node.right;
+                n = left ? n + 1 : node.right;
+            }
+        }
+        return true;
+    };
+    // Chunks are taken in turn (big empty voxels cost far more than small ones); each voxel's
+    // walk box is written in place, as growth reads only the voxels' own boxes and lists.
     parallelChunks(g.voxels.size(), 64, threads, [&](size_t begin, size_t end) {
+        NodeBox path[kAdaptiveMaxTreeDepth + 1];
         for (size_t vi = begin; vi < end; ++vi) {
-            glm::uvec3 lo = g.voxels[vi].lo, hi = g.voxels[vi].hi;
-            for (uint32_t r = 0; r < rounds; ++r) {
-                bool grew = false;
+            const uint32_t v = uint32_t(vi);
+            const bool empty = g.voxels[v].refCount == 0;
+            glm::uvec3 lo = g.voxels[v].lo, hi = g.voxels[v].hi;
+            uint32_t depth = ~0u;  // the path to the voxel's leaf, found on first use
+            auto findPath = [&] {
+                depth = 0;
+                path[0] = {0, glm::uvec3(0), g.lattice};
+                for (;;) {
+                    const NodeBox& e = path[depth];
+                    const AdaptiveNode node = g.tree[e.node];
+                    const uint32_t axis = node.axisPlane & 3u;
+                    if (axis == kLeafAxis) break;
+                    const uint32_t plane = node.axisPlane >> 2;
+                    NodeBox c = e;
+                    if (g.voxels[v].lo[axis] < plane) {
+                        c.node = e.node + 1;
+                        c.hi[axis] = plane;
+                    } else {
+                        c.node = node.right;
+                        c.lo[axis] = plane;
+                    }
+                    path[++depth] = c;
+                }
+            };
+            uint32_t lastListed = ~0u;  // the last voxel found listing only v's triangles
+            auto layerListed = [&](const glm::uvec3& llo, const glm::uvec3& lhi, int axis) {
+                if (bits) {
+                    if (!bits->any(llo, lhi, axis)) return true;
+                    if (empty) return false;
+                    // With the map: only the voxels at the layer's occupied sub-voxels.
+                    if (g.hasMap()) {
+                        const int along = axis == 0 ? 1 : 0;
+                        return bits->forEachOccupied(llo, lhi, axis, [&](const glm::uvec3& c) {
+                            const uint32_t w = g.lookupMap(c);
+                            if (w != lastListed && !listed(w, v)) return OccupiedBits::kStop;
+                            lastListed = w;
+                            return g.voxels[w].hi[along];
+                        });
+                    }
+                }
+                if (g.hasMap()) return layerListedMap(v, llo, lhi, axis);
+                if (depth == ~0u) findPath();
+                uint32_t j = depth;
+                while (!(glm::all(glm::greaterThanEqual(llo, path[j].lo)) && glm::all(glm::lessThanEqual(lhi, path[j].hi))))
+                    --j;
+                return layerListedTree(v, path[j], llo, lhi);
+            };
+            uint32_t dead = 0;  // faces that failed: bit 2·axis + positive
+            for (uint32_t r = 0; r < rounds && dead != 0x3F; ++r) {
                 for (int axis = 0; axis < 3; ++axis)
                     for (int positive = 0; positive < 2; ++positive) {
+                        const uint32_t bit = 1u << (2 * axis + positive);
+                        if (dead & bit) continue;
+                        if (positive ? hi[axis] >= g.lattice[axis] : lo[axis] == 0) {
+                            dead |= bit;
+                            continue;
+                        }
                         glm::uvec3 llo = lo, lhi = hi;
                         if (positive) {
-                            if (hi[axis] >= g.lattice[axis]) continue;
                             llo[axis] = hi[axis];
                             lhi[axis] = hi[axis] + 1;
                         } else {
-                            if (lo[axis] == 0) continue;
                             llo[axis] = lo[axis] - 1;
                             lhi[axis] = lo[axis];
                         }
-                        if (!layerListed(uint32_t(vi), llo, lhi, axis)) continue;
+                        if (!layerListed(llo, lhi, axis)) {
+                            dead |= bit;
+                            continue;
+                        }
                         if (positive) hi[axis] = lhi[axis];
                         else lo[axis] = llo[axis];
-                        grew = true;
                     }
-                if (!grew) break;
             }
-            g.voxels[vi].walkLo = lo;
-            g.voxels[vi].walkHi = hi;
+            g.voxels[v].walkLo = lo;
+            g.voxels[v].walkHi = hi;
         }
     });
 }
 
 }  // namespace
 
-AdaptiveGrid buildAdaptiveGrid(const Scene& scene, const AdaptiveBuildOptions& options) {
-    const auto start = std::chrono::steady_clock::now();
-    const size_t numTris = scene.triangleCount();
-    if (numTris > 0xFFFFFFFFull) throw Error("adaptive grid build: too many triangles");
-    const Bounds sceneBox = scene.bounds();
-    if (!sceneBox.empty() && !(allFinite(sceneBox.lo) && allFinite(sceneBox.hi)))
-        throw Error("adaptive grid build: scene has non-finite vertex coordinates");
+namespace {
 
-    // Region, implicit lattice and insertion enlargement.
-    AdaptiveGrid g;
-    g.box = gridRegionBox(sceneBox);
-    g.lattice = adaptiveLatticeResolution(scene, options);
+// Step 1: the region box (the uniform grid's), the lattice (capped for precision) and the
+// insertion enlargement: max(cellEnlargement sub-voxels, enlargementUlps ulps of the largest
+// coordinate), by default 1e-4 and kInsertionUlps.
+void layLattice(AdaptiveGrid& g, const Scene& scene, const AdaptiveBuildOptions& options) {
+    g.box = gridRegionBox(scene.localBounds());
+    g.lattice = adaptiveLatticeResolution(scene, options, &g.stats.precisionCapped);
     g.subSize = (g.box.hi - g.box.lo) / glm::vec3(g.lattice);
-    double magnitude = 0.0;
+    const double magnitude = coordinateMagnitude(g.box);
     for (int k = 0; k < 3; ++k)
-        magnitude = std::max({magnitude, std::abs(double(g.box.lo[k])), std::abs(double(g.box.hi[k]))});
-    for (int k = 0; k < 3; ++k)
-        g.enlarge[k] = std::max(options.cellEnlargement * double(g.subSize[k]), options.enlargementUlps * 0x1p-23 * magnitude);
+        g.enlarge[k] = std::max(options.cellEnlargement * double(g.subSize[k]), floatUlps(magnitude, options.enlargementUlps));
+}
 
-    // Split phase. The root lists every triangle (all lie inside the padded box).
-    const Splitter sp(scene, g, options.maxPerVoxel, options.maxTreeDepth, options.refineStepCost);
-    const uint32_t maxVoxels = std::max<uint32_t>(1, options.maxVoxels);
-    const unsigned threads = resolveThreads(options.threads);
+// The split tree while it is built: the root and the nodes below it.
+struct SplitTree {
+    BuildNode root;
+    std::vector<NodeStore> store;
+    uint64_t bytes = 0;          // held at the end of the phase (SplitBudget)
+    bool budgetLimited = false;  // a voxel or reference budget stopped splitting
+};
+
+// Step 2: splits. Every voxel that wants a split is split, depth first on the threads; if a
+// budget would be passed on the way, the tree is built again by the sequential rule (most
+// weight first), which stops at the budget, so the result never depends on the threads.
+void splitVoxels(SplitTree& t, const Splitter& sp, const TriangleSet& ts, const AdaptiveGrid& g,
+                 const AdaptiveBuildOptions& options, uint64_t heldBytes, unsigned threads) {
+    const AdaptiveBudgets budgets = adaptiveBudgets(ts.size(), options);
     auto makeRoot = [&] {
-        BuildNode root;
-        root.lo = glm::uvec3(0);
-        root.hi = g.lattice;
-        root.tris.resize(numTris);
-        for (size_t i = 0; i < numTris; ++i) root.tris[i] = uint32_t(i);
-        root.count = uint32_t(numTris);
-        return root;
+        t.root = BuildNode{};
+        t.root.lo = glm::uvec3(0);
+        t.root.hi = g.lattice;
+        t.root.tris = ts.listed;
+        t.root.count = uint32_t(ts.listed.size());
+        for (uint32_t i : ts.listed) t.root.weight += ts.box[i].weight;
     };
-    BuildNode root = makeRoot();
-    std::vector<std::deque<BuildNode>> store;
-    if (!buildParallel(sp, &root, threads, maxVoxels, store)) {
-        store.assign(1, {});
-        root = makeRoot();
-        buildPriority(sp, &root, maxVoxels, store[0]);
+    const uint64_t rootBytes = 4 * uint64_t(ts.listed.size());
+    makeRoot();
+    {
+        SplitBudget budget(budgets.voxels, budgets.refs, options.maxBuildBytes, heldBytes + rootBytes, t.root.count);
+        if (buildParallel(sp, &t.root, threads, budget, t.store)) {
+            t.bytes = budget.bytes();
+            return;
+        }
     }
+    t.store.clear();
+    t.store.resize(1);
+    makeRoot();
+    SplitBudget budget(budgets.voxels, budgets.refs, options.maxBuildBytes, heldBytes + rootBytes, t.root.count);
+    buildPriority(sp, &t.root, budget, t.store[0], options.maxBuildBytes);
+    t.bytes = budget.bytes();
+    t.budgetLimited = true;
+}
 
-    // Flatten the tree depth first (left subtree right after its parent, the right child's
-    // index patched in once it is emitted); leaves become voxels in that order, taking their
-    // lists (ascending: each list is a filtered copy of its parent's).
+// Step 3: flatten the tree depth first (left subtree right after its parent, the right child's
+// index patched in once it is emitted); leaves become voxels in that order, taking their lists
+// (ascending: each list is a filtered copy of its parent's). Returns the tree depth.
+uint32_t flattenTree(AdaptiveGrid& g, SplitTree& t) {
     struct Pending {
         BuildNode* node;
         uint32_t parent;  // tree index whose `right` is this node, or ~0u
         uint32_t depth;
     };
-    std::vector<Pending> stack{{&root, ~0u, 0}};
+    size_t nodes = 1;
+    for (const NodeStore& d : t.store) nodes += d.size();
+    reserveHuge(g.tree, nodes);
+    std::vector<Pending> stack{{&t.root, ~0u, 0}};
     std::vector<BuildNode*> leaves;
+    leaves.reserve(nodes / 2 + 1);
     uint32_t depth = 0;
     uint64_t totalRefs = 0;
     while (!stack.empty()) {
@@ -536,8 +984,9 @@ AdaptiveGrid buildAdaptiveGrid(const Scene& scene, const AdaptiveBuildOptions& o
         }
     }
     if (totalRefs > 0xFFFFFFFFull) throw Error("adaptive grid build: references exceed 2^32-1");
+    reserveHuge(g.voxels, leaves.size());
     g.voxels.resize(leaves.size());
-    g.refs.reserve(totalRefs);
+    reserveHuge(g.refs, totalRefs);
     for (uint32_t vi = 0; vi < leaves.size(); ++vi) {
         BuildNode& b = *leaves[vi];
         AdaptiveVoxel& v = g.voxels[vi];
@@ -548,67 +997,36 @@ AdaptiveGrid buildAdaptiveGrid(const Scene& scene, const AdaptiveBuildOptions& o
         g.refs.insert(g.refs.end(), b.tris.begin(), b.tris.end());
         std::vector<uint32_t>().swap(b.tris);
     }
-    store.clear();
+    t.store.clear();
+    return depth;
+}
 
-    // Per-sub-voxel map, where the lattice is small enough.
-    if (g.latticeCount() <= options.maxMapSubVoxels) {
-        g.voxelMap.assign(g.latticeCount(), 0u);
-        for (uint32_t vi = 0; vi < g.voxels.size(); ++vi) {
-            const AdaptiveVoxel& b = g.voxels[vi];
-            for (uint32_t z = b.lo.z; z < b.hi.z; ++z)
-                for (uint32_t y = b.lo.y; y < b.hi.y; ++y) {
-                    const uint32_t row = g.latticeIndex({0, y, z});
-                    std::fill(g.voxelMap.begin() + row + b.lo.x, g.voxelMap.begin() + row + b.hi.x, vi);
-                }
-        }
-    }
-
-    if (options.expandLayers > 0) expandWalkBoxes(g, options.expandLayers, threads);
-
-    // Face links: the one voxel across each face where a single voxel covers the whole face
-    // (it then holds the sub-voxel across every point of the face). Voxels tile the lattice, so
-    // the voxel across the face's low corner is the only candidate.
-    g.faceLinks.assign(6 * g.voxels.size(), kNoFaceLink);
-    uint32_t linked = 0;
+// Step 4: the per-sub-voxel map (voxel index per sub-voxel, x fastest).
+void buildVoxelMap(AdaptiveGrid& g) {
+    reserveHuge(g.voxelMap, g.latticeCount());
+    g.voxelMap.assign(g.latticeCount(), 0u);
     for (uint32_t vi = 0; vi < g.voxels.size(); ++vi) {
-        const AdaptiveVoxel& v = g.voxels[vi];
-        for (int axis = 0; axis < 3; ++axis)
-            for (int positive = 0; positive < 2; ++positive) {
-                // Across the walk box's face (the voxel's own without expansion): the walk leaves by it.
-                glm::uvec3 c = v.walkLo;
-                if (positive) {
-                    if (v.walkHi[axis] >= g.lattice[axis]) continue;
-                    c[axis] = v.walkHi[axis];
-                } else {
-                    if (v.walkLo[axis] == 0) continue;
-                    c[axis] = v.walkLo[axis] - 1;
-                }
-                const uint32_t n = g.lookup(c);
-                const AdaptiveVoxel& nb = g.voxels[n];
-                bool covers = true;
-                for (int b = 0; b < 3; ++b)
-                    if (b != axis) covers = covers && nb.lo[b] <= v.walkLo[b] && nb.hi[b] >= v.walkHi[b];
-                if (covers) {
-                    g.faceLinks[gpu::voxelLinkIndex(vi, uint32_t(axis), positive != 0)] = n;
-                    ++linked;
-                }
+        const AdaptiveVoxel& b = g.voxels[vi];
+        for (uint32_t z = b.lo.z; z < b.hi.z; ++z)
+            for (uint32_t y = b.lo.y; y < b.hi.y; ++y) {
+                const uint32_t row = g.latticeIndex({0, y, z});
+                std::fill(g.voxelMap.begin() + row + b.lo.x, g.voxelMap.begin() + row + b.hi.x, vi);
             }
     }
+}
 
-    // Statistics.
+// Step 6: statistics.
+void fillStats(AdaptiveGrid& g, size_t numTris, uint32_t depth) {
     AdaptiveStats& s = g.stats;
-    s.linkedFaces = g.voxels.empty() ? 0.0 : linked / (6.0 * double(g.voxels.size()));
-    {
-        uint32_t grown = 0;
-        double ratio = 0.0;
-        for (const AdaptiveVoxel& v : g.voxels) {
-            const glm::dvec3 own(v.hi - v.lo), walk(v.walkHi - v.walkLo);
-            grown += v.walkLo != v.lo || v.walkHi != v.hi;
-            ratio += (walk.x * walk.y * walk.z) / (own.x * own.y * own.z);
-        }
-        s.expandedVoxels = g.voxels.empty() ? 0.0 : grown / double(g.voxels.size());
-        s.walkVolumeRatio = g.voxels.empty() ? 1.0 : ratio / double(g.voxels.size());
+    uint32_t grown = 0;
+    double ratio = 0.0;
+    for (const AdaptiveVoxel& v : g.voxels) {
+        const glm::dvec3 own(v.hi - v.lo), walk(v.walkHi - v.walkLo);
+        grown += v.walkLo != v.lo || v.walkHi != v.hi;
+        ratio += (walk.x * walk.y * walk.z) / (own.x * own.y * own.z);
     }
+    s.expandedVoxels = g.voxels.empty() ? 0.0 : grown / double(g.voxels.size());
+    s.walkVolumeRatio = g.voxels.empty() ? 1.0 : ratio / double(g.voxels.size());
     s.lattice = g.lattice;
     s.voxels = uint32_t(g.voxels.size());
     s.treeNodes = uint32_t(g.tree.size());
@@ -632,8 +1050,92 @@ AdaptiveGrid buildAdaptiveGrid(const Scene& scene, const AdaptiveBuildOptions& o
     s.bytesRefs = g.refs.size() * sizeof(uint32_t);
     s.bytesMap = g.voxelMap.size() * sizeof(uint32_t);
     s.bytesTree = g.tree.size() * sizeof(AdaptiveNode);
-    s.bytesLinks = g.faceLinks.size() * sizeof(uint32_t);
-    s.buildMs = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+}
+
+}  // namespace
+
+AdaptiveGrid buildAdaptiveGrid(const Scene& scene, const AdaptiveBuildOptions& options) {
+    PhaseClock clock;
+    const size_t numTris = scene.triangleCount();
+    if (numTris > 0xFFFFFFFFull) throw Error("adaptive grid build: too many triangles");
+    const Bounds sceneBox = scene.localBounds();
+    if (!sceneBox.empty() && !(allFinite(sceneBox.lo) && allFinite(sceneBox.hi)))
+        throw Error("adaptive grid build: scene has non-finite vertex coordinates");
+    const uint64_t limit = options.maxBuildBytes;
+    const unsigned threads = resolveThreads(options.threads);
+    AdaptiveGrid g;
+
+    // 1. Region, implicit lattice and insertion enlargement.
+    layLattice(g, scene, options);
+    clock.mark("lattice");
+
+    // 2. Triangles: boxes, which have area, which are listed at all. What the build holds is
+    //    accounted from here on against maxBuildBytes.
+    uint64_t peak = BuildBytes::kPerTriangle * numTris;
+    if (overBuildLimit(peak, limit))
+        throwBuildLimit("adaptive grid build", limit, std::to_string(numTris) + " triangles (" + mebibytes(peak) + ")");
+    SplitTree tree;
+    {
+        const TriangleSet ts = classifyTriangles(scene, g, threads);
+        clock.mark("triangle boxes");
+
+        // 3. Splits.
+        const Splitter sp(ts, g, options.maxPerVoxel, std::min(options.maxTreeDepth, kAdaptiveMaxTreeDepth),
+                          options.refineStepCost);
+        splitVoxels(tree, sp, ts, g, options, ts.bytes(), threads);
+        g.stats.budgetLimited = tree.budgetLimited;
+        peak = std::max(peak, tree.bytes);
+    }
+    clock.mark("splits");
+
+    // 4. Flatten into the output arrays (checked before they are allocated).
+    {
+        uint64_t voxels = 1, refs = tree.root.tris.size();
+        for (const NodeStore& d : tree.store)
+            d.forEach([&](const BuildNode& n) {
+                if (n.left == nullptr) ++voxels, refs += n.tris.size();
+            });
+        if (tree.root.left != nullptr) --voxels, refs -= tree.root.tris.size();
+        const uint64_t output = BuildBytes::kPerOutputVoxel * voxels + 4 * refs;
+        if (overBuildLimit(tree.bytes + output, limit))
+            throwBuildLimit("adaptive grid build", limit,
+                            std::to_string(voxels) + " voxels and " + std::to_string(refs) + " references (" +
+                                mebibytes(tree.bytes + output) + ")");
+        peak = std::max(peak, tree.bytes + output);
+    }
+    const uint32_t depth = flattenTree(g, tree);
+    uint64_t held = g.voxels.size() * sizeof(AdaptiveVoxel) + g.tree.size() * sizeof(AdaptiveNode) + 4 * g.refs.size();
+    clock.mark("flatten");
+
+    // 5. Per-sub-voxel map, where the lattice is small enough and it fits the byte limit (else
+    //    lookups descend the tree).
+    if (g.latticeCount() <= options.maxMapSubVoxels && !overBuildLimit(held + 4 * g.latticeCount(), limit)) {
+        buildVoxelMap(g);
+        held += 4 * g.latticeCount();
+        peak = std::max(peak, held);
+    }
+    clock.mark("map");
+
+    // 6. Voxel expansion, with the occupancy bits where they are small enough and fit.
+    if (options.expandLayers > 0) {
+        const uint64_t bitsBytes = OccupiedBits::bytesFor(g.lattice);
+        std::unique_ptr<OccupiedBits> bits;
+        if (bitsBytes <= std::max(kExpandBitsMinBytes, kExpandBitsBytesPerTriangle * numTris) &&
+            !overBuildLimit(held + bitsBytes, limit)) {
+            bits = std::make_unique<OccupiedBits>(g);
+            peak = std::max(peak, held + bitsBytes);
+        }
+        clock.mark("occupancy bits");
+        expandWalkBoxes(g, options.expandLayers, threads, bits.get());
+    }
+    clock.mark("expansion");
+
+    // 7. Statistics.
+    fillStats(g, numTris, depth);
+    g.stats.peakBuildBytes = peak;
+    clock.mark("statistics");
+    g.stats.phases = std::move(clock.phases);
+    g.stats.buildMs = clock.totalMs();
     return g;
 }
 
@@ -649,17 +1151,20 @@ std::string AdaptiveStats::summary() const {
                   "empty voxels       %.1f %%\n"
                   "refs per triangle  %.3f\n"
                   "refs per voxel     min %u, max %u, mean %.3f, mean non-empty %.3f\n"
-                  "memory             voxels %.3f MiB, refs %.3f MiB, map %s, tree %.3f MiB, face links %.3f MiB\n"
-                  "linked faces       %.1f %% (one neighbour across)\n"
+                  "memory             voxels %.3f MiB, refs %.3f MiB, map %s, tree %.3f MiB\n"
                   "expanded voxels    %.1f %% (walk box / voxel volume, mean %.2f)\n"
                   "build time         %.2f ms\n",
                   lattice.x, lattice.y, lattice.z,
                   (unsigned long long)(uint64_t(lattice.x) * lattice.y * lattice.z), voxels, treeNodes, treeDepth,
                   100.0 * emptyFraction, refsPerTriangle, minPerVoxel, maxPerVoxel, meanPerVoxel,
                   meanPerNonEmptyVoxel, double(bytesVoxels) / MiB, double(bytesRefs) / MiB, map,
-                  double(bytesTree) / MiB, double(bytesLinks) / MiB, 100.0 * linkedFaces, 100.0 * expandedVoxels,
+                  double(bytesTree) / MiB, 100.0 * expandedVoxels,
                   walkVolumeRatio, buildMs);
     std::string out = buf;
+    if (precisionCapped)
+        out += "precision cap      lattice reduced: sub-voxels no narrower than " + std::to_string(int(kMinCellUlps)) +
+               " float ulps of the largest coordinate\n";
+    if (budgetLimited) out += "budget             splitting stopped at the voxel or reference budget\n";
     out += "voxels by refs    ";
     for (size_t bin = 0; bin < histogram.size(); ++bin) {
         if (bin == 0) std::snprintf(buf, sizeof(buf), " [0] %u", histogram[bin]);
@@ -723,6 +1228,7 @@ uint32_t walkAdaptiveGrid(const AdaptiveGrid& grid, const glm::vec3& o, const gl
 CpuHit traceAdaptiveCpu(const Scene& scene, const AdaptiveGrid& grid, const glm::vec3& o, const glm::vec3& d,
                         float tMin, float tMax, bool anyHit, uint32_t skipPrim) {
     CpuHit hit;
+    const RayShear sh = makeShear(d);
     hit.cellsVisited = walkAdaptiveGrid(grid, o, d, tMin, tMax, [&](uint32_t vi, float tExit) {
         const AdaptiveVoxel& v = grid.voxels[vi];
         for (uint32_t k = v.refStart; k < v.refStart + v.refCount; ++k) {
@@ -731,7 +1237,7 @@ CpuHit traceAdaptiveCpu(const Scene& scene, const AdaptiveGrid& grid, const glm:
             ++hit.trisTested;
             const glm::uvec3 t = scene.triangles[tri];
             float th;
-            if (intersectTriangleF(o, d, scene.vertices[t.x], scene.vertices[t.y], scene.vertices[t.z], tMin,
+            if (intersectTriangle(sh, o, scene.vertices[t.x], scene.vertices[t.y], scene.vertices[t.z], tMin,
                                    std::min(hit.t, tMax), th)) {
                 hit.t = th;
                 hit.prim = tri;

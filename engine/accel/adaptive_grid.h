@@ -113,10 +113,12 @@
 #include <functional>
 #include <limits>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <glm/glm.hpp>
 
+#include "accel/grid_common.h"
 #include "accel/uniform_grid_dda.h"
 #include "scene/scene.h"
 #include "shared/layout.h"
@@ -141,7 +143,7 @@ struct AdaptiveBuildOptions {
     uint32_t maxLatticePerAxis = 1u << 16;  // clamped to 2^16 (the tree's planes and float voxel faces)
     uint64_t maxMapSubVoxels = 1u << 22;    // build voxelMap (4 bytes a sub-voxel) only up to this many
     uint32_t maxVoxels = 1u << 22;     // budget: stop splitting beyond this many voxels
-    uint32_t maxTreeDepth = 63;        // voxels at this depth are not split: a descent reads <= 64 nodes
+    uint32_t maxTreeDepth = 63;        // voxels at this depth are not split: a descent reads <= 64 nodes (at most 63)
     // Voxel expansion (hagrid's cell expansion, Perard-Gayot et al. 2017), 0 = off: up to this many
     // rounds, each growing every voxel's walk box by one lattice layer on each of its six faces
     // where every voxel meeting that layer lists only triangles the voxel lists too (empty
@@ -154,11 +156,8 @@ struct AdaptiveBuildOptions {
     double cellEnlargement = 1e-4;
     double enlargementUlps = 4.0;
     unsigned threads = 0;              // 0 = hardware concurrency
+    uint64_t maxBuildBytes = 0;        // absolute limit on the build's memory (0 = none)
 };
-
-// AdaptiveGrid::faceLinks uses the GPU layout (shared/layout.h): gpu::voxelLinkIndex, and this
-// for a face without a single neighbour.
-inline constexpr uint32_t kNoFaceLink = gpu::kNoLink;
 
 // Largest lattice resolution per axis the build accepts.
 constexpr uint32_t kAdaptiveMaxLatticePerAxis = 1u << 16;
@@ -175,11 +174,13 @@ struct AdaptiveStats {
     double refsPerTriangle = 0;
     std::vector<uint32_t> histogram;   // voxels by triangle count: [0], [1], [2-3], [4-7], [8-15], ... powers of two
     uint64_t bytesVoxels = 0, bytesRefs = 0, bytesMap = 0, bytesTree = 0;  // bytesMap = 0: no map
-    uint64_t bytesLinks = 0;
-    double linkedFaces = 0;            // fraction of voxel faces with a single neighbour (faceLinks)
     double expandedVoxels = 0;         // fraction of voxels whose walk box grew (expandLayers)
     double walkVolumeRatio = 1;        // mean walk-box volume / voxel volume
+    bool precisionCapped = false;      // the lattice was reduced: sub-voxels >= kMinCellUlps float ulps wide
+    bool budgetLimited = false;        // the voxel or reference budget stopped splitting (adaptiveBudgets)
+    uint64_t peakBuildBytes = 0;       // the most the build held at once, by its own accounting
     double buildMs = 0;
+    std::vector<BuildPhase> phases;    // build phases in order (grid_common.h)
     std::string summary() const;       // multi-line, human readable (includes the histogram)
 };
 
@@ -210,10 +211,6 @@ struct AdaptiveGrid {
     std::vector<uint32_t> refs;          // triangle indices, sorted ascending within a voxel
     std::vector<uint32_t> voxelMap;      // per sub-voxel: voxel index (x fastest); empty for large lattices
     std::vector<AdaptiveNode> tree;      // depth-first, root = 0
-    // Per voxel and face (-x, +x, -y, +y, -z, +z): the voxel across it where one voxel covers the
-    // whole face, else kNoFaceLink (several neighbours, or the lattice boundary). A walk leaving
-    // through a linked face enters that voxel without a lookup (same voxel as the lookup gives).
-    std::vector<uint32_t> faceLinks;
     AdaptiveStats stats;
 
     bool hasMap() const { return !voxelMap.empty(); }
@@ -226,8 +223,21 @@ struct AdaptiveGrid {
     Boundsd voxelBounds(uint32_t v) const;        // world box in double
 };
 
-// The lattice the build lays over the scene (rule in the header comment).
-glm::uvec3 adaptiveLatticeResolution(const Scene& scene, const AdaptiveBuildOptions& options = {});
+// The lattice the build lays over the scene (rule in the header comment, then the precision
+// cap; *precisionCapped, where given, says whether the cap bound).
+glm::uvec3 adaptiveLatticeResolution(const Scene& scene, const AdaptiveBuildOptions& options = {},
+                                     bool* precisionCapped = nullptr);
+
+// Bounded builds: the most voxels and references the build makes for a scene of `triangles`
+// (header comment), and the most bytes it then holds at once by its own accounting
+// (stats.peakBuildBytes never exceeds it).
+inline constexpr uint64_t kAdaptiveVoxelsPerTriangle = 8, kAdaptiveVoxelFloor = uint64_t(1) << 16;
+inline constexpr uint64_t kAdaptiveRefsPerTriangle = 32, kAdaptiveRefFloor = uint64_t(1) << 20;
+struct AdaptiveBudgets {
+    uint64_t voxels = 0, refs = 0;
+};
+AdaptiveBudgets adaptiveBudgets(size_t triangles, const AdaptiveBuildOptions& options = {});
+uint64_t adaptiveBuildByteBound(size_t triangles, const AdaptiveBuildOptions& options = {});
 
 AdaptiveGrid buildAdaptiveGrid(const Scene& scene, const AdaptiveBuildOptions& options = {});
 
@@ -239,7 +249,7 @@ uint32_t walkAdaptiveGrid(const AdaptiveGrid& grid, const glm::vec3& o, const gl
 inline uint32_t adaptiveGridStepBound(const AdaptiveGrid& g) { return g.lattice.x + g.lattice.y + g.lattice.z + 3; }
 
 // Nearest hit (or any hit) through the adaptive grid, as traceUniformCpu does for the uniform
-// grid: the triangles of each voxel walked are tested with intersectTriangleF, and the walk
+// grid: the triangles of each voxel walked are tested with intersectTriangle (triangle.h), and the walk
 // stops at the first voxel whose exit distance is not below the best hit. cellsVisited counts
 // voxels.
 CpuHit traceAdaptiveCpu(const Scene& scene, const AdaptiveGrid& grid, const glm::vec3& o, const glm::vec3& d,

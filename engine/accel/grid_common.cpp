@@ -2,9 +2,18 @@
 
 #include <algorithm>
 #include <atomic>
+#include <chrono>
+#include <ctime>
 #include <cmath>
+#include <cstdio>
 #include <thread>
 #include <vector>
+
+#include "util/error.h"
+
+#if defined(__linux__)
+#include <sys/mman.h>
+#endif
 
 namespace gt {
 
@@ -52,6 +61,25 @@ Bounds gridRegionBox(const Bounds& sceneBox) {
     return box;
 }
 
+double coordinateMagnitude(const Bounds& box) {
+    double m = 0.0;
+    for (int k = 0; k < 3; ++k) m = std::max({m, std::abs(double(box.lo[k])), std::abs(double(box.hi[k]))});
+    return m;
+}
+
+glm::uvec3 capResolutionForPrecision(glm::uvec3 res, const Bounds& region, bool& capped) {
+    const double minCell = floatUlps(coordinateMagnitude(region), kMinCellUlps);
+    if (!(minCell > 0.0)) return res;
+    for (int k = 0; k < 3; ++k) {
+        const double most = std::max(1.0, std::floor((double(region.hi[k]) - double(region.lo[k])) / minCell));
+        if (double(res[k]) > most) {
+            res[k] = uint32_t(most);
+            capped = true;
+        }
+    }
+    return res;
+}
+
 bool clipRayToBox(const Bounds& box, const glm::vec3& o, const glm::vec3& d, float tMin, float tMax,
                   float& tEnter, float& tLeave, glm::vec3& invD) {
     tEnter = tMin;
@@ -67,6 +95,52 @@ bool clipRayToBox(const Bounds& box, const glm::vec3& o, const glm::vec3& d, flo
         tLeave = std::min(tLeave, std::max(t0, t1));
     }
     return tEnter <= tLeave;
+}
+
+void adviseHugePages(void* p, size_t bytes) {
+#if defined(__linux__) && defined(MADV_HUGEPAGE)
+    constexpr uintptr_t kHuge = uintptr_t(2) << 20, kPage = 4096;
+    if (p == nullptr || bytes < kHuge) return;
+    const uintptr_t a = (reinterpret_cast<uintptr_t>(p) + kPage - 1) & ~(kPage - 1);
+    const uintptr_t b = (reinterpret_cast<uintptr_t>(p) + bytes) & ~(kPage - 1);
+    if (b > a) madvise(reinterpret_cast<void*>(a), b - a, MADV_HUGEPAGE);  // advice only: errors ignored
+#else
+    (void)p;
+    (void)bytes;
+#endif
+}
+
+namespace {
+double wallMs() {
+    return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now().time_since_epoch()).count();
+}
+double cpuMs() {
+    timespec t{};
+    clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
+    return 1e3 * double(t.tv_sec) + 1e-6 * double(t.tv_nsec);
+}
+}  // namespace
+
+PhaseClock::PhaseClock() : startWall_(wallMs()), lastWall_(startWall_), lastCpu_(cpuMs()) {}
+
+void PhaseClock::mark(const char* name) {
+    const double w = wallMs(), c = cpuMs();
+    phases.push_back({name, w - lastWall_, c - lastCpu_});
+    lastWall_ = w;
+    lastCpu_ = c;
+}
+
+double PhaseClock::totalMs() const { return wallMs() - startWall_; }
+
+std::string mebibytes(uint64_t bytes) {
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "%.1f MiB", double(bytes) / 1048576.0);
+    return buf;
+}
+
+void throwBuildLimit(const char* grid, uint64_t limitBytes, const std::string& what) {
+    throw Error(std::string(grid) + ": " + what + " would exceed the build limit of " + mebibytes(limitBytes) + " (" +
+                std::to_string(limitBytes) + " bytes, maxBuildBytes / --max-build-mb)");
 }
 
 unsigned resolveThreads(unsigned requested) {

@@ -4,6 +4,8 @@
 #include <cmath>
 #include <cstddef>
 #include <functional>
+#include <string>
+#include <vector>
 
 #include <glm/glm.hpp>
 
@@ -15,12 +17,56 @@ namespace gt {
 // margin and rounded outward in float so every vertex is strictly inside.
 Bounds gridRegionBox(const Bounds& sceneBox);
 
+// Resolution bounded by precision. The walks compute cell faces (lo + c·size), entry and exit
+// points (o + t·d) and their cells in float: each such value is off by up to a few float ulps
+// of the coordinates' magnitude M, whatever the cell size. Insertion enlarges every cell and
+// voxel box by kInsertionUlps ulps of M on each side, which covers that error; and no cell or
+// sub-voxel is narrower than kMinCellUlps ulps of M, so the error and the enlargement stay
+// within 1/16 of a cell. Below that a walk can step into the wrong cell (the uniform grid's
+// wrong hits far from the origin), and the enlarged halves of a split voxel would both cover
+// nearly all of it, so splits would stop separating triangles (the adaptive build's memory
+// blow-up far from the origin). One ulp is taken as 2^-23·M (at least the spacing of floats of
+// magnitude M). With local coordinates (scene.h) M is about half the scene's extent, and the
+// cap binds only beyond 2^18 cells per axis, past both grids' own limits.
+inline constexpr double kMinCellUlps = 64.0;
+inline constexpr double kInsertionUlps = 4.0;
+double coordinateMagnitude(const Bounds& box);  // the largest |coordinate| of the box
+inline double floatUlps(double magnitude, double n) { return n * std::ldexp(magnitude, -23); }
+// Each axis at most floor(extent / (kMinCellUlps ulps of the box's magnitude)), at least 1;
+// `capped` is set when an axis had to be reduced.
+glm::uvec3 capResolutionForPrecision(glm::uvec3 res, const Bounds& region, bool& capped);
+
 // Clips [tMin, tMax] to the box in float, as the shader does (invD = 1/d; an axis with
 // d == +-0 only checks that the origin lies in its slab). False when the ray misses.
 bool clipRayToBox(const Bounds& box, const glm::vec3& o, const glm::vec3& d, float tMin, float tMax,
                   float& tEnter, float& tLeave, glm::vec3& invD);
 
 inline bool allFinite(const glm::vec3& v) { return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z); }
+
+// One phase of a build: wall-clock and process CPU milliseconds (all threads; under contention
+// for the cores the CPU time is the steadier measure of the work).
+struct BuildPhase {
+    std::string name;
+    double ms = 0, cpuMs = 0;
+};
+
+// Times the phases of a build in order: mark(name) ends the phase begun at the previous mark.
+class PhaseClock {
+public:
+    PhaseClock();
+    void mark(const char* name);
+    double totalMs() const;
+    std::vector<BuildPhase> phases;
+
+private:
+    double startWall_, lastWall_, lastCpu_;
+};
+
+// Absolute memory limit of a build (GridBuildOptions / AdaptiveBuildOptions::maxBuildBytes,
+// 0 = none): throws gt::Error "GRID: WHAT would exceed the build limit of N MiB (B bytes; ...)".
+[[noreturn]] void throwBuildLimit(const char* grid, uint64_t limitBytes, const std::string& what);
+inline bool overBuildLimit(uint64_t bytes, uint64_t limitBytes) { return limitBytes != 0 && bytes > limitBytes; }
+std::string mebibytes(uint64_t bytes);  // "12.3 MiB"
 
 // 0 = hardware concurrency (at least 1).
 unsigned resolveThreads(unsigned requested);
@@ -32,5 +78,18 @@ void parallelRanges(size_t count, unsigned threads, const std::function<void(uns
 // Runs fn(begin, end) over [0, count) in chunks of `chunk` that threads take in turn, for work
 // whose cost varies along the range; inline when one thread suffices.
 void parallelChunks(size_t count, size_t chunk, unsigned threads, const std::function<void(size_t, size_t)>& fn);
+
+// Asks the kernel to back [p, p + bytes) with transparent huge pages where it can: one page
+// fault per 2 MiB instead of one per 4 KiB when fresh memory is first written, which on the
+// virtual machines measured (docs/build-time.md) is most of the cost of filling a big array.
+// No effect below 2 MiB, where the system has no transparent huge pages, or off Linux.
+void adviseHugePages(void* p, size_t bytes);
+
+// v.reserve(n), advised for huge pages (for arrays filled right after).
+template <typename T>
+void reserveHuge(std::vector<T>& v, size_t n) {
+    v.reserve(n);
+    adviseHugePages(v.data(), v.capacity() * sizeof(T));
+}
 
 }  // namespace gt

@@ -10,6 +10,7 @@ GpuScene::GpuScene(const vk::Context& ctx, const Scene& scene) {
     // Triangles as three vec4 each, v0.w carrying the material id bits.
     numTriangles_ = uint32_t(scene.triangles.size());
     light_ = scene.lightPosition();
+    origin_ = scene.origin;
     bounds_ = scene.bounds();
     packed_.resize(3 * size_t(numTriangles_));
     for (uint32_t i = 0; i < numTriangles_; ++i) {

@@ -21,8 +21,11 @@ public:
     GpuScene& operator=(const GpuScene&) = delete;
 
     uint32_t triangleCount() const { return numTriangles_; }
-    glm::vec3 light() const { return light_; }
-    const Bounds& bounds() const { return bounds_; }
+    // The scene's point light and the origin of its local frame, in world coordinates (double):
+    // the renderer moves the camera and the light into the local frame, where the vertices are.
+    glm::dvec3 light() const { return light_; }
+    glm::dvec3 origin() const { return origin_; }
+    const Bounds& bounds() const { return bounds_; }  // world
     const vk::Buffer& triangles() const { return triangles_; }
     const vk::Buffer& materials() const { return materials_; }
     // The uploaded triangle array, kept on the host: each grid makes its references' inline
@@ -32,7 +35,7 @@ public:
 
 private:
     uint32_t numTriangles_ = 0;
-    glm::vec3 light_{0};
+    glm::dvec3 light_{0}, origin_{0};
     Bounds bounds_;
     std::vector<glm::vec4> packed_;
     vk::Buffer triangles_, materials_;

@@ -271,7 +271,8 @@ gpu::FrameParams Renderer::frameParams(const Camera& camera, VkExtent2D extent, 
     const Occupancy& occ = lookup_->occ;
     gpu::FrameParams fp{};
     // Camera and grid, in the coordinates the grid was built in.
-    fp.eye = glm::vec4(glm::vec3(camera.eye), 0.0f);
+    const glm::dvec3 eye = camera.eye - scene_->origin();  // the local frame, moved in double
+    fp.eye = glm::vec4(glm::vec3(eye), 0.0f);
     fp.forward = glm::vec4(glm::vec3(b.f), 0.0f);
     fp.right = glm::vec4(glm::vec3(b.r), 0.0f);
     fp.up = glm::vec4(glm::vec3(b.u), 0.0f);
@@ -280,12 +281,12 @@ gpu::FrameParams Renderer::frameParams(const Camera& camera, VkExtent2D extent, 
     fp.cellSize = glm::vec4(grid_->cellSize(), 0.0f);
     fp.invCellSize = glm::vec4(glm::vec3(res) / (box.hi - box.lo), 0.0f);
     fp.gridRes = glm::uvec4(res, grid_->cellCount());
-    fp.light = glm::vec4(scene_->light(), 1.0f);
+    fp.light = glm::vec4(glm::vec3(scene_->light() - scene_->origin()), 1.0f);
     // Shading and the debug views' scales (the depth view's far distance: the grid box's far side).
     float depthRange = opt_.depthRange;
     if (!(depthRange > 0.0f)) {
         const glm::dvec3 centre = glm::dvec3(box.lo + box.hi) * 0.5;
-        depthRange = float(glm::length(camera.eye - centre) + 0.5 * glm::length(glm::dvec3(box.hi - box.lo)));
+        depthRange = float(glm::length(eye - centre) + 0.5 * glm::length(glm::dvec3(box.hi - box.lo)));
     }
     const float diagonal = scene_->bounds().empty() ? 0.0f : scene_->bounds().diagonal();
     fp.shading = glm::vec4(opt_.ambient, opt_.offsetEpsilon * diagonal, std::max(1.0f, opt_.heatScale),

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "accel/adaptive_grid.h"
+#include "accel/grid_common.h"
 #include "accel/tri_box.h"
 #include "accel/uniform_grid.h"
 #include "accel/uniform_grid_dda.h"
@@ -290,6 +291,12 @@ void checkRefs(const AdaptiveGrid& g, const Scene& s) {
         dvec3 a, b, c;
         triangle(s, i, a, b, c);
         const std::vector<uint32_t>& listed = voxelsOf[i];  // ascending
+        // A triangle with a repeated vertex is listed nowhere (never reported, triangle.h).
+        const glm::uvec3 t = s.triangles[i];
+        if (hasRepeatedVertex(s.vertices[t.x], s.vertices[t.y], s.vertices[t.z])) {
+            ASSERT_TRUE(listed.empty()) << "triangle " << i << " has a repeated vertex but is listed";
+            continue;
+        }
         ASSERT_FALSE(listed.empty()) << "triangle " << i << " in no voxel";
         // (1) completeness: the voxels meeting the sub-voxels near the bounding box (one
         // sub-voxel generous on each side).
@@ -316,11 +323,24 @@ void checkRefs(const AdaptiveGrid& g, const Scene& s) {
     }
 }
 
-// A voxel holds more than K triangles only when it is one sub-voxel, or when the budget
-// stopped the build; a split voxel held more than K.
-void checkSplitLimits(const AdaptiveGrid& g, const AdaptiveBuildOptions& opt) {
-    const bool budgetHit = g.voxels.size() >= std::max<uint32_t>(1, opt.maxVoxels);
-    EXPECT_LE(g.voxels.size(), std::max<uint32_t>(1, opt.maxVoxels));
+// Triangles with area in a voxel's list: what K counts (zero-area ones ride along).
+uint32_t weightOf(const AdaptiveGrid& g, const Scene& s, uint32_t v) {
+    uint32_t w = 0;
+    for (uint32_t r = g.voxels[v].refStart; r < g.voxels[v].refStart + g.voxels[v].refCount; ++r) {
+        const glm::uvec3 t = s.triangles[g.refs[r]];
+        w += !hasZeroArea(s.vertices[t.x], s.vertices[t.y], s.vertices[t.z]);
+    }
+    return w;
+}
+
+// A voxel holds more than K triangles with area only when it is one sub-voxel, or when the
+// budget stopped the build; a split voxel held more than K.
+void checkSplitLimits(const AdaptiveGrid& g, const Scene& s, const AdaptiveBuildOptions& opt) {
+    const AdaptiveBudgets budgets = adaptiveBudgets(s.triangleCount(), opt);
+    const bool budgetHit = g.stats.budgetLimited;
+    EXPECT_LE(g.voxels.size(), budgets.voxels);
+    EXPECT_LE(g.refs.size(), budgets.refs);
+    EXPECT_LE(g.stats.peakBuildBytes, adaptiveBuildByteBound(s.triangleCount(), opt));
     // Leaf depths, for the depth limit.
     std::vector<uint32_t> depthOf(g.voxels.size(), 0);
     {
@@ -340,8 +360,8 @@ void checkSplitLimits(const AdaptiveGrid& g, const AdaptiveBuildOptions& opt) {
     EXPECT_EQ(g.stats.treeDepth, *std::max_element(depthOf.begin(), depthOf.end()));
     EXPECT_LE(g.stats.treeDepth, opt.maxTreeDepth);
     for (uint32_t v = 0; v < g.voxels.size(); ++v)
-        if (g.voxels[v].refCount > opt.maxPerVoxel && !budgetHit && depthOf[v] < opt.maxTreeDepth) {
-            EXPECT_TRUE(oneSubVoxel(g.voxels[v])) << "voxel " << v << " holds " << g.voxels[v].refCount;
+        if (weightOf(g, s, v) > opt.maxPerVoxel && !budgetHit && depthOf[v] < opt.maxTreeDepth) {
+            EXPECT_TRUE(oneSubVoxel(g.voxels[v])) << "voxel " << v << " holds " << weightOf(g, s, v);
         }
     // Every inner node covers more than K distinct triangles (else it would be a leaf). The
     // distinct count of a node is that of the union of its leaves' lists.
@@ -368,40 +388,6 @@ AdaptiveVoxel walkBox(const AdaptiveVoxel& v) {
     w.lo = v.walkLo;
     w.hi = v.walkHi;
     return w;
-}
-
-// Face links: exactly where one voxel lies across the whole face of the walk box (found
-// independently, by a descent over the slab of sub-voxels across it), the link names it;
-// elsewhere kNoFaceLink.
-void checkFaceLinks(const AdaptiveGrid& g) {
-    ASSERT_EQ(g.faceLinks.size(), 6 * g.voxels.size());
-    std::vector<uint32_t> across;
-    uint32_t linked = 0;
-    for (uint32_t vi = 0; vi < g.voxels.size(); ++vi) {
-        const AdaptiveVoxel v = walkBox(g.voxels[vi]);
-        for (int axis = 0; axis < 3; ++axis)
-            for (int positive = 0; positive < 2; ++positive) {
-                const uint32_t link = g.faceLinks[gpu::voxelLinkIndex(vi, uint32_t(axis), positive != 0)];
-                const bool boundary = positive ? v.hi[axis] >= g.lattice[axis] : v.lo[axis] == 0;
-                if (boundary) {
-                    ASSERT_EQ(link, kNoFaceLink) << "voxel " << vi << " axis " << axis << " boundary face";
-                    continue;
-                }
-                uvec3 lo = v.lo, hi = v.hi - 1u;
-                lo[axis] = hi[axis] = positive ? v.hi[axis] : v.lo[axis] - 1;
-                voxelsInRange(g, lo, hi, across);
-                ASSERT_FALSE(across.empty());
-                if (across.size() == 1) {
-                    ASSERT_EQ(link, across[0]) << "voxel " << vi << " axis " << axis << " positive " << positive;
-                    ++linked;
-                } else {
-                    ASSERT_EQ(link, kNoFaceLink) << "voxel " << vi << " axis " << axis << ": " << across.size()
-                                                 << " voxels across";
-                }
-            }
-    }
-    EXPECT_DOUBLE_EQ(g.stats.linkedFaces, g.voxels.empty() ? 0.0 : linked / (6.0 * g.voxels.size()));
-    EXPECT_EQ(g.stats.bytesLinks, g.faceLinks.size() * 4);
 }
 
 // Walk boxes: each holds the voxel's own box, lies in the lattice, and every voxel meeting it
@@ -439,10 +425,9 @@ void checkAll(const AdaptiveGrid& g, const Scene& s, const AdaptiveBuildOptions&
     if (testing::Test::HasFatalFailure()) return;
     checkWalkBoxes(g, opt);
     if (testing::Test::HasFatalFailure()) return;
-    checkFaceLinks(g);
     if (testing::Test::HasFatalFailure()) return;
     checkRefs(g, s);
-    checkSplitLimits(g, opt);
+    checkSplitLimits(g, s, opt);
 }
 
 // Two voxels share a face: touching along one axis, overlapping with positive area on the others.
@@ -597,8 +582,12 @@ TEST(AdaptiveGrid, RandomSceneInvariants) {
     EXPECT_EQ(g.box.lo, u.box.lo);
     EXPECT_EQ(g.box.hi, u.box.hi);
     EXPECT_EQ(g.lattice, adaptiveLatticeResolution(s, opt));
+    // (The heuristic counts the triangles with area: the scene's zero-area ones drive nothing.)
+    size_t withArea = 0;
+    for (const glm::uvec3& t : s.triangles) withArea += !hasZeroArea(s.vertices[t.x], s.vertices[t.y], s.vertices[t.z]);
+    EXPECT_LT(withArea, s.triangleCount());
     EXPECT_TRUE(glm::all(glm::greaterThanEqual(
-        g.lattice, gridResolution(s.bounds(), s.triangleCount(), opt.latticeLambda, opt.maxLatticePerAxis))));
+        g.lattice, gridResolution(s.localBounds(), withArea, opt.latticeLambda, opt.maxLatticePerAxis))));
     EXPECT_GT(g.voxels.size(), 100u);
     checkAll(g, s, opt);
 }
@@ -626,10 +615,11 @@ TEST(AdaptiveGrid, SmallKAndLargeK) {
         SCOPED_TRACE("K = " + std::to_string(k));
         checkAll(g, s, opt);
         if (k == 0) {
-            // Split until every non-empty voxel is a single sub-voxel.
-            for (const AdaptiveVoxel& v : g.voxels)
-                if (v.refCount > 0) {
-                    ASSERT_TRUE(oneSubVoxel(v));
+            // Split until every voxel holding a triangle with area is a single sub-voxel (the
+            // scene's zero-area triangles drive no split).
+            for (uint32_t v = 0; v < g.voxels.size(); ++v)
+                if (weightOf(g, s, v) > 0) {
+                    ASSERT_TRUE(oneSubVoxel(g.voxels[v]));
                 }
         }
         if (k == 100000u) {
@@ -648,6 +638,7 @@ TEST(AdaptiveGrid, VoxelBudget) {
         const AdaptiveGrid g = buildAdaptiveGrid(s, opt);
         SCOPED_TRACE("budget " + std::to_string(budget));
         EXPECT_EQ(g.voxels.size(), std::clamp(budget, 1u, unlimited));
+        EXPECT_EQ(g.stats.budgetLimited, budget < unlimited);
         checkAll(g, s, opt);
     }
 }
@@ -739,11 +730,12 @@ TEST(AdaptiveGrid, SingleTriangleAndPoint) {
     checkAll(g, s, opt);
     checkHits(s, g, 400, 3, 20);
 
+    // A point triangle is never reported by the triangle test, so it is listed nowhere.
     Scene p;
     p.addTriangle({1000, -2000, 3}, {1000, -2000, 3}, {1000, -2000, 3}, 0);
     const AdaptiveGrid gp = buildAdaptiveGrid(p);
     EXPECT_EQ(gp.lattice, uvec3(1));
-    EXPECT_EQ(gp.refs, std::vector<uint32_t>({0}));
+    EXPECT_TRUE(gp.refs.empty());
     checkAll(gp, p, {});
 }
 
@@ -1139,9 +1131,19 @@ TEST(AdaptiveGrid, LatticeFollowsTriangleSize) {
     EXPECT_EQ(adaptiveLatticeResolution(s, opt), uvec3(100, 1, 76));
     opt.maxLatticePerAxis = ~0u;  // clamped to 2^16
     opt.subVoxelsPerTriangle = 1e6;
-    EXPECT_EQ(adaptiveLatticeResolution(s, opt), uvec3(kAdaptiveMaxLatticePerAxis, 1, kAdaptiveMaxLatticePerAxis));
+    // x reaches 2^16; z is held by the precision cap: sub-voxels of at least 64 float ulps of
+    // the largest coordinate (about 99.5 here), 9.5 / (64 · 2^-23 · M) of them.
+    bool capped = false;
+    const uvec3 fine = adaptiveLatticeResolution(s, opt, &capped);
     const AdaptiveGrid g = buildAdaptiveGrid(s, opt);
-    EXPECT_EQ(g.lattice, uvec3(kAdaptiveMaxLatticePerAxis, 1, kAdaptiveMaxLatticePerAxis));
+    const double minSub = 64.0 * std::ldexp(double(coordinateMagnitude(g.box)), -23);
+    EXPECT_TRUE(capped);
+    EXPECT_EQ(fine, uvec3(kAdaptiveMaxLatticePerAxis, 1,
+                          uint32_t(std::floor((double(g.box.hi.z) - double(g.box.lo.z)) / minSub))));
+    EXPECT_LT(fine.z, kAdaptiveMaxLatticePerAxis);
+    EXPECT_EQ(g.lattice, fine);
+    EXPECT_TRUE(g.stats.precisionCapped);
+    EXPECT_GE(double(g.subSize.z), minSub * (1.0 - 1e-6));
     checkAll(g, s, opt);
 }
 
