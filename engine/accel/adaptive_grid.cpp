@@ -760,48 +760,98 @@ struct NodeBox {
 //     widens as the other faces grow, so it still meets the voxel that failed;
 //   - with the occupancy bits (lattices up to kExpandBitsBytesPerTriangle bytes a triangle): a
 //     layer of empty sub-voxels passes for every voxel, and any occupied sub-voxel fails it for
-//     an empty voxel;
-//   - otherwise the voxels meeting the layer are checked one by one, found through the map
-//     (one lookup per voxel along a row, rows skipped up to the lowest far side among the
-//     voxels met) or through a range query of the tree started at the deepest node on the
-//     voxel's own path whose box holds the layer; both stop at the first voxel that lists
-//     another triangle.
-void expandWalkBoxes(AdaptiveGrid& g, uint32_t rounds, unsigned threads, const OccupiedBits* bits) {
-    auto listed = [&](uint32_t w, uint32_t v) {
-        const AdaptiveVoxel& a = g.voxels[w];
-        const AdaptiveVoxel& b = g.voxels[v];
+//     an empty voxel; with the map as well, only the voxels at the layer's occupied sub-voxels
+//     are checked (found by scanning the bits, then the map);
+//   - otherwise the voxels meeting the layer are found by a range query of the tree started at
+//     the deepest node on the voxel's own path whose box holds the layer.
+// The checks stop at the first voxel that lists another triangle.
+class WalkBoxGrower {
+public:
+    WalkBoxGrower(const AdaptiveGrid& g, const OccupiedBits* bits) : g_(g), bits_(bits) {}
+
+    // Voxel v's walk box after `rounds` rounds (the rule above).
+    void grow(uint32_t v, uint32_t rounds, glm::uvec3& lo, glm::uvec3& hi) {
+        v_ = v;
+        empty_ = g_.voxels[v].refCount == 0;
+        depth_ = ~0u;
+        lastListed_ = ~0u;
+        lo = g_.voxels[v].lo;
+        hi = g_.voxels[v].hi;
+        uint32_t dead = 0;  // faces that failed: bit 2·axis + positive
+        for (uint32_t r = 0; r < rounds && dead != 0x3F; ++r)
+            for (int axis = 0; axis < 3; ++axis)
+                for (int positive = 0; positive < 2; ++positive) {
+                    const uint32_t bit = 1u << (2 * axis + positive);
+                    if (dead & bit) continue;
+                    if (positive ? hi[axis] >= g_.lattice[axis] : lo[axis] == 0) {
+                        dead |= bit;
+                        continue;
+                    }
+                    glm::uvec3 llo = lo, lhi = hi;
+                    if (positive) {
+                        llo[axis] = hi[axis];
+                        lhi[axis] = hi[axis] + 1;
+                    } else {
+                        llo[axis] = lo[axis] - 1;
+                        lhi[axis] = lo[axis];
+                    }
+                    if (!layerListed(llo, lhi, axis)) {
+                        dead |= bit;
+                        continue;
+                    }
+                    if (positive) hi[axis] = lhi[axis];
+                    else lo[axis] = llo[axis];
+                }
+    }
+
+private:
+    // Voxel w lists only triangles v lists.
+    bool listed(uint32_t w) const {
+        const AdaptiveVoxel& a = g_.voxels[w];
+        const AdaptiveVoxel& b = g_.voxels[v_];
         if (a.refCount == 0) return true;
         if (a.refCount > b.refCount) return false;
-        const auto ab = g.refs.begin() + a.refStart, bb = g.refs.begin() + b.refStart;
+        const auto ab = g_.refs.begin() + a.refStart, bb = g_.refs.begin() + b.refStart;
         return std::includes(bb, bb + b.refCount, ab, ab + a.refCount);  // refs ascend within a voxel
-    };
-    auto layerListedMap = [&](uint32_t v, glm::uvec3 lo, glm::uvec3 hi, int axis) {
-        const int a1 = axis == 0 ? 1 : 0, a2 = axis == 2 ? 1 : 2;
-        glm::uvec3 c;
-        c[axis] = lo[axis];
-        for (c[a2] = lo[a2]; c[a2] < hi[a2];) {
-            uint32_t rowEnd = hi[a2];
-            for (c[a1] = lo[a1]; c[a1] < hi[a1];) {
-                const uint32_t w = g.lookupMap(c);
-                if (!listed(w, v)) return false;
-                c[a1] = g.voxels[w].hi[a1];
-                rowEnd = std::min(rowEnd, g.voxels[w].hi[a2]);
-            }
-            c[a2] = rowEnd;
+    }
+
+    // Every voxel meeting the layer [lo, hi) across `axis` lists only v's triangles.
+    bool layerListed(const glm::uvec3& lo, const glm::uvec3& hi, int axis) {
+        if (bits_) {
+            if (!bits_->any(lo, hi, axis)) return true;
+            if (empty_) return false;
+            if (g_.hasMap()) return occupiedListed(lo, hi, axis);
         }
-        return true;
-    };
-    auto layerListedTree = [&](uint32_t v, const NodeBox& from, glm::uvec3 lo, glm::uvec3 hi) {
+        return treeListed(lo, hi);
+    }
+
+    // With the bits and the map: only the voxels at the layer's occupied sub-voxels.
+    bool occupiedListed(const glm::uvec3& lo, const glm::uvec3& hi, int axis) {
+        const int along = axis == 0 ? 1 : 0;
+        return bits_->forEachOccupied(lo, hi, axis, [&](const glm::uvec3& c) {
+            const uint32_t w = g_.lookupMap(c);
+            if (w != lastListed_ && !listed(w)) return OccupiedBits::kStop;
+            lastListed_ = w;
+            return g_.voxels[w].hi[along];
+        });
+    }
+
+    // Through the tree: a range query from the deepest node on v's own path whose box holds the
+    // layer, each voxel meeting it visited once.
+    bool treeListed(const glm::uvec3& lo, const glm::uvec3& hi) {
+        if (depth_ == ~0u) findPath();
+        uint32_t j = depth_;
+        while (!(glm::all(glm::greaterThanEqual(lo, path_[j].lo)) && glm::all(glm::lessThanEqual(hi, path_[j].hi)))) --j;
         uint32_t stack[kAdaptiveMaxTreeDepth + 2];
         uint32_t top = 0;
-        stack[top++] = from.node;
+        stack[top++] = path_[j].node;
         while (top != 0) {
             uint32_t n = stack[--top];
             for (;;) {
-                const AdaptiveNode node = g.tree[n];
+                const AdaptiveNode node = g_.tree[n];
                 const uint32_t axis = node.axisPlane & 3u;
                 if (axis == kLeafAxis) {
-                    if (!listed(node.right, v)) return false;
+                    if (!listed(node.right)) return false;
                     break;
                 }
                 const uint32_t plane = node.axisPlane >> 2;
@@ -811,85 +861,48 @@ void expandWalkBoxes(AdaptiveGrid& g, uint32_t rounds, unsigned threads, const O
             }
         }
         return true;
-    };
+    }
+
+    // The path from the root to v's leaf, with the node boxes.
+    void findPath() {
+        depth_ = 0;
+        path_[0] = {0, glm::uvec3(0), g_.lattice};
+        const glm::uvec3 at = g_.voxels[v_].lo;
+        for (;;) {
+            const NodeBox& e = path_[depth_];
+            const AdaptiveNode node = g_.tree[e.node];
+            const uint32_t axis = node.axisPlane & 3u;
+            if (axis == kLeafAxis) break;
+            const uint32_t plane = node.axisPlane >> 2;
+            NodeBox c = e;
+            if (at[axis] < plane) {
+                c.node = e.node + 1;
+                c.hi[axis] = plane;
+            } else {
+                c.node = node.right;
+                c.lo[axis] = plane;
+            }
+            path_[++depth_] = c;
+        }
+    }
+
+    const AdaptiveGrid& g_;
+    const OccupiedBits* bits_;
+    uint32_t v_ = 0;
+    bool empty_ = false;
+    uint32_t depth_ = ~0u;       // of path_, ~0u until found (on first use)
+    uint32_t lastListed_ = ~0u;  // the last voxel found listing only v's triangles
+    NodeBox path_[kAdaptiveMaxTreeDepth + 1];
+};
+
+void expandWalkBoxes(AdaptiveGrid& g, uint32_t rounds, unsigned threads, const OccupiedBits* bits) {
     // Chunks are taken in turn (big empty voxels cost far more than small ones); each voxel's
     // walk box is written in place, as growth reads only the voxels' own boxes and lists.
     parallelChunks(g.voxels.size(), 64, threads, [&](size_t begin, size_t end) {
-        NodeBox path[kAdaptiveMaxTreeDepth + 1];
-        for (size_t vi = begin; vi < end; ++vi) {
-            const uint32_t v = uint32_t(vi);
-            const bool empty = g.voxels[v].refCount == 0;
-            glm::uvec3 lo = g.voxels[v].lo, hi = g.voxels[v].hi;
-            uint32_t depth = ~0u;  // the path to the voxel's leaf, found on first use
-            auto findPath = [&] {
-                depth = 0;
-                path[0] = {0, glm::uvec3(0), g.lattice};
-                for (;;) {
-                    const NodeBox& e = path[depth];
-                    const AdaptiveNode node = g.tree[e.node];
-                    const uint32_t axis = node.axisPlane & 3u;
-                    if (axis == kLeafAxis) break;
-                    const uint32_t plane = node.axisPlane >> 2;
-                    NodeBox c = e;
-                    if (g.voxels[v].lo[axis] < plane) {
-                        c.node = e.node + 1;
-                        c.hi[axis] = plane;
-                    } else {
-                        c.node = node.right;
-                        c.lo[axis] = plane;
-                    }
-                    path[++depth] = c;
-                }
-            };
-            uint32_t lastListed = ~0u;  // the last voxel found listing only v's triangles
-            auto layerListed = [&](const glm::uvec3& llo, const glm::uvec3& lhi, int axis) {
-                if (bits) {
-                    if (!bits->any(llo, lhi, axis)) return true;
-                    if (empty) return false;
-                    // With the map: only the voxels at the layer's occupied sub-voxels.
-                    if (g.hasMap()) {
-                        const int along = axis == 0 ? 1 : 0;
-                        return bits->forEachOccupied(llo, lhi, axis, [&](const glm::uvec3& c) {
-                            const uint32_t w = g.lookupMap(c);
-                            if (w != lastListed && !listed(w, v)) return OccupiedBits::kStop;
-                            lastListed = w;
-                            return g.voxels[w].hi[along];
-                        });
-                    }
-                }
-                if (g.hasMap()) return layerListedMap(v, llo, lhi, axis);
-                if (depth == ~0u) findPath();
-                uint32_t j = depth;
-                while (!(glm::all(glm::greaterThanEqual(llo, path[j].lo)) && glm::all(glm::lessThanEqual(lhi, path[j].hi))))
-                    --j;
-                return layerListedTree(v, path[j], llo, lhi);
-            };
-            uint32_t dead = 0;  // faces that failed: bit 2·axis + positive
-            for (uint32_t r = 0; r < rounds && dead != 0x3F; ++r) {
-                for (int axis = 0; axis < 3; ++axis)
-                    for (int positive = 0; positive < 2; ++positive) {
-                        const uint32_t bit = 1u << (2 * axis + positive);
-                        if (dead & bit) continue;
-                        if (positive ? hi[axis] >= g.lattice[axis] : lo[axis] == 0) {
-                            dead |= bit;
-                            continue;
-                        }
-                        glm::uvec3 llo = lo, lhi = hi;
-                        if (positive) {
-                            llo[axis] = hi[axis];
-                            lhi[axis] = hi[axis] + 1;
-                        } else {
-                            llo[axis] = lo[axis] - 1;
-                            lhi[axis] = lo[axis];
-                        }
-                        if (!layerListed(llo, lhi, axis)) {
-                            dead |= bit;
-                            continue;
-                        }
-                        if (positive) hi[axis] = lhi[axis];
-                        else lo[axis] = llo[axis];
-                    }
-            }
+        WalkBoxGrower grower(g, bits);
+        for (size_t v = begin; v < end; ++v) {
+            glm::uvec3 lo, hi;
+            grower.grow(uint32_t(v), rounds, lo, hi);
             g.voxels[v].walkLo = lo;
             g.voxels[v].walkHi = hi;
         }

@@ -133,19 +133,16 @@ glm::uvec3 gridResolution(const Bounds& box, size_t triangles, double lambda, ui
     return res;
 }
 
-UniformGrid buildUniformGrid(const Scene& scene, const GridBuildOptions& options) {
-    PhaseClock clock;
-    auto mark = [&](const char* name) { clock.mark(name); };
-    const size_t numTris = scene.triangleCount();
-    if (numTris > kMaxRefs) throw Error("grid build: too many triangles (" + std::to_string(numTris) + ")");
+namespace {
 
-    // Grid box and resolution (from the unpadded scene bounds, so flat axes get one cell).
-    UniformGrid g;
+// Step 1: the grid box (from the unpadded scene bounds, so flat axes get one cell), the
+// resolution for lambda·N cells (N: triangles with area; zero-area ones, which real files hold
+// by the ten thousand, are listed where they overlap but do not make the grid finer), capped
+// for precision, and the insertion enlargement.
+void layGrid(UniformGrid& g, const Scene& scene, const GridBuildOptions& options) {
     const Bounds sceneBox = scene.localBounds();
     if (!sceneBox.empty() && !(allFinite(sceneBox.lo) && allFinite(sceneBox.hi)))
         throw Error("grid build: scene has non-finite vertex coordinates");
-    // The density counts the triangles with area: zero-area ones (which real files hold by the
-    // ten thousand) are listed where they overlap but do not make the grid finer.
     size_t withArea = 0;
     for (const glm::uvec3& t : scene.triangles)
         withArea += !hasZeroArea(scene.vertices[t.x], scene.vertices[t.y], scene.vertices[t.z]);
@@ -156,122 +153,165 @@ UniformGrid buildUniformGrid(const Scene& scene, const GridBuildOptions& options
     const double magnitude = coordinateMagnitude(g.box);
     for (int k = 0; k < 3; ++k)
         g.enlarge[k] = std::max(kCellEpsilon * double(g.cellSize[k]), floatUlps(magnitude, kInsertionUlps));
-    const uint64_t numCells = g.cellCount();
-    if (numCells > kMaxCells)
-        throw Error("grid build: " + std::to_string(numCells) + " cells exceed the limit of 2^31");
+    if (g.cellCount() > kMaxCells)
+        throw Error("grid build: " + std::to_string(g.cellCount()) + " cells exceed the limit of 2^31");
+}
 
-    // Memory: counts and cellStart (4 bytes a cell each) and a count per triangle, before any
-    // of it is allocated; references below, as they are found.
+// What pass 1 finds: each thread's cells, triangle after triangle, with the count per triangle.
+struct FoundCells {
+    std::vector<std::vector<uint32_t>> perThread;
+    std::vector<uint32_t> perTriangle;
+    std::vector<uint32_t> counts;  // references per cell
+    uint64_t refs = 0;
+};
+
+// Step 2 (pass 1): each triangle's cells, found once (the SAT tests are the expensive part) and
+// kept per thread for pass 3, counted per cell with atomic counters. The memory held meanwhile
+// (fixedBytes, the lists' capacity and, later, the reference array) is checked against the
+// limit as it grows; a thread that sees it passed stops them all.
+void findCells(FoundCells& f, const UniformGrid& g, const Scene& scene, const GridBuildOptions& options,
+               unsigned threads, uint64_t fixedBytes, uint64_t& peakBytes) {
+    const size_t numTris = scene.triangleCount();
     const uint64_t limit = options.maxBuildBytes;
-    const uint64_t fixedBytes = 8 * numCells + 4 + 4 * uint64_t(numTris);
-    if (overBuildLimit(fixedBytes, limit))
-        throwBuildLimit("uniform grid build", limit,
-                        std::to_string(g.res.x) + " x " + std::to_string(g.res.y) + " x " + std::to_string(g.res.z) +
-                            " cells (" + mebibytes(fixedBytes) + ")");
-
-    const unsigned threads = resolveThreads(options.threads);
-    const bool exact = options.exactInsertion;
     const bool concurrent = std::min<size_t>(threads, numTris) > 1;  // else plain increments
-
-    // Pass 1: find each triangle's cells once (the SAT tests are the expensive part), keep
-    // them per thread for pass 3, and count references per cell with atomic counters. The
-    // build's memory while it runs: the lists' capacity and, later, the reference array; a
-    // thread that sees the total pass the limit stops them all.
-    std::vector<uint32_t> counts;
-    reserveHuge(counts, numCells);
-    counts.assign(numCells, 0);
-    std::vector<uint32_t> cellsPerTri(numTris, 0);
-    std::vector<std::vector<uint32_t>> threadCells(threads);
+    reserveHuge(f.counts, g.cellCount());
+    f.counts.assign(g.cellCount(), 0);
+    f.perTriangle.assign(numTris, 0);
+    f.perThread.resize(threads);
     std::atomic<uint64_t> listBytes{0}, refsFound{0};
     std::atomic<bool> overLimit{false};
     parallelRanges(numTris, threads, [&](unsigned t, size_t begin, size_t end) {
-        std::vector<uint32_t>& list = threadCells[t];
+        std::vector<uint32_t>& list = f.perThread[t];
         for (size_t i = begin; i < end && !overLimit.load(std::memory_order_relaxed); ++i) {
             const glm::uvec3 tri = scene.triangles[i];
             if (hasRepeatedVertex(scene.vertices[tri.x], scene.vertices[tri.y], scene.vertices[tri.z])) continue;
             const size_t before = list.size(), capacity = list.capacity();
-            forEachCell(g, scene, uint32_t(i), exact, [&](uint32_t cell) {
-                fetchAdd(counts[cell], concurrent);
+            forEachCell(g, scene, uint32_t(i), options.exactInsertion, [&](uint32_t cell) {
+                fetchAdd(f.counts[cell], concurrent);
                 list.push_back(cell);
             });
-            cellsPerTri[i] = uint32_t(list.size() - before);
+            const uint64_t added = list.size() - before, grown = 4 * uint64_t(list.capacity() - capacity);
+            f.perTriangle[i] = uint32_t(added);
             if (limit != 0) {
-                const uint64_t found = refsFound.fetch_add(list.size() - before, std::memory_order_relaxed) + list.size() - before;
-                const uint64_t held = listBytes.fetch_add(4 * (list.capacity() - capacity), std::memory_order_relaxed) +
-                                      4 * (list.capacity() - capacity);
+                const uint64_t found = refsFound.fetch_add(added, std::memory_order_relaxed) + added;
+                const uint64_t held = listBytes.fetch_add(grown, std::memory_order_relaxed) + grown;
                 if (overBuildLimit(fixedBytes + held + 4 * found, limit)) overLimit.store(true);
             }
         }
     });
-    mark("count");
-    uint64_t totalRefs = 0, listCapacity = 0;
-    for (const std::vector<uint32_t>& list : threadCells) {
-        totalRefs += list.size();
+    uint64_t listCapacity = 0;
+    for (const std::vector<uint32_t>& list : f.perThread) {
+        f.refs += list.size();
         listCapacity += list.capacity();
     }
-    g.stats.peakBuildBytes = fixedBytes + 4 * listCapacity + 4 * totalRefs;
-    if (overLimit.load() || overBuildLimit(g.stats.peakBuildBytes, limit))
+    peakBytes = fixedBytes + 4 * listCapacity + 4 * f.refs;
+    if (overLimit.load() || overBuildLimit(peakBytes, limit))
         throwBuildLimit("uniform grid build", limit,
-                        std::string(overLimit.load() ? "more than " : "") + std::to_string(totalRefs) +
-                            " references in " + std::to_string(numCells) + " cells");
-    if (totalRefs > kMaxRefs)
-        throw Error("grid build: " + std::to_string(totalRefs) + " references exceed 2^32-1");
+                        std::string(overLimit.load() ? "more than " : "") + std::to_string(f.refs) + " references in " +
+                            std::to_string(g.cellCount()) + " cells");
+    if (f.refs > kMaxRefs) throw Error("grid build: " + std::to_string(f.refs) + " references exceed 2^32-1");
+}
 
-    // Pass 2: exclusive prefix sum into cellStart (numCells + 1 entries).
+// Step 3 (pass 2): exclusive prefix sum of the counts into cellStart (numCells + 1 entries).
+void prefixSum(UniformGrid& g, const std::vector<uint32_t>& counts) {
+    const uint64_t numCells = g.cellCount();
     reserveHuge(g.cellStart, numCells + 1);
     g.cellStart.resize(numCells + 1);
     uint64_t running = 0;
-    uint32_t maxPerCell = 0;
-    uint64_t nonEmpty = 0;
     for (uint64_t c = 0; c < numCells; ++c) {
         g.cellStart[c] = uint32_t(running);
         running += counts[c];
-        maxPerCell = std::max(maxPerCell, counts[c]);
-        nonEmpty += counts[c] != 0;
     }
     g.cellStart[numCells] = uint32_t(running);
-    mark("prefix sum");
+}
 
-    // Pass 3: insert triangle indices through per-cell atomic cursors (reusing `counts`),
-    // replaying the cell lists of pass 1 (same split of triangles over threads), then sort each
-    // cell so the output does not depend on thread interleaving.
-    for (uint64_t c = 0; c < numCells; ++c) counts[c] = g.cellStart[c];
-    reserveHuge(g.refs, totalRefs);
-    g.refs.resize(totalRefs);
+// Step 4 (pass 3): triangle indices written through per-cell atomic cursors (reusing the
+// counts), replaying the cell lists of pass 1 (the same split of triangles over threads).
+void insertRefs(UniformGrid& g, FoundCells& f, unsigned threads) {
+    const size_t numTris = f.perTriangle.size();
+    const bool concurrent = std::min<size_t>(threads, numTris) > 1;
+    for (uint64_t c = 0; c < g.cellCount(); ++c) f.counts[c] = g.cellStart[c];
+    reserveHuge(g.refs, f.refs);
+    g.refs.resize(f.refs);
     parallelRanges(numTris, threads, [&](unsigned t, size_t begin, size_t end) {
-        const std::vector<uint32_t>& list = threadCells[t];
+        const std::vector<uint32_t>& list = f.perThread[t];
         size_t k = 0;
         for (size_t i = begin; i < end; ++i)
-            for (uint32_t n = 0; n < cellsPerTri[i]; ++n) {
+            for (uint32_t n = 0; n < f.perTriangle[i]; ++n) {
                 const uint32_t cell = list[k++];
-                g.refs[fetchAdd(counts[cell], concurrent)] = uint32_t(i);
+                g.refs[fetchAdd(f.counts[cell], concurrent)] = uint32_t(i);
             }
-        std::vector<uint32_t>().swap(threadCells[t]);  // free early
+        std::vector<uint32_t>().swap(f.perThread[t]);  // free early
     });
-    cellsPerTri = {};
-    counts = {};
-    mark("insert");
-    parallelRanges(numCells, threads, [&](unsigned, size_t begin, size_t end) {
+    f = FoundCells{};
+}
+
+// Step 6: statistics.
+void fillStats(UniformGrid& g, size_t numTris) {
+    GridStats& s = g.stats;
+    const uint64_t numCells = g.cellCount();
+    uint64_t nonEmpty = 0;
+    uint32_t maxPerCell = 0;
+    for (uint64_t c = 0; c < numCells; ++c) {
+        const uint32_t n = g.cellStart[c + 1] - g.cellStart[c];
+        maxPerCell = std::max(maxPerCell, n);
+        nonEmpty += n != 0;
+    }
+    const double refs = double(g.refs.size());
+    s.res = g.res;
+    s.cells = numCells;
+    s.emptyFraction = double(numCells - nonEmpty) / double(numCells);
+    s.refsPerTriangle = numTris ? refs / double(numTris) : 0.0;
+    s.maxPerCell = maxPerCell;
+    s.meanPerNonEmptyCell = nonEmpty ? refs / double(nonEmpty) : 0.0;
+    s.bytes = (g.cellStart.size() + g.refs.size()) * sizeof(uint32_t) + buildOccupancy(g, 0).words.size() * sizeof(uint32_t);
+}
+
+}  // namespace
+
+UniformGrid buildUniformGrid(const Scene& scene, const GridBuildOptions& options) {
+    PhaseClock clock;
+    const size_t numTris = scene.triangleCount();
+    if (numTris > kMaxRefs) throw Error("grid build: too many triangles (" + std::to_string(numTris) + ")");
+    const unsigned threads = resolveThreads(options.threads);
+    UniformGrid g;
+
+    // 1. Box, resolution, enlargement.
+    layGrid(g, scene, options);
+
+    // 2. Memory: counts and cellStart (4 bytes a cell each) and a count per triangle, checked
+    //    before any of it is allocated; the references as they are found.
+    const uint64_t limit = options.maxBuildBytes;
+    const uint64_t fixedBytes = 8 * g.cellCount() + 4 + 4 * uint64_t(numTris);
+    if (overBuildLimit(fixedBytes, limit))
+        throwBuildLimit("uniform grid build", limit,
+                        std::to_string(g.res.x) + " x " + std::to_string(g.res.y) + " x " + std::to_string(g.res.z) +
+                            " cells (" + mebibytes(fixedBytes) + ")");
+    FoundCells found;
+    findCells(found, g, scene, options, threads, fixedBytes, g.stats.peakBuildBytes);
+    clock.mark("count");
+
+    // 3. Cell starts.
+    prefixSum(g, found.counts);
+    clock.mark("prefix sum");
+
+    // 4. References.
+    insertRefs(g, found, threads);
+    clock.mark("insert");
+
+    // 5. Each cell sorted, so the output does not depend on thread interleaving.
+    parallelRanges(g.cellCount(), threads, [&](unsigned, size_t begin, size_t end) {
         for (size_t c = begin; c < end; ++c)
             if (g.cellStart[c + 1] - g.cellStart[c] > 1)
                 std::sort(g.refs.begin() + g.cellStart[c], g.refs.begin() + g.cellStart[c + 1]);
     });
+    clock.mark("sort");
 
-    mark("sort");
-
-    // Statistics.
-    GridStats& s = g.stats;
-    s.res = g.res;
-    s.cells = numCells;
-    s.emptyFraction = double(numCells - nonEmpty) / double(numCells);
-    s.refsPerTriangle = numTris ? double(totalRefs) / double(numTris) : 0.0;
-    s.maxPerCell = maxPerCell;
-    s.meanPerNonEmptyCell = nonEmpty ? double(totalRefs) / double(nonEmpty) : 0.0;
-    s.bytes = (g.cellStart.size() + g.refs.size()) * sizeof(uint32_t) +
-              buildOccupancy(g, 0).words.size() * sizeof(uint32_t);
-    mark("statistics");
-    s.phases = std::move(clock.phases);
-    s.buildMs = clock.totalMs();
+    // 6. Statistics.
+    fillStats(g, numTris);
+    clock.mark("statistics");
+    g.stats.phases = std::move(clock.phases);
+    g.stats.buildMs = clock.totalMs();
     return g;
 }
 

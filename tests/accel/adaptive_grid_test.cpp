@@ -667,6 +667,73 @@ TEST(AdaptiveGrid, TreeDepthLimit) {
     }
 }
 
+// Voxel expansion by its definition, the slow way: rounds of one layer per face (-x, +x, -y,
+// +y, -z, +z), a layer taken when every voxel meeting it (found by a descent of the tree) lists
+// only triangles the voxel lists. The build's faster tests (occupancy bits, map lookups, range
+// queries from the voxel's own path, faces retired at their first failure) must give exactly
+// these walk boxes, on each path: the bits with the map, the bits with the tree, the tree alone.
+void checkExpansionIsTheDefinition(const AdaptiveGrid& g, uint32_t rounds) {
+    std::vector<uint32_t> meets;
+    auto listedIn = [&](uint32_t w, uint32_t v) {
+        const AdaptiveVoxel& a = g.voxels[w];
+        const AdaptiveVoxel& b = g.voxels[v];
+        const auto ab = g.refs.begin() + a.refStart, bb = g.refs.begin() + b.refStart;
+        return std::includes(bb, bb + b.refCount, ab, ab + a.refCount);
+    };
+    for (uint32_t v = 0; v < g.voxels.size(); ++v) {
+        uvec3 lo = g.voxels[v].lo, hi = g.voxels[v].hi;
+        for (uint32_t r = 0; r < rounds; ++r) {
+            bool grew = false;
+            for (int axis = 0; axis < 3; ++axis)
+                for (int positive = 0; positive < 2; ++positive) {
+                    if (positive ? hi[axis] >= g.lattice[axis] : lo[axis] == 0) continue;
+                    uvec3 llo = lo, lhi = hi - 1u;  // inclusive range for voxelsInRange
+                    llo[axis] = lhi[axis] = positive ? hi[axis] : lo[axis] - 1;
+                    voxelsInRange(g, llo, lhi, meets);
+                    bool ok = true;
+                    for (uint32_t w : meets) ok = ok && listedIn(w, v);
+                    if (!ok) continue;
+                    if (positive) ++hi[axis];
+                    else --lo[axis];
+                    grew = true;
+                }
+            if (!grew) break;
+        }
+        ASSERT_EQ(g.voxels[v].walkLo, lo) << "voxel " << v;
+        ASSERT_EQ(g.voxels[v].walkHi, hi) << "voxel " << v;
+    }
+}
+
+TEST(AdaptiveGrid, ExpansionIsItsDefinition) {
+    const Scene random = randomScene(1500, 31), stadium = stadiumScene(1500, 32);
+    for (uint32_t rounds : {1u, 16u}) {
+        AdaptiveBuildOptions o;
+        o.expandLayers = rounds;
+        o.refineStepCost = 0.5;
+        {
+            SCOPED_TRACE("map and occupancy bits, rounds " + std::to_string(rounds));
+            const AdaptiveGrid g = buildAdaptiveGrid(random, o);
+            ASSERT_TRUE(g.hasMap());
+            checkExpansionIsTheDefinition(g, rounds);
+        }
+        {
+            SCOPED_TRACE("occupancy bits and the tree, rounds " + std::to_string(rounds));
+            AdaptiveBuildOptions t = o;
+            t.maxMapSubVoxels = 0;
+            const AdaptiveGrid g = buildAdaptiveGrid(random, t);
+            ASSERT_FALSE(g.hasMap());
+            checkExpansionIsTheDefinition(g, rounds);
+        }
+        {
+            SCOPED_TRACE("the tree alone (a lattice too fine for bits), rounds " + std::to_string(rounds));
+            const AdaptiveGrid g = buildAdaptiveGrid(stadium, o);
+            ASSERT_FALSE(g.hasMap());
+            ASSERT_GT(g.latticeCount() / 4, uint64_t(16) << 20);  // the bits would pass their 16 MiB
+            checkExpansionIsTheDefinition(g, rounds);
+        }
+    }
+}
+
 TEST(AdaptiveGrid, SameOutputForAnyThreadCount) {
     const Scene s = stadiumScene(3000, 5);
     AdaptiveBuildOptions one, two, four;
