@@ -88,8 +88,8 @@ TEST(BuildLimit, AdaptiveGridThrowsNamingTheLimit) {
     ASSERT_FALSE(e.empty());
     expectLimitMessage(e, "adaptive grid build", o.maxBuildBytes);
 
-    // Enough to start, not to split everything.
-    o.maxBuildBytes = 2 << 20;
+    // Enough to start (the triangles take about 110 bytes each), not to split everything.
+    o.maxBuildBytes = 3 << 20;
     ASSERT_LT(o.maxBuildBytes, free.stats.peakBuildBytes);
     e = errorOf([&] { buildAdaptiveGrid(s, o); });
     ASSERT_FALSE(e.empty());
