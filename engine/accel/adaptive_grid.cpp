@@ -964,6 +964,23 @@ void splitVoxels(SplitTree& t, const Splitter& sp, const TriangleSet& ts, const 
     t.budgetLimited = true;
 }
 
+// Before step 3: what the split tree and the output arrays hold together (the leaves' voxels,
+// tree nodes and references), against the byte limit. Returns it.
+uint64_t checkOutputFits(const SplitTree& t, uint64_t limit) {
+    uint64_t voxels = 0, refs = 0;
+    auto leaf = [&](const BuildNode& n) {
+        if (n.left == nullptr) ++voxels, refs += n.tris.size();
+    };
+    leaf(t.root);
+    for (const NodeStore& d : t.store) d.forEach(leaf);
+    const uint64_t bytes = t.bytes + BuildBytes::kPerOutputVoxel * voxels + 4 * refs;
+    if (overBuildLimit(bytes, limit))
+        throwBuildLimit("adaptive grid build", limit,
+                        std::to_string(voxels) + " voxels and " + std::to_string(refs) + " references (" +
+                            mebibytes(bytes) + ")");
+    return bytes;
+}
+
 // Step 3: flatten the tree depth first (left subtree right after its parent, the right child's
 // index patched in once it is emitted); leaves become voxels in that order, taking their lists
 // (ascending: each list is a filtered copy of its parent's). Returns the tree depth.
@@ -1104,20 +1121,7 @@ AdaptiveGrid buildAdaptiveGrid(const Scene& scene, const AdaptiveBuildOptions& o
     clock.mark("splits");
 
     // 4. Flatten into the output arrays (checked before they are allocated).
-    {
-        uint64_t voxels = 1, refs = tree.root.tris.size();
-        for (const NodeStore& d : tree.store)
-            d.forEach([&](const BuildNode& n) {
-                if (n.left == nullptr) ++voxels, refs += n.tris.size();
-            });
-        if (tree.root.left != nullptr) --voxels, refs -= tree.root.tris.size();
-        const uint64_t output = BuildBytes::kPerOutputVoxel * voxels + 4 * refs;
-        if (overBuildLimit(tree.bytes + output, limit))
-            throwBuildLimit("adaptive grid build", limit,
-                            std::to_string(voxels) + " voxels and " + std::to_string(refs) + " references (" +
-                                mebibytes(tree.bytes + output) + ")");
-        peak = std::max(peak, tree.bytes + output);
-    }
+    peak = std::max(peak, checkOutputFits(tree, limit));
     const uint32_t depth = flattenTree(g, tree);
     uint64_t held = g.voxels.size() * sizeof(AdaptiveVoxel) + g.tree.size() * sizeof(AdaptiveNode) + 4 * g.refs.size();
     clock.mark("flatten");
