@@ -984,7 +984,7 @@ uint64_t checkOutputFits(const SplitTree& t, uint64_t limit) {
 // Step 3: flatten the tree depth first (left subtree right after its parent, the right child's
 // index patched in once it is emitted); leaves become voxels in that order, taking their lists
 // (ascending: each list is a filtered copy of its parent's). Returns the tree depth.
-uint32_t flattenTree(AdaptiveGrid& g, SplitTree& t) {
+uint32_t flattenTree(AdaptiveGrid& g, SplitTree& t, unsigned threads) {
     struct Pending {
         BuildNode* node;
         uint32_t parent;  // tree index whose `right` is this node, or ~0u
@@ -1016,35 +1016,47 @@ uint32_t flattenTree(AdaptiveGrid& g, SplitTree& t) {
         }
     }
     if (totalRefs > 0xFFFFFFFFull) throw Error("adaptive grid build: references exceed 2^32-1");
+    // Voxels with their reference ranges in leaf order, then the lists copied on the threads.
     reserveHuge(g.voxels, leaves.size());
     g.voxels.resize(leaves.size());
-    reserveHuge(g.refs, totalRefs);
+    uint32_t next = 0;
     for (uint32_t vi = 0; vi < leaves.size(); ++vi) {
-        BuildNode& b = *leaves[vi];
+        const BuildNode& b = *leaves[vi];
         AdaptiveVoxel& v = g.voxels[vi];
         v.lo = v.walkLo = b.lo;
         v.hi = v.walkHi = b.hi;
-        v.refStart = uint32_t(g.refs.size());
+        v.refStart = next;
         v.refCount = uint32_t(b.tris.size());
-        g.refs.insert(g.refs.end(), b.tris.begin(), b.tris.end());
-        std::vector<uint32_t>().swap(b.tris);
+        next += v.refCount;
     }
+    reserveHuge(g.refs, totalRefs);
+    g.refs.resize(totalRefs);
+    parallelChunks(leaves.size(), 1024, threads, [&](size_t begin, size_t end) {
+        for (size_t vi = begin; vi < end; ++vi) {
+            BuildNode& b = *leaves[vi];
+            std::copy(b.tris.begin(), b.tris.end(), g.refs.begin() + g.voxels[vi].refStart);
+            std::vector<uint32_t>().swap(b.tris);
+        }
+    });
     t.store.clear();
     return depth;
 }
 
-// Step 4: the per-sub-voxel map (voxel index per sub-voxel, x fastest).
-void buildVoxelMap(AdaptiveGrid& g) {
+// Step 4: the per-sub-voxel map (voxel index per sub-voxel, x fastest), written by voxels on
+// the threads (voxels tile the lattice: each entry is written once).
+void buildVoxelMap(AdaptiveGrid& g, unsigned threads) {
     reserveHuge(g.voxelMap, g.latticeCount());
-    g.voxelMap.assign(g.latticeCount(), 0u);
-    for (uint32_t vi = 0; vi < g.voxels.size(); ++vi) {
-        const AdaptiveVoxel& b = g.voxels[vi];
-        for (uint32_t z = b.lo.z; z < b.hi.z; ++z)
-            for (uint32_t y = b.lo.y; y < b.hi.y; ++y) {
-                const uint32_t row = g.latticeIndex({0, y, z});
-                std::fill(g.voxelMap.begin() + row + b.lo.x, g.voxelMap.begin() + row + b.hi.x, vi);
-            }
-    }
+    g.voxelMap.resize(g.latticeCount());
+    parallelChunks(g.voxels.size(), 256, threads, [&](size_t begin, size_t end) {
+        for (size_t vi = begin; vi < end; ++vi) {
+            const AdaptiveVoxel& b = g.voxels[vi];
+            for (uint32_t z = b.lo.z; z < b.hi.z; ++z)
+                for (uint32_t y = b.lo.y; y < b.hi.y; ++y) {
+                    const uint32_t row = g.latticeIndex({0, y, z});
+                    std::fill(g.voxelMap.begin() + row + b.lo.x, g.voxelMap.begin() + row + b.hi.x, uint32_t(vi));
+                }
+        }
+    });
 }
 
 // Step 6: statistics.
@@ -1122,14 +1134,14 @@ AdaptiveGrid buildAdaptiveGrid(const Scene& scene, const AdaptiveBuildOptions& o
 
     // 4. Flatten into the output arrays (checked before they are allocated).
     peak = std::max(peak, checkOutputFits(tree, limit));
-    const uint32_t depth = flattenTree(g, tree);
+    const uint32_t depth = flattenTree(g, tree, threads);
     uint64_t held = g.voxels.size() * sizeof(AdaptiveVoxel) + g.tree.size() * sizeof(AdaptiveNode) + 4 * g.refs.size();
     clock.mark("flatten");
 
     // 5. Per-sub-voxel map, where the lattice is small enough and it fits the byte limit (else
     //    lookups descend the tree).
     if (g.latticeCount() <= options.maxMapSubVoxels && !overBuildLimit(held + 4 * g.latticeCount(), limit)) {
-        buildVoxelMap(g);
+        buildVoxelMap(g, threads);
         held += 4 * g.latticeCount();
         peak = std::max(peak, held);
     }
