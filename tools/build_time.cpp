@@ -214,6 +214,10 @@ int main(int argc, char** argv) {
                             refine, expand, median(ms), *std::min_element(ms.begin(), ms.end()), reps, st.lattice.x,
                             st.lattice.y, st.lattice.z, st.voxels, st.refsPerTriangle,
                             double(st.bytesVoxels + st.bytesRefs + st.bytesTree + st.bytesMap) / 1048576.0);
+                std::printf("  held at most %.1f MiB (%.0f bytes a triangle; bound %.1f MiB)%s%s\n",
+                            double(st.peakBuildBytes) / 1048576.0, double(st.peakBuildBytes) / double(s.triangleCount()),
+                            double(adaptiveBuildByteBound(s.triangleCount(), o)) / 1048576.0,
+                            st.precisionCapped ? ", precision capped" : "", st.budgetLimited ? ", budget limited" : "");
                 printPhases(runs);
             }
         }

@@ -13,9 +13,12 @@
 // Lattice resolution (adaptiveLatticeResolution): per axis of non-zero scene extent,
 //   max(gridResolution(scene bounds, N, latticeLambda)[k], ceil(extent[k] / h)),
 //   h = (triangleSizeQuantile-quantile of the triangles' sizes) / subVoxelsPerTriangle,
-// clamped to [1, maxLatticePerAxis (<= 2^16)]; a triangle's size is its bounding box's largest
-// extent, degenerate (zero-size) triangles ignored. Flat axes (zero scene extent) get one
-// sub-voxel. Defaults: latticeLambda 8, the 10 % quantile, 0.5 sub-voxels per triangle (a
+// clamped to [1, maxLatticePerAxis (<= 2^16)]; N and the sizes count only triangles with area
+// (triangle.h: zero-area ones, which real files hold by the ten thousand, make nothing finer),
+// a triangle's size is its bounding box's largest extent. Flat axes (zero scene extent) get one
+// sub-voxel. Then the precision cap (grid_common.h): no sub-voxel narrower than kMinCellUlps
+// (64) float ulps of the region's largest coordinate (stats.precisionCapped when it binds; in
+// the scene's local frame, scene.h, it binds only past 2^18 sub-voxels per axis). Defaults: latticeLambda 8, the 10 % quantile, 0.5 sub-voxels per triangle (a
 // sub-voxel spans about two of the smaller triangles). So where triangles are tiny against the
 // scene (teapot in a stadium: 0.013-unit triangles in a 1000-unit arena) the lattice gets
 // 38196 sub-voxels across the arena (2^16 at most), and on evenly filled scenes it stays near
@@ -40,9 +43,12 @@
 // 2026-12-16): random 10k 6.3 instead of 10.0 triangles tested per ray for 2.8 instead of 2.2
 // voxels; frame time -7 % (random) to -29 % (teapot.obj) with shadow rays.
 //
-// Split rule: split the voxel with the most triangles first (a priority queue, so a voxel
-// budget stops the build gracefully; a voxel at depth maxTreeDepth is not split either, so a
-// tree lookup reads at most maxTreeDepth + 1 nodes). Its split axis is its longest axis in
+// Split rule: split the voxel with the most triangles first (a priority queue, so a budget
+// stops the build gracefully; a voxel at depth maxTreeDepth (<= 63) is not split either, so a
+// tree lookup reads at most maxTreeDepth + 1 nodes). Here and in K and the refinement cost a
+// voxel's triangles are those of its list that have area: zero-area triangles stay listed where
+// they overlap (the float test can report one with three distinct vertices, at a rounding) but
+// drive no split, no plane and no cost. Its split axis is its longest axis in
 // world units among those more than one sub-voxel wide (equal lengths: the lower axis). Its split plane is, among
 // up to 63 candidate lattice planes spread evenly over the voxel's lattice range on that axis
 // (all interior planes when there are at most 63; else plane_j = lo + floor((j + 1)·n / 64),
@@ -51,11 +57,13 @@
 // whose bounding box ends above it (|L_j − R_j| smallest; ties: nearest the middle, then the
 // lower). The children's lists are then exact: a triangle of the parent goes into a child when
 // it overlaps the child's enlarged box (SAT, tri_box.h; a triangle whose bounding box lies on
-// one side of the plane's ±eps band goes to that side without a test).
+// one side of the plane's ±eps band goes to that side without a test, and one whose bounding
+// box lies within the voxel's enlarged box on the other two axes to both).
 //
 // Insertion: a triangle is listed in a voxel when it overlaps the voxel's world box enlarged on
 // each side by enlarge[k] = max(1e-4 · subSize[k], 4 · 2^-23 · M), M = the largest |coordinate|
-// of the region box. The second term is what keeps the enlargement meaningful with tiny
+// of the region box (kInsertionUlps, grid_common.h). A triangle with two equal vertex positions
+// is listed nowhere: no watertight test ever reports it (triangle.h). The second term is what keeps the enlargement meaningful with tiny
 // sub-voxels far from the origin: the GPU computes voxel faces as lo + float(c)·subSize and exit
 // points o + d·t in float, whose rounding is a few ulps of the coordinates' magnitude (about
 // 2^-23·M each), independent of the sub-voxel size. (Rays whose origin is much farther from the
@@ -63,16 +71,34 @@
 // renderer start inside or near the region.)
 //
 // The build needs no memory per sub-voxel; the per-sub-voxel map (voxelMap) is built only when
-// the lattice has at most maxMapSubVoxels sub-voxels (default 2^22, a 16 MiB map), else it is
-// left empty (hasMap() false) and lookups descend the split tree (lookupTree, always available).
+// the lattice has at most maxMapSubVoxels sub-voxels (default 2^22, a 16 MiB map) and it fits
+// the byte limit, else it is left empty (hasMap() false) and lookups descend the split tree
+// (lookupTree, always available).
 //
-// Determinism and threads: without the budget binding, every voxel with more than K triangles
-// (more than one sub-voxel, depth below maxTreeDepth) is split, and a split depends only on the
-// voxel's own box and list, so the tree does not depend on the order of splits; the build runs it depth first on a
-// pool of threads. If the budget would be exceeded, the build restarts with the sequential
-// priority queue (most populated first; among equal counts the earlier created), which then
-// decides which voxels stay unsplit. Voxel indices follow the depth-first (left first) leaf
-// order of the tree, so voxels, refs, tree and map are independent of the thread count.
+// Bounded builds: the build makes at most adaptiveBudgets(N).voxels = min(maxVoxels, 8·N +
+// 2^16) voxels and holds at most adaptiveBudgets(N).refs = 32·N + 2^20 references in the lists
+// of unsplit voxels (N = the scene's triangles); a split that would pass either is not made,
+// and splitting stops there (stats.budgetLimited). Real meshes stay far below both (Sponza 1.9
+// voxels and 6.7 references a triangle, random triangles packed into a cube 5.6 and 31): they
+// bind where splits cannot separate triangles, which is what a lattice finer than the float
+// spacing did far from the origin (every enlarged child box covered nearly its whole parent,
+// so lists were copied down to single sub-voxels: past 20 GB for 70k triangles). The build
+// accounts the bytes it holds (stats.peakBuildBytes; per triangle its box, class and lists, per
+// voxel two split nodes and the output voxel and tree nodes, per reference its list and output
+// entry, plus map and occupancy bits), which stays under adaptiveBuildByteBound(N): about
+// 2.7 KB a triangle + 27 MB + the map at the budgets, in practice 0.2-0.4 KB a triangle. With
+// maxBuildBytes set, a build that would pass it throws gt::Error naming the limit and what it
+// was building; the optional map and occupancy bits are left out instead where they alone
+// would not fit.
+//
+// Determinism and threads: without a budget binding, every voxel whose triangles with area
+// number more than K (more than one sub-voxel, depth below maxTreeDepth) is split, and a split
+// depends only on the voxel's own box and list, so the tree does not depend on the order of
+// splits; the build runs it depth first on a pool of threads. If a budget would be passed, the
+// build restarts with the sequential priority queue (most weight first; among equal weights the
+// earlier created), which then decides which voxels stay unsplit. Voxel indices follow the
+// depth-first (left first) leaf order of the tree, so voxels, refs, tree and map are
+// independent of the thread count.
 //
 // GPU traversal (mirrored by walkAdaptiveGrid below and shaders/dda_adaptive.glsl):
 //   1. Clip the ray to the region box; entry lattice coordinate = floor((p - lo) / subSize)
@@ -142,7 +168,7 @@ struct AdaptiveBuildOptions {
     double triangleSizeQuantile = 0.1;
     uint32_t maxLatticePerAxis = 1u << 16;  // clamped to 2^16 (the tree's planes and float voxel faces)
     uint64_t maxMapSubVoxels = 1u << 22;    // build voxelMap (4 bytes a sub-voxel) only up to this many
-    uint32_t maxVoxels = 1u << 22;     // budget: stop splitting beyond this many voxels
+    uint32_t maxVoxels = 1u << 22;     // budget: stop splitting beyond this many voxels (and 8·N + 2^16)
     uint32_t maxTreeDepth = 63;        // voxels at this depth are not split: a descent reads <= 64 nodes (at most 63)
     // Voxel expansion (hagrid's cell expansion, Perard-Gayot et al. 2017), 0 = off: up to this many
     // rounds, each growing every voxel's walk box by one lattice layer on each of its six faces
@@ -152,7 +178,9 @@ struct AdaptiveBuildOptions {
     // hit within the walk box is still the nearest.
     uint32_t expandLayers = 16;
     unsigned threads = 0;              // 0 = hardware concurrency
-    uint64_t maxBuildBytes = 0;        // absolute limit on the build's memory (0 = none)
+    // Absolute limit on the memory the build holds, in bytes (0 = none: the caller decides, e.g.
+    // defaultBuildByteLimit() in util/memory.h or --max-build-mb); passing it throws gt::Error.
+    uint64_t maxBuildBytes = 0;
 };
 
 // Largest lattice resolution per axis the build accepts.
