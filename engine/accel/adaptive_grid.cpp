@@ -757,48 +757,98 @@ struct NodeBox {
 //     widens as the other faces grow, so it still meets the voxel that failed;
 //   - with the occupancy bits (lattices up to kExpandBitsBytesPerTriangle bytes a triangle): a
 //     layer of empty sub-voxels passes for every voxel, and any occupied sub-voxel fails it for
-//     an empty voxel;
-//   - otherwise the voxels meeting the layer are checked one by one, found through the map
-//     (one lookup per voxel along a row, rows skipped up to the lowest far side among the
-//     voxels met) or through a range query of the tree started at the deepest node on the
-//     voxel's own path whose box holds the layer; both stop at the first voxel that lists
-//     another triangle.
-void expandWalkBoxes(AdaptiveGrid& g, uint32_t rounds, unsigned threads, const OccupiedBits* bits) {
-    auto listed = [&](uint32_t w, uint32_t v) {
-        const AdaptiveVoxel& a = g.voxels[w];
-        const AdaptiveVoxel& b = g.voxels[v];
+//     an empty voxel; with the map as well, only the voxels at the layer's occupied sub-voxels
+//     are checked (found by scanning the bits, then the map);
+//   - otherwise the voxels meeting the layer are found by a range query of the tree started at
+//     the deepest node on the voxel's own path whose box holds the layer.
+// The checks stop at the first voxel that lists another triangle.
+class WalkBoxGrower {
+public:
+    WalkBoxGrower(const AdaptiveGrid& g, const OccupiedBits* bits) : g_(g), bits_(bits) {}
+
+    // Voxel v's walk box after `rounds` rounds (the rule above).
+    void grow(uint32_t v, uint32_t rounds, glm::uvec3& lo, glm::uvec3& hi) {
+        v_ = v;
+        empty_ = g_.voxels[v].refCount == 0;
+        depth_ = ~0u;
+        lastListed_ = ~0u;
+        lo = g_.voxels[v].lo;
+        hi = g_.voxels[v].hi;
+        uint32_t dead = 0;  // faces that failed: bit 2·axis + positive
+        for (uint32_t r = 0; r < rounds && dead != 0x3F; ++r)
+            for (int axis = 0; axis < 3; ++axis)
+                for (int positive = 0; positive < 2; ++positive) {
+                    const uint32_t bit = 1u << (2 * axis + positive);
+                    if (dead & bit) continue;
+                    if (positive ? hi[axis] >= g_.lattice[axis] : lo[axis] == 0) {
+                        dead |= bit;
+                        continue;
+                    }
+                    glm::uvec3 llo = lo, lhi = hi;
+                    if (positive) {
+                        llo[axis] = hi[axis];
+                        lhi[axis] = hi[axis] + 1;
+                    } else {
+                        llo[axis] = lo[axis] - 1;
+                        lhi[axis] = lo[axis];
+                    }
+                    if (!layerListed(llo, lhi, axis)) {
+                        dead |= bit;
+                        continue;
+                    }
+                    if (positive) hi[axis] = lhi[axis];
+                    else lo[axis] = llo[axis];
+                }
+    }
+
+private:
+    // Voxel w lists only triangles v lists.
+    bool listed(uint32_t w) const {
+        const AdaptiveVoxel& a = g_.voxels[w];
+        const AdaptiveVoxel& b = g_.voxels[v_];
         if (a.refCount == 0) return true;
         if (a.refCount > b.refCount) return false;
-        const auto ab = g.refs.begin() + a.refStart, bb = g.refs.begin() + b.refStart;
+        const auto ab = g_.refs.begin() + a.refStart, bb = g_.refs.begin() + b.refStart;
         return std::includes(bb, bb + b.refCount, ab, ab + a.refCount);  // refs ascend within a voxel
-    };
-    auto layerListedMap = [&](uint32_t v, glm::uvec3 lo, glm::uvec3 hi, int axis) {
-        const int a1 = axis == 0 ? 1 : 0, a2 = axis == 2 ? 1 : 2;
-        glm::uvec3 c;
-        c[axis] = lo[axis];
-        for (c[a2] = lo[a2]; c[a2] < hi[a2];) {
-            uint32_t rowEnd = hi[a2];
-            for (c[a1] = lo[a1]; c[a1] < hi[a1];) {
-                const uint32_t w = g.lookupMap(c);
-                if (!listed(w, v)) return false;
-                c[a1] = g.voxels[w].hi[a1];
-                rowEnd = std::min(rowEnd, g.voxels[w].hi[a2]);
-            }
-            c[a2] = rowEnd;
+    }
+
+    // Every voxel meeting the layer [lo, hi) across `axis` lists only v's triangles.
+    bool layerListed(const glm::uvec3& lo, const glm::uvec3& hi, int axis) {
+        if (bits_) {
+            if (!bits_->any(lo, hi, axis)) return true;
+            if (empty_) return false;
+            if (g_.hasMap()) return occupiedListed(lo, hi, axis);
         }
-        return true;
-    };
-    auto layerListedTree = [&](uint32_t v, const NodeBox& from, glm::uvec3 lo, glm::uvec3 hi) {
+        return treeListed(lo, hi);
+    }
+
+    // With the bits and the map: only the voxels at the layer's occupied sub-voxels.
+    bool occupiedListed(const glm::uvec3& lo, const glm::uvec3& hi, int axis) {
+        const int along = axis == 0 ? 1 : 0;
+        return bits_->forEachOccupied(lo, hi, axis, [&](const glm::uvec3& c) {
+            const uint32_t w = g_.lookupMap(c);
+            if (w != lastListed_ && !listed(w)) return OccupiedBits::kStop;
+            lastListed_ = w;
+            return g_.voxels[w].hi[along];
+        });
+    }
+
+    // Through the tree: a range query from the deepest node on v's own path whose box holds the
+    // layer, each voxel meeting it visited once.
+    bool treeListed(const glm::uvec3& lo, const glm::uvec3& hi) {
+        if (depth_ == ~0u) findPath();
+        uint32_t j = depth_;
+        while (!(glm::all(glm::greaterThanEqual(lo, path_[j].lo)) && glm::all(glm::lessThanEqual(hi, path_[j].hi)))) --j;
         uint32_t stack[kAdaptiveMaxTreeDepth + 2];
         uint32_t top = 0;
-        stack[top++] = from.node;
+        stack[top++] = path_[j].node;
         while (top != 0) {
             uint32_t n = stack[--top];
             for (;;) {
-                const AdaptiveNode node = g.tree[n];
+                const AdaptiveNode node = g_.tree[n];
                 const uint32_t axis = node.axisPlane & 3u;
                 if (axis == kLeafAxis) {
-                    if (!listed(node.right, v)) return false;
+                    if (!listed(node.right)) return false;
                     break;
                 }
                 const uint32_t plane = node.axisPlane >> 2;
@@ -808,85 +858,48 @@ void expandWalkBoxes(AdaptiveGrid& g, uint32_t rounds, unsigned threads, const O
             }
         }
         return true;
-    };
+    }
+
+    // The path from the root to v's leaf, with the node boxes.
+    void findPath() {
+        depth_ = 0;
+        path_[0] = {0, glm::uvec3(0), g_.lattice};
+        const glm::uvec3 at = g_.voxels[v_].lo;
+        for (;;) {
+            const NodeBox& e = path_[depth_];
+            const AdaptiveNode node = g_.tree[e.node];
+            const uint32_t axis = node.axisPlane & 3u;
+            if (axis == kLeafAxis) break;
+            const uint32_t plane = node.axisPlane >> 2;
+            NodeBox c = e;
+            if (at[axis] < plane) {
+                c.node = e.node + 1;
+                c.hi[axis] = plane;
+            } else {
+                c.node = node.right;
+                c.lo[axis] = plane;
+            }
+            path_[++depth_] = c;
+        }
+    }
+
+    const AdaptiveGrid& g_;
+    const OccupiedBits* bits_;
+    uint32_t v_ = 0;
+    bool empty_ = false;
+    uint32_t depth_ = ~0u;       // of path_, ~0u until found (on first use)
+    uint32_t lastListed_ = ~0u;  // the last voxel found listing only v's triangles
+    NodeBox path_[kAdaptiveMaxTreeDepth + 1];
+};
+
+void expandWalkBoxes(AdaptiveGrid& g, uint32_t rounds, unsigned threads, const OccupiedBits* bits) {
     // Chunks are taken in turn (big empty voxels cost far more than small ones); each voxel's
     // walk box is written in place, as growth reads only the voxels' own boxes and lists.
     parallelChunks(g.voxels.size(), 64, threads, [&](size_t begin, size_t end) {
-        NodeBox path[kAdaptiveMaxTreeDepth + 1];
-        for (size_t vi = begin; vi < end; ++vi) {
-            const uint32_t v = uint32_t(vi);
-            const bool empty = g.voxels[v].refCount == 0;
-            glm::uvec3 lo = g.voxels[v].lo, hi = g.voxels[v].hi;
-            uint32_t depth = ~0u;  // the path to the voxel's leaf, found on first use
-            auto findPath = [&] {
-                depth = 0;
-                path[0] = {0, glm::uvec3(0), g.lattice};
-                for (;;) {
-                    const NodeBox& e = path[depth];
-                    const AdaptiveNode node = g.tree[e.node];
-                    const uint32_t axis = node.axisPlane & 3u;
-                    if (axis == kLeafAxis) break;
-                    const uint32_t plane = node.axisPlane >> 2;
-                    NodeBox c = e;
-                    if (g.voxels[v].lo[axis] < plane) {
-                        c.node = e.node + 1;
-                        c.hi[axis] = plane;
-                    } else {
-                        c.node = node.right;
-                        c.lo[axis] = plane;
-                    }
-                    path[++depth] = c;
-                }
-            };
-            uint32_t lastListed = ~0u;  // the last voxel found listing only v's triangles
-            auto layerListed = [&](const glm::uvec3& llo, const glm::uvec3& lhi, int axis) {
-                if (bits) {
-                    if (!bits->any(llo, lhi, axis)) return true;
-                    if (empty) return false;
-                    // With the map: only the voxels at the layer's occupied sub-voxels.
-                    if (g.hasMap()) {
-                        const int along = axis == 0 ? 1 : 0;
-                        return bits->forEachOccupied(llo, lhi, axis, [&](const glm::uvec3& c) {
-                            const uint32_t w = g.lookupMap(c);
-                            if (w != lastListed && !listed(w, v)) return OccupiedBits::kStop;
-                            lastListed = w;
-                            return g.voxels[w].hi[along];
-                        });
-                    }
-                }
-                if (g.hasMap()) return layerListedMap(v, llo, lhi, axis);
-                if (depth == ~0u) findPath();
-                uint32_t j = depth;
-                while (!(glm::all(glm::greaterThanEqual(llo, path[j].lo)) && glm::all(glm::lessThanEqual(lhi, path[j].hi))))
-                    --j;
-                return layerListedTree(v, path[j], llo, lhi);
-            };
-            uint32_t dead = 0;  // faces that failed: bit 2·axis + positive
-            for (uint32_t r = 0; r < rounds && dead != 0x3F; ++r) {
-                for (int axis = 0; axis < 3; ++axis)
-                    for (int positive = 0; positive < 2; ++positive) {
-                        const uint32_t bit = 1u << (2 * axis + positive);
-                        if (dead & bit) continue;
-                        if (positive ? hi[axis] >= g.lattice[axis] : lo[axis] == 0) {
-                            dead |= bit;
-                            continue;
-                        }
-                        glm::uvec3 llo = lo, lhi = hi;
-                        if (positive) {
-                            llo[axis] = hi[axis];
-                            lhi[axis] = hi[axis] + 1;
-                        } else {
-                            llo[axis] = lo[axis] - 1;
-                            lhi[axis] = lo[axis];
-                        }
-                        if (!layerListed(llo, lhi, axis)) {
-                            dead |= bit;
-                            continue;
-                        }
-                        if (positive) hi[axis] = lhi[axis];
-                        else lo[axis] = llo[axis];
-                    }
-            }
+        WalkBoxGrower grower(g, bits);
+        for (size_t v = begin; v < end; ++v) {
+            glm::uvec3 lo, hi;
+            grower.grow(uint32_t(v), rounds, lo, hi);
             g.voxels[v].walkLo = lo;
             g.voxels[v].walkHi = hi;
         }
@@ -949,10 +962,27 @@ void splitVoxels(SplitTree& t, const Splitter& sp, const TriangleSet& ts, const 
     t.budgetLimited = true;
 }
 
+// Before step 3: what the split tree and the output arrays hold together (the leaves' voxels,
+// tree nodes and references), against the byte limit. Returns it.
+uint64_t checkOutputFits(const SplitTree& t, uint64_t limit) {
+    uint64_t voxels = 0, refs = 0;
+    auto leaf = [&](const BuildNode& n) {
+        if (n.left == nullptr) ++voxels, refs += n.tris.size();
+    };
+    leaf(t.root);
+    for (const NodeStore& d : t.store) d.forEach(leaf);
+    const uint64_t bytes = t.bytes + BuildBytes::kPerOutputVoxel * voxels + 4 * refs;
+    if (overBuildLimit(bytes, limit))
+        throwBuildLimit("adaptive grid build", limit,
+                        std::to_string(voxels) + " voxels and " + std::to_string(refs) + " references (" +
+                            mebibytes(bytes) + ")");
+    return bytes;
+}
+
 // Step 3: flatten the tree depth first (left subtree right after its parent, the right child's
 // index patched in once it is emitted); leaves become voxels in that order, taking their lists
 // (ascending: each list is a filtered copy of its parent's). Returns the tree depth.
-uint32_t flattenTree(AdaptiveGrid& g, SplitTree& t) {
+uint32_t flattenTree(AdaptiveGrid& g, SplitTree& t, unsigned threads) {
     struct Pending {
         BuildNode* node;
         uint32_t parent;  // tree index whose `right` is this node, or ~0u
@@ -984,35 +1014,47 @@ uint32_t flattenTree(AdaptiveGrid& g, SplitTree& t) {
         }
     }
     if (totalRefs > 0xFFFFFFFFull) throw Error("adaptive grid build: references exceed 2^32-1");
+    // Voxels with their reference ranges in leaf order, then the lists copied on the threads.
     reserveHuge(g.voxels, leaves.size());
     g.voxels.resize(leaves.size());
-    reserveHuge(g.refs, totalRefs);
+    uint32_t next = 0;
     for (uint32_t vi = 0; vi < leaves.size(); ++vi) {
-        BuildNode& b = *leaves[vi];
+        const BuildNode& b = *leaves[vi];
         AdaptiveVoxel& v = g.voxels[vi];
         v.lo = v.walkLo = b.lo;
         v.hi = v.walkHi = b.hi;
-        v.refStart = uint32_t(g.refs.size());
+        v.refStart = next;
         v.refCount = uint32_t(b.tris.size());
-        g.refs.insert(g.refs.end(), b.tris.begin(), b.tris.end());
-        std::vector<uint32_t>().swap(b.tris);
+        next += v.refCount;
     }
+    reserveHuge(g.refs, totalRefs);
+    g.refs.resize(totalRefs);
+    parallelChunks(leaves.size(), 1024, threads, [&](size_t begin, size_t end) {
+        for (size_t vi = begin; vi < end; ++vi) {
+            BuildNode& b = *leaves[vi];
+            std::copy(b.tris.begin(), b.tris.end(), g.refs.begin() + g.voxels[vi].refStart);
+            std::vector<uint32_t>().swap(b.tris);
+        }
+    });
     t.store.clear();
     return depth;
 }
 
-// Step 4: the per-sub-voxel map (voxel index per sub-voxel, x fastest).
-void buildVoxelMap(AdaptiveGrid& g) {
+// Step 4: the per-sub-voxel map (voxel index per sub-voxel, x fastest), written by voxels on
+// the threads (voxels tile the lattice: each entry is written once).
+void buildVoxelMap(AdaptiveGrid& g, unsigned threads) {
     reserveHuge(g.voxelMap, g.latticeCount());
-    g.voxelMap.assign(g.latticeCount(), 0u);
-    for (uint32_t vi = 0; vi < g.voxels.size(); ++vi) {
-        const AdaptiveVoxel& b = g.voxels[vi];
-        for (uint32_t z = b.lo.z; z < b.hi.z; ++z)
-            for (uint32_t y = b.lo.y; y < b.hi.y; ++y) {
-                const uint32_t row = g.latticeIndex({0, y, z});
-                std::fill(g.voxelMap.begin() + row + b.lo.x, g.voxelMap.begin() + row + b.hi.x, vi);
-            }
-    }
+    g.voxelMap.resize(g.latticeCount());
+    parallelChunks(g.voxels.size(), 256, threads, [&](size_t begin, size_t end) {
+        for (size_t vi = begin; vi < end; ++vi) {
+            const AdaptiveVoxel& b = g.voxels[vi];
+            for (uint32_t z = b.lo.z; z < b.hi.z; ++z)
+                for (uint32_t y = b.lo.y; y < b.hi.y; ++y) {
+                    const uint32_t row = g.latticeIndex({0, y, z});
+                    std::fill(g.voxelMap.begin() + row + b.lo.x, g.voxelMap.begin() + row + b.hi.x, uint32_t(vi));
+                }
+        }
+    });
 }
 
 // Step 6: statistics.
@@ -1089,28 +1131,15 @@ AdaptiveGrid buildAdaptiveGrid(const Scene& scene, const AdaptiveBuildOptions& o
     clock.mark("splits");
 
     // 4. Flatten into the output arrays (checked before they are allocated).
-    {
-        uint64_t voxels = 1, refs = tree.root.tris.size();
-        for (const NodeStore& d : tree.store)
-            d.forEach([&](const BuildNode& n) {
-                if (n.left == nullptr) ++voxels, refs += n.tris.size();
-            });
-        if (tree.root.left != nullptr) --voxels, refs -= tree.root.tris.size();
-        const uint64_t output = BuildBytes::kPerOutputVoxel * voxels + 4 * refs;
-        if (overBuildLimit(tree.bytes + output, limit))
-            throwBuildLimit("adaptive grid build", limit,
-                            std::to_string(voxels) + " voxels and " + std::to_string(refs) + " references (" +
-                                mebibytes(tree.bytes + output) + ")");
-        peak = std::max(peak, tree.bytes + output);
-    }
-    const uint32_t depth = flattenTree(g, tree);
+    peak = std::max(peak, checkOutputFits(tree, limit));
+    const uint32_t depth = flattenTree(g, tree, threads);
     uint64_t held = g.voxels.size() * sizeof(AdaptiveVoxel) + g.tree.size() * sizeof(AdaptiveNode) + 4 * g.refs.size();
     clock.mark("flatten");
 
     // 5. Per-sub-voxel map, where the lattice is small enough and it fits the byte limit (else
     //    lookups descend the tree).
     if (g.latticeCount() <= options.maxMapSubVoxels && !overBuildLimit(held + 4 * g.latticeCount(), limit)) {
-        buildVoxelMap(g);
+        buildVoxelMap(g, threads);
         held += 4 * g.latticeCount();
         peak = std::max(peak, held);
     }
