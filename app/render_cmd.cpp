@@ -73,6 +73,14 @@ void writeOutputs(const RenderArgs& a, const Renderer& r, uint32_t width, uint32
     }
 }
 
+// The rays of the counting frame by kind, for the summary line.
+std::string rayKinds(const gpu::TraceCounters& c) {
+    char buf[160];
+    std::snprintf(buf, sizeof buf, " rays_primary=%u rays_shadow=%u rays_reflection=%u rays_refraction=%u",
+                  c.raysPrimary, c.raysShadow, c.raysReflection, c.raysRefraction);
+    return buf;
+}
+
 // One extra counting frame (not timed): rays, cells visited, triangles tested; returns the
 // summary line's extra fields.
 std::string countingFrame(Renderer& r, const Camera& cam, double medianMs) {
@@ -87,7 +95,7 @@ std::string countingFrame(Renderer& r, const Camera& cam, double medianMs) {
     char buf[160];
     std::snprintf(buf, sizeof buf, " rays=%u cells_per_ray=%.3f tris_per_ray=%.3f total_mrays=%.3f", c.rays,
                   c.cellsVisited / rays, c.trisTested / rays, c.rays / (medianMs * 1e3));
-    return buf;
+    return buf + rayKinds(c);
 }
 
 }  // namespace
@@ -125,6 +133,8 @@ int runRender(const RenderArgs& a) {
                 cam.target.x, cam.target.y, cam.target.z, cam.fovDeg);
     std::printf("grid: %s\n%s", cfg.describeGrid().c_str(), g.stats.c_str());
     std::printf("%s\n", renderer.describe().c_str());
+    const EffectSet fx = renderer.effects();
+    std::printf("effects: %s (max depth %u)\n", fx.names().c_str(), fx.maxDepth);
     if (const std::string ps = renderer.pipelineStats(); !ps.empty()) std::printf("pipeline: %s\n", ps.c_str());
 
     const FrameTimes times = timeFrames(renderer, cam, a.frames);
@@ -142,10 +152,11 @@ int runRender(const RenderArgs& a) {
     const std::string schedule = std::string(used.persistent ? "persistent" : "tile") +
                                  (renderer.scheduleFellBack() ? "(fallback)" : "");
     std::printf("device=%s scene=%s tris=%zu res=%ux%u grid=%s build_ms=%.3f frame_ms=%.4f p95_ms=%.4f mrays=%.3f "
-                "shadows=%d shared=%d schedule=%s groups=%ux%u driver=%s%s\n",
+                "shadows=%d effects=%s max_depth=%u shared=%d schedule=%s groups=%ux%u driver=%s%s\n",
                 noSpaces(ctx.deviceName()).c_str(), noSpaces(scene.name).c_str(), scene.triangles.size(), width, height,
                 a.trace.baseline ? "uniform-baseline" : gridKindName(cfg.grid), g.buildMs, times.median, times.p95,
-                double(width) * height / (times.median * 1e3), int(used.shadows), int(renderer.sharedCacheInUse()),
+                double(width) * height / (times.median * 1e3), int(used.shadows), fx.names().c_str(), fx.maxDepth,
+                int(renderer.sharedCacheInUse()),
                 schedule.c_str(), renderer.groupsX(), renderer.groupsY(),
                 ctx.driver().empty() ? "unknown" : noSpaces(ctx.driver()).c_str(), extra.c_str());
     return 0;

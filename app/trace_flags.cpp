@@ -56,6 +56,15 @@ void addTraceFlags(CLI::App* app, TraceFlags& f) {
         ->check(CLI::IsMember({"auto", "on", "off"}))
         ->capture_default_str();
     app->add_flag("--no-shadows", f.noShadows, "primary rays only");
+    app->add_option("--effects", f.effects,
+                    "effects to keep of those the scene calls for, comma-separated: shadows, reflection, refraction, "
+                    "specular, emission, smooth-normals; 'all', 'none', or -NAME to switch one off (never turns on "
+                    "what the scene does not call for)")
+        ->capture_default_str();
+    app->add_option("--max-depth", f.maxDepth,
+                    "secondary bounces (reflection, refraction) per path, 0-64; default: the scene's (0 without "
+                    "mirrors and glass)")
+        ->check(CLI::Range(0, 64));
     app->add_flag("--baseline", f.baseline,
                   "run the yardstick kernel instead: a textbook uniform-grid tracer (one workgroup per tile, no shared "
                   "memory, primary rays; with --bbox-insertion the floor tracer of the benchmark)");
@@ -68,6 +77,7 @@ void addTraceFlags(CLI::App* app, TraceFlags& f) {
 
 void checkTraceFlags(const TraceFlags& f) {
     if (f.baseline && f.grid == "adaptive") throw Error("--baseline walks the uniform grid: drop --grid adaptive");
+    restrictEffects(EffectSet{true, true, true, true, true, true, kDefaultMaxDepth}, f.effects);  // names known
     if (!f.groups.empty()) {
         uint32_t gx, gy;
         parseSize("--groups", f.groups, gx, gy);
@@ -91,8 +101,12 @@ TraceConfig resolveConfig(const TraceFlags& f, const vk::Context& ctx, const Sce
     if (f.refineCost >= 0) c.adaptive.refineStepCost = f.refineCost;
     (void)f.maxBuildMb;  // build memory limit: applied where the builds take one
 
-    const bool shadows = !f.noShadows;
+    // The scene's effects, less those --effects and --no-shadows switch off.
+    const EffectSet kept = restrictEffects(sceneEffects(scene), f.effects);
+    const bool shadows = !f.noShadows && kept.shadows;
     c.trace = defaultTraceOptions(ctx, c.grid, shadows);
+    c.trace.effects = kept.bits();
+    c.trace.maxDepth = f.maxDepth;
     c.trace.width = width;
     c.trace.height = height;
     if (f.schedule != "auto") c.trace.persistent = f.schedule == "persistent";

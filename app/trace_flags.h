@@ -33,6 +33,8 @@ struct TraceFlags {
     std::string groups;             // persistent workgroups WxH ('' = from the device)
     std::string sharedCache = "auto", emptyRadii = "auto";
     bool noShadows = false;
+    std::string effects = "all";    // --effects: which of the scene's effects stay on
+    int maxDepth = -1;              // --max-depth: bounces; -1 = the scene's
     bool baseline = false;
     std::string triangleTest = "mt";  // baseline kernel: mt | watertight
 };

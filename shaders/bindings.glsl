@@ -19,6 +19,15 @@ layout(constant_id = kSpecDebugView) const uint DEBUG_VIEW = kViewShaded;
 // Per-pixel counting of cells and triangles: for the counters, and in the heat-map variants.
 const bool COUNT_PIXEL = COUNT_STATS || DEBUG_VIEW == kViewCells || DEBUG_VIEW == kViewTris;
 layout(constant_id = kSpecOffsetMode) const uint OFFSET_MODE = kOffsetRobust;
+// The scene's effect set (kFx* bits): each effect's code is compiled in only where it is set.
+layout(constant_id = kSpecEffects) const uint EFFECTS = 0u;
+layout(constant_id = kSpecMaxDepth) const uint MAX_DEPTH = 0u;
+const bool REFLECTION = (EFFECTS & kFxReflection) != 0u;
+const bool REFRACTION = (EFFECTS & kFxRefraction) != 0u;
+const bool SPECULAR = (EFFECTS & kFxSpecular) != 0u;
+const bool EMISSION = (EFFECTS & kFxEmission) != 0u;
+const bool SMOOTH_NORMALS = (EFFECTS & kFxSmoothNormals) != 0u;
+const bool BOUNCES = (REFLECTION || REFRACTION) && MAX_DEPTH > 0u;
 
 // Loop guard for Mesa's llvmpipe: it ends every loop of an invocation once the loops of that
 // invocation have run 65535 iterations in total (LP_MAX_TGSI_LOOP_ITERATIONS, shared by all
@@ -36,6 +45,7 @@ layout(std430, set = kSetFrame, binding = kBindingHitT) writeonly buffer HitTBlo
 layout(std430, set = kSetFrame, binding = kBindingHitPrim) writeonly buffer HitPrimBlock { uint outHitPrim[]; };
 layout(std430, set = kSetFrame, binding = kBindingCounters) buffer CounterBlock { TraceCounters counters; };
 layout(std430, set = kSetFrame, binding = kBindingTileOwners) writeonly buffer TileOwnerBlock { uint tileOwners[]; };
+layout(std430, set = kSetFrame, binding = kBindingNormals) restrict readonly buffer NormalBlock { vec4 cornerNormals[]; };
 // Set kSetGrid: the grid a frame walks.
 layout(std430, set = kSetGrid, binding = kBindingCellStart) restrict readonly buffer CellBlock { uint cellStart[]; };
 layout(std430, set = kSetGrid, binding = kBindingRefs) restrict readonly buffer RefBlock { uint refs[]; };

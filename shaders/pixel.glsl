@@ -50,6 +50,7 @@ void writePixel(uvec2 px, vec3 color, float t, uint prim, uint rays, uint cells,
     if (LOOP_GUARD != 0u && subgroupAdd(gLoopTicks) >= LOOP_GUARD) atomicAdd(counters.loopLimited, 1u);
     if (COUNT_STATS) {
         atomicAdd(counters.rays, rays);
+        atomicAdd(counters.raysPrimary, 1u);  // one camera ray per pixel
         atomicAdd(counters.cellsVisited, cells);
         atomicAdd(counters.trisTested, tris);
         if (prim != kMissPrim) atomicAdd(counters.hits, 1u);

@@ -35,58 +35,192 @@ vec3 debugColor(uvec2 px, uint prim, float t, vec3 n, TraceStats st) {
     return pow(shown, vec3(2.2));
 }
 
+// The shading normal at barycentrics b (SMOOTH_NORMALS: the corners' normals interpolated), turned
+// to the side of the facing geometric normal n; n itself otherwise.
+vec3 shadingNormal(uint prim, vec2 b, vec3 n) {
+    if (!SMOOTH_NORMALS) return n;
+    vec3 s = (1.0 - b.x - b.y) * cornerNormals[3u * prim].xyz + b.x * cornerNormals[3u * prim + 1u].xyz +
+             b.y * cornerNormals[3u * prim + 2u].xyz;
+    float len = length(s);
+    if (!(len > 0.0)) return n;
+    s /= len;
+    return dot(s, n) < 0.0 ? -s : s;
+}
+
+float maxComponent(vec3 v) { return max(v.x, max(v.y, v.z)); }
+
+// Ray kinds, for the counters.
+const uint kRayPrimary = 0u, kRayShadow = 1u, kRayReflection = 2u, kRayRefraction = 3u;
+
+// One pixel: a loop over its rays, not recursion. The camera ray, then for each lit hit its
+// shadow ray (SHADOWS), and (BOUNCES) the secondary rays its material sends on: a mirror's
+// reflection, glass's Fresnel-weighted reflection and refraction, each with its throughput,
+// kept on a small stack (kRayStack) and traced only above kMinThroughput and up to MAX_DEPTH
+// bounces. One traceScene call site keeps the shader small (the walk is inlined once). For a
+// diffuse scene (no bounce compiled in) it computes exactly what Lambert with one shadow ray did.
 void shadePixel(uvec2 px) {
     if (px.x >= frame.image.x || px.y >= frame.image.y) return;
     TraceStats st = TraceStats(0u, 0u);
 
-    // One walk per ray of the pixel: the primary ray, then (SHADOWS) its shadow ray. One call
-    // site keeps the shader small (the walk is inlined once).
-    vec3 o = frame.eye.xyz;
-    vec3 d = primaryDirection(px);
-    float segEnd = 1.0 / 0.0;
-    bool shadowRay = false;
-    uint skip = kMissPrim;
+    // The ray stack: origin, direction, throughput, the triangle it leaves, and depth | kind << 8
+    // | inside << 16 (inside: the ray travels in a refracting medium).
+    vec3 stO[kRayStack], stD[kRayStack], stW[kRayStack];
+    uint stSkip[kRayStack], stInfo[kRayStack];
+    int top = 1;
+    stO[0] = frame.eye.xyz;
+    stD[0] = primaryDirection(px);
+    stW[0] = vec3(1.0);
+    stSkip[0] = kMissPrim;
+    stInfo[0] = kRayPrimary << 8;
+
+    // A pending shadow ray and what its hit's light adds when it reaches the light.
+    bool shadowPending = false;
+    vec3 shO = vec3(0.0), shD = vec3(0.0), shW = vec3(0.0), shAlbedo = vec3(0.0), shSpec = vec3(0.0);
+    float shEnd = 0.0, shNdl = 0.0;
+    uint shSkip = kMissPrim;
 
     float t = 1.0 / 0.0;        // primary hit
     uint prim = kMissPrim;
-    vec3 albedo = vec3(0.0), n = vec3(0.0);
-    float ndl = 0.0, visible = 1.0;
+    vec3 n0 = vec3(0.0);
+    vec3 color = vec3(0.0);
     uint rays = 0u;
-    int passes = SHADOWS ? 2 : 1;
-    for (int pass = 0; pass < passes; ++pass) {
+    uvec4 kinds = uvec4(0u);
+    for (;;) {
         LOOP_TICK();
+        vec3 o, d, w;
+        float segEnd = 1.0 / 0.0;
+        uint skip, info;
+        bool shadowRay = shadowPending;
+        if (shadowPending) {
+            o = shO; d = shD; segEnd = shEnd; skip = shSkip; w = shW; info = kRayShadow << 8;
+        } else {
+            if (top == 0) break;
+            --top;
+            o = stO[top]; d = stD[top]; w = stW[top]; skip = stSkip[top]; info = stInfo[top];
+        }
+        uint kind = (info >> 8) & 255u;
         float ht = 1.0 / 0.0;
         uint hp = kMissPrim;
         vec2 hb = vec2(0.0);
         bool h = traceScene(o, d, 0.0, segEnd, shadowRay, skip, ht, hp, hb, st);
         rays++;
+        kinds[kind]++;
         if (shadowRay) {
-            if (h) visible = 0.0;
-            break;
+            shadowPending = false;
+            float visible = h ? 0.0 : 1.0;
+            color += shW * lambert(shAlbedo, shNdl, visible);
+            if (SPECULAR) color += shW * shSpec * visible;
+            continue;
         }
-        t = ht;
-        prim = hp;
-        if (!h) break;
+        if (kind == kRayPrimary) {
+            t = ht;
+            prim = hp;
+        }
+        if (!h) {
+            color += w * missColor(px);
+            continue;
+        }
+        uint depth = info & 255u;
+        bool inside = ((info >> 16) & 1u) != 0u;
         // Surface point from barycentrics (more accurate than o + t·d), the facing normal,
         // the light, and the shadow ray toward it.
-        vec3 v0 = triVerts[3u * prim].xyz, v1 = triVerts[3u * prim + 1u].xyz, v2 = triVerts[3u * prim + 2u].xyz;
+        vec3 v0 = triVerts[3u * hp].xyz, v1 = triVerts[3u * hp + 1u].xyz, v2 = triVerts[3u * hp + 2u].xyz;
         vec3 p = v0 + hb.x * (v1 - v0) + hb.y * (v2 - v0);
-        hitSurface(prim, d, n, albedo);
-        vec3 l = normalize(frame.light.xyz - p);
-        ndl = max(dot(n, l), 0.0);
-        if (!SHADOWS || ndl <= 0.0) break;
-        // The shadow ray's origin (OFFSET_MODE; the robust offset unless the accuracy sweep
-        // asks for a fixed epsilon along the normal or none).
-        if (OFFSET_MODE == kOffsetRobust) o = offsetRay(p, n);
-        else if (OFFSET_MODE == kOffsetFixed) o = p + frame.shading.y * n;
-        else o = p;
-        d = normalize(frame.light.xyz - o);
-        segEnd = length(frame.light.xyz - o);
-        shadowRay = true;
-        skip = prim;
+        vec3 n, albedo;
+        hitSurface(hp, d, n, albedo);
+        if (kind == kRayPrimary) n0 = n;
+        Material mat = materials[floatBitsToUint(triVerts[3u * hp].w)];
+        // Beer: what the medium absorbed on the way here.
+        if (REFRACTION && inside) w *= pow(mat.absorb.rgb, vec3(ht));
+        if (EMISSION) color += w * mat.emission.rgb;
+        vec3 ns = shadingNormal(hp, hb, n);
+
+        // What this surface passes on: mirror reflectance and, for glass, Fresnel's split.
+        vec3 mirrorW = REFLECTION ? mat.mirror.rgb : vec3(0.0);
+        float trans = REFRACTION ? mat.mirror.a : 0.0;
+        vec3 local = w;
+        if (REFLECTION || REFRACTION) local = w * (1.0 - trans) * (vec3(1.0) - mirrorW);
+
+        // Direct light (Lambert, Blinn-Phong), with its shadow ray when lit.
+        if (maxComponent(local) > 0.0) {
+            vec3 l = normalize(frame.light.xyz - p);
+            float ndl = max(dot(ns, l), 0.0);
+            vec3 spec = vec3(0.0);
+            if (SPECULAR && ndl > 0.0 && mat.specular.a > 0.0) {
+                vec3 hv = normalize(l - d);
+                spec = mat.specular.rgb * frame.light.w * pow(max(dot(ns, hv), 0.0), mat.specular.a);
+            }
+            if (SHADOWS && ndl > 0.0) {
+                // The shadow ray's origin (OFFSET_MODE; the robust offset unless the accuracy sweep
+                // asks for a fixed epsilon along the normal or none).
+                if (OFFSET_MODE == kOffsetRobust) shO = offsetRay(p, n);
+                else if (OFFSET_MODE == kOffsetFixed) shO = p + frame.shading.y * n;
+                else shO = p;
+                shD = normalize(frame.light.xyz - shO);
+                shEnd = length(frame.light.xyz - shO);
+                shSkip = hp;
+                shW = local;
+                shAlbedo = albedo;
+                shNdl = ndl;
+                shSpec = spec;
+                shadowPending = true;
+            } else {
+                color += local * lambert(albedo, ndl, 1.0);
+                if (SPECULAR) color += local * spec;
+            }
+        }
+
+        // Secondary rays, from the offset point on the side they leave by, skipping this triangle.
+        if (BOUNCES && depth < MAX_DEPTH) {
+            float cosI = min(max(dot(-d, ns), 0.0), 1.0);
+            vec3 reflW = w * (1.0 - trans) * mirrorW;
+            vec3 refrW = vec3(0.0);
+            vec3 refrD = vec3(0.0);
+            if (REFRACTION && trans > 0.0) {
+                float ior = mat.absorb.a;
+                float eta = inside ? ior : 1.0 / ior;
+                float k = 1.0 - eta * eta * (1.0 - cosI * cosI);
+                float fr = 1.0;  // total internal reflection where k < 0
+                if (k >= 0.0) {
+                    float cosT = sqrt(k);
+                    float r0 = (1.0 - ior) / (1.0 + ior);
+                    r0 *= r0;
+                    float c = inside ? cosT : cosI;  // Schlick with the angle on the thinner side
+                    fr = r0 + (1.0 - r0) * pow(1.0 - c, 5.0);
+                    refrD = normalize(eta * d + (eta * cosI - cosT) * ns);
+                    if (dot(refrD, n) >= 0.0) refrD = refract(d, n, eta);  // stays on the far side
+                    if (dot(refrD, refrD) > 0.0) refrW = w * trans * (1.0 - fr);
+                    else fr = 1.0;
+                }
+                reflW += w * trans * fr;
+            }
+            uint next = depth + 1u;
+            if (REFLECTION && maxComponent(reflW) > kMinThroughput && top < int(kRayStack)) {
+                vec3 r = reflect(d, ns);
+                if (dot(r, n) <= 0.0) r = reflect(d, n);
+                stO[top] = offsetRay(p, n);
+                stD[top] = r;
+                stW[top] = reflW;
+                stSkip[top] = hp;
+                stInfo[top] = next | (kRayReflection << 8) | ((inside ? 1u : 0u) << 16);
+                ++top;
+            }
+            if (REFRACTION && maxComponent(refrW) > kMinThroughput && top < int(kRayStack)) {
+                stO[top] = offsetRay(p, -n);
+                stD[top] = refrD;
+                stW[top] = refrW;
+                stSkip[top] = hp;
+                stInfo[top] = next | (kRayRefraction << 8) | ((inside ? 0u : 1u) << 16);
+                ++top;
+            }
+        }
     }
 
-    vec3 color = prim == kMissPrim ? missColor(px) : lambert(albedo, ndl, visible);
-    if (DEBUG_VIEW != kViewShaded) color = debugColor(px, prim, t, n, st);
+    if (DEBUG_VIEW != kViewShaded) color = debugColor(px, prim, t, n0, st);
     writePixel(px, color, t, prim, rays, st.cells, st.tris);
+    if (COUNT_STATS) {
+        atomicAdd(counters.raysShadow, kinds[kRayShadow]);
+        atomicAdd(counters.raysReflection, kinds[kRayReflection]);
+        atomicAdd(counters.raysRefraction, kinds[kRayRefraction]);
+    }
 }

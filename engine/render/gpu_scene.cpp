@@ -24,11 +24,33 @@ GpuScene::GpuScene(const vk::Context& ctx, const Scene& scene) {
     }
     triangles_ = vk::createStorageBuffer(ctx, packed_.data(), packed_.size() * sizeof(glm::vec4), "triangles");
 
-    // Materials: albedo per material (a default one when the scene has none).
+    // Materials: the shared/layout.h Material per material (a default one when the scene has none).
     std::vector<gpu::Material> mats;
-    for (const Material& m : scene.materials) mats.push_back({glm::vec4(m.albedo, 1.0f)});
-    if (mats.empty()) mats.push_back({glm::vec4(0.8f)});
+    for (const Material& m : scene.materials) {
+        gpu::Material g{};
+        g.albedo = glm::vec4(m.albedo, 1.0f);
+        g.specular = glm::vec4(m.specular, m.shininess);
+        g.mirror = glm::vec4(m.mirror, m.transmission);
+        g.absorb = glm::vec4(m.filter, m.ior);
+        g.emission = glm::vec4(m.emission, 0.0f);
+        mats.push_back(g);
+    }
+    if (mats.empty()) {
+        gpu::Material g{};
+        g.albedo = glm::vec4(0.8f);
+        g.absorb = glm::vec4(1.0f, 1.0f, 1.0f, 1.5f);
+        mats.push_back(g);
+    }
     materials_ = vk::createStorageBuffer(ctx, mats.data(), mats.size() * sizeof(gpu::Material), "materials");
+
+    // Shading normals per corner, where the scene has them (its effect set then has smooth normals).
+    effects_ = sceneEffects(scene);
+    std::vector<glm::vec4> normals(1, glm::vec4(0.0f));
+    if (effects_.smoothNormals) {
+        normals.resize(3 * size_t(numTriangles_));
+        for (size_t i = 0; i < normals.size(); ++i) normals[i] = glm::vec4(scene.cornerNormals[i], 0.0f);
+    }
+    normals_ = vk::createStorageBuffer(ctx, normals.data(), normals.size() * sizeof(glm::vec4), "corner normals");
 }
 
 }  // namespace gt

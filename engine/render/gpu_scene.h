@@ -7,6 +7,7 @@
 
 #include <glm/glm.hpp>
 
+#include "scene/effects.h"
 #include "scene/scene.h"
 #include "util/bounds.h"
 #include "vk/buffer.h"
@@ -25,17 +26,21 @@ public:
     const Bounds& bounds() const { return bounds_; }
     const vk::Buffer& triangles() const { return triangles_; }
     const vk::Buffer& materials() const { return materials_; }
+    const vk::Buffer& cornerNormals() const { return normals_; }  // kBindingNormals (one dummy vec4 without)
+    // What the scene's materials and light call for (scene/effects.h).
+    const EffectSet& effects() const { return effects_; }
     // The uploaded triangle array, kept on the host: each grid makes its references' inline
     // copies from it.
     const std::vector<glm::vec4>& packedTriangles() const { return packed_; }
-    uint64_t bytes() const { return triangles_.size + materials_.size; }
+    uint64_t bytes() const { return triangles_.size + materials_.size + normals_.size; }
 
 private:
     uint32_t numTriangles_ = 0;
     glm::vec3 light_{0};
     Bounds bounds_;
+    EffectSet effects_;
     std::vector<glm::vec4> packed_;
-    vk::Buffer triangles_, materials_;
+    vk::Buffer triangles_, materials_, normals_;
 };
 
 }  // namespace gt

@@ -204,6 +204,7 @@ void Renderer::writeFrameSet() {
     bufs[gpu::kBindingHitPrim] = &hitPrim_;
     bufs[gpu::kBindingCounters] = &counters_;
     bufs[gpu::kBindingTileOwners] = &tileOwners_;
+    bufs[gpu::kBindingNormals] = &scene_->cornerNormals();
     VkDescriptorBufferInfo infos[gpu::kBindingCount];
     VkDescriptorImageInfo image{VK_NULL_HANDLE, color_.view.get(), VK_IMAGE_LAYOUT_GENERAL};
     VkWriteDescriptorSet writes[gpu::kBindingCount];
@@ -250,6 +251,9 @@ void Renderer::selectPipeline() {
     spec.set(gpu::kSpecTileOwners, opt_.tileOwners);
     spec.set(gpu::kSpecSkipEmpty, lookup_->skipEmpty);
     spec.set(gpu::kSpecDebugView, opt_.baseline ? gpu::kViewShaded : opt_.debugView);
+    const EffectSet fx = effects();
+    spec.set(gpu::kSpecEffects, opt_.baseline ? 0u : fx.bits());
+    spec.set(gpu::kSpecMaxDepth, opt_.baseline ? 0u : fx.maxDepth);
     spec.set(gpu::kSpecOffsetMode, opt_.shadowOffset == TraceOptions::ShadowOffset::Fixed  ? gpu::kOffsetFixed
                                    : opt_.shadowOffset == TraceOptions::ShadowOffset::None ? gpu::kOffsetNone
                                                                                            : gpu::kOffsetRobust);
@@ -445,6 +449,12 @@ std::vector<glm::uvec2> Renderer::readTileOwners() const {
     std::vector<glm::uvec2> owners(tiles);
     for (size_t i = 0; i < tiles; ++i) owners[i] = {packed[i] & 0xFFFFu, packed[i] >> 16};
     return owners;
+}
+
+EffectSet Renderer::effects() const {
+    const EffectSet& scene = scene_->effects();
+    const uint32_t depth = opt_.maxDepth < 0 ? scene.maxDepth : uint32_t(opt_.maxDepth);
+    return EffectSet::fromBits(scene.bits() & opt_.effects, opt_.shadows, std::min<uint32_t>(depth, 64));
 }
 
 std::string Renderer::describe() const {

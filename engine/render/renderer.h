@@ -62,6 +62,10 @@ struct TraceOptions {
     enum class ShadowOffset { Robust, Fixed, None };
     ShadowOffset shadowOffset = ShadowOffset::Robust;
     float offsetEpsilon = 1e-4f;  // ShadowOffset::Fixed: fraction of the scene box diagonal
+    // Effects (kFx* bits, shared/layout.h) allowed on: the renderer compiles in those of them the
+    // scene calls for (GpuScene::effects()), never more. Default: all the scene calls for.
+    uint32_t effects = gpu::kFxAll;
+    int maxDepth = -1;           // bounces; -1: the scene's (0 without mirrors and glass)
     bool operator==(const TraceOptions&) const = default;
 };
 
@@ -146,6 +150,8 @@ public:
     bool emptyRadiiInUse() const { return lookup_ && !lookup_->occ.radii.empty(); }
     bool emptySkippingInUse() const { return lookup_ && lookup_->skipEmpty; }
     std::string describe() const;
+    // The effect set the pipeline in force compiles in (the scene's, less what the options switched off).
+    EffectSet effects() const;
     // The driver compiler's statistics of the trace pipeline (registers, ...), where offered.
     std::string pipelineStats() const { return vk::pipelineStatistics(ctx_, pipeline_); }
     // Pipeline variants compiled so far (each kept for a later switch back).

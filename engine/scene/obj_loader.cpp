@@ -316,6 +316,34 @@ private:
     std::set<std::string> tried_;
 };
 
+// A value of an MTL colour, clamped to [lo, hi]; non-finite values give `fallback`.
+glm::vec3 mtlColor(const tinyobj::real_t c[3], float lo, float hi, float fallback) {
+    glm::vec3 v;
+    for (int k = 0; k < 3; ++k) v[k] = std::isfinite(c[k]) ? std::clamp(float(c[k]), lo, hi) : fallback;
+    return v;
+}
+
+// What a material does beyond Lambert: Ks and Ns (Blinn-Phong), illum 3 (a mirror of colour
+// Ks, white where Ks is black), illum 4, 6 or 7 or a dissolve d < 1 (glass: transmission 1,
+// resp. 1 - d, of index Ni, absorbing by Tf per unit distance), Ke (emission).
+void convertMaterialEffects(const tinyobj::material_t& m, Material& out) {
+    out.specular = mtlColor(m.specular, 0.0f, 1.0f, 0.0f);
+    out.shininess = std::isfinite(m.shininess) ? std::clamp(float(m.shininess), 0.0f, 10000.0f) : 0.0f;
+    out.emission = mtlColor(m.emission, 0.0f, 1e6f, 0.0f);
+    out.ior = std::isfinite(m.ior) && m.ior >= 1.0f ? std::min(float(m.ior), 4.0f) : 1.5f;
+    if (m.ior == 1.0f) out.ior = 1.5f;  // tinyobjloader's value where Ni is absent
+    out.filter = mtlColor(m.transmittance, 0.0f, 1.0f, 1.0f);
+    if (out.filter == glm::vec3(0.0f)) out.filter = glm::vec3(1.0f);  // Tf absent: clear
+    const bool shiny = out.specular != glm::vec3(0.0f);
+    if (m.illum == 3) out.mirror = shiny ? out.specular : glm::vec3(1.0f);
+    if (m.illum == 4 || m.illum == 6 || m.illum == 7) {
+        out.transmission = 1.0f;
+    } else if (std::isfinite(m.dissolve) && m.dissolve < 1.0f) {
+        out.transmission = std::clamp(1.0f - float(m.dissolve), 0.0f, 1.0f);
+    }
+    if (out.mirror != glm::vec3(0.0f) || out.transmission > 0.0f) out.specular = glm::vec3(0.0f);
+}
+
 Material convertMaterial(const tinyobj::material_t& m, size_t index) {
     Material out;
     out.name = m.name.empty() ? "material" + std::to_string(index) : m.name;
@@ -323,6 +351,7 @@ Material convertMaterial(const tinyobj::material_t& m, size_t index) {
         const float kd = m.diffuse[k];
         out.albedo[k] = std::isfinite(kd) ? std::clamp(kd, 0.0f, 1.0f) : 0.8f;
     }
+    convertMaterialEffects(m, out);
     return out;
 }
 
@@ -351,6 +380,25 @@ void printWarnings(const std::string& warn, const std::string& path) {
 // ---------------------------------------------------------------------------------------------
 // tinyobjloader output -> Scene. The faces come out of tinyobjloader's shapes in file order;
 // their vertex counts are taken from the validator and cross-checked.
+
+// The vn normals of fan triangle (0, k, k + 1) of the face starting at index `first`, appended to
+// scene.cornerNormals while every corner so far had a finite, non-zero one (else it stops growing
+// and buildScene drops them).
+void addCornerNormals(Scene& scene, const tinyobj::attrib_t& attrib, const tinyobj::mesh_t& mesh, size_t first,
+                      size_t k) {
+    if (scene.cornerNormals.size() != 3 * (scene.triangles.size() - 1)) return;
+    glm::vec3 ns[3];
+    const size_t corner[3] = {first, first + k, first + k + 1};
+    for (int c = 0; c < 3; ++c) {
+        const int ni = mesh.indices[corner[c]].normal_index;
+        if (ni < 0 || 3 * size_t(ni) + 2 >= attrib.normals.size()) return;
+        const glm::vec3 n(attrib.normals[3 * ni], attrib.normals[3 * ni + 1], attrib.normals[3 * ni + 2]);
+        const float len = glm::length(n);
+        if (!std::isfinite(len) || !(len > 0.0f)) return;
+        ns[c] = n / len;
+    }
+    for (const glm::vec3& n : ns) scene.cornerNormals.push_back(n);
+}
 
 Scene buildScene(const std::string& path, const ObjSummary& summary, const tinyobj::attrib_t& attrib,
                  const std::vector<tinyobj::shape_t>& shapes,
@@ -431,12 +479,15 @@ Scene buildScene(const std::string& path, const ObjSummary& summary, const tinyo
             for (size_t k = 1; k + 1 < n; ++k) {
                 scene.triangles.emplace_back(v0, vertex(k), vertex(k + 1));
                 scene.materialIds.push_back(material);
+                addCornerNormals(scene, attrib, mesh, first, k);
             }
             first += n;
         }
         if (first != mesh.indices.size()) internal("index count");
     }
     if (face != summary.faceSizes.size()) internal("face count");
+    // Shading normals only where every corner of the file has one.
+    if (scene.cornerNormals.size() != 3 * scene.triangles.size()) scene.cornerNormals.clear();
     if (scene.materials.empty()) scene.materials.push_back(Material{});
     return scene;
 }

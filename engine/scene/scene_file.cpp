@@ -333,6 +333,34 @@ void dropUnusedVertices(Scene& s) {
     for (glm::uvec3& t : s.triangles) t = glm::uvec3(remap[t.x], remap[t.y], remap[t.z]);
 }
 
+// The geometric normal of triangle i, as a shading normal where a part has none.
+glm::vec3 faceNormal(const Scene& s, size_t i) {
+    const glm::uvec3 t = s.triangles[i];
+    const glm::vec3 n = glm::cross(s.vertices[t.y] - s.vertices[t.x], s.vertices[t.z] - s.vertices[t.x]);
+    const float len = glm::length(n);
+    return len > 0.0f ? n / len : glm::vec3(0.0f, 0.0f, 1.0f);
+}
+
+// Shading normals of `part` (scaled as normals are, by 1 / scale) after out's; where only one
+// side has them the other gets its geometric normals, so the scene has them for all or none.
+// Called before part's triangles are appended.
+void appendCornerNormals(Scene& out, const Scene& part, glm::dvec3 scale) {
+    const bool partHas = part.cornerNormals.size() == 3 * part.triangles.size() && !part.triangles.empty();
+    if (!partHas && out.cornerNormals.empty()) return;
+    for (size_t i = out.cornerNormals.size() / 3; i < out.triangles.size(); ++i)
+        for (int c = 0; c < 3; ++c) out.cornerNormals.push_back(faceNormal(out, i));
+    for (size_t i = 0; i < part.triangles.size(); ++i)
+        for (int c = 0; c < 3; ++c) {
+            if (!partHas) {
+                const glm::dvec3 g = glm::dvec3(faceNormal(part, i)) / scale;
+                out.cornerNormals.push_back(glm::vec3(glm::normalize(g)));
+                continue;
+            }
+            const glm::dvec3 n = glm::dvec3(part.cornerNormals[3 * i + c]) / scale;
+            out.cornerNormals.push_back(glm::vec3(glm::normalize(n)));
+        }
+}
+
 // Appends `part` to `out`: vertices p * scale + translate, triangles re-indexed, materials
 // either part's own or the single `override`.
 void appendMesh(Scene& out, const Scene& part, glm::dvec3 scale, glm::dvec3 translate,
@@ -349,12 +377,35 @@ void appendMesh(Scene& out, const Scene& part, glm::dvec3 scale, glm::dvec3 tran
             where.fail("transform moves vertex coordinates out of single-precision range");
         out.vertices.emplace_back(q);
     }
+    appendCornerNormals(out, part, scale);
     if (override) out.materials.push_back(*override);
     else out.materials.insert(out.materials.end(), part.materials.begin(), part.materials.end());
     for (size_t i = 0; i < part.triangles.size(); ++i) {
         out.triangles.push_back(part.triangles[i] + glm::uvec3(uint32_t(vBase)));
         out.materialIds.push_back(uint32_t(mBase + (override ? 0 : part.materialIds[i])));
     }
+}
+
+const Range kShininessRange{0.0, 10000.0};
+const Range kIorRange{1.0, 4.0};
+const Range kEmissionRange{0.0, 1e6};
+
+// A number or an array of 3 numbers in r, as a colour.
+glm::vec3 colorOrNumber(const Node& n, const Range& r) {
+    if (n.value().is_number()) return glm::vec3(float(n.number(r)));
+    if (n.value().is_array()) return glm::vec3(n.vec3(r));
+    n.fail("expected a number or an array of 3 numbers in " + r.str() + ", got " + typeName(n.value()));
+}
+
+// The material keys beyond "albedo" (scene_file.h lists them).
+void readMaterialEffects(const Node& m, Material& mat) {
+    if (auto v = m.optional("specular")) mat.specular = colorOrNumber(*v, kAlbedoRange);
+    if (auto v = m.optional("shininess")) mat.shininess = float(v->number(kShininessRange));
+    if (auto v = m.optional("mirror")) mat.mirror = colorOrNumber(*v, kAlbedoRange);
+    if (auto v = m.optional("transmission")) mat.transmission = float(v->number(kAlbedoRange));
+    if (auto v = m.optional("ior")) mat.ior = float(v->number(kIorRange));
+    if (auto v = m.optional("filter")) mat.filter = colorOrNumber(*v, kAlbedoRange);
+    if (auto v = m.optional("emission")) mat.emission = colorOrNumber(*v, kEmissionRange);
 }
 
 class SceneFileReader {
@@ -419,11 +470,13 @@ private:
             const std::string fileName = file.text();
             std::optional<Material> material;
             if (auto m = mesh.optional("material")) {
-                m->expectObject({"name", "albedo"});
+                m->expectObject({"name", "albedo", "specular", "shininess", "mirror", "transmission", "ior",
+                                 "filter", "emission"});
                 Material mat;
                 mat.name = fs::path(fileName).stem().string();
                 if (auto n = m->optional("name")) mat.name = n->text();
                 if (auto a = m->optional("albedo")) mat.albedo = glm::vec3(a->vec3(kAlbedoRange));
+                readMaterialEffects(*m, mat);
                 material = mat;
             }
 

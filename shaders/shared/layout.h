@@ -59,7 +59,9 @@ GT_CONST kBindingRefTris = 13;   // [grid] vec4[3 * refs]: each reference's tria
 GT_CONST kBindingTileOwners = 14; // [frame] uint[tilesX * tilesY] (kSpecTileOwners): the workgroup that shaded
                                  // each tile, packTileOwner(gl_WorkGroupID.xy); a debug output that
                                  // lets tests check the interleaved deal
-GT_CONST kBindingCount = 15;
+GT_CONST kBindingNormals = 15;   // [frame] vec4[3 * numTriangles] (kFxSmoothNormals): per-corner shading normal
+                                 // (xyz), corners in triangle order; one dummy vec4 otherwise
+GT_CONST kBindingCount = 16;
 
 // ---- specialization constant ids -------------------------------------------------------------
 GT_CONST kSpecShadows = 0;      // bool: trace one shadow ray per primary hit
@@ -90,6 +92,21 @@ GT_CONST kViewTris = 4;     // heat map: triangles tested by the pixel's rays
 GT_CONST kViewCount = 5;
 
 GT_CONST kSpecOffsetMode = 15;  // uint: where a shadow ray starts (kOffsetRobust, kOffsetFixed, kOffsetNone)
+GT_CONST kSpecEffects = 16;     // uint: the effect set compiled in, kFx* bits below (what the scene calls for,
+                                // less what --effects switched off); an absent effect casts no ray
+GT_CONST kSpecMaxDepth = 17;    // uint: secondary bounces a path may take (0: primary and shadow rays only)
+
+// kSpecEffects bits. Shadows stay kSpecShadows (their own switch since the first kernel).
+GT_CONST kFxReflection = 1u;     // mirror rays (mirror materials, and glass's Fresnel reflection)
+GT_CONST kFxRefraction = 2u;     // refracted rays through glass (Schlick Fresnel, total internal reflection, Beer)
+GT_CONST kFxSpecular = 4u;       // Blinn-Phong highlights
+GT_CONST kFxEmission = 8u;       // emissive surfaces add their radiance
+GT_CONST kFxSmoothNormals = 16u; // interpolated shading normals (kBindingNormals)
+GT_CONST kFxAll = 31u;
+// A secondary ray is cast only where its throughput (largest channel) is above this.
+GT_CONSTF kMinThroughput = 1.0f / 512.0f;
+// Secondary rays a pixel may hold pending at once (glass splits one ray into two).
+GT_CONST kRayStack = 8;
 
 // kSpecOffsetMode values: the robust offset (offsetRay, Wächter & Binder; the default), a fixed
 // distance along the normal (FrameParams.shading.y, world units), or the hit point itself. Every
@@ -181,15 +198,23 @@ GT_FN vec4 heatRamp(float x) {
 }
 
 struct Material {
-    vec4 albedo;  // rgb: diffuse reflectance, a: unused
+    vec4 albedo;    // rgb: diffuse reflectance, a: unused
+    vec4 specular;  // rgb: Blinn-Phong colour (Ks), a: exponent (Ns)
+    vec4 mirror;    // rgb: mirror reflectance, a: transmission (fraction refracted)
+    vec4 absorb;    // rgb: transmittance per unit distance inside (Tf, Beer), a: index of refraction
+    vec4 emission;  // rgb: emitted radiance (Ke), a: unused
 };
 
 struct TraceCounters {
-    uint rays;          // rays traced (primary + shadow)
+    uint rays;          // rays traced (all kinds)
     uint cellsVisited;  // DDA steps over all rays
     uint trisTested;    // ray-triangle tests over all rays
     uint hits;          // primary rays that hit
     uint loopLimited;   // pixels whose invocation passed the loop guard (results not trusted)
+    uint raysPrimary;   // camera rays
+    uint raysShadow;    // shadow rays (from every hit that is lit)
+    uint raysReflection;  // mirror and Fresnel-reflected rays
+    uint raysRefraction;  // refracted rays
     uint pad0, pad1, pad2;
 };
 
@@ -200,11 +225,13 @@ static_assert(offsetof(FrameParams, gridRes) == 8 * 16);
 static_assert(offsetof(FrameParams, light) == 9 * 16);
 static_assert(offsetof(FrameParams, image) == 11 * 16);
 static_assert(offsetof(FrameParams, occupancy) == 13 * 16);
-static_assert(sizeof(Material) == 16);
+static_assert(sizeof(Material) == 5 * 16);
+static_assert(offsetof(Material, absorb) == 3 * 16);
 static_assert(sizeof(AdaptiveVoxel) == 16);
 static_assert(offsetof(AdaptiveVoxel, hiYZ) == 8);
 static_assert(offsetof(AdaptiveVoxel, refStart) == 12);
-static_assert(sizeof(TraceCounters) == 32);
+static_assert(sizeof(TraceCounters) == 48);
+static_assert(offsetof(TraceCounters, raysRefraction) == 32);
 static_assert(offsetof(TraceCounters, loopLimited) == 16);
 static_assert(offsetof(TraceCounters, trisTested) == 8);
 
@@ -231,6 +258,7 @@ inline constexpr BindingDecl kBindings[kBindingCount] = {
     {kBindingVoxelMap, kSetGrid, BindingType::Storage},
     {kBindingRefTris, kSetGrid, BindingType::Storage},
     {kBindingTileOwners, kSetFrame, BindingType::Storage},
+    {kBindingNormals, kSetFrame, BindingType::Storage},
 };
 constexpr bool bindingTableInOrder() {
     for (uint b = 0; b < kBindingCount; ++b)

@@ -1,0 +1,129 @@
+// The effect set a scene calls for (scene/effects.h): derived from its materials, from MTL
+// files (illum 3 mirror, illum 7 glass) and scene-file keys with no flag, and what --effects
+// may switch off (never on).
+#include <filesystem>
+#include <fstream>
+
+#include <gtest/gtest.h>
+
+#include "scene/effects.h"
+#include "scene/obj_loader.h"
+#include "scene/procedural.h"
+#include "scene/scene_file.h"
+#include "util/error.h"
+
+namespace gt {
+namespace {
+
+std::string tempDir() {
+    const auto d = std::filesystem::temp_directory_path() / "gt_effects_test";
+    std::filesystem::create_directories(d);
+    return d.string();
+}
+
+void writeFile(const std::string& path, const std::string& text) { std::ofstream(path) << text; }
+
+// One quad with the given MTL material body.
+Scene objWithMaterial(const std::string& name, const std::string& mtlBody) {
+    const std::string dir = tempDir();
+    writeFile(dir + "/" + name + ".mtl", "newmtl m\n" + mtlBody);
+    writeFile(dir + "/" + name + ".obj", "mtllib " + name + ".mtl\nv 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nusemtl m\nf 1 2 3 4\n");
+    return loadObj(dir + "/" + name + ".obj");
+}
+
+TEST(Effects, DiffuseSceneCallsForShadowsOnly) {
+    for (const char* name : {"cornell", "sphereflake:1", "teapot-stadium:512", "random:100:1"}) {
+        const EffectSet e = sceneEffects(makeProceduralScene(name));
+        EXPECT_TRUE(e.shadows) << name;
+        EXPECT_FALSE(e.reflection || e.refraction || e.specular || e.emission || e.smoothNormals) << name;
+        EXPECT_EQ(e.maxDepth, 0u) << name;
+        EXPECT_EQ(e.bits(), 0u) << name;
+        EXPECT_EQ(e.names(), "shadows") << name;
+    }
+}
+
+TEST(Effects, MirrorAndGlassMaterials) {
+    Scene s = makeProceduralScene("cornell");
+    s.materials[0].mirror = glm::vec3(0.9f);
+    EffectSet e = sceneEffects(s);
+    EXPECT_TRUE(e.reflection);
+    EXPECT_FALSE(e.refraction);
+    EXPECT_EQ(e.maxDepth, kDefaultMaxDepth);
+    s.materials[1].transmission = 1.0f;
+    e = sceneEffects(s);
+    EXPECT_TRUE(e.reflection && e.refraction);
+    EXPECT_EQ(e.names(), "shadows,reflection,refraction");
+}
+
+TEST(Effects, UnusedMaterialCallsForNothing) {
+    Scene s = makeProceduralScene("cornell");
+    Material glass;
+    glass.transmission = 1.0f;
+    s.materials.push_back(glass);  // no triangle uses it
+    EXPECT_FALSE(sceneEffects(s).refraction);
+}
+
+TEST(Effects, MtlIllumModesNeedNoFlag) {
+    const Scene mirror = objWithMaterial("mirror", "Kd 0.1 0.1 0.1\nKs 0.9 0.9 0.9\nillum 3\n");
+    EXPECT_TRUE(sceneEffects(mirror).reflection);
+    EXPECT_FALSE(sceneEffects(mirror).refraction);
+    EXPECT_EQ(mirror.materials[0].mirror, glm::vec3(0.9f));
+
+    const Scene glass = objWithMaterial("glass", "Kd 0 0 0\nNi 1.33\nTf 0.9 1 0.9\nillum 7\n");
+    EXPECT_TRUE(sceneEffects(glass).refraction);
+    EXPECT_FLOAT_EQ(glass.materials[0].ior, 1.33f);
+    EXPECT_FLOAT_EQ(glass.materials[0].transmission, 1.0f);
+    EXPECT_FLOAT_EQ(glass.materials[0].filter.x, 0.9f);
+
+    const Scene lamp = objWithMaterial("lamp", "Kd 1 1 1\nKe 5 5 4\n");
+    EXPECT_TRUE(sceneEffects(lamp).emission);
+    const Scene shiny = objWithMaterial("shiny", "Kd 0.5 0.5 0.5\nKs 0.4 0.4 0.4\nNs 64\nillum 2\n");
+    EXPECT_TRUE(sceneEffects(shiny).specular);
+    EXPECT_FALSE(sceneEffects(shiny).reflection);
+    const Scene plain = objWithMaterial("plain", "Kd 0.5 0.5 0.5\nillum 1\n");
+    EXPECT_EQ(sceneEffects(plain).bits(), 0u);
+}
+
+TEST(Effects, SceneFileMaterialKeys) {
+    const std::string dir = tempDir();
+    writeFile(dir + "/quad.obj", "v 0 0 0\nv 1 0 0\nv 1 1 0\nf 1 2 3\n");
+    const SceneFile f = parseSceneFile(R"({"meshes": [
+        {"file": "quad.obj", "material": {"mirror": 0.8}},
+        {"file": "quad.obj", "material": {"transmission": 1, "ior": 1.45, "filter": [0.9, 0.95, 1]}},
+        {"file": "quad.obj", "material": {"specular": [0.5, 0.5, 0.5], "shininess": 40, "emission": 2}}]})",
+                                       dir + "/scene.json");
+    ASSERT_EQ(f.scene.materials.size(), 3u);
+    EXPECT_EQ(f.scene.materials[0].mirror, glm::vec3(0.8f));
+    EXPECT_FLOAT_EQ(f.scene.materials[1].ior, 1.45f);
+    EXPECT_FLOAT_EQ(f.scene.materials[2].shininess, 40.0f);
+    const EffectSet e = sceneEffects(f.scene);
+    EXPECT_TRUE(e.reflection && e.refraction && e.specular && e.emission);
+    try {
+        parseSceneFile(R"({"meshes": [{"file": "quad.obj", "material": {"ior": 0.5}}]})", dir + "/bad.json");
+        FAIL() << "ior 0.5 accepted";
+    } catch (const Error& err) {
+        EXPECT_NE(std::string(err.what()).find("meshes[0].material.ior"), std::string::npos) << err.what();
+    }
+}
+
+TEST(Effects, SwitchingOffNeverOn) {
+    EffectSet scene;
+    scene.reflection = true;
+    scene.maxDepth = kDefaultMaxDepth;
+    EffectSet e = restrictEffects(scene, "all");
+    EXPECT_EQ(e, scene);
+    e = restrictEffects(scene, "-reflection");
+    EXPECT_FALSE(e.reflection);
+    EXPECT_EQ(e.maxDepth, 0u);
+    EXPECT_TRUE(e.shadows);
+    e = restrictEffects(scene, "refraction,reflection");  // refraction is not in the scene: stays off
+    EXPECT_FALSE(e.refraction);
+    EXPECT_TRUE(e.reflection);
+    EXPECT_FALSE(e.shadows);
+    e = restrictEffects(scene, "none");
+    EXPECT_FALSE(e.shadows || e.reflection);
+    EXPECT_THROW(restrictEffects(scene, "mirrors"), Error);
+}
+
+}  // namespace
+}  // namespace gt
