@@ -2,7 +2,13 @@
 // counters show rays of a kind only where the scene's materials send them. A diffuse scene
 // renders exactly as before (tests/golden holds its images); a mirror adds reflection rays, glass
 // refraction rays, and switching an effect off removes them.
+#include <cstdlib>
+#include <filesystem>
+
 #include <gtest/gtest.h>
+
+#include "scene/scene_file.h"
+#include "util/io.h"
 
 #include "render/gpu_fixture.h"
 #include "scene/effects.h"
@@ -96,6 +102,49 @@ TEST(EffectsGpu, GlassCastsRefractionRays) {
     EXPECT_EQ(f.counters.raysRefraction, 0u);
     EXPECT_EQ(f.counters.raysReflection, 0u);
 }
+
+// Golden images of the effect scenes (assets/scenes), 160x120 with their own cameras, on the
+// uniform grid: the same tolerance as tests/render/golden_test.cpp (a channel off by more than
+// 8/255 in at most 0.1 % of the pixels). GT_BLESS=1 writes them (make golden); a test never does.
+class EffectGolden : public ::testing::TestWithParam<const char*> {};
+
+TEST_P(EffectGolden, MatchesReferenceImage) {
+    constexpr uint32_t w = 160, h = 120;
+    const std::string name = GetParam();
+    const SceneFile file = loadSceneFile(std::string(GT_SOURCE_DIR) + "/assets/scenes/" + name + ".json");
+    ASSERT_TRUE(file.camera);
+    Camera cam = *file.camera;
+    TraceOptions opt;
+    opt.width = w;
+    opt.height = h;
+    const GpuFrame f = renderOnGpu(file.scene, buildUniformGrid(file.scene, GridBuildOptions{}), cam, opt);
+    const std::string golden = std::string(GT_SOURCE_DIR) + "/tests/golden/effects_" + name + ".png";
+    if (const char* bless = std::getenv("GT_BLESS"); bless && std::string(bless) == "1") {
+        writePng(golden, f.color.data(), w, h);
+        return;
+    }
+    ASSERT_TRUE(std::filesystem::exists(golden)) << golden << " is missing; run `make golden` once and commit it";
+    uint32_t gw = 0, gh = 0;
+    const std::vector<uint32_t> expected = readPng(golden, gw, gh);
+    ASSERT_EQ(gw, w);
+    ASSERT_EQ(gh, h);
+    size_t bad = 0;
+    for (size_t i = 0; i < expected.size(); ++i)
+        for (int c = 0; c < 3; ++c)
+            if (std::abs(int((f.color[i] >> (8 * c)) & 255) - int((expected[i] >> (8 * c)) & 255)) > 8) {
+                ++bad;
+                break;
+            }
+    EXPECT_LE(double(bad) / expected.size(), 0.001) << name << ": " << bad << " pixels differ";
+}
+
+INSTANTIATE_TEST_SUITE_P(Scenes, EffectGolden, ::testing::Values("cornell-mirror-glass", "spheres"),
+                         [](const auto& info) {
+                             std::string n = info.param;
+                             for (char& ch : n)
+                                 if (!isalnum(ch)) ch = '_';
+                             return n;
+                         });
 
 }  // namespace
 }  // namespace gt::test
