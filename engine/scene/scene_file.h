@@ -7,7 +7,10 @@
 //     "meshes": [                                    optional; merged in order
 //       { "file": "bunny.obj",                       relative to the JSON file's folder
 //         "material": { "name": "clay", "albedo": [0.8, 0.7, 0.6] },   optional: replaces
-//                                                    the mesh's own (MTL) materials
+//                                                    the mesh's own (MTL) materials; more keys:
+//                                                    "specular" and "shininess" (Blinn-Phong),
+//                                                    "mirror", "transmission", "ior", "filter"
+//                                                    (glass, Beer), "emission" (docs/cli.md)
 //         "transform": { "scale": 2.0 or [sx, sy, sz], "translate": [x, y, z] } }  optional;
 //                                                    p' = p * scale + translate
 //     ],
