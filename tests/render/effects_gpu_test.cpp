@@ -1,0 +1,150 @@
+// Only what the scene calls for: the pipeline variant compiles in the scene's effect set, and the
+// counters show rays of a kind only where the scene's materials send them. A diffuse scene
+// renders exactly as before (tests/golden holds its images); a mirror adds reflection rays, glass
+// refraction rays, and switching an effect off removes them.
+#include <cstdlib>
+#include <filesystem>
+
+#include <gtest/gtest.h>
+
+#include "scene/scene_file.h"
+#include "util/io.h"
+
+#include "render/gpu_fixture.h"
+#include "scene/effects.h"
+#include "scene/procedural.h"
+
+namespace gt::test {
+namespace {
+
+constexpr uint32_t kW = 64, kH = 48;
+
+struct Counted {
+    gpu::TraceCounters counters;
+    EffectSet effects;
+    std::vector<uint32_t> color;
+};
+
+Counted renderCounted(const Scene& scene, TraceOptions opt = {}) {
+    const UniformGrid grid = buildUniformGrid(scene, GridBuildOptions{});
+    Renderer r(gpu(), scene, grid);
+    opt.width = kW;
+    opt.height = kH;
+    opt.countStats = true;
+    r.setOptions(opt);
+    r.render(Camera::defaultFor(scene.bounds(), kW, kH));
+    Counted c{r.readCounters(), r.effects(), r.readColor()};
+    expectNoNewValidationErrors();
+    return c;
+}
+
+uint32_t materialNamed(const Scene& s, const std::string& name) {
+    for (size_t i = 0; i < s.materials.size(); ++i)
+        if (s.materials[i].name == name) return uint32_t(i);
+    ADD_FAILURE() << "no material " << name;
+    return 0;
+}
+
+TEST(EffectsGpu, DiffuseSceneCastsNoSecondaryRays) {
+    const Scene s = makeProceduralScene("cornell");
+    const Counted c = renderCounted(s);
+    EXPECT_FALSE(c.effects.reflection || c.effects.refraction);
+    EXPECT_EQ(c.effects.maxDepth, 0u);
+    EXPECT_EQ(c.counters.raysPrimary, kW * kH);
+    EXPECT_GT(c.counters.raysShadow, 0u);
+    EXPECT_EQ(c.counters.raysReflection, 0u);
+    EXPECT_EQ(c.counters.raysRefraction, 0u);
+    EXPECT_EQ(c.counters.rays, c.counters.raysPrimary + c.counters.raysShadow);
+}
+
+TEST(EffectsGpu, MirrorCastsReflectionRays) {
+    Scene s = makeProceduralScene("cornell");
+    s.materials[materialNamed(s, "red")].mirror = glm::vec3(0.9f);
+    const Counted c = renderCounted(s);
+    EXPECT_TRUE(c.effects.reflection);
+    EXPECT_FALSE(c.effects.refraction);
+    EXPECT_GT(c.counters.raysReflection, 0u);
+    EXPECT_EQ(c.counters.raysRefraction, 0u);
+    EXPECT_EQ(c.counters.rays,
+              c.counters.raysPrimary + c.counters.raysShadow + c.counters.raysReflection + c.counters.raysRefraction);
+
+    // Switched off, the variant has no reflection and casts none; the mirror's share is then dark.
+    TraceOptions off;
+    off.effects = gpu::kFxAll & ~gpu::kFxReflection;
+    const Counted d = renderCounted(s, off);
+    EXPECT_FALSE(d.effects.reflection);
+    EXPECT_EQ(d.counters.raysReflection, 0u);
+    EXPECT_NE(c.color, d.color);
+}
+
+TEST(EffectsGpu, GlassCastsRefractionRays) {
+    Scene s = makeProceduralScene("cornell");
+    // The blocks (and walls) share "white": make the first white triangles' material glass via a
+    // copy, so that the walls stay diffuse.
+    const uint32_t white = materialNamed(s, "white");
+    Material glass = s.materials[white];
+    glass.name = "glass";
+    glass.transmission = 1.0f;
+    glass.ior = 1.5f;
+    s.materials.push_back(glass);
+    const uint32_t glassId = uint32_t(s.materials.size() - 1);
+    // The blocks are the last triangles of the published data: the final 20 (two blocks).
+    for (size_t i = s.triangles.size() - 20; i < s.triangles.size(); ++i) s.materialIds[i] = glassId;
+    const Counted c = renderCounted(s);
+    EXPECT_TRUE(c.effects.refraction && c.effects.reflection);
+    EXPECT_GT(c.counters.raysRefraction, 0u);
+    EXPECT_GT(c.counters.raysReflection, 0u);  // Fresnel reflection and total internal reflection
+
+    // Depth 0: the loop casts primary and shadow rays only.
+    TraceOptions flat;
+    flat.maxDepth = 0;
+    const Counted f = renderCounted(s, flat);
+    EXPECT_EQ(f.counters.raysRefraction, 0u);
+    EXPECT_EQ(f.counters.raysReflection, 0u);
+}
+
+// Golden images of the effect scenes (assets/scenes), 160x120 with their own cameras, on the
+// uniform grid: the same tolerance as tests/render/golden_test.cpp (a channel off by more than
+// 8/255 in at most 0.1 % of the pixels). GT_BLESS=1 writes them (make golden); a test never does.
+class EffectGolden : public ::testing::TestWithParam<const char*> {};
+
+TEST_P(EffectGolden, MatchesReferenceImage) {
+    constexpr uint32_t w = 160, h = 120;
+    const std::string name = GetParam();
+    const SceneFile file = loadSceneFile(std::string(GT_SOURCE_DIR) + "/assets/scenes/" + name + ".json");
+    ASSERT_TRUE(file.camera);
+    Camera cam = *file.camera;
+    TraceOptions opt;
+    opt.width = w;
+    opt.height = h;
+    const GpuFrame f = renderOnGpu(file.scene, buildUniformGrid(file.scene, GridBuildOptions{}), cam, opt);
+    const std::string golden = std::string(GT_SOURCE_DIR) + "/tests/golden/effects_" + name + ".png";
+    if (const char* bless = std::getenv("GT_BLESS"); bless && std::string(bless) == "1") {
+        writePng(golden, f.color.data(), w, h);
+        return;
+    }
+    ASSERT_TRUE(std::filesystem::exists(golden)) << golden << " is missing; run `make golden` once and commit it";
+    uint32_t gw = 0, gh = 0;
+    const std::vector<uint32_t> expected = readPng(golden, gw, gh);
+    ASSERT_EQ(gw, w);
+    ASSERT_EQ(gh, h);
+    size_t bad = 0;
+    for (size_t i = 0; i < expected.size(); ++i)
+        for (int c = 0; c < 3; ++c)
+            if (std::abs(int((f.color[i] >> (8 * c)) & 255) - int((expected[i] >> (8 * c)) & 255)) > 8) {
+                ++bad;
+                break;
+            }
+    EXPECT_LE(double(bad) / expected.size(), 0.001) << name << ": " << bad << " pixels differ";
+}
+
+INSTANTIATE_TEST_SUITE_P(Scenes, EffectGolden, ::testing::Values("cornell-mirror-glass", "spheres"),
+                         [](const auto& info) {
+                             std::string n = info.param;
+                             for (char& ch : n)
+                                 if (!isalnum(ch)) ch = '_';
+                             return n;
+                         });
+
+}  // namespace
+}  // namespace gt::test
