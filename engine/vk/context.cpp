@@ -152,8 +152,31 @@ std::vector<DeviceInfo> Context::listDevices() {
     return out;
 }
 
+// Construction, in order: the instance (with validation and the counting messenger), the
+// physical device, what it reports (driver, compute units), the logical device and its queue,
+// a command pool.
 Context::Context(const ContextOptions& options) {
-    // Instance, validation layers and the counting debug messenger.
+    createInstanceAndMessenger(options);
+    choosePhysicalDevice(options);
+    queryDeviceInfo();
+    createDevice(options);
+    VkCommandPoolCreateInfo pci{VK_STRUCTURE_TYPE_COMMAND_POOL_CREATE_INFO};
+    pci.flags = VK_COMMAND_POOL_CREATE_RESET_COMMAND_BUFFER_BIT;
+    pci.queueFamilyIndex = queueFamily_;
+    VkCommandPool pool;
+    VK_CHECK(vkCreateCommandPool(device_, &pci, nullptr, &pool));
+    pool_ = UniqueCommandPool(device_, pool);
+    if (!options.quiet) {
+        std::printf("device: %s (%s, Vulkan %u.%u.%u%s%s%s)\n", props_.deviceName, typeName(props_.deviceType),
+                    VK_API_VERSION_MAJOR(props_.apiVersion), VK_API_VERSION_MINOR(props_.apiVersion),
+                    VK_API_VERSION_PATCH(props_.apiVersion), driver_.empty() ? "" : (", driver " + driver_).c_str(),
+                    computeUnits_ ? (", " + std::to_string(computeUnits_) + " compute units").c_str() : "",
+                    validation_ ? ", validation on" : "");
+    }
+}
+
+// Instance, validation layers and the counting debug messenger.
+void Context::createInstanceAndMessenger(const ContextOptions& options) {
     validation_ = options.validation;
     if (const char* env = std::getenv("GT_VALIDATION"); env && std::strcmp(env, "1") == 0) validation_ = true;
     if (validation_ && !hasLayer("VK_LAYER_KHRONOS_validation"))
@@ -173,9 +196,11 @@ Context::Context(const ContextOptions& options) {
             vkGetInstanceProcAddr(instance_, "vkCreateDebugUtilsMessengerEXT"));
         if (create) VK_CHECK(create(instance_, &mi, nullptr, &messenger_));
     }
+}
 
-    // Physical device: by index, by name substring, or the best type; with a window, only
-    // devices with a queue family that can compute, draw and present.
+// Physical device: by index, by name substring, or the best type; with a window, only devices
+// with a queue family that can compute, draw and present.
+void Context::choosePhysicalDevice(const ContextOptions& options) {
     uint32_t n = 0;
     vkEnumeratePhysicalDevices(instance_, &n, nullptr);
     std::vector<VkPhysicalDevice> pds(n);
@@ -211,8 +236,11 @@ Context::Context(const ContextOptions& options) {
     props_ = props[chosen];
     info_ = {uint32_t(chosen), props_.deviceName, props_.deviceType, props_.apiVersion, props_.driverVersion};
     vkGetPhysicalDeviceMemoryProperties(physical_, &memProps_);
+}
 
-    // Driver name and version text (e.g. "llvmpipe Mesa 22.3.6 (LLVM 15.0.6)"), where reported.
+// What the device reports: the driver's name and version text (e.g. "llvmpipe Mesa 22.3.6
+// (LLVM 15.0.6)") and its compute units (NVIDIA reports SMs; a CPU device runs one thread per core).
+void Context::queryDeviceInfo() {
     if (hasDeviceExtension(physical_, VK_KHR_DRIVER_PROPERTIES_EXTENSION_NAME)) {
         VkPhysicalDeviceDriverPropertiesKHR dp{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_DRIVER_PROPERTIES_KHR};
         VkPhysicalDeviceProperties2 p2{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_PROPERTIES_2};
@@ -221,8 +249,6 @@ Context::Context(const ContextOptions& options) {
         driver_ = std::string(dp.driverName) + " " + dp.driverInfo;
     }
 
-    // Compute units: NVIDIA reports SMs; a CPU device runs one thread per core.
-    std::vector<const char*> devExts = options.deviceExtensions;
     if (hasDeviceExtension(physical_, VK_NV_SHADER_SM_BUILTINS_EXTENSION_NAME)) {
         VkPhysicalDeviceShaderSMBuiltinsPropertiesNV sm{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_SHADER_SM_BUILTINS_PROPERTIES_NV};
         VkPhysicalDeviceProperties2 p2{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_PROPERTIES_2};
@@ -233,10 +259,14 @@ Context::Context(const ContextOptions& options) {
     } else if (isCpu()) {
         computeUnits_ = std::max(1u, std::thread::hardware_concurrency());
     }
+}
 
-    // One queue family with compute (prefer one that also has graphics; with a window, one that
-    // also presents).
-    const int family = queueFamilyFor(physical_);
+// One queue family with compute (preferring one that also has graphics; with a window, one
+// that also presents), the logical device with the extensions asked for, and pipeline
+// statistics where the driver offers them.
+void Context::createDevice(const ContextOptions& options) {
+    std::vector<const char*> devExts = options.deviceExtensions;
+    const int family = chooseQueueFamily(instance_, physical_, options.presentSupport);
     if (family < 0) throw Error(std::string("device ") + props_.deviceName + " has no compute queue");
     uint32_t qn = 0;
     vkGetPhysicalDeviceQueueFamilyProperties(physical_, &qn, nullptr);
@@ -271,21 +301,6 @@ Context::Context(const ContextOptions& options) {
     dci.ppEnabledExtensionNames = devExts.data();
     VK_CHECK(vkCreateDevice(physical_, &dci, nullptr, &device_));
     vkGetDeviceQueue(device_, queueFamily_, 0, &queue_);
-
-    VkCommandPoolCreateInfo pci{VK_STRUCTURE_TYPE_COMMAND_POOL_CREATE_INFO};
-    pci.flags = VK_COMMAND_POOL_CREATE_RESET_COMMAND_BUFFER_BIT;
-    pci.queueFamilyIndex = queueFamily_;
-    VkCommandPool pool;
-    VK_CHECK(vkCreateCommandPool(device_, &pci, nullptr, &pool));
-    pool_ = UniqueCommandPool(device_, pool);
-
-    if (!options.quiet) {
-        std::printf("device: %s (%s, Vulkan %u.%u.%u%s%s%s)\n", props_.deviceName, typeName(props_.deviceType),
-                    VK_API_VERSION_MAJOR(props_.apiVersion), VK_API_VERSION_MINOR(props_.apiVersion),
-                    VK_API_VERSION_PATCH(props_.apiVersion), driver_.empty() ? "" : (", driver " + driver_).c_str(),
-                    computeUnits_ ? (", " + std::to_string(computeUnits_) + " compute units").c_str() : "",
-                    validation_ ? ", validation on" : "");
-    }
 }
 
 Context::~Context() {

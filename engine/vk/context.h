@@ -88,6 +88,11 @@ public:
                                                         void* user);
 
 private:
+    void createInstanceAndMessenger(const ContextOptions& options);
+    void choosePhysicalDevice(const ContextOptions& options);
+    void queryDeviceInfo();
+    void createDevice(const ContextOptions& options);
+
     VkInstance instance_ = VK_NULL_HANDLE;
     VkDebugUtilsMessengerEXT messenger_ = VK_NULL_HANDLE;
     VkPhysicalDevice physical_ = VK_NULL_HANDLE;
