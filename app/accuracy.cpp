@@ -268,7 +268,7 @@ View sceneView(const std::string& scene, uint32_t w, uint32_t h) {
     View v;
     v.name = scene;
     v.scene = makeProceduralScene(scene);
-    v.cam = Camera::defaultFor(v.scene.bounds(), w, h);
+    v.cam = Camera::defaultFor(v.scene.worldBounds(), w, h);
     v.cam.eye = acc::floatRounded(v.cam.eye);
     v.width = w;
     v.height = h;
