@@ -1,0 +1,234 @@
+// The shaded GPU image against the CPU oracle (reference/shade_reference.h): for each effect
+// (mirror, glass, Blinn-Phong, and plain Lambert with shadows) the same scene rendered both ways on
+// small images, the colours compared per channel and the rays compared by kind; and the oracle's
+// own sanity (energy, total internal reflection at the critical angle).
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+
+#include <gtest/gtest.h>
+
+#include "reference/shade_reference.h"
+#include "render/gpu_fixture.h"
+#include "scene/effects.h"
+#include "scene/procedural.h"
+#include "scene/scene_file.h"
+#include "util/io.h"
+
+namespace gt::test {
+namespace {
+
+constexpr uint32_t kW = 64, kH = 48;
+
+// Tolerances. The GPU works in float, the oracle in double: away from edges the colours agree within
+// kChannelTol 8-bit steps. A pixel may differ by more where the two see a different
+// triangle or a different side of a shadow or a critical angle (silhouettes, shadow edges,
+// grazing rays): at most kPixelFrac of them. The rays by kind may differ where a decision
+// (a hit near an edge, a throughput at 1/512, total internal reflection) falls the other way
+// for float: at most kRayFrac of each kind's count (on these scenes they agree exactly; each
+// comparison prints both as a [shade-ref] line).
+constexpr int kChannelTol = 2;
+constexpr double kPixelFrac = 0.01;
+constexpr double kRayFrac = 0.005;
+
+uint32_t materialNamed(const Scene& s, const std::string& name) {
+    for (size_t i = 0; i < s.materials.size(); ++i)
+        if (s.materials[i].name == name) return uint32_t(i);
+    ADD_FAILURE() << "no material " << name;
+    return 0;
+}
+
+struct Compared {
+    RefShadedImage ref;
+    gpu::TraceCounters counters{};
+    std::vector<uint32_t> gpu;
+};
+
+Compared compare(const Scene& scene, const Camera& cam, const std::string& what) {
+    const UniformGrid grid = buildUniformGrid(scene, GridBuildOptions{});
+    Renderer r(gpu(), scene, grid);
+    TraceOptions opt;
+    opt.width = kW;
+    opt.height = kH;
+    opt.countStats = true;
+    r.setOptions(opt);
+    r.render(cam);
+    Compared c;
+    c.gpu = r.readColor();
+    c.counters = r.readCounters();
+    expectNoNewValidationErrors();
+    RefShadeOptions ro;
+    ro.effects = r.effects();
+    ro.ambient = opt.ambient;
+    c.ref = renderShadedReference(scene, cam, kW, kH, ro);
+    const std::vector<uint32_t> expected = c.ref.packed();
+
+    if (const char* out = std::getenv("GT_TEST_OUT")) {
+        std::filesystem::create_directories(out);
+        std::string file = what;
+        for (char& ch : file)
+            if (!isalnum(static_cast<unsigned char>(ch))) ch = '_';
+        writePng(std::string(out) + "/shade_" + file + "_gpu.png", c.gpu.data(), kW, kH);
+        writePng(std::string(out) + "/shade_" + file + "_ref.png", expected.data(), kW, kH);
+    }
+    size_t bad = 0;
+    int worst = 0;
+    for (size_t i = 0; i < expected.size(); ++i) {
+        int diff = 0;
+        for (int ch = 0; ch < 3; ++ch)
+            diff = std::max(diff, std::abs(int((c.gpu[i] >> (8 * ch)) & 255) - int((expected[i] >> (8 * ch)) & 255)));
+        worst = std::max(worst, diff);
+        if (diff > kChannelTol) ++bad;
+    }
+    std::printf("[shade-ref] %s: %zu pixels off by more than %d (worst %d); rays shadow %u/%llu reflection %u/%llu "
+                "refraction %u/%llu (GPU/reference)\n",
+                what.c_str(), bad, kChannelTol, worst, c.counters.raysShadow, (unsigned long long)c.ref.rays.shadow,
+                c.counters.raysReflection, (unsigned long long)c.ref.rays.reflection, c.counters.raysRefraction,
+                (unsigned long long)c.ref.rays.refraction);
+    EXPECT_LE(double(bad) / expected.size(), kPixelFrac) << what << ": " << bad << " pixels off by more than "
+                                                         << kChannelTol << " (worst " << worst << ")";
+    auto near = [&](const char* kind, uint64_t g, uint64_t ref) {
+        const double allowed = kRayFrac * double(ref);
+        EXPECT_LE(std::abs(double(g) - double(ref)), allowed) << what << ": " << kind << " rays " << g
+                                                              << " on the GPU, " << ref << " in the reference";
+    };
+    EXPECT_EQ(c.counters.raysPrimary, c.ref.rays.primary) << what;
+    near("shadow", c.counters.raysShadow, c.ref.rays.shadow);
+    near("reflection", c.counters.raysReflection, c.ref.rays.reflection);
+    near("refraction", c.counters.raysRefraction, c.ref.rays.refraction);
+    return c;
+}
+
+Camera cameraOf(const SceneFile& f) { return *f.camera; }
+
+TEST(ShadeReference, LambertWithShadows) {
+    const Scene s = makeProceduralScene("cornell");
+    const Compared c = compare(s, Camera::defaultFor(s.bounds(), kW, kH), "cornell");
+    EXPECT_GT(c.ref.rays.shadow, 0u);
+    EXPECT_EQ(c.ref.rays.reflection + c.ref.rays.refraction, 0u);
+}
+
+TEST(ShadeReference, Mirror) {
+    Scene s = makeProceduralScene("cornell");
+    s.materials[materialNamed(s, "red")].mirror = glm::vec3(0.9f);
+    const Compared c = compare(s, Camera::defaultFor(s.bounds(), kW, kH), "cornell, red mirror");
+    EXPECT_GT(c.ref.rays.reflection, 0u);
+    EXPECT_EQ(c.ref.rays.refraction, 0u);
+}
+
+TEST(ShadeReference, Glass) {
+    Scene s = makeProceduralScene("cornell");
+    Material glass = s.materials[materialNamed(s, "white")];
+    glass.name = "glass";
+    glass.transmission = 1.0f;
+    glass.filter = glm::vec3(0.998f, 0.999f, 0.997f);
+    s.materials.push_back(glass);
+    for (size_t i = s.triangles.size() - 20; i < s.triangles.size(); ++i) s.materialIds[i] = uint32_t(s.materials.size() - 1);
+    const Compared c = compare(s, Camera::defaultFor(s.bounds(), kW, kH), "cornell, glass blocks");
+    EXPECT_GT(c.ref.rays.refraction, 0u);
+    EXPECT_GT(c.ref.rays.reflection, 0u);
+}
+
+TEST(ShadeReference, BlinnPhong) {
+    Scene s = makeProceduralScene("cornell");
+    for (Material& m : s.materials) {
+        m.specular = glm::vec3(0.4f);
+        m.shininess = 30.0f;
+    }
+    const Compared c = compare(s, Camera::defaultFor(s.bounds(), kW, kH), "cornell, Blinn-Phong");
+    EXPECT_EQ(c.ref.rays.reflection + c.ref.rays.refraction, 0u);
+}
+
+TEST(ShadeReference, SceneFiles) {
+    for (const char* name : {"cornell-mirror-glass", "spheres"}) {
+        const SceneFile f = loadSceneFile(std::string(GT_SOURCE_DIR) + "/assets/scenes/" + name + ".json");
+        ASSERT_TRUE(f.camera);
+        const Compared c = compare(f.scene, cameraOf(f), name);
+        EXPECT_GT(c.ref.rays.reflection, 0u) << name;
+        EXPECT_GT(c.ref.rays.refraction, 0u) << name;
+    }
+}
+
+// A closed UV sphere of radius r around the origin, one material.
+Scene closedSphere(double r, int slices, int stacks, const Material& m) {
+    Scene s;
+    s.name = "sphere";
+    s.materials = {m};
+    auto at = [&](int i, int j) {
+        const double th = M_PI * j / stacks, ph = 2.0 * M_PI * i / slices;
+        return glm::vec3(float(r * std::sin(th) * std::cos(ph)), float(r * std::cos(th)), float(r * std::sin(th) * std::sin(ph)));
+    };
+    for (int j = 0; j < stacks; ++j)
+        for (int i = 0; i < slices; ++i) {
+            const glm::vec3 a = at(i, j), b = at(i + 1, j), c = at(i + 1, j + 1), d = at(i, j + 1);
+            if (j > 0) s.addTriangle(a, b, c, 0);
+            if (j < stacks - 1) s.addTriangle(a, c, d, 0);
+        }
+    return s;
+}
+
+// Light inside a closed diffuse sphere, seen from inside: nothing escapes (no miss), nothing
+// shadows (every shadow ray reaches the light), and no pixel is brighter than the light times
+// the albedo, on the GPU and in the oracle.
+TEST(ShadeReference, ClosedDiffuseSphereLitFromInsideIsNeverBrighterThanItsLight) {
+    Material m;
+    m.albedo = glm::vec3(0.9f, 0.7f, 0.5f);
+    Scene s = closedSphere(1.0, 32, 16, m);
+    s.hasLight = true;
+    s.light = glm::dvec3(0.2, 0.3, -0.1);
+    Camera cam;
+    cam.eye = glm::dvec3(0.0, -0.2, 0.4);
+    cam.target = glm::dvec3(0.0, 0.0, -1.0);
+    cam.fovDeg = 70.0;
+    const Compared c = compare(s, cam, "closed sphere");
+    const uint32_t bound = packColorRef(glm::dvec3(m.albedo));
+    for (size_t i = 0; i < c.ref.color.size(); ++i) {
+        for (int ch = 0; ch < 3; ++ch) {
+            ASSERT_LE(c.ref.color[i][ch], double(m.albedo[ch]) + 1e-12) << "pixel " << i;
+            ASSERT_LE((c.gpu[i] >> (8 * ch)) & 255, (bound >> (8 * ch)) & 255) << "pixel " << i;
+            ASSERT_GE(c.ref.color[i][ch], 0.12 * m.albedo[ch] - 1e-12) << "pixel " << i;
+        }
+    }
+    EXPECT_EQ(c.counters.hits, kW * kH);
+    EXPECT_EQ(c.ref.rays.shadow, uint64_t(kW) * kH);  // every hit faces the light from inside
+}
+
+// A glass cube of index 1.5 seen from inside: a ray meeting the top face just past the critical
+// angle (asin(1/1.5)) reflects entirely (no refraction ray); just before it, it refracts too.
+TEST(ShadeReference, TotalInternalReflectionAtTheCriticalAngle) {
+    Material g;
+    g.name = "glass";
+    g.albedo = glm::vec3(0.0f);
+    g.transmission = 1.0f;
+    g.ior = 1.5f;
+    Scene s;
+    s.materials = {g};
+    const glm::vec3 c[8] = {{-1, -1, -1}, {1, -1, -1}, {1, 1, -1}, {-1, 1, -1},
+                            {-1, -1, 1},  {1, -1, 1},  {1, 1, 1},  {-1, 1, 1}};
+    const int faces[6][4] = {{0, 1, 2, 3}, {4, 5, 6, 7}, {0, 1, 5, 4}, {3, 2, 6, 7}, {0, 3, 7, 4}, {1, 2, 6, 5}};
+    for (const auto& f : faces) {
+        s.addTriangle(c[f[0]], c[f[1]], c[f[2]], 0);
+        s.addTriangle(c[f[0]], c[f[2]], c[f[3]], 0);
+    }
+    s.hasLight = true;
+    s.light = glm::dvec3(0.0, 5.0, 0.0);
+    RefShadeOptions opt;
+    opt.effects = sceneEffects(s);
+    opt.effects.maxDepth = 1;
+    ASSERT_TRUE(opt.effects.refraction);
+    const double critical = std::asin(1.0 / 1.5);
+    for (const double delta : {-0.002, 0.002}) {
+        const double th = critical + delta;
+        RefRayCounts counts;
+        shadeRayReference(s, opt, s.light, glm::dvec3(0.0), glm::dvec3(std::sin(th), std::cos(th), 0.0),
+                          glm::dvec3(0.0), counts, /*inside=*/true);
+        EXPECT_EQ(counts.primary, 1u);
+        EXPECT_EQ(counts.reflection, 1u) << "angle " << th;
+        EXPECT_EQ(counts.refraction, delta < 0.0 ? 1u : 0u) << "angle " << th;
+        EXPECT_EQ(counts.shadow, 0u);  // glass has no diffuse share
+    }
+}
+
+}  // namespace
+}  // namespace gt::test
