@@ -83,6 +83,8 @@ void applyLight(const CameraFlags& f, Scene& scene) {
     if (f.light.empty()) return;
     scene.light = parseVec3("--light", f.light);  // world coordinates
     scene.hasLight = true;
+    scene.lights.clear();  // the one point light replaces a scene file's "lights"
+    scene.lightFollowsCamera = false;
 }
 
 }  // namespace gt::app

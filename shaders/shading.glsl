@@ -1,4 +1,5 @@
-// Lambert shading from one point light with one hard shadow ray per primary hit (the camera
+// Lambert shading from the frame's lights (points and directions) with one hard shadow ray per lit
+// light and hit (the camera
 // ray, surface, Lambert term and pixel outputs in pixel.glsl, shared with baseline.comp).
 #include "pixel.glsl"
 
@@ -73,11 +74,15 @@ void shadePixel(uvec2 px) {
     stSkip[0] = kMissPrim;
     stInfo[0] = kRayPrimary << 8;
 
-    // A pending shadow ray and what its hit's light adds when it reaches the light.
-    bool shadowPending = false;
-    vec3 shO = vec3(0.0), shD = vec3(0.0), shW = vec3(0.0), shAlbedo = vec3(0.0), shSpec = vec3(0.0);
-    float shEnd = 0.0, shNdl = 0.0;
-    uint shSkip = kMissPrim;
+    // The last hit's lights still to visit (litNext < frame.lightInfo.x): its point, normals,
+    // incoming direction, diffuse weight and albedo, specular colour and exponent; and the
+    // pending shadow ray with what its light adds when it reaches the light.
+    uint litNext = 0u, litCount = 0u, litSkip = kMissPrim;
+    vec3 litP = vec3(0.0), litN = vec3(0.0), litNs = vec3(0.0), litD = vec3(0.0), litW = vec3(0.0),
+         litAlbedo = vec3(0.0);
+    vec4 litSpec = vec4(0.0);
+    vec3 shO = vec3(0.0), shD = vec3(0.0), shAdd = vec3(0.0);
+    float shEnd = 0.0;
 
     float t = 1.0 / 0.0;        // primary hit
     uint prim = kMissPrim;
@@ -90,9 +95,36 @@ void shadePixel(uvec2 px) {
         vec3 o, d, w;
         float segEnd = 1.0 / 0.0;
         uint skip, info;
-        bool shadowRay = shadowPending;
-        if (shadowPending) {
-            o = shO; d = shD; segEnd = shEnd; skip = shSkip; w = shW; info = kRayShadow << 8;
+        // The hit's next lights: those that need no shadow ray are added here, the first that
+        // does is traced by this iteration.
+        bool shadowRay = false;
+        while (litNext < litCount) {
+            uint li = litNext++;
+            vec4 lt = frame.lights[li];
+            bool directional = ((frame.lightInfo.y >> li) & 1u) != 0u;
+            vec3 l = directional ? -lt.xyz : normalize(lt.xyz - litP);
+            float ndl = max(dot(litNs, l), 0.0);
+            vec3 add = litW * litAlbedo * ((1.0 - frame.shading.x) * lt.w * ndl);
+            if (SPECULAR && ndl > 0.0 && litSpec.a > 0.0) {
+                vec3 hv = normalize(l - litD);
+                add += litW * litSpec.rgb * lt.w * pow(max(dot(litNs, hv), 0.0), litSpec.a);
+            }
+            if (SHADOWS && ndl > 0.0) {
+                // The shadow ray's origin (OFFSET_MODE; the robust offset unless the accuracy sweep
+                // asks for a fixed epsilon along the normal or none).
+                if (OFFSET_MODE == kOffsetRobust) shO = offsetRay(litP, litN);
+                else if (OFFSET_MODE == kOffsetFixed) shO = litP + frame.shading.y * litN;
+                else shO = litP;
+                shD = directional ? l : normalize(lt.xyz - shO);
+                shEnd = directional ? 1.0 / 0.0 : length(lt.xyz - shO);
+                shAdd = add;
+                shadowRay = true;
+                break;
+            }
+            color += add;
+        }
+        if (shadowRay) {
+            o = shO; d = shD; segEnd = shEnd; skip = litSkip; w = vec3(0.0); info = kRayShadow << 8;
         } else {
             if (top == 0) break;
             --top;
@@ -106,10 +138,7 @@ void shadePixel(uvec2 px) {
         rays++;
         kinds[kind]++;
         if (shadowRay) {
-            shadowPending = false;
-            float visible = h ? 0.0 : 1.0;
-            color += shW * lambert(shAlbedo, shNdl, visible);
-            if (SPECULAR) color += shW * shSpec * visible;
+            if (!h) color += shAdd;
             continue;
         }
         if (kind == kRayPrimary) {
@@ -141,33 +170,15 @@ void shadePixel(uvec2 px) {
         vec3 local = w;
         if (REFLECTION || REFRACTION) local = w * (1.0 - trans) * (vec3(1.0) - mirrorW);
 
-        // Direct light (Lambert, Blinn-Phong), with its shadow ray when lit.
+        // Direct light: the ambient and sky terms here, then each light (Lambert, Blinn-Phong) with its
+        // shadow ray when lit, visited from the top of the loop.
         if (maxComponent(local) > 0.0) {
-            vec3 l = normalize(frame.light.xyz - p);
-            float ndl = max(dot(ns, l), 0.0);
-            vec3 spec = vec3(0.0);
-            if (SPECULAR && ndl > 0.0 && mat.specular.a > 0.0) {
-                vec3 hv = normalize(l - d);
-                spec = mat.specular.rgb * frame.light.w * pow(max(dot(ns, hv), 0.0), mat.specular.a);
-            }
-            if (SHADOWS && ndl > 0.0) {
-                // The shadow ray's origin (OFFSET_MODE; the robust offset unless the accuracy sweep
-                // asks for a fixed epsilon along the normal or none).
-                if (OFFSET_MODE == kOffsetRobust) shO = offsetRay(p, n);
-                else if (OFFSET_MODE == kOffsetFixed) shO = p + frame.shading.y * n;
-                else shO = p;
-                shD = normalize(frame.light.xyz - shO);
-                shEnd = length(frame.light.xyz - shO);
-                shSkip = hp;
-                shW = local;
-                shAlbedo = albedo;
-                shNdl = ndl;
-                shSpec = spec;
-                shadowPending = true;
-            } else {
-                color += local * lambert(albedo, ndl, 1.0);
-                if (SPECULAR) color += local * spec;
-            }
+            color += local * albedo * (frame.shading.x + uintBitsToFloat(frame.lightInfo.z) * (0.5 + 0.5 * ns.y));
+            litNext = 0u;
+            litCount = min(frame.lightInfo.x, kMaxLights);
+            litP = p; litN = n; litNs = ns; litD = d; litW = local; litAlbedo = albedo;
+            litSpec = mat.specular;
+            litSkip = hp;
         }
 
         // Secondary rays, from the offset point on the side they leave by, skipping this triangle.

@@ -97,15 +97,12 @@ std::vector<uint32_t> RefShadedImage::packed() const {
     return out;
 }
 
-glm::dvec3 shadeRayReference(const Scene& scene, const RefShadeOptions& opt, const glm::dvec3& lightLocal,
+glm::dvec3 shadeRayReference(const Scene& scene, const RefShadeOptions& opt, const std::vector<Light>& lights,
                              const glm::dvec3& o0, const glm::dvec3& d0, const glm::dvec3& miss,
                              RefRayCounts& counts, bool inside0) {
     const EffectSet& fx = opt.effects;
     const bool bounces = (fx.reflection || fx.refraction) && fx.maxDepth > 0;
-    const double ambient = opt.ambient, intensity = opt.lightIntensity;
-    auto lambert = [&](const glm::dvec3& albedo, double ndl, double visible) {
-        return albedo * (ambient + (1.0 - ambient) * intensity * ndl * visible);
-    };
+    const double ambient = opt.ambient;
 
     StackRay stack[gpu::kRayStack];
     int top = 1;
@@ -156,26 +153,28 @@ glm::dvec3 shadeRayReference(const Scene& scene, const RefShadeOptions& opt, con
         glm::dvec3 local = w;
         if (fx.reflection || fx.refraction) local = w * (1.0 - trans) * (glm::dvec3(1.0) - mirrorW);
 
-        // Direct light with its shadow ray when lit.
+        // Direct light: the ambient term, then each light with its shadow ray when lit.
         if (maxComponent(local) > 0.0) {
-            const glm::dvec3 l = glm::normalize(lightLocal - p);
-            const double ndl = std::max(glm::dot(ns, l), 0.0);
-            glm::dvec3 spec(0.0);
-            if (fx.specular && ndl > 0.0 && mat.shininess > 0.0f) {
-                const glm::dvec3 hv = glm::normalize(l - d);
-                spec = glm::dvec3(mat.specular) * intensity * std::pow(std::max(glm::dot(ns, hv), 0.0), double(mat.shininess));
-            }
-            if (fx.shadows && ndl > 0.0) {
-                const glm::dvec3 so = offsetRayRef(p, n);
-                const double end = glm::length(lightLocal - so);
-                const RefHit sh = traceSkipping(scene, so, glm::normalize(lightLocal - so), end, hp);
-                ++counts.shadow;
-                const double visible = sh.hit() ? 0.0 : 1.0;
-                color += local * lambert(albedo, ndl, visible);
-                if (fx.specular) color += local * spec * visible;
-            } else {
-                color += local * lambert(albedo, ndl, 1.0);
-                if (fx.specular) color += local * spec;
+            color += local * albedo * (ambient + opt.sky * (0.5 + 0.5 * ns.y));
+            for (const Light& lt : lights) {
+                const double intensity = lt.intensity * opt.lightIntensity;
+                const glm::dvec3 l = lt.directional ? -lt.direction : glm::normalize(lt.position - p);
+                const double ndl = std::max(glm::dot(ns, l), 0.0);
+                glm::dvec3 add = local * albedo * ((1.0 - ambient) * intensity * ndl);
+                if (fx.specular && ndl > 0.0 && mat.shininess > 0.0f) {
+                    const glm::dvec3 hv = glm::normalize(l - d);
+                    add += local * glm::dvec3(mat.specular) * intensity *
+                           std::pow(std::max(glm::dot(ns, hv), 0.0), double(mat.shininess));
+                }
+                if (fx.shadows && ndl > 0.0) {
+                    const glm::dvec3 so = offsetRayRef(p, n);
+                    const double end = lt.directional ? std::numeric_limits<double>::infinity()
+                                                      : glm::length(lt.position - so);
+                    const glm::dvec3 sd = lt.directional ? l : glm::normalize(lt.position - so);
+                    ++counts.shadow;
+                    if (traceSkipping(scene, so, sd, end, hp).hit()) continue;
+                }
+                color += add;
             }
         }
 
@@ -214,6 +213,16 @@ glm::dvec3 shadeRayReference(const Scene& scene, const RefShadeOptions& opt, con
     return color;
 }
 
+std::vector<Light> localLights(const Scene& scene, const Camera& cam) {
+    std::vector<Light> lights = scene.frameLights(cam);
+    if (lights.size() > gpu::kMaxLights) lights.resize(gpu::kMaxLights);
+    for (Light& l : lights) {
+        if (l.directional) l.direction = glm::normalize(l.direction);
+        else l.position = scene.toLocal(l.position);
+    }
+    return lights;
+}
+
 RefShadedImage renderShadedReference(const Scene& scene, const Camera& cam, uint32_t width, uint32_t height,
                                      const RefShadeOptions& opt) {
     RefShadedImage img;
@@ -223,14 +232,16 @@ RefShadedImage renderShadedReference(const Scene& scene, const Camera& cam, uint
     if (width == 0 || height == 0) return img;
     const Camera::Basis basis = cam.basis(width, height);
     const glm::dvec3 eye = scene.toLocal(cam.eye);
-    const glm::dvec3 light = scene.toLocal(scene.lightPosition());
+    const std::vector<Light> light = localLights(scene, cam);
+    RefShadeOptions o = opt;
+    o.sky = scene.frameSky();
     std::vector<RefRayCounts> rowCounts(height);
     std::atomic<uint32_t> nextRow{0};
     auto worker = [&] {
         for (uint32_t y = nextRow++; y < height; y = nextRow++)
             for (uint32_t x = 0; x < width; ++x)
                 img.color[size_t(y) * width + x] =
-                    shadeRayReference(scene, opt, light, eye, cam.direction(basis, x, y, width, height),
+                    shadeRayReference(scene, o, light, eye, cam.direction(basis, x, y, width, height),
                                       missColorRef(y, height), rowCounts[y]);
     };
     const unsigned hw = std::max(1u, std::thread::hardware_concurrency());

@@ -5,7 +5,7 @@
 // reflection, Beer absorption), the same bounce rules (a LIFO stack of kRayStack rays, traced only
 // above kMinThroughput and up to maxDepth bounces), and the same secondary-ray origins (the
 // robust offset of shaders/shading.glsl, in float ulps of the hit point, skipping the triangle a
-// ray leaves). Everything is in the scene's local frame; the camera and light are moved there in
+// ray leaves), each light of the scene visited in turn. Everything is in the scene's local frame; the camera and light are moved there in
 // double. Slow by design; used by tests on small images.
 #include <array>
 #include <cstdint>
@@ -23,7 +23,8 @@ namespace gt {
 struct RefShadeOptions {
     EffectSet effects;             // the effect set compiled in (Renderer::effects())
     double ambient = 0.12;         // TraceOptions::ambient
-    double lightIntensity = 1.0;   // FrameParams::light.w
+    double sky = 0.0;              // the sky term (Scene::frameSky; renderShadedReference sets it)
+    double lightIntensity = 1.0;   // a factor on every light's own intensity
 };
 
 // Ray counts by kind, in the order of the shader's kinds.
@@ -40,10 +41,14 @@ struct RefShadedImage {
     std::vector<uint32_t> packed() const;  // packColorRef of every pixel
 };
 
-// One camera ray's colour (local frame): `miss` is what a ray that leaves the scene adds (the
+// The lights of a view (Scene::frameLights, at most gpu::kMaxLights) in the local frame: point
+// positions moved in double, directions normalized.
+std::vector<Light> localLights(const Scene& scene, const Camera& cam);
+
+// One camera ray's colour (local frame, lights from localLights): `miss` is what a ray that leaves the scene adds (the
 // shader's missColor of the pixel). `inside` starts the ray inside a refracting medium (for tests
 // of what happens within glass). Adds the rays it traced to `counts`.
-glm::dvec3 shadeRayReference(const Scene& scene, const RefShadeOptions& opt, const glm::dvec3& lightLocal,
+glm::dvec3 shadeRayReference(const Scene& scene, const RefShadeOptions& opt, const std::vector<Light>& lights,
                              const glm::dvec3& o, const glm::dvec3& d, const glm::dvec3& miss,
                              RefRayCounts& counts, bool inside = false);
 

@@ -10,6 +10,14 @@ GpuScene::GpuScene(const vk::Context& ctx, const Scene& scene) {
     // Triangles as three vec4 each, v0.w carrying the material id bits.
     numTriangles_ = uint32_t(scene.triangles.size());
     light_ = scene.lightPosition();
+    lights_ = scene.effectiveLights();
+    followsCamera_ = scene.lightFollowsCamera;
+    if (lights_.size() > gpu::kMaxLights) lights_.resize(gpu::kMaxLights);
+    for (const Light& l : lights_)
+        if (!l.directional) {
+            light_ = l.position;  // the baseline kernel's point light
+            break;
+        }
     origin_ = scene.origin;
     bounds_ = scene.bounds();
     packed_.resize(3 * size_t(numTriangles_));

@@ -25,6 +25,10 @@ public:
     // The scene's point light and the origin of its local frame, in world coordinates (double):
     // the renderer moves the camera and the light into the local frame, where the vertices are.
     glm::dvec3 light() const { return light_; }
+    // Every light of the scene (Scene::effectiveLights), world.
+    const std::vector<Light>& lights() const { return lights_; }
+    // Scene::lightFollowsCamera: each frame is lit from cameraLight(camera) with the sky term.
+    bool lightFollowsCamera() const { return followsCamera_; }
     glm::dvec3 origin() const { return origin_; }
     const Bounds& bounds() const { return bounds_; }  // world
     const vk::Buffer& triangles() const { return triangles_; }
@@ -40,6 +44,8 @@ public:
 private:
     uint32_t numTriangles_ = 0;
     glm::dvec3 light_{0}, origin_{0};
+    std::vector<Light> lights_;
+    bool followsCamera_ = false;
     Bounds bounds_;
     EffectSet effects_;
     std::vector<glm::vec4> packed_;

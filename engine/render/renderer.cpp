@@ -1,5 +1,7 @@
 #include "render/renderer.h"
 
+#include "scene/scene_file.h"
+
 #include <algorithm>
 #include <cmath>
 #include <cstring>
@@ -268,6 +270,8 @@ void Renderer::selectPipeline() {
     pipeline_ = it->second.get();
 }
 
+static_assert(kMaxSceneLights == gpu::kMaxLights, "a scene file's lights all fit a frame");
+
 gpu::FrameParams Renderer::frameParams(const Camera& camera, VkExtent2D extent, uint32_t gx, uint32_t gy) const {
     const Camera::Basis b = camera.basis(extent.width, extent.height);
     const Bounds& box = grid_->box();
@@ -285,7 +289,25 @@ gpu::FrameParams Renderer::frameParams(const Camera& camera, VkExtent2D extent, 
     fp.cellSize = glm::vec4(grid_->cellSize(), 0.0f);
     fp.invCellSize = glm::vec4(glm::vec3(res) / (box.hi - box.lo), 0.0f);
     fp.gridRes = glm::uvec4(res, grid_->cellCount());
-    fp.light = glm::vec4(glm::vec3(scene_->light() - scene_->origin()), 1.0f);
+    // The lights, points moved into the local frame in double (directions are the same in both):
+    // the scene's, or the one that follows the camera with the sky term (Scene::frameLights).
+    std::vector<Light> lights = scene_->lights();
+    float sky = 0.0f;
+    glm::dvec3 baselineLight = scene_->light();
+    if (scene_->lightFollowsCamera()) {
+        lights.assign(1, Light{});
+        lights[0].position = baselineLight = cameraLight(camera);
+        sky = float(kDefaultSky);
+    }
+    fp.light = glm::vec4(glm::vec3(baselineLight - scene_->origin()), 1.0f);
+    fp.lightInfo = glm::uvec4(uint32_t(std::min<size_t>(lights.size(), gpu::kMaxLights)), 0u,
+                              glm::floatBitsToUint(sky), 0u);
+    for (uint32_t i = 0; i < fp.lightInfo.x; ++i) {
+        const Light& l = lights[i];
+        const glm::dvec3 v = l.directional ? glm::normalize(l.direction) : l.position - scene_->origin();
+        fp.lights[i] = glm::vec4(glm::vec3(v), float(l.intensity));
+        if (l.directional) fp.lightInfo.y |= 1u << i;
+    }
     // Shading and the debug views' scales (the depth view's far distance: the grid box's far side).
     float depthRange = opt_.depthRange;
     if (!(depthRange > 0.0f)) {

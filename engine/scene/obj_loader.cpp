@@ -518,6 +518,7 @@ Scene loadObj(const std::string& path) {
     if (!err.empty()) warn += err;
 
     Scene scene = buildScene(path, summary, attrib, shapes, materials, warn);
+    scene.lightFollowsCamera = true;  // an OBJ has no light: the view's own (scene.h cameraLight)
     printWarnings(warn, path);
     return scene;
 }

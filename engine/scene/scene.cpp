@@ -55,6 +55,31 @@ glm::dvec3 Scene::defaultLight() const {
 
 glm::dvec3 Scene::lightPosition() const { return hasLight ? light : defaultLight(); }
 
+glm::dvec3 cameraLight(const Camera& cam) {
+    const glm::dvec3 view = cam.target - cam.eye;
+    const double dist = glm::length(view);
+    if (!(dist > 0.0)) return cam.eye;
+    const glm::dvec3 f = view / dist;
+    glm::dvec3 u = cam.up - glm::dot(cam.up, f) * f;
+    u = glm::length(u) > 0.0 ? glm::normalize(u) : glm::dvec3(0.0);
+    const glm::dvec3 r = glm::cross(f, u);
+    return cam.eye + 0.6 * dist * u + 0.3 * dist * r - 0.25 * dist * f;
+}
+
+std::vector<Light> Scene::frameLights(const Camera& cam) const {
+    if (!lightFollowsCamera) return effectiveLights();
+    Light l;
+    l.position = cameraLight(cam);
+    return {l};
+}
+
+std::vector<Light> Scene::effectiveLights() const {
+    if (!lights.empty()) return lights;
+    Light l;
+    l.position = lightPosition();
+    return {l};
+}
+
 void Scene::addTriangle(glm::vec3 a, glm::vec3 b, glm::vec3 c, uint32_t material) {
     const uint32_t base = uint32_t(vertices.size());
     vertices.push_back(a);

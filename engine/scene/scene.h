@@ -25,6 +25,7 @@
 
 #include <glm/glm.hpp>
 
+#include "scene/camera.h"
 #include "util/bounds.h"
 
 namespace gt {
@@ -54,6 +55,25 @@ struct Material {
 // every scene built near the origin), else the box centre rounded to float. 0 for an empty box.
 glm::dvec3 chooseLocalOrigin(const Boundsd& worldBox);
 
+// A light, in world coordinates: a point light at `position`, or a directional light whose
+// parallel rays travel along `direction` (unit; the sun), both of radiance `intensity`.
+struct Light {
+    bool directional = false;
+    glm::dvec3 position{0.0};
+    glm::dvec3 direction{0.0, -1.0, 0.0};
+    double intensity = 1.0;
+    bool operator==(const Light&) const = default;
+};
+
+// The light of a view whose scene has none: above, behind and to the right of the eye,
+// eye + 0.6·dist·up + 0.3·dist·right − 0.25·dist·forward (dist = |target − eye|, up
+// orthogonalised), so that what the camera sees is lit and shadows fall visibly to one side
+// (a light at the eye would hide each shadow behind its caster). World.
+glm::dvec3 cameraLight(const Camera& cam);
+// With it, a hemispheric sky term: albedo · kDefaultSky · (1 + n_y)/2 added to the ambient term
+// (unshadowed), so that faces turned from the light still show their shape.
+inline constexpr double kDefaultSky = 0.15;
+
 struct Scene {
     std::string name;                    // scene name or file path
     glm::dvec3 origin{0.0};              // world position of local 0
@@ -63,6 +83,19 @@ struct Scene {
     std::vector<Material> materials;     // at least one
     bool hasLight = false;               // false: use defaultLight()
     glm::dvec3 light{0.0};               // point light position, world
+    // The lights of a scene file's "lights" (world, at most gpu::kMaxLights); when given they
+    // replace hasLight/light.
+    std::vector<Light> lights;
+    // What lights the scene: `lights` if any, else one point light at lightPosition().
+    std::vector<Light> effectiveLights() const;
+    // Set by the OBJ loader and by scene files that give no light (of their own or of their
+    // procedural scene): the renderer and the oracle then light the view from cameraLight()
+    // with the sky term kDefaultSky instead of defaultLight(). --light clears it.
+    bool lightFollowsCamera = false;
+    // The lights of a frame seen by `cam`: one point at cameraLight(cam) where the light follows
+    // the camera, else effectiveLights(). World.
+    std::vector<Light> frameLights(const Camera& cam) const;
+    double frameSky() const { return lightFollowsCamera ? kDefaultSky : 0.0; }
 
     size_t triangleCount() const { return triangles.size(); }
     Bounds localBounds() const;          // over the vertices that triangles use, local

@@ -398,6 +398,7 @@ void appendMesh(Scene& out, const Placement& pl) {
 const Range kShininessRange{0.0, 10000.0};
 const Range kIorRange{1.0, 4.0};
 const Range kEmissionRange{0.0, 1e6};
+const Range kIntensityRange{0.0, 1e6};
 
 // A number or an array of 3 numbers in r, as a colour.
 glm::vec3 colorOrNumber(const Node& n, const Range& r) {
@@ -424,7 +425,7 @@ public:
     SceneFile read() {
         SceneFile out;
         out.scene.name = path_;
-        root_.expectObject({"procedural", "meshes", "light", "camera"});
+        root_.expectObject({"procedural", "meshes", "light", "lights", "camera"});
 
         if (auto p = root_.optional("procedural")) {
             const std::string name = p->text();
@@ -444,11 +445,49 @@ public:
             out.scene.light = l->vec3(kCoordinateRange);  // world
             out.scene.hasLight = true;
         }
+        if (auto l = root_.optional("lights")) {
+            if (root_.optional("light")) l->fail("give either \"light\" or \"lights\", not both");
+            readLights(*l, out.scene);
+        }
         if (auto c = root_.optional("camera")) out.camera = readCamera(*c);
+        // No light of its own nor of its procedural scene: the view's light (scene.h cameraLight).
+        out.scene.lightFollowsCamera = !out.scene.hasLight && out.scene.lights.empty();
         return out;
     }
 
 private:
+    // "lights": [{"type": "point", "position": [..]} or {"type": "directional", "direction": [..]},
+    // each with an optional "intensity"].
+    static void readLights(const Node& lights, Scene& scene) {
+        if (!lights.value().is_array()) lights.fail("expected an array of lights, got " + typeName(lights.value()));
+        if (lights.value().empty()) lights.fail("expected at least one light");
+        if (lights.value().size() > kMaxSceneLights)
+            lights.fail(std::to_string(lights.value().size()) + " lights; at most " + std::to_string(kMaxSceneLights) +
+                        " are allowed");
+        for (size_t i = 0; i < lights.value().size(); ++i) {
+            const Node e = lights.element(i);
+            e.expectObject({"type", "position", "direction", "intensity"});
+            Light light;
+            const Node type = e.required("type");
+            const std::string kind = type.text();
+            if (kind == "point") {
+                if (e.optional("direction")) e.child("direction").fail("a point light has a \"position\", not a direction");
+                light.position = e.required("position").vec3(kCoordinateRange);
+            } else if (kind == "directional") {
+                if (e.optional("position")) e.child("position").fail("a directional light has a \"direction\", not a position");
+                const Node dn = e.required("direction");
+                const glm::dvec3 d = dn.vec3(kCoordinateRange);
+                if (!(glm::length(d) >= 1e-9)) dn.fail("must not be the zero vector");
+                light.directional = true;
+                light.direction = glm::normalize(d);
+            } else {
+                type.fail("unknown light type '" + kind + "' (known: point, directional)");
+            }
+            if (auto v = e.optional("intensity")) light.intensity = v->number(kIntensityRange);
+            scene.lights.push_back(light);
+        }
+    }
+
     void readMeshes(const Node& meshes, Scene& scene) {
         if (!meshes.value().is_array()) meshes.fail("expected an array of meshes, got " + typeName(meshes.value()));
         if (meshes.value().size() > kMaxSceneMeshes)

@@ -14,7 +14,11 @@
 //         "transform": { "scale": 2.0 or [sx, sy, sz], "translate": [x, y, z] } }  optional;
 //                                                    p' = p * scale + translate
 //     ],
-//     "light": [x, y, z],                            optional point light
+//     "light": [x, y, z],                            optional point light, or instead
+//     "lights": [                                    optional; 1 to kMaxSceneLights of
+//       { "type": "point", "position": [x, y, z] },
+//       { "type": "directional", "direction": [x, y, z] },   where its rays travel
+//       ... each with an optional "intensity" (default 1) ],
 //     "camera": { "eye": [..], "target": [..], "up": [0, 1, 0], "fov": 45 }  optional;
 //                                                    up and fov (degrees) may be left out
 //   }
@@ -37,10 +41,11 @@ inline constexpr size_t kMaxSceneFileDepth = 32;                // JSON nesting
 inline constexpr size_t kMaxSceneMeshes = 4096;                 // entries of "meshes"
 inline constexpr size_t kMaxSceneTriangles = size_t(1) << 27;   // all meshes together
 inline constexpr double kMaxSceneCoordinate = 1e9;              // |translate|, light, eye, target
+inline constexpr size_t kMaxSceneLights = 4;                   // entries of "lights" (gpu::kMaxLights)
 inline constexpr double kMinSceneScale = 1e-6, kMaxSceneScale = 1e6;
 
 struct SceneFile {
-    Scene scene;                   // name = the JSON path; hasLight if "light" (or the procedural scene's)
+    Scene scene;                   // name = the JSON path; hasLight if "light" (or the procedural scene's), lights from "lights"
     std::optional<Camera> camera;  // from "camera", validated (eye != target, up not parallel)
 };
 

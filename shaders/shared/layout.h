@@ -107,6 +107,8 @@ GT_CONST kFxAll = 31u;
 GT_CONSTF kMinThroughput = 1.0f / 512.0f;
 // Secondary rays a pixel may hold pending at once (glass splits one ray into two).
 GT_CONST kRayStack = 8;
+// Lights a frame carries (FrameParams::lights); scene files may list at most this many.
+GT_CONST kMaxLights = 4;
 
 // kSpecOffsetMode values: the robust offset (offsetRay, Wächter & Binder; the default), a fixed
 // distance along the normal (FrameParams.shading.y, world units), or the hit point itself. Every
@@ -166,6 +168,13 @@ struct FrameParams {
     uvec4 image;       // x: width, y: height, z: tilesX, w: tilesY
     uvec4 schedule;    // x: groupsX, y: groupsY, z: numTriangles, w: unused
     uvec4 occupancy;   // xyz: blocks (coarse cells) per axis, w: log2 of their edge in cells
+    // The lights the shading loop visits (light above is lights[0] as a point, for the baseline
+    // kernel): xyz: a point light's position or the direction a directional light's rays travel
+    // (unit), w: intensity; lightInfo x: count (at most kMaxLights), y: bit i set where light i
+    // is directional, z: the sky term's strength (float bits; 0 but where the light follows the
+    // camera, scene.h kDefaultSky).
+    vec4 lights[kMaxLights];
+    uvec4 lightInfo;
 };
 
 // One adaptive-grid voxel in 16 bytes, read with one aligned 16-byte load (the host's
@@ -219,7 +228,8 @@ struct TraceCounters {
 };
 
 #ifdef __cplusplus
-static_assert(sizeof(FrameParams) == 14 * 16);
+static_assert(sizeof(FrameParams) == (15 + kMaxLights) * 16);
+static_assert(offsetof(FrameParams, lights) == 14 * 16);
 static_assert(offsetof(FrameParams, eye) == 0);
 static_assert(offsetof(FrameParams, gridRes) == 8 * 16);
 static_assert(offsetof(FrameParams, light) == 9 * 16);

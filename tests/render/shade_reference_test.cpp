@@ -150,6 +150,49 @@ TEST(ShadeReference, SceneFiles) {
     }
 }
 
+// Several lights, points and directions, from the scene's "lights": every light adds its share
+// and casts its own shadow ray.
+TEST(ShadeReference, DirectionalAndSeveralLights) {
+    SceneFile f = loadSceneFile(std::string(GT_SOURCE_DIR) + "/assets/scenes/spheres.json");
+    Light sun;
+    sun.directional = true;
+    sun.direction = glm::normalize(glm::dvec3(-0.4, -1.0, -0.3));
+    sun.intensity = 0.6;
+    Light fill;
+    fill.position = glm::dvec3(-4.0, 3.0, 4.0);
+    fill.intensity = 0.3;
+    f.scene.lights = {sun};
+    const Compared one = compare(f.scene, cameraOf(f), "spheres, sun");
+    f.scene.lights = {sun, fill};
+    const Compared two = compare(f.scene, cameraOf(f), "spheres, sun and fill");
+    EXPECT_GT(two.ref.rays.shadow, one.ref.rays.shadow);
+    EXPECT_NE(one.gpu, two.gpu);
+}
+
+// A scene file without a light: the view is lit from above and behind the camera with the sky
+// term, the oracle agrees, and the light still casts shadows (the image with shadows differs
+// from the one without, and only by being darker).
+TEST(ShadeReference, SceneWithoutALightIsLitFromTheCamera) {
+    const SceneFile f = parseSceneFile(R"({
+        "meshes": [{"file": "meshes/cube.obj", "transform": {"scale": [6, 0.05, 6]}},
+                   {"file": "meshes/cube.obj", "transform": {"translate": [0, 1.05, 0]}}],
+        "camera": {"eye": [2, 5, 7], "target": [0, 0.5, 0]}
+    })", std::string(GT_SOURCE_DIR) + "/assets/scenes/unlit.json");
+    ASSERT_TRUE(f.scene.lightFollowsCamera);
+    const Compared c = compare(f.scene, cameraOf(f), "unlit scene file");
+    EXPECT_GT(c.ref.rays.shadow, 0u);
+    RefShadeOptions flat;
+    flat.effects = sceneEffects(f.scene);
+    flat.effects.shadows = false;
+    const RefShadedImage noShadows = renderShadedReference(f.scene, cameraOf(f), kW, kH, flat);
+    size_t darker = 0;
+    for (size_t i = 0; i < noShadows.color.size(); ++i) {
+        for (int ch = 0; ch < 3; ++ch) ASSERT_LE(c.ref.color[i][ch], noShadows.color[i][ch] + 1e-12) << "pixel " << i;
+        if (c.ref.color[i].x < noShadows.color[i].x - 1e-3) ++darker;
+    }
+    EXPECT_GT(darker, 0u);  // a shadow
+}
+
 // A closed UV sphere of radius r around the origin, one material.
 Scene closedSphere(double r, int slices, int stacks, const Material& m) {
     Scene s;
@@ -221,7 +264,7 @@ TEST(ShadeReference, TotalInternalReflectionAtTheCriticalAngle) {
     for (const double delta : {-0.002, 0.002}) {
         const double th = critical + delta;
         RefRayCounts counts;
-        shadeRayReference(s, opt, s.light, glm::dvec3(0.0), glm::dvec3(std::sin(th), std::cos(th), 0.0),
+        shadeRayReference(s, opt, localLights(s, Camera{}), glm::dvec3(0.0), glm::dvec3(std::sin(th), std::cos(th), 0.0),
                           glm::dvec3(0.0), counts, /*inside=*/true);
         EXPECT_EQ(counts.primary, 1u);
         EXPECT_EQ(counts.reflection, 1u) << "angle " << th;

@@ -107,6 +107,48 @@ TEST_F(SceneFileTest, MeshesTransformsAndMaterials) {
     EXPECT_FALSE(f.camera.has_value());
 }
 
+TEST_F(SceneFileTest, LightsArrayOfPointAndDirectionalLights) {
+    const SceneFile f = loadSceneFile(write("scene.json", R"({
+        "procedural": "cornell",
+        "lights": [{"type": "point", "position": [1, 2, 3], "intensity": 0.5},
+                   {"type": "directional", "direction": [0, -2, 0]}]
+    })"));
+    const Scene& s = f.scene;
+    ASSERT_EQ(s.lights.size(), 2u);
+    EXPECT_FALSE(s.lights[0].directional);
+    EXPECT_EQ(s.lights[0].position, glm::dvec3(1, 2, 3));
+    EXPECT_EQ(s.lights[0].intensity, 0.5);
+    EXPECT_TRUE(s.lights[1].directional);
+    EXPECT_EQ(s.lights[1].direction, glm::dvec3(0, -1, 0));  // normalized
+    EXPECT_EQ(s.lights[1].intensity, 1.0);
+    EXPECT_EQ(s.effectiveLights(), s.lights);
+}
+
+TEST_F(SceneFileTest, LightsErrorsNameTheKey) {
+    const std::string head = R"({"procedural": "cornell", )";
+    EXPECT_NE(error(head + R"("lights": 3})").find("lights: expected an array of lights"), std::string::npos);
+    EXPECT_NE(error(head + R"("lights": []})").find("lights: expected at least one light"), std::string::npos);
+    EXPECT_NE(error(head + R"("lights": [{"type": "spot", "position": [0, 0, 0]}]})").find("lights[0].type: unknown light type 'spot'"),
+              std::string::npos);
+    EXPECT_NE(error(head + R"("lights": [{"type": "point"}]})").find("lights[0]: missing required key 'position'"),
+              std::string::npos);
+    EXPECT_NE(error(head + R"("lights": [{"type": "directional", "direction": [0, 0, 0]}]})")
+                  .find("lights[0].direction: must not be the zero vector"),
+              std::string::npos);
+    EXPECT_NE(error(head + R"("lights": [{"type": "point", "position": [0, 0, 0], "intensity": -1}]})")
+                  .find("lights[0].intensity: expected a finite number"),
+              std::string::npos);
+    EXPECT_NE(error(head + R"("lights": [{"type": "point", "position": [0, 0, 0], "colour": 1}]})")
+                  .find("lights[0].colour: unknown key"),
+              std::string::npos);
+    EXPECT_NE(error(head + R"("light": [0, 1, 0], "lights": [{"type": "point", "position": [0, 0, 0]}]})")
+                  .find("lights: give either"),
+              std::string::npos);
+    std::string many = head + R"("lights": [)";
+    for (int i = 0; i < 5; ++i) many += std::string(i ? ", " : "") + R"({"type": "point", "position": [0, 0, 0]})";
+    EXPECT_NE(error(many + "]}").find("lights: 5 lights; at most 4"), std::string::npos);
+}
+
 TEST_F(SceneFileTest, ProceduralMergedFirstWithLightAndCamera) {
     const Scene cornell = makeProceduralScene("cornell");
     const SceneFile f = loadSceneFile(write("scene.json", R"({
@@ -206,7 +248,7 @@ TEST_F(SceneFileTest, ValueErrorsNameTheKeyPath) {
         {"[]", ": top level: expected an object, got an array"},
         {"{}", ": top level: no geometry"},
         {R"({"meshes": []})", ": top level: no geometry"},
-        {R"({"mesh": []})", ": mesh: unknown key (known here: procedural, meshes, light, camera)"},
+        {R"({"mesh": []})", ": mesh: unknown key (known here: procedural, meshes, light, lights, camera)"},
         {R"({"meshes": {}})", ": meshes: expected an array of meshes, got an object"},
         {R"({"meshes": [7]})", ": meshes[0]: expected an object, got a number"},
         {R"({"meshes": [{}]})", ": meshes[0]: missing required key 'file'"},
