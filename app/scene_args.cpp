@@ -46,7 +46,7 @@ void addCameraFlags(CLI::App* app, CameraFlags& f) {
     app->add_option("--fov", f.fov, "vertical field of view in degrees, (0, 180)")
         ->check(numberIn(0.0, 180.0, true, true))
         ->capture_default_str();
-    app->add_option("--light", f.light, "point light position x,y,z (default: the scene's light, else above the scene)");
+    app->add_option("--light", f.light, "point light position x,y,z (default: the scene's light, else one above, behind and to the right of the camera)");
 }
 
 void noteGiven(const CLI::App* app, CameraFlags& f) {
@@ -83,6 +83,8 @@ void applyLight(const CameraFlags& f, Scene& scene) {
     if (f.light.empty()) return;
     scene.light = parseVec3("--light", f.light);  // world coordinates
     scene.hasLight = true;
+    scene.lights.clear();  // the one point light replaces a scene file's "lights"
+    scene.lightFollowsCamera = false;
 }
 
 }  // namespace gt::app

@@ -180,7 +180,10 @@ TEST_F(ObjLoaderTest, UnreadableFile) {
     int status = 0;
     ASSERT_EQ(::waitpid(pid, &status, 0), pid);
     ASSERT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << "child could not drop to user nobody";
-    EXPECT_CONTAINS(msg, path + ": cannot open");
+    // "cannot open" for the file itself; "cannot access" where a folder above it is closed to
+    // that user too (a root made with mktemp is mode 700): either way the file and the reason.
+    EXPECT_CONTAINS(msg, path + ": cannot ");
+    EXPECT_CONTAINS(msg, "Permission denied");
 }
 
 TEST_F(ObjLoaderTest, BinaryGarbage) {
