@@ -69,13 +69,35 @@ struct TriangleSet {
     uint64_t bytes() const { return box.size() * (sizeof(TriangleBox) + 3 * sizeof(glm::vec3) + 1) + listed.size() * 4; }
 };
 
-TriangleSet classifyTriangles(const Scene& scene, const AdaptiveGrid& g, unsigned threads) {
+// Step 1: the triangles' boxes, vertices, weights and which are listed at all.
+TriangleSet classifyTriangles(const Scene& scene, unsigned threads) {
     const size_t n = scene.triangleCount();
     TriangleSet ts;
     reserveHuge(ts.box, n);
     ts.box.resize(n);
+    reserveHuge(ts.corners, n);
     ts.corners.resize(n);
     std::vector<uint8_t> keep(n);
+    parallelRanges(n, threads, [&](unsigned, size_t begin, size_t end) {
+        for (size_t i = begin; i < end; ++i) {
+            const glm::uvec3 t = scene.triangles[i];
+            const glm::vec3 a = scene.vertices[t.x], b = scene.vertices[t.y], c = scene.vertices[t.z];
+            ts.corners[i] = {a, b, c};
+            TriangleBox& tb = ts.box[i];
+            tb.lo = glm::min(a, glm::min(b, c));
+            tb.hi = glm::max(a, glm::max(b, c));
+            tb.weight = !hasZeroArea(a, b, c);
+            keep[i] = !hasRepeatedVertex(a, b, c);
+        }
+    });
+    ts.listed.reserve(n);
+    for (size_t i = 0; i < n; ++i)
+        if (keep[i]) ts.listed.push_back(uint32_t(i));
+    return ts;
+}
+
+// Each triangle's lattice planes (TriangleBox::loPlane, hiPlane), once the lattice is laid.
+void assignLatticePlanes(TriangleSet& ts, const AdaptiveGrid& g, unsigned threads) {
     const glm::dvec3 origin(g.box.lo), sub(g.subSize);
     auto coord = [&](int k, int64_t c) { return origin[k] + double(c) * sub[k]; };
     // The last plane c in [0, lattice] with coord(c) <= x (strict: < x), from the division and
@@ -88,26 +110,15 @@ TriangleSet classifyTriangles(const Scene& scene, const AdaptiveGrid& g, unsigne
         while (c > 0 && !below(c)) --c;
         return uint32_t(c);
     };
-    parallelRanges(n, threads, [&](unsigned, size_t begin, size_t end) {
+    parallelRanges(ts.size(), threads, [&](unsigned, size_t begin, size_t end) {
         for (size_t i = begin; i < end; ++i) {
-            const glm::uvec3 t = scene.triangles[i];
-            const glm::vec3 a = scene.vertices[t.x], b = scene.vertices[t.y], c = scene.vertices[t.z];
-            ts.corners[i] = {a, b, c};
             TriangleBox& tb = ts.box[i];
-            tb.lo = glm::min(a, glm::min(b, c));
-            tb.hi = glm::max(a, glm::max(b, c));
             for (int k = 0; k < 3; ++k) {
                 tb.loPlane[k] = lastPlane(k, double(tb.lo[k]), false);
                 tb.hiPlane[k] = lastPlane(k, double(tb.hi[k]), true);
             }
-            tb.weight = !hasZeroArea(a, b, c);
-            keep[i] = !hasRepeatedVertex(a, b, c);
         }
     });
-    ts.listed.reserve(n);
-    for (size_t i = 0; i < n; ++i)
-        if (keep[i]) ts.listed.push_back(uint32_t(i));
-    return ts;
 }
 
 // A voxel while the build runs: its lattice box, its triangle list (ascending) and, once split,
@@ -578,38 +589,37 @@ Boundsd AdaptiveGrid::voxelBounds(uint32_t v) const {
 
 namespace {
 
-// The lattice rule (header comment) before the precision cap.
-glm::uvec3 latticeBeforeCap(const Scene& scene, const AdaptiveBuildOptions& options) {
+// The lattice rule (header comment), then the precision cap.
+glm::uvec3 latticeFor(const Bounds& sceneBox, const TriangleSet& ts, const AdaptiveBuildOptions& options, bool& capped) {
     const uint32_t cap = std::clamp<uint32_t>(options.maxLatticePerAxis, 1, kAdaptiveMaxLatticePerAxis);
-    const Bounds sceneBox = scene.localBounds();
     // Sizes of the triangles with area (bounding box's largest extent): zero-area ones count
     // neither here nor in the density.
     std::vector<float> sizes;
-    sizes.reserve(scene.triangleCount());
-    for (const glm::uvec3& t : scene.triangles) {
-        const glm::vec3 a = scene.vertices[t.x], b = scene.vertices[t.y], c = scene.vertices[t.z];
-        if (hasZeroArea(a, b, c)) continue;
-        const glm::vec3 e = glm::max(a, glm::max(b, c)) - glm::min(a, glm::min(b, c));
+    sizes.reserve(ts.size());
+    for (const TriangleBox& tb : ts.box) {
+        if (!tb.weight) continue;
+        const glm::vec3 e = tb.hi - tb.lo;
         sizes.push_back(std::max({e.x, e.y, e.z}));
     }
     const size_t n = sizes.size();
     glm::uvec3 res = gridResolution(sceneBox, n, options.latticeLambda, cap);
-    if (n == 0 || sceneBox.empty() || !(options.subVoxelsPerTriangle > 0.0)) return res;
-
-    // Triangle size quantile.
-    sizes.erase(std::remove(sizes.begin(), sizes.end(), 0.0f), sizes.end());
-    if (sizes.empty()) return res;
-    const double q = std::clamp(options.triangleSizeQuantile, 0.0, 1.0);
-    const size_t idx = std::min(sizes.size() - 1, size_t(q * double(sizes.size() - 1)));
-    std::nth_element(sizes.begin(), sizes.begin() + idx, sizes.end());
-    const double h = double(sizes[idx]) / options.subVoxelsPerTriangle;
-    const glm::dvec3 ext(sceneBox.extent());
-    for (int k = 0; k < 3; ++k) {
-        if (!(ext[k] > 0.0)) continue;  // flat axis: one sub-voxel
-        const double want = std::ceil(ext[k] / h);
-        res[k] = std::max(res[k], uint32_t(std::clamp(want, 1.0, double(cap))));
+    if (n != 0 && !sceneBox.empty() && options.subVoxelsPerTriangle > 0.0) {
+        // Triangle size quantile.
+        sizes.erase(std::remove(sizes.begin(), sizes.end(), 0.0f), sizes.end());
+        if (!sizes.empty()) {
+            const double q = std::clamp(options.triangleSizeQuantile, 0.0, 1.0);
+            const size_t idx = std::min(sizes.size() - 1, size_t(q * double(sizes.size() - 1)));
+            std::nth_element(sizes.begin(), sizes.begin() + idx, sizes.end());
+            const double h = double(sizes[idx]) / options.subVoxelsPerTriangle;
+            const glm::dvec3 ext(sceneBox.extent());
+            for (int k = 0; k < 3; ++k) {
+                if (!(ext[k] > 0.0)) continue;  // flat axis: one sub-voxel
+                const double want = std::ceil(ext[k] / h);
+                res[k] = std::max(res[k], uint32_t(std::clamp(want, 1.0, double(cap))));
+            }
+        }
     }
-    return res;
+    return capResolutionForPrecision(res, gridRegionBox(sceneBox), capped);
 }
 
 }  // namespace
@@ -617,7 +627,7 @@ glm::uvec3 latticeBeforeCap(const Scene& scene, const AdaptiveBuildOptions& opti
 glm::uvec3 adaptiveLatticeResolution(const Scene& scene, const AdaptiveBuildOptions& options, bool* precisionCapped) {
     bool capped = false;
     const glm::uvec3 res =
-        capResolutionForPrecision(latticeBeforeCap(scene, options), gridRegionBox(scene.localBounds()), capped);
+        latticeFor(scene.localBounds(), classifyTriangles(scene, resolveThreads(options.threads)), options, capped);
     if (precisionCapped) *precisionCapped = capped;
     return res;
 }
@@ -913,11 +923,11 @@ void expandWalkBoxes(AdaptiveGrid& g, uint32_t rounds, unsigned threads, const O
 
 namespace {
 
-// Step 1: the region box (the uniform grid's), the lattice (capped for precision) and the
+// Step 2: the region box (the uniform grid's), the lattice (capped for precision) and the
 // insertion enlargement: max(1e-4 sub-voxel, kInsertionUlps ulps of the largest coordinate).
-void layLattice(AdaptiveGrid& g, const Scene& scene, const AdaptiveBuildOptions& options) {
-    g.box = gridRegionBox(scene.localBounds());
-    g.lattice = adaptiveLatticeResolution(scene, options, &g.stats.precisionCapped);
+void layLattice(AdaptiveGrid& g, const Bounds& sceneBox, const TriangleSet& ts, const AdaptiveBuildOptions& options) {
+    g.box = gridRegionBox(sceneBox);
+    g.lattice = latticeFor(sceneBox, ts, options, g.stats.precisionCapped);
     g.subSize = (g.box.hi - g.box.lo) / glm::vec3(g.lattice);
     const double magnitude = coordinateMagnitude(g.box);
     for (int k = 0; k < 3; ++k)
@@ -932,7 +942,7 @@ struct SplitTree {
     bool budgetLimited = false;  // a voxel or reference budget stopped splitting
 };
 
-// Step 2: splits. Every voxel that wants a split is split, depth first on the threads; if a
+// Step 3: splits. Every voxel that wants a split is split, depth first on the threads; if a
 // budget would be passed on the way, the tree is built again by the sequential rule (most
 // weight first), which stops at the budget, so the result never depends on the threads.
 void splitVoxels(SplitTree& t, const Splitter& sp, const TriangleSet& ts, const AdaptiveGrid& g,
@@ -964,7 +974,7 @@ void splitVoxels(SplitTree& t, const Splitter& sp, const TriangleSet& ts, const 
     t.budgetLimited = true;
 }
 
-// Before step 3: what the split tree and the output arrays hold together (the leaves' voxels,
+// Before step 4: what the split tree and the output arrays hold together (the leaves' voxels,
 // tree nodes and references), against the byte limit. Returns it.
 uint64_t checkOutputFits(const SplitTree& t, uint64_t limit) {
     uint64_t voxels = 0, refs = 0;
@@ -981,7 +991,7 @@ uint64_t checkOutputFits(const SplitTree& t, uint64_t limit) {
     return bytes;
 }
 
-// Step 3: flatten the tree depth first (left subtree right after its parent, the right child's
+// Step 4: flatten the tree depth first (left subtree right after its parent, the right child's
 // index patched in once it is emitted); leaves become voxels in that order, taking their lists
 // (ascending: each list is a filtered copy of its parent's). Returns the tree depth.
 uint32_t flattenTree(AdaptiveGrid& g, SplitTree& t, unsigned threads) {
@@ -1042,7 +1052,7 @@ uint32_t flattenTree(AdaptiveGrid& g, SplitTree& t, unsigned threads) {
     return depth;
 }
 
-// Step 4: the per-sub-voxel map (voxel index per sub-voxel, x fastest), written by voxels on
+// Step 5: the per-sub-voxel map (voxel index per sub-voxel, x fastest), written by voxels on
 // the threads (voxels tile the lattice: each entry is written once).
 void buildVoxelMap(AdaptiveGrid& g, unsigned threads) {
     reserveHuge(g.voxelMap, g.latticeCount());
@@ -1059,7 +1069,7 @@ void buildVoxelMap(AdaptiveGrid& g, unsigned threads) {
     });
 }
 
-// Step 6: statistics.
+// Step 7: statistics.
 void fillStats(AdaptiveGrid& g, size_t numTris, uint32_t depth) {
     AdaptiveStats& s = g.stats;
     uint32_t grown = 0;
@@ -1109,19 +1119,20 @@ AdaptiveGrid buildAdaptiveGrid(const Scene& scene, const AdaptiveBuildOptions& o
     const unsigned threads = resolveThreads(options.threads);
     AdaptiveGrid g;
 
-    // 1. Region, implicit lattice and insertion enlargement.
-    layLattice(g, scene, options);
-    clock.mark("lattice");
-
-    // 2. Triangles: boxes, which have area, which are listed at all. What the build holds is
+    // 1. Triangles: boxes, which have area, which are listed at all. What the build holds is
     //    accounted from here on against maxBuildBytes.
     uint64_t peak = BuildBytes::kPerTriangle * numTris;
     if (overBuildLimit(peak, limit))
         throwBuildLimit("adaptive grid build", limit, std::to_string(numTris) + " triangles (" + mebibytes(peak) + ")");
     SplitTree tree;
     {
-        const TriangleSet ts = classifyTriangles(scene, g, threads);
+        TriangleSet ts = classifyTriangles(scene, threads);
         clock.mark("triangle boxes");
+
+        // 2. Region, implicit lattice and insertion enlargement; each triangle's lattice planes.
+        layLattice(g, sceneBox, ts, options);
+        assignLatticePlanes(ts, g, threads);
+        clock.mark("lattice");
 
         // 3. Splits.
         const Splitter sp(ts, g, options.maxPerVoxel, std::min(options.maxTreeDepth, kAdaptiveMaxTreeDepth),
