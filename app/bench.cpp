@@ -213,7 +213,7 @@ int runBench(const BenchArgs& a) {
             }
         }
         const Scene scene = loadScene(path);
-        Camera cam = Camera::defaultFor(scene.bounds(), c.w, c.h, c.fov);
+        Camera cam = Camera::defaultFor(scene.worldBounds(), c.w, c.h, c.fov);
         if (c.eyeTarget) {
             cam.eye = c.eyeTarget->first;
             cam.target = c.eyeTarget->second;

@@ -86,7 +86,7 @@ int runRender(const RenderArgs& a) {
     // --fov and --up, where given, override its values.
     std::optional<Camera> fileCamera;
     Scene scene = loadScene(a.scene, &fileCamera);
-    Camera cam = Camera::defaultFor(scene.bounds(), width, height, a.fov);
+    Camera cam = Camera::defaultFor(scene.worldBounds(), width, height, a.fov);
     const bool useFileCamera = fileCamera && a.eye.empty() && a.target.empty();
     if (useFileCamera) {
         cam = *fileCamera;

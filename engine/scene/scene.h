@@ -15,7 +15,8 @@
 //   local: vertices, localBounds(), every ray handed to traceBruteForce, the CPU walks and the
 //          grids (their boxes are local), addTriangle's arguments;
 //   world: origin, light, lightPosition(), defaultLight(), worldBounds(), bounds(), and every
-//          Camera (Camera::defaultFor takes bounds() or worldBounds()). A camera or light goes
+//          Camera (Camera::defaultFor(worldBounds()) frames the scene; bounds() is the same box
+//          rounded outward to float, a few float steps off far from the origin). A camera or light goes
 //          into the local frame by subtracting origin in double, where it is used: the
 //          renderer (eye and light of each frame) and renderBruteForce.
 // t along a ray is the same in both frames, so hit distances (--dump-hits) mean the same.
