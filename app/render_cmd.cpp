@@ -14,9 +14,7 @@
 namespace gt::app {
 
 void addRenderFlags(CLI::App* app, RenderArgs& a) {
-    app->add_option("--scene", a.scene,
-                    "procedural scene name (cornell, sphereflake, teapot-stadium, random), an OBJ file or a scene file (.json)")
-        ->capture_default_str();
+    addSceneFlag(app, a.scene);
     app->add_option("--res", a.res, "image size WIDTHxHEIGHT")->capture_default_str();
     app->add_option("--out", a.out, "PNG to write ('' for none)")->capture_default_str();
     app->add_option("--dump-hits", a.dumpHits, "write PREFIX_t.bin (float32) and PREFIX_prim.bin (uint32)");
@@ -24,8 +22,7 @@ void addRenderFlags(CLI::App* app, RenderArgs& a) {
         ->check(CLI::Range(1, 100000))
         ->capture_default_str();
     app->add_flag("--stats", a.stats, "one extra counting frame: rays, cells visited, triangles tested");
-    app->add_option("--device", a.device, "Vulkan device: index or name substring (default: best GPU, else lavapipe)");
-    app->add_flag("--validation", a.validation, "enable Vulkan validation layers (errors fail the run)");
+    addDeviceFlags(app, a.device, a.validation);
     addCameraFlags(app, a.camera);
     addBuildFlags(app, a.trace);
     addTraceFlags(app, a.trace);

@@ -39,6 +39,17 @@ Scene loadScene(const std::string& name, std::optional<Camera>* camera) {
     throw Error("--scene " + name + ": not a file and not a procedural scene (procedural:" + names + ")");
 }
 
+void addSceneFlag(CLI::App* app, std::string& scene) {
+    app->add_option("--scene", scene,
+                    "procedural scene name (cornell, sphereflake, teapot-stadium, random), an OBJ file or a scene file (.json)")
+        ->capture_default_str();
+}
+
+void addDeviceFlags(CLI::App* app, std::string& device, bool& validation) {
+    app->add_option("--device", device, "Vulkan device: index or name substring (default: best GPU, else lavapipe)");
+    app->add_flag("--validation", validation, "enable Vulkan validation layers (errors fail the run)");
+}
+
 void addCameraFlags(CLI::App* app, CameraFlags& f) {
     app->add_option("--eye", f.eye, "camera position x,y,z (default: from +Z, bounding sphere fits)");
     app->add_option("--target", f.target, "point looked at x,y,z (default: box centre)");

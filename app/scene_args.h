@@ -17,6 +17,11 @@ namespace gt::app {
 // A scene file's camera, if it has one, goes to *camera when camera is not null.
 Scene loadScene(const std::string& name, std::optional<Camera>* camera = nullptr);
 
+// --scene (procedural name, OBJ or scene file), --device and --validation: what every command
+// that traces registers the same way.
+void addSceneFlag(CLI::App* app, std::string& scene);
+void addDeviceFlags(CLI::App* app, std::string& device, bool& validation);
+
 struct CameraFlags {
     std::string eye, target, up = "0,1,0";
     double fov = 45.0;

@@ -15,9 +15,7 @@
 namespace gt::app {
 
 void addViewFlags(CLI::App* app, ViewArgs& a) {
-    app->add_option("--scene", a.scene,
-                    "procedural scene name (cornell, sphereflake, teapot-stadium, random), an OBJ file or a scene file (.json)")
-        ->capture_default_str();
+    addSceneFlag(app, a.scene);
     app->add_option("--res", a.res, "initial window size WIDTHxHEIGHT (the traced image follows the framebuffer)")
         ->capture_default_str();
     app->add_option("--scale", a.scale, "traced pixels per framebuffer pixel, per axis, [0.25, 2]")
@@ -43,8 +41,7 @@ void addViewFlags(CLI::App* app, ViewArgs& a) {
         ->capture_default_str();
     app->add_option("--screenshot", a.screenshot, "at exit, write the last frame's traced image (no UI) to this PNG");
     app->add_option("--screenshot-dir", a.screenshotDir, "folder for F12 / Shift+F12 screenshots (default: the working folder)");
-    app->add_option("--device", a.device, "Vulkan device: index or name substring (default: best GPU, else lavapipe)");
-    app->add_flag("--validation", a.validation, "enable Vulkan validation layers (errors fail the run)");
+    addDeviceFlags(app, a.device, a.validation);
     addCameraFlags(app, a.camera);
     addBuildFlags(app, a.trace);
     addTraceFlags(app, a.trace);
