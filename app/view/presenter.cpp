@@ -65,17 +65,8 @@ Presenter::Presenter(const vk::Context& ctx, VkSurfaceKHR surface, VkExtent2D fr
 
     // Frames in flight: a command buffer, a fence (signalled: no frame pending) and an acquire
     // semaphore each.
-    VkCommandPoolCreateInfo cp{VK_STRUCTURE_TYPE_COMMAND_POOL_CREATE_INFO};
-    cp.flags = VK_COMMAND_POOL_CREATE_RESET_COMMAND_BUFFER_BIT;
-    cp.queueFamilyIndex = ctx.queueFamily();
-    VkCommandPool pool;
-    VK_CHECK(vkCreateCommandPool(ctx.device(), &cp, nullptr, &pool));
-    pool_ = vk::UniqueCommandPool(ctx.device(), pool);
-    VkCommandBufferAllocateInfo ai{VK_STRUCTURE_TYPE_COMMAND_BUFFER_ALLOCATE_INFO};
-    ai.commandPool = pool;
-    ai.level = VK_COMMAND_BUFFER_LEVEL_PRIMARY;
-    ai.commandBufferCount = kFramesInFlight;
-    VK_CHECK(vkAllocateCommandBuffers(ctx.device(), &ai, cmds_));
+    pool_ = vk::createCommandPool(ctx);
+    vk::allocateCommandBuffers(ctx, pool_.get(), kFramesInFlight, cmds_);
     for (uint32_t i = 0; i < kFramesInFlight; ++i) {
         VkFenceCreateInfo fi{VK_STRUCTURE_TYPE_FENCE_CREATE_INFO};
         fi.flags = VK_FENCE_CREATE_SIGNALED_BIT;

@@ -83,17 +83,8 @@ void Renderer::init() {
     baselineModule_ = vk::createShaderModule(ctx_, gt_spv_baseline_comp, sizeof(gt_spv_baseline_comp));
 
     // render(): our own command pool, one command buffer, one fence.
-    VkCommandPoolCreateInfo cpci{VK_STRUCTURE_TYPE_COMMAND_POOL_CREATE_INFO};
-    cpci.flags = VK_COMMAND_POOL_CREATE_RESET_COMMAND_BUFFER_BIT;
-    cpci.queueFamilyIndex = ctx_.queueFamily();
-    VkCommandPool cp;
-    VK_CHECK(vkCreateCommandPool(ctx_.device(), &cpci, nullptr, &cp));
-    cmdPool_ = vk::UniqueCommandPool(ctx_.device(), cp);
-    VkCommandBufferAllocateInfo cbai{VK_STRUCTURE_TYPE_COMMAND_BUFFER_ALLOCATE_INFO};
-    cbai.commandPool = cp;
-    cbai.level = VK_COMMAND_BUFFER_LEVEL_PRIMARY;
-    cbai.commandBufferCount = 1;
-    VK_CHECK(vkAllocateCommandBuffers(ctx_.device(), &cbai, &cmd_));
+    cmdPool_ = vk::createCommandPool(ctx_);
+    vk::allocateCommandBuffers(ctx_, cmdPool_.get(), 1, &cmd_);
     VkFenceCreateInfo fci{VK_STRUCTURE_TYPE_FENCE_CREATE_INFO};
     VkFence f;
     VK_CHECK(vkCreateFence(ctx_.device(), &fci, nullptr, &f));

@@ -160,12 +160,7 @@ Context::Context(const ContextOptions& options) {
     choosePhysicalDevice(options);
     queryDeviceInfo();
     createDevice(options);
-    VkCommandPoolCreateInfo pci{VK_STRUCTURE_TYPE_COMMAND_POOL_CREATE_INFO};
-    pci.flags = VK_COMMAND_POOL_CREATE_RESET_COMMAND_BUFFER_BIT;
-    pci.queueFamilyIndex = queueFamily_;
-    VkCommandPool pool;
-    VK_CHECK(vkCreateCommandPool(device_, &pci, nullptr, &pool));
-    pool_ = UniqueCommandPool(device_, pool);
+    pool_ = createCommandPool(*this);
     if (!options.quiet) {
         std::printf("device: %s (%s, Vulkan %u.%u.%u%s%s%s)\n", props_.deviceName, typeName(props_.deviceType),
                     VK_API_VERSION_MAJOR(props_.apiVersion), VK_API_VERSION_MINOR(props_.apiVersion),
@@ -360,6 +355,23 @@ void Context::submitAndWait(const std::function<void(VkCommandBuffer)>& record) 
     VK_CHECK(vkQueueSubmit(queue_, 1, &si, fence.get()));
     waitFence(fence.get(), "one-shot submission");
     vkFreeCommandBuffers(device_, pool_.get(), 1, &cmd);
+}
+
+UniqueCommandPool createCommandPool(const Context& ctx) {
+    VkCommandPoolCreateInfo ci{VK_STRUCTURE_TYPE_COMMAND_POOL_CREATE_INFO};
+    ci.flags = VK_COMMAND_POOL_CREATE_RESET_COMMAND_BUFFER_BIT;
+    ci.queueFamilyIndex = ctx.queueFamily();
+    VkCommandPool pool;
+    VK_CHECK(vkCreateCommandPool(ctx.device(), &ci, nullptr, &pool));
+    return UniqueCommandPool(ctx.device(), pool);
+}
+
+void allocateCommandBuffers(const Context& ctx, VkCommandPool pool, uint32_t count, VkCommandBuffer* out) {
+    VkCommandBufferAllocateInfo ai{VK_STRUCTURE_TYPE_COMMAND_BUFFER_ALLOCATE_INFO};
+    ai.commandPool = pool;
+    ai.level = VK_COMMAND_BUFFER_LEVEL_PRIMARY;
+    ai.commandBufferCount = count;
+    VK_CHECK(vkAllocateCommandBuffers(ctx.device(), &ai, out));
 }
 
 }  // namespace gt::vk

@@ -113,4 +113,8 @@ private:
     UniqueCommandPool pool_;  // destroyed (reset) explicitly before the device
 };
 
+// A resettable command pool on the context's queue family, and command buffers from it.
+UniqueCommandPool createCommandPool(const Context& ctx);
+void allocateCommandBuffers(const Context& ctx, VkCommandPool pool, uint32_t count, VkCommandBuffer* out);
+
 }  // namespace gt::vk
