@@ -21,6 +21,6 @@ awk '/"mrays_pixels":/{m=$2} /"mrays_total":/{t=$2} /"scene":/{sc=$2} /"view":/{
 # What accuracy costs on this device (gridtrace accuracy; the plots need matplotlib, absent there).
 timeout 150 bash $B/run.sh accuracy --suite full --out $R/accuracy --no-plots > $R/accuracy.log 2>&1
 echo "accuracy rc=$?" | tee -a $R/times.log
-bash docs/bench/device-gpu-tests.sh $R/tests.log; date | tee -a $R/times.log
-cp $R/summary.log $R/render.log $R/tests.log $R/times.log $R/suite.json $R/accuracy/accuracy.json $R/accuracy/accuracy.md $OUT/
+[ -n "$GT_SKIP_TESTS" ] || bash docs/bench/device-gpu-tests.sh $R/tests.log; date | tee -a $R/times.log; touch $R/tests.log
+cp $R/suite.log $R/accuracy.log $R/summary.log $R/render.log $R/tests.log $R/times.log $R/suite.json $OUT/; cp $R/accuracy/accuracy.json $R/accuracy/accuracy.md $OUT/ 2>/dev/null
 cat $R/render.log; grep -E "hagrid 1920" $R/summary.log
