@@ -19,8 +19,18 @@ add_custom_command(
   DEPENDS ${GT_ACCURACY_PLOT} ${CMAKE_CURRENT_SOURCE_DIR}/embed_text.cmake
   COMMENT "embed app/accuracy_plot.py"
   VERBATIM)
-add_library(gt_accuracy STATIC accuracy.cpp accuracy_cases.cpp accuracy_metrics.cpp cli_util.cpp timing.cpp
-  ${GT_ACCURACY_PLOT_H})
+# The committed accuracy reports (docs/accuracy/*/accuracy.json), compiled in so that the window
+# shows what the setting in force measured (app/accuracy_figures.h).
+file(GLOB GT_ACCURACY_REPORTS CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/docs/accuracy/*/accuracy.json)
+set(GT_ACCURACY_REPORTS_H ${CMAKE_CURRENT_BINARY_DIR}/accuracy_reports.h)
+add_custom_command(
+  OUTPUT ${GT_ACCURACY_REPORTS_H}
+  COMMAND ${CMAKE_COMMAND} "-DIN=${GT_ACCURACY_REPORTS}" -DOUT=${GT_ACCURACY_REPORTS_H} -P ${CMAKE_CURRENT_SOURCE_DIR}/embed_reports.cmake
+  DEPENDS ${GT_ACCURACY_REPORTS} ${CMAKE_CURRENT_SOURCE_DIR}/embed_reports.cmake
+  COMMENT "embed docs/accuracy/*/accuracy.json"
+  VERBATIM)
+add_library(gt_accuracy STATIC accuracy.cpp accuracy_cases.cpp accuracy_metrics.cpp accuracy_figures.cpp cli_util.cpp
+  timing.cpp ${GT_ACCURACY_PLOT_H} ${GT_ACCURACY_REPORTS_H})
 target_include_directories(gt_accuracy PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} PRIVATE ${CMAKE_CURRENT_BINARY_DIR})
 target_link_libraries(gt_accuracy PUBLIC gt_render CLI11::CLI11)
 

@@ -55,8 +55,28 @@ void Viewer::drawPanel() {
     ImGui::Text("%s", ctx_.deviceName().c_str());
     if (!ctx_.driver().empty()) ImGui::TextDisabled("%s", ctx_.driver().c_str());
     ImGui::TextDisabled("%s: %zu triangles", std::filesystem::path(scene_.name).filename().c_str(), scene_.triangles.size());
+    panelTiming();
+    panelGrids();
+    panelTracing();
+    panelAccuracy();
+    panelResolution();
+    panelViews();
+    // Camera.
+    if (ImGui::CollapsingHeader("camera")) {
+        const Camera c = currentCamera();
+        ImGui::Text("eye %.4g, %.4g, %.4g", c.eye.x, c.eye.y, c.eye.z);
+        ImGui::Text("speed %.4g units/s (wheel; Shift x4)", fly_.speed());
+        ImGui::TextDisabled("%s", recording_ ? "recording a path (P stops)" : "P records a path, C prints the camera");
+    }
+    if (!message_.empty()) ImGui::TextWrapped("%s", message_.c_str());
+    ImGui::PopItemWidth();
+    ImGui::PopTextWrapPos();
+    ImGui::End();
+}
 
-    // Timing: the trace dispatch's GPU time, read a few frames late from timestamp queries.
+// Timing: the trace dispatch's GPU time, read a few frames late from timestamp queries.
+void Viewer::panelTiming() {
+    constexpr float kWidth = 380.0f;
     const Percentiles recent = stats_.recent();
     ImGui::Separator();
     ImGui::Text("GPU %.2f ms  (median %.2f, p95 %.2f of %zu)", stats_.last(), recent.median, recent.p95, stats_.plot().size());
@@ -66,8 +86,10 @@ void Viewer::drawPanel() {
     ImGui::PlotLines("##gpu", stats_.plot().data(), int(stats_.plot().size()), 0, "GPU ms, last 120 frames", 0.0f, top * 1.1f,
                      ImVec2(kWidth - 2 * ImGui::GetStyle().WindowPadding.x, 60));
     if (loopLimited_) ImGui::TextColored(ImVec4(1, 0.4f, 0.3f, 1), "%u pixels past llvmpipe's loop limit", loopLimited_);
+}
 
-    // Grids: which one, their numbers, their parameters and rebuilds.
+// Grids: which one, their numbers, their parameters and rebuilds.
+void Viewer::panelGrids() {
     ImGui::Separator();
     int grid = int(shown_);
     ImGui::Text("grid (G)");
@@ -116,8 +138,10 @@ void Viewer::drawPanel() {
         }
         ImGui::TextDisabled("the old grid renders until the new one is uploaded");
     }
+}
 
-    // How frames are traced (each combination is a pipeline variant, compiled on first use).
+// How frames are traced (each combination is a pipeline variant, compiled on first use).
+void Viewer::panelTracing() {
     if (ImGui::CollapsingHeader("tracing", ImGuiTreeNodeFlags_DefaultOpen)) {
         int schedule = options_.persistent ? 1 : 0;
         ImGui::Text("schedule");
@@ -138,8 +162,10 @@ void Viewer::drawPanel() {
         ImGui::Checkbox("shadows", &options_.shadows);
         ImGui::TextDisabled("%zu pipeline variants compiled", renderer_->pipelineVariants());
     }
+}
 
-    // Resolution: the scale of the traced image, and the governor's target while moving.
+// Resolution: the scale of the traced image, and the governor's target while moving.
+void Viewer::panelResolution() {
     if (ImGui::CollapsingHeader("resolution", ImGuiTreeNodeFlags_DefaultOpen)) {
         ImGui::SliderFloat("scale", &uiScale_, 0.25f, 2.0f, "%.2f");
         if (ImGui::IsItemDeactivatedAfterEdit()) scale_ = uiScale_;
@@ -150,8 +176,10 @@ void Viewer::drawPanel() {
         ImGui::TextDisabled("present: %s, %u images, %u frames in flight", presenter_.presentModeName(),
                             presenter_.imageCount(), Presenter::kFramesInFlight);
     }
+}
 
-    // Debug views.
+// Debug views.
+void Viewer::panelViews() {
     if (ImGui::CollapsingHeader("view", ImGuiTreeNodeFlags_DefaultOpen)) {
         int view = int(options_.debugView);
         if (ImGui::Combo("show", &view, "shaded\0normals\0depth\0cells/voxels visited\0triangles tested\0"))
@@ -161,18 +189,53 @@ void Viewer::drawPanel() {
             heatLegend(options_.heatScale, view == int(gpu::kViewCells) ? "steps per pixel" : "tests per pixel");
         }
     }
-
-    // Camera.
-    if (ImGui::CollapsingHeader("camera")) {
-        const Camera c = currentCamera();
-        ImGui::Text("eye %.4g, %.4g, %.4g", c.eye.x, c.eye.y, c.eye.z);
-        ImGui::Text("speed %.4g units/s (wheel; Shift x4)", fly_.speed());
-        ImGui::TextDisabled("%s", recording_ ? "recording a path (P stops)" : "P records a path, C prints the camera");
-    }
-    if (!message_.empty()) ImGui::TextWrapped("%s", message_.c_str());
-    ImGui::PopItemWidth();
-    ImGui::PopTextWrapPos();
-    ImGui::End();
 }
 
+// What accuracy costs: for the settings in force, the error and time the accuracy report measured
+// (gridtrace accuracy; the built-in report of this kind of device unless --accuracy-report
+// names one), and the shadow-ray origin to try the others live.
+void Viewer::panelAccuracy() {
+    if (!ImGui::CollapsingHeader("accuracy", ImGuiTreeNodeFlags_DefaultOpen)) return;
+    if (figures_.empty()) {
+        ImGui::TextDisabled("no accuracy report for this device (gridtrace accuracy --out DIR, then --accuracy-report)");
+        return;
+    }
+    ImGui::TextDisabled("measured: %s%s", figures_.origin().c_str(),
+                        figures_.device() == ctx_.deviceName() ? "" : " (another device)");
+    auto show = [&](const char* what, const char* knob, const std::string& key, const std::string& against = "") {
+        const std::optional<std::string> l = figures_.line(knob, key, against);
+        ImGui::TextWrapped("- %s, %s", what, l ? l->c_str() : (key + ": not in the report").c_str());
+    };
+    // Shadow-ray origin: a pipeline variant each, switched live.
+    static const char* const kOffsets[] = {"robust", "fixed:1e-2", "fixed:1e-3", "fixed:1e-4", "fixed:1e-5", "fixed:1e-6", "none"};
+    using Offset = TraceOptions::ShadowOffset;
+    std::string key = options_.shadowOffset == Offset::Robust ? "robust"
+                      : options_.shadowOffset == Offset::None ? "none"
+                                                              : fixedOffsetKey(options_.offsetEpsilon);
+    if (options_.shadows && ImGui::BeginCombo("shadow-ray origin", key.c_str())) {
+        for (const char* o : kOffsets) {
+            if (ImGui::Selectable(o, key == o)) {
+                key = o;
+                const std::string s = o;
+                options_.shadowOffset = s == "robust" ? Offset::Robust : s == "none" ? Offset::None : Offset::Fixed;
+                if (options_.shadowOffset == Offset::Fixed) options_.offsetEpsilon = std::stof(s.substr(6));
+            }
+        }
+        ImGui::EndCombo();
+    }
+    if (options_.shadows) show("shadow-ray origin", "shadow-offset", key);
+    // The triangle test: the walk always runs the watertight test; the report prices the
+    // textbook one in the baseline kernel.
+    show("triangle test", "triangle-test", "watertight");
+    show("triangle test", "triangle-test", "baseline-mt", "baseline-watertight");
+    // The enlargement at insertion of the grid shown, as built.
+    char e[64];
+    if (shown_ == GridKind::Uniform) {
+        std::snprintf(e, sizeof e, "%g", grids_.params().uniform.cellEnlargement);
+        show("insertion enlargement", "enlargement-uniform", e);
+    } else {
+        std::snprintf(e, sizeof e, "%g+%gulps", grids_.params().adaptive.cellEnlargement, grids_.params().adaptive.enlargementUlps);
+        show("insertion enlargement", "enlargement-adaptive", e);
+    }
+}
 }  // namespace gt::app

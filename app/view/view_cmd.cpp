@@ -41,6 +41,9 @@ void addViewFlags(CLI::App* app, ViewArgs& a) {
         ->capture_default_str();
     app->add_option("--screenshot", a.screenshot, "at exit, write the last frame's traced image (no UI) to this PNG");
     app->add_option("--screenshot-dir", a.screenshotDir, "folder for F12 / Shift+F12 screenshots (default: the working folder)");
+    app->add_option("--accuracy-report", a.accuracyReport,
+                    "accuracy.json of `gridtrace accuracy` whose figures the panel shows for the settings in force "
+                    "(default: the built-in report measured on this kind of device)");
     addDeviceFlags(app, a.device, a.validation);
     addCameraFlags(app, a.camera);
     addBuildFlags(app, a.trace);
@@ -72,6 +75,8 @@ int runView(const ViewArgs& a) {
     checkFolder("--path-dir", a.pathDir);
     std::vector<PathFrame> path;
     if (!a.cameraPath.empty()) path = loadCameraPath(a.cameraPath);
+    AccuracyFigures report;
+    if (!a.accuracyReport.empty()) report = AccuracyFigures::load(a.accuracyReport);
     // No display: say so before loading anything (the window could not open anyway).
     if (const std::string why = Window::noDisplayReason(); !why.empty())
         throw Error(why + ": the window needs a display; `gridtrace render` renders headless to a PNG");
@@ -79,7 +84,7 @@ int runView(const ViewArgs& a) {
     std::optional<Camera> fileCamera;
     Scene scene = loadScene(a.scene, &fileCamera);
     applyLight(a.camera, scene);
-    Viewer viewer(a, std::move(scene), fileCamera, std::move(path));
+    Viewer viewer(a, std::move(scene), fileCamera, std::move(path), std::move(report));
     return viewer.run();
 }
 

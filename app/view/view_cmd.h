@@ -27,6 +27,7 @@ struct ViewArgs {
     int frames = 0;                // render this many frames, print the summary, exit (0 = until closed)
     std::string screenshot;        // at exit, the last frame's traced image
     std::string screenshotDir;     // where F12 / Shift+F12 write ('' = the working folder)
+    std::string accuracyReport;    // accuracy.json the panel's figures come from ('' = the built-in one)
     CameraFlags camera;
     TraceFlags trace;
 };

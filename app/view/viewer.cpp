@@ -49,7 +49,8 @@ std::string sceneLabel(const Scene& s) {
 
 }  // namespace
 
-Viewer::Viewer(const ViewArgs& args, Scene scene, const std::optional<Camera>& fileCamera, std::vector<PathFrame> path)
+Viewer::Viewer(const ViewArgs& args, Scene scene, const std::optional<Camera>& fileCamera, std::vector<PathFrame> path,
+               AccuracyFigures report)
     : args_(args),
       scene_(std::move(scene)),
       startCamera_(resolveCamera(args.camera, scene_, fileCamera, windowSize(args.res, true), windowSize(args.res, false))),
@@ -74,6 +75,7 @@ Viewer::Viewer(const ViewArgs& args, Scene scene, const std::optional<Camera>& f
       fly_(startCamera_, glm::length(glm::dvec3(scene_.bounds().hi - scene_.bounds().lo))),
       governor_(args.targetMs),
       options_(cfg_.trace),
+      figures_(report.empty() ? AccuracyFigures::embedded(ctx_.deviceName(), ctx_.isCpu()) : std::move(report)),
       scale_(float(args.scale)),
       uiScale_(float(args.scale)) {
     grids_.startBuild(shown_ == GridKind::Uniform ? GridKind::Adaptive : GridKind::Uniform);

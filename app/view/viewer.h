@@ -22,13 +22,16 @@
 #include "view/resolution_governor.h"
 #include "view/view_cmd.h"
 #include "view/window.h"
+#include "accuracy_figures.h"
 #include "vk/context.h"
 
 namespace gt::app {
 
 class Viewer {
 public:
-    Viewer(const ViewArgs& args, Scene scene, const std::optional<Camera>& fileCamera, std::vector<PathFrame> path);
+    // `report`: the accuracy figures the panel shows (empty: the built-in report for the device).
+    Viewer(const ViewArgs& args, Scene scene, const std::optional<Camera>& fileCamera, std::vector<PathFrame> path,
+           AccuracyFigures report);
     int run();
 
 private:
@@ -44,6 +47,12 @@ private:
     bool interacting_ = false;   // set by moveCamera: keys, wheel, or the mouse over the panel
     void collect(uint32_t slot);
     void drawPanel();
+    void panelTiming();
+    void panelGrids();
+    void panelTracing();
+    void panelAccuracy();
+    void panelResolution();
+    void panelViews();
     void applyOptions();
     void recreateSwapchain();
     VkExtent2D capacity() const;
@@ -78,6 +87,7 @@ private:
     ResolutionGovernor governor_;
     FrameStats stats_;
     TraceOptions options_;      // what the UI edits; the renderer's prepare() gets it each frame
+    AccuracyFigures figures_;   // what the accuracy report measured for the settings in force
     float scale_ = 1.0f, uiScale_ = 1.0f;  // uiScale_: the slider's value, applied when released
     double lastTime_ = 0, lastTitle_ = -1;
     bool mouseLook_ = false;
