@@ -285,107 +285,119 @@ std::vector<View> traversalViews(bool adaptive, const GridBuildOptions& uo, cons
     return out;
 }
 
-std::vector<RayCase> traversalRays(bool adaptive, const GridBuildOptions& uo, const AdaptiveBuildOptions& ao, bool all) {
-    std::vector<RayCase> out;
+namespace {
+
+// Grazing: rays in the planes holding triangles (exact +0 / -0 normal component), 1e-7 off
+// them and through them, and rays aimed at the plane triangles.
+RayCase grazingRays(bool adaptive, const GridBuildOptions& uo, const AdaptiveBuildOptions& ao, int scale) {
     const char* grid = adaptive ? "sub-voxel" : "cell";
-    const int scale = all ? 2 : 1;
-    // Grazing: rays in the planes holding triangles (exact +0 / -0 normal component), 1e-7 off
-    // them and through them, and rays aimed at the plane triangles.
-    {
-        RayCase rc;
-        float yPlane = 0;
-        std::vector<float> planes[3];
-        rc.scene = planeScene(adaptive, uo, ao, yPlane, planes);
-        rc.name = std::string("rays in ") + grid + " planes (CPU walk)";
-        Rng r(31);
-        for (int i = 0; i < 1500 * scale; ++i) {
-            const int axis = i % 3;
-            const std::vector<float>& pl = planes[axis];
-            const float plane = (i % 5 == 0) ? (i % 2 ? -1.0f : 1.0f) : pl[r.next() % pl.size()];
-            glm::vec3 o = r.inBox(glm::vec3(-1.2f), glm::vec3(1.2f));
-            o[axis] = plane;
-            glm::vec3 d = r.dir();
-            switch (i % 4) {
-                case 0: d[axis] = 0.0f; break;
-                case 1: d[axis] = -0.0f; break;
-                case 2: d[axis] = std::copysign(1e-7f, d[axis]); break;
-                default: break;
-            }
-            if (glm::length(d) == 0.0f) continue;
-            d = glm::normalize(d);
-            if (i % 4 < 2) d[axis] = (i % 4) ? -0.0f : 0.0f;
-            rc.origins.push_back(o);
-            rc.dirs.push_back(d);
-            const glm::uvec3 tri = rc.scene.triangles[12 + r.next() % (rc.scene.triangles.size() - 12)];
-            const glm::vec3 target = (rc.scene.vertices[tri.x] + rc.scene.vertices[tri.y] + rc.scene.vertices[tri.z]) / 3.0f;
-            const glm::vec3 o2 = r.inBox(glm::vec3(-0.95f), glm::vec3(0.95f));
-            if (glm::length(target - o2) > 1e-3f) {
-                rc.origins.push_back(o2);
-                rc.dirs.push_back(glm::normalize(target - o2));
-            }
+    RayCase rc;
+    float yPlane = 0;
+    std::vector<float> planes[3];
+    rc.scene = planeScene(adaptive, uo, ao, yPlane, planes);
+    rc.name = std::string("rays in ") + grid + " planes (CPU walk)";
+    Rng r(31);
+    for (int i = 0; i < 1500 * scale; ++i) {
+        const int axis = i % 3;
+        const std::vector<float>& pl = planes[axis];
+        const float plane = (i % 5 == 0) ? (i % 2 ? -1.0f : 1.0f) : pl[r.next() % pl.size()];
+        glm::vec3 o = r.inBox(glm::vec3(-1.2f), glm::vec3(1.2f));
+        o[axis] = plane;
+        glm::vec3 d = r.dir();
+        switch (i % 4) {
+            case 0: d[axis] = 0.0f; break;
+            case 1: d[axis] = -0.0f; break;
+            case 2: d[axis] = std::copysign(1e-7f, d[axis]); break;
+            default: break;
         }
-        out.push_back(std::move(rc));
+        if (glm::length(d) == 0.0f) continue;
+        d = glm::normalize(d);
+        if (i % 4 < 2) d[axis] = (i % 4) ? -0.0f : 0.0f;
+        rc.origins.push_back(o);
+        rc.dirs.push_back(d);
+        const glm::uvec3 tri = rc.scene.triangles[12 + r.next() % (rc.scene.triangles.size() - 12)];
+        const glm::vec3 target = (rc.scene.vertices[tri.x] + rc.scene.vertices[tri.y] + rc.scene.vertices[tri.z]) / 3.0f;
+        const glm::vec3 o2 = r.inBox(glm::vec3(-0.95f), glm::vec3(0.95f));
+        if (glm::length(target - o2) > 1e-3f) {
+            rc.origins.push_back(o2);
+            rc.dirs.push_back(glm::normalize(target - o2));
+        }
     }
-    // Lattice points, edge midpoints and corners, along (±1, ±1, ±1) and cell diagonals.
-    {
-        RayCase rc;
-        rc.scene = randomSoup(500, 12);
-        rc.name = std::string("rays through ") + grid + " lattice points and edges (CPU walk)";
-        const Lattice l = latticeOf(rc.scene, adaptive, uo, ao);
-        std::vector<glm::vec3> dirs;
-        for (int x = -1; x <= 1; ++x)
-            for (int y = -1; y <= 1; ++y)
-                for (int z = -1; z <= 1; ++z)
-                    if (x || y || z) dirs.push_back(glm::normalize(glm::vec3(x, y, z)));
-        const glm::vec3 cs = l.cell;
-        dirs.push_back(glm::normalize(cs));
-        dirs.push_back(glm::normalize(glm::vec3(-cs.x, cs.y, -cs.z)));
-        dirs.push_back(glm::normalize(glm::vec3(cs.x, -cs.y, 0.0f)));
-        dirs.push_back(glm::normalize(glm::vec3(2 * cs.x, cs.y, 0.0f)));
-        Rng r(22);
-        for (int i = 0; i < 40 * scale; ++i) {
-            const glm::vec3 ou =
-                l.lo + cs * glm::vec3(glm::ivec3(r.next() % (l.n.x + 1), r.next() % (l.n.y + 1), r.next() % (l.n.z + 1)));
-            glm::vec3 oe = ou;
-            oe[i % 3] += 0.5f * cs[i % 3];
-            for (const glm::vec3& d : dirs)
-                for (const glm::vec3& o : {ou, oe}) {
+    return rc;
+}
+
+// Lattice points, edge midpoints and corners, along (±1, ±1, ±1) and cell diagonals.
+RayCase latticeRays(bool adaptive, const GridBuildOptions& uo, const AdaptiveBuildOptions& ao, int scale) {
+    const char* grid = adaptive ? "sub-voxel" : "cell";
+    RayCase rc;
+    rc.scene = randomSoup(500, 12);
+    rc.name = std::string("rays through ") + grid + " lattice points and edges (CPU walk)";
+    const Lattice l = latticeOf(rc.scene, adaptive, uo, ao);
+    std::vector<glm::vec3> dirs;
+    for (int x = -1; x <= 1; ++x)
+        for (int y = -1; y <= 1; ++y)
+            for (int z = -1; z <= 1; ++z)
+                if (x || y || z) dirs.push_back(glm::normalize(glm::vec3(x, y, z)));
+    const glm::vec3 cs = l.cell;
+    dirs.push_back(glm::normalize(cs));
+    dirs.push_back(glm::normalize(glm::vec3(-cs.x, cs.y, -cs.z)));
+    dirs.push_back(glm::normalize(glm::vec3(cs.x, -cs.y, 0.0f)));
+    dirs.push_back(glm::normalize(glm::vec3(2 * cs.x, cs.y, 0.0f)));
+    Rng r(22);
+    for (int i = 0; i < 40 * scale; ++i) {
+        const glm::vec3 ou =
+            l.lo + cs * glm::vec3(glm::ivec3(r.next() % (l.n.x + 1), r.next() % (l.n.y + 1), r.next() % (l.n.z + 1)));
+        glm::vec3 oe = ou;
+        oe[i % 3] += 0.5f * cs[i % 3];
+        for (const glm::vec3& d : dirs)
+            for (const glm::vec3& o : {ou, oe}) {
+                rc.origins.push_back(o);
+                rc.dirs.push_back(d);
+            }
+    }
+    return rc;
+}
+
+// Axis-parallel rays with every zero component +0 and -0, from lattice points, anywhere and outside.
+RayCase axisRays(bool adaptive, const GridBuildOptions& uo, const AdaptiveBuildOptions& ao, int scale) {
+    const char* grid = adaptive ? "sub-voxel" : "cell";
+    RayCase rc;
+    rc.scene = axisScene();
+    rc.name = std::string("axis-parallel rays, signed zeros, from ") + grid + " lattice points (CPU walk)";
+    const Lattice l = latticeOf(rc.scene, adaptive, uo, ao);
+    const glm::vec3 lo = l.lo, hi = l.lo + l.cell * glm::vec3(l.n);
+    Rng r(21);
+    for (int axis = 0; axis < 3; ++axis)
+        for (float sgn : {1.0f, -1.0f})
+            for (int zs = 0; zs < 4; ++zs) {
+                glm::vec3 d;
+                d[axis] = sgn;
+                d[(axis + 1) % 3] = (zs & 1) ? -0.0f : 0.0f;
+                d[(axis + 2) % 3] = (zs & 2) ? -0.0f : 0.0f;
+                for (int i = 0; i < 60 * scale; ++i) {
+                    glm::vec3 o;
+                    switch (i % 3) {
+                        case 0: o = r.inBox(lo, hi); break;
+                        case 1:
+                            o = lo + l.cell * glm::vec3(glm::ivec3(r.next() % l.n.x, r.next() % l.n.y, r.next() % l.n.z));
+                            break;
+                        default: o = r.inBox(lo, hi) - 3.0f * d * (hi - lo);
+                    }
                     rc.origins.push_back(o);
                     rc.dirs.push_back(d);
                 }
-        }
-        out.push_back(std::move(rc));
-    }
-    // Axis-parallel rays with every zero component +0 and -0, from lattice points, anywhere and outside.
-    {
-        RayCase rc;
-        rc.scene = axisScene();
-        rc.name = std::string("axis-parallel rays, signed zeros, from ") + grid + " lattice points (CPU walk)";
-        const Lattice l = latticeOf(rc.scene, adaptive, uo, ao);
-        const glm::vec3 lo = l.lo, hi = l.lo + l.cell * glm::vec3(l.n);
-        Rng r(21);
-        for (int axis = 0; axis < 3; ++axis)
-            for (float sgn : {1.0f, -1.0f})
-                for (int zs = 0; zs < 4; ++zs) {
-                    glm::vec3 d;
-                    d[axis] = sgn;
-                    d[(axis + 1) % 3] = (zs & 1) ? -0.0f : 0.0f;
-                    d[(axis + 2) % 3] = (zs & 2) ? -0.0f : 0.0f;
-                    for (int i = 0; i < 60 * scale; ++i) {
-                        glm::vec3 o;
-                        switch (i % 3) {
-                            case 0: o = r.inBox(lo, hi); break;
-                            case 1:
-                                o = lo + l.cell * glm::vec3(glm::ivec3(r.next() % l.n.x, r.next() % l.n.y, r.next() % l.n.z));
-                                break;
-                            default: o = r.inBox(lo, hi) - 3.0f * d * (hi - lo);
-                        }
-                        rc.origins.push_back(o);
-                        rc.dirs.push_back(d);
-                    }
-                }
-        out.push_back(std::move(rc));
-    }
+            }
+    return rc;
+}
+
+}  // namespace
+
+std::vector<RayCase> traversalRays(bool adaptive, const GridBuildOptions& uo, const AdaptiveBuildOptions& ao, bool all) {
+    const int scale = all ? 2 : 1;
+    std::vector<RayCase> out;
+    out.push_back(grazingRays(adaptive, uo, ao, scale));
+    out.push_back(latticeRays(adaptive, uo, ao, scale));
+    out.push_back(axisRays(adaptive, uo, ao, scale));
     return out;
 }
 
