@@ -40,7 +40,7 @@ struct Rng {
     }
 };
 
-Scene emptyScene(const char* name);
+Scene emptyScene(const char* name = "stability");
 void addQuad(Scene& s, glm::vec3 a, glm::vec3 b, glm::vec3 c, glm::vec3 d);
 Scene randomSoup(uint32_t n, uint64_t seed, float size = 0.15f);
 // Closed UV sphere (shared vertices and poles) and a closed cube of n x n quads per face.

@@ -6,35 +6,18 @@
 // double-precision brute force.
 #include <cstring>
 
+#include "accuracy_metrics.h"
 #include "stability/stability_common.h"
 
 namespace gt::stab {
 namespace {
 
-// ---------------------------------------------------------------------------------------------
-// Lit plane + box: a ground of 8x8 quads (coplanar neighbours) and an open-bottomed box standing
-// on it (2x2 quads per face), a point light above, a camera seeing ground, box and its shadow.
-Scene plainBoxScene() {
-    Scene s = emptyScene("plane-box");
-    const int n = 8;
-    auto g = [&](int i) { return float(-1.0 + 2.0 * i / n); };
-    for (int i = 0; i < n; ++i)
-        for (int k = 0; k < n; ++k) addQuad(s, {g(i), 0, g(k)}, {g(i), 0, g(k + 1)}, {g(i + 1), 0, g(k + 1)}, {g(i + 1), 0, g(k)});
-    const float b = 0.3f, h = 0.5f;
-    auto bx = [&](int i) { return float(-b + b * i); };  // -b, 0, b
-    for (int i = 0; i < 2; ++i)
-        for (int j = 0; j < 2; ++j) {
-            auto y = [&](int q) { return float(h * q / 2.0); };
-            addQuad(s, {bx(i), h, bx(j)}, {bx(i), h, bx(j + 1)}, {bx(i + 1), h, bx(j + 1)}, {bx(i + 1), h, bx(j)});  // top
-            addQuad(s, {bx(i), y(j), b}, {bx(i + 1), y(j), b}, {bx(i + 1), y(j + 1), b}, {bx(i), y(j + 1), b});        // +z
-            addQuad(s, {bx(i), y(j), -b}, {bx(i), y(j + 1), -b}, {bx(i + 1), y(j + 1), -b}, {bx(i + 1), y(j), -b});   // -z
-            addQuad(s, {b, y(j), bx(i)}, {b, y(j + 1), bx(i)}, {b, y(j + 1), bx(i + 1)}, {b, y(j), bx(i + 1)});       // +x
-            addQuad(s, {-b, y(j), bx(i)}, {-b, y(j), bx(i + 1)}, {-b, y(j + 1), bx(i + 1)}, {-b, y(j + 1), bx(i)});   // -x
-        }
-    s.hasLight = true;
-    s.light = {1.0f, 1.3f, 0.8f};
-    return s;
-}
+// The lit plane with the box (8x8 ground quads, an open-bottomed box of 2x2 quads per face, a
+// point light above) and its shading reference in double: the hard cases the accuracy report
+// measures too (app/accuracy_cases.h, app/accuracy_metrics.h).
+using acc::plainBoxScene;
+using acc::referenceShading;
+using acc::RefShade;
 
 struct Placement {
     const char* name;
@@ -69,70 +52,6 @@ glm::vec3 offsetRayCpu(glm::vec3 p, glm::vec3 n) {
         out[k] = std::abs(p[k]) < kOrigin ? p[k] + kFloatScale * n[k] : pi;
     }
     return out;
-}
-
-// Per-pixel reference shading in double: the primary hit, the facing normal, whether the light
-// is visible (shadow ray in double from the exact hit point, skipping the triangle itself).
-struct RefShade {
-    uint32_t prim = kMiss;
-    bool valid = false;   // hit, and the light well above the surface (n·l >= 0.1)
-    bool shadowed = false;
-};
-
-glm::dvec3 triNormal(const Scene& s, uint32_t prim) {
-    const glm::uvec3 t = s.triangles[prim];
-    const glm::dvec3 a(s.vertices[t.x]), b(s.vertices[t.y]), c(s.vertices[t.z]);
-    return glm::normalize(glm::cross(b - a, c - a));
-}
-
-bool occludedD(const Scene& s, glm::dvec3 p, glm::dvec3 light, uint32_t skip) {
-    const glm::dvec3 l = light - p;
-    const double len = glm::length(l);
-    const glm::dvec3 d = l / len;
-    for (uint32_t i = 0; i < s.triangles.size(); ++i) {
-        if (i == skip) continue;
-        const glm::uvec3 t = s.triangles[i];
-        double th;
-        if (intersectTriangleD(p, d, glm::dvec3(s.vertices[t.x]), glm::dvec3(s.vertices[t.y]), glm::dvec3(s.vertices[t.z]),
-                               1e-9 * len, len * (1 - 1e-9), th))
-            return true;
-    }
-    return false;
-}
-
-std::vector<RefShade> referenceShading(const Scene& s, const Camera& cam, uint32_t w, uint32_t h) {
-    const std::vector<RefHit> prim = renderBruteForce(s, cam, w, h);
-    const Camera::Basis b = cam.basis(w, h);
-    std::vector<RefShade> out(prim.size());
-    const glm::dvec3 light(s.lightPosition());
-    for (uint32_t y = 0; y < h; ++y)
-        for (uint32_t x = 0; x < w; ++x) {
-            const size_t i = size_t(y) * w + x;
-            if (!prim[i].hit()) continue;
-            const glm::dvec3 d = cam.direction(b, x, y, w, h);
-            const glm::dvec3 p = cam.eye + prim[i].t * d;
-            glm::dvec3 n = triNormal(s, prim[i].prim);
-            if (glm::dot(n, d) > 0) n = -n;
-            out[i].prim = prim[i].prim;
-            out[i].valid = glm::dot(n, glm::normalize(light - p)) >= 0.1;
-            out[i].shadowed = occludedD(s, p, light, prim[i].prim);
-        }
-    // Away from shadow and silhouette boundaries only: every 8-neighbour valid with the same
-    // shadow state (a boundary pixel is decided by a hair either way).
-    std::vector<RefShade> inner = out;
-    for (uint32_t y = 0; y < h; ++y)
-        for (uint32_t x = 0; x < w; ++x) {
-            RefShade& r = inner[size_t(y) * w + x];
-            if (!r.valid) continue;
-            for (int dy = -1; dy <= 1; ++dy)
-                for (int dx = -1; dx <= 1; ++dx) {
-                    const int xx = int(x) + dx, yy = int(y) + dy;
-                    if (xx < 0 || yy < 0 || xx >= int(w) || yy >= int(h)) { r.valid = false; continue; }
-                    const RefShade& q = out[size_t(yy) * w + xx];
-                    if (!q.valid || q.shadowed != r.shadowed) r.valid = false;
-                }
-        }
-    return inner;
 }
 
 constexpr uint32_t kShadeW = 96, kShadeH = 72;
@@ -186,17 +105,8 @@ TEST(Stability, ShadowAcneGpu) {
             const test::GpuFrame lit = adaptive ? test::renderOnGpu(s, g.ag, cam, opt) : test::renderOnGpu(s, g.ug, cam, opt);
             opt.shadows = false;
             const test::GpuFrame flat = adaptive ? test::renderOnGpu(s, g.ag, cam, opt) : test::renderOnGpu(s, g.ug, cam, opt);
-            size_t counted = 0, acne = 0, leaks = 0, shadowedRef = 0;
-            for (size_t i = 0; i < ref.size(); ++i) {
-                if (!ref[i].valid || lit.prim[i] != ref[i].prim) continue;
-                ++counted;
-                bool differs = false;
-                for (int ch = 0; ch < 3; ++ch)
-                    differs |= std::abs(int((lit.color[i] >> (8 * ch)) & 255u) - int((flat.color[i] >> (8 * ch)) & 255u)) > 2;
-                shadowedRef += ref[i].shadowed;
-                acne += differs && !ref[i].shadowed;
-                leaks += !differs && ref[i].shadowed;
-            }
+            const acc::ShadowErrors e = acc::countShadowErrors(ref, lit.color, flat.color, lit.prim);
+            const size_t counted = e.counted, shadowedRef = e.referenceShadowed, acne = e.acne, leaks = e.leaks;
             std::printf("  [gpu %s %s] pixels %zu (reference shadowed %zu): acne %zu, light leaks %zu\n",
                         adaptive ? "adaptive" : "uniform", pl.name, counted, shadowedRef, acne, leaks);
             EXPECT_GT(counted, size_t(kShadeW * kShadeH / 5));

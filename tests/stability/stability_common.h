@@ -21,7 +21,7 @@
 
 #include <gtest/gtest.h>
 
-#include "support/rng.h"
+#include "accuracy_cases.h"
 
 #include "accel/adaptive_grid.h"
 #include "accel/uniform_grid.h"
@@ -37,103 +37,16 @@ constexpr uint32_t kMiss = 0xFFFFFFFFu;
 constexpr float kInfF = std::numeric_limits<float>::infinity();
 
 // ---------------------------------------------------------------------------------------------
-// Random numbers (xorshift, seeded: every run sees the same rays).
-struct Rng : test::XorShift {
-    using XorShift::XorShift;
-    // Double-precision draws (the stability cases build their rays in double).
-    double uniform() { return double(next() & 0xFFFFFF) / double(0x1000000); }
-    float range(float a, float b) { return float(a + (b - a) * uniform()); }
-    glm::vec3 inBox(const glm::vec3& lo, const glm::vec3& hi) {
-        return {range(lo.x, hi.x), range(lo.y, hi.y), range(lo.z, hi.z)};
-    }
-    glm::vec3 dir() {
-        for (;;) {
-            glm::vec3 d(range(-1, 1), range(-1, 1), range(-1, 1));
-            const float l = glm::length(d);
-            if (l > 0.1f && l <= 1.0f) return d / l;
-        }
-    }
-};
-
-// ---------------------------------------------------------------------------------------------
-// Scene builders.
-inline Scene emptyScene(const char* name = "stability") {
-    Scene s;
-    s.name = name;
-    s.materials.push_back({});
-    return s;
-}
-
-inline void addQuad(Scene& s, glm::vec3 a, glm::vec3 b, glm::vec3 c, glm::vec3 d) {
-    s.addTriangle(a, b, c, 0);
-    s.addTriangle(a, c, d, 0);
-}
-
-inline Scene randomSoup(uint32_t n, uint64_t seed, float size = 0.15f) {
-    Scene s = emptyScene("soup");
-    Rng r(seed);
-    for (uint32_t i = 0; i < n; ++i) {
-        const glm::vec3 c = r.inBox(glm::vec3(-1), glm::vec3(1));
-        const float sz = (i % 50 == 0) ? 1.5f : size;
-        s.addTriangle(c, c + sz * r.inBox(glm::vec3(-1), glm::vec3(1)), c + sz * r.inBox(glm::vec3(-1), glm::vec3(1)), 0);
-    }
-    return s;
-}
-
-// Closed UV sphere: every lattice vertex computed once and reused, poles shared, so shared
-// edges are bit-identical in both triangles.
-inline Scene tessellatedSphere(glm::vec3 c, float radius, int nu, int nv) {
-    Scene s = emptyScene("sphere");
-    std::vector<glm::vec3> v;
-    auto at = [&](int i, int j) -> glm::vec3 {  // i around (mod nu), j from pole 0..nv
-        if (j == 0) return c + glm::vec3(0, radius, 0);
-        if (j == nv) return c + glm::vec3(0, -radius, 0);
-        return v[size_t(j - 1) * nu + (i % nu)];
-    };
-    for (int j = 1; j < nv; ++j)
-        for (int i = 0; i < nu; ++i) {
-            const double th = M_PI * j / nv, ph = 2 * M_PI * i / nu;
-            v.push_back(c + radius * glm::vec3(glm::dvec3(std::sin(th) * std::cos(ph), std::cos(th), std::sin(th) * std::sin(ph))));
-        }
-    for (int j = 0; j < nv; ++j)
-        for (int i = 0; i < nu; ++i) {
-            const glm::vec3 a = at(i, j), b = at(i + 1, j), cc = at(i + 1, j + 1), d = at(i, j + 1);
-            if (j != 0) s.addTriangle(a, b, cc, 0);
-            if (j != nv - 1) s.addTriangle(a, cc, d, 0);
-        }
-    return s;
-}
-
-// Closed cube [lo, hi]^3 with n x n quads per face; vertex positions are a function of integer
-// lattice coordinates only, so faces sharing an edge use bit-identical vertices.
-inline Scene tessellatedCube(float lo, float hi, int n) {
-    Scene s = emptyScene("cube");
-    auto p = [&](int i, int j, int k) {
-        auto f = [&](int q) { return q == 0 ? lo : (q == n ? hi : float(lo + (double(hi) - lo) * q / n)); };
-        return glm::vec3(f(i), f(j), f(k));
-    };
-    for (int axis = 0; axis < 3; ++axis)
-        for (int side = 0; side < 2; ++side)
-            for (int a = 0; a < n; ++a)
-                for (int b = 0; b < n; ++b) {
-                    auto q = [&](int da, int db) {
-                        glm::ivec3 c;
-                        c[axis] = side * n;
-                        c[(axis + 1) % 3] = a + da;
-                        c[(axis + 2) % 3] = b + db;
-                        return p(c.x, c.y, c.z);
-                    };
-                    addQuad(s, q(0, 0), q(1, 0), q(1, 1), q(0, 1));
-                }
-    return s;
-}
-
-inline Scene transformed(const Scene& in, double scale, glm::dvec3 offset) {
-    Scene s = in;
-    for (auto& v : s.vertices) v = glm::vec3(glm::dvec3(v) * scale + offset);
-    if (s.hasLight) s.light = s.light * scale + offset;
-    return s;
-}
+// Random numbers and scene builders: the hard cases `gridtrace accuracy` measures on are these
+// (app/accuracy_cases.h), one definition for the suite and the report.
+using acc::addQuad;
+using acc::emptyScene;
+using acc::floatRounded;
+using acc::randomSoup;
+using acc::Rng;
+using acc::tessellatedCube;
+using acc::tessellatedSphere;
+using acc::transformed;
 
 // ---------------------------------------------------------------------------------------------
 // Both grids of a scene. occ: blocks of 4^3 cells as the renderer uses (empty blocks crossed in
@@ -190,18 +103,6 @@ struct RayStats {
                     maxStepsA, boundA);
     }
 };
-
-// A double vector rounded to float, component by component (the GPU gets camera and light in
-// float). Through a volatile: GCC 12 at -O2/-O3 (tree vectorizer) drops the float round trip
-// of glm::dvec3(glm::vec3(v)) and of double(float(x)) per component (seen on Debian 12, GCC 12.2).
-inline glm::dvec3 floatRounded(const glm::dvec3& v) {
-    glm::dvec3 out;
-    for (int k = 0; k < 3; ++k) {
-        volatile float f = float(v[k]);
-        out[k] = double(f);
-    }
-    return out;
-}
 
 inline double maxAbs(const glm::dvec3& v) { return std::max({std::abs(v.x), std::abs(v.y), std::abs(v.z)}); }
 
