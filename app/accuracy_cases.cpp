@@ -163,9 +163,6 @@ View shadowView(const Placement& p, uint32_t width, uint32_t height) {
     return v;
 }
 
-namespace {
-
-// A random soup with axis-aligned quads on every axis (AxisParallelRaysGpu's scene).
 Scene axisScene() {
     Scene s = randomSoup(600, 11);
     for (float c : {-0.5f, 0.0f, 0.5f}) {
@@ -174,6 +171,22 @@ Scene axisScene() {
     }
     return s;
 }
+
+std::vector<glm::vec3> axisDirections() {
+    std::vector<glm::vec3> out;
+    for (int axis = 0; axis < 3; ++axis)
+        for (float sgn : {1.0f, -1.0f})
+            for (int zs = 0; zs < 4; ++zs) {
+                glm::vec3 d;
+                d[axis] = sgn;
+                d[(axis + 1) % 3] = (zs & 1) ? -0.0f : 0.0f;
+                d[(axis + 2) % 3] = (zs & 2) ? -0.0f : 0.0f;
+                out.push_back(d);
+            }
+    return out;
+}
+
+namespace {
 
 // Lattice of a grid: origin, cell (sub-voxel) size, cells per axis.
 struct Lattice {
@@ -367,26 +380,17 @@ RayCase axisRays(bool adaptive, const GridBuildOptions& uo, const AdaptiveBuildO
     const Lattice l = latticeOf(rc.scene, adaptive, uo, ao);
     const glm::vec3 lo = l.lo, hi = l.lo + l.cell * glm::vec3(l.n);
     Rng r(21);
-    for (int axis = 0; axis < 3; ++axis)
-        for (float sgn : {1.0f, -1.0f})
-            for (int zs = 0; zs < 4; ++zs) {
-                glm::vec3 d;
-                d[axis] = sgn;
-                d[(axis + 1) % 3] = (zs & 1) ? -0.0f : 0.0f;
-                d[(axis + 2) % 3] = (zs & 2) ? -0.0f : 0.0f;
-                for (int i = 0; i < 60 * scale; ++i) {
-                    glm::vec3 o;
-                    switch (i % 3) {
-                        case 0: o = r.inBox(lo, hi); break;
-                        case 1:
-                            o = lo + l.cell * glm::vec3(glm::ivec3(r.next() % l.n.x, r.next() % l.n.y, r.next() % l.n.z));
-                            break;
-                        default: o = r.inBox(lo, hi) - 3.0f * d * (hi - lo);
-                    }
-                    rc.origins.push_back(o);
-                    rc.dirs.push_back(d);
-                }
+    for (const glm::vec3& d : axisDirections())
+        for (int i = 0; i < 60 * scale; ++i) {
+            glm::vec3 o;
+            switch (i % 3) {
+                case 0: o = r.inBox(lo, hi); break;
+                case 1: o = lo + l.cell * glm::vec3(glm::ivec3(r.next() % l.n.x, r.next() % l.n.y, r.next() % l.n.z)); break;
+                default: o = r.inBox(lo, hi) - 3.0f * d * (hi - lo);
             }
+            rc.origins.push_back(o);
+            rc.dirs.push_back(d);
+        }
     return rc;
 }
 

@@ -73,6 +73,10 @@ struct Placement {
                           // points carry rounding off their plane (on axis-aligned faces they do not)
 };
 Scene plainBoxScene();
+// A random soup with axis-aligned quads on every axis, and the 24 axis-parallel directions (±1
+// on one axis, each zero component +0.0 or -0.0) the signed-zero cases shoot through it.
+Scene axisScene();
+std::vector<glm::vec3> axisDirections();
 View shadowView(const Placement& p, uint32_t width, uint32_t height);
 
 // Traversal hard cases for a grid built with these options (the planes and lattice points are

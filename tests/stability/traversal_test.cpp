@@ -8,30 +8,9 @@
 namespace gt::stab {
 namespace {
 
-// A scene with structure on every axis: a random soup plus axis-aligned quads.
-Scene axisScene() {
-    Scene s = randomSoup(600, 11);
-    for (float c : {-0.5f, 0.0f, 0.5f}) {
-        addQuad(s, {c, -0.8f, -0.8f}, {c, 0.8f, -0.8f}, {c, 0.8f, 0.8f}, {c, -0.8f, 0.8f});
-        addQuad(s, {-0.8f, c, -0.8f}, {-0.8f, c, 0.8f}, {0.8f, c, 0.8f}, {0.8f, c, -0.8f});
-    }
-    return s;
-}
-
-// All 24 axis-parallel directions: ±1 on one axis, each zero component +0.0 or -0.0.
-std::vector<glm::vec3> axisDirections() {
-    std::vector<glm::vec3> out;
-    for (int axis = 0; axis < 3; ++axis)
-        for (float sgn : {1.0f, -1.0f})
-            for (int zs = 0; zs < 4; ++zs) {
-                glm::vec3 d;
-                d[axis] = sgn;
-                d[(axis + 1) % 3] = (zs & 1) ? -0.0f : 0.0f;
-                d[(axis + 2) % 3] = (zs & 2) ? -0.0f : 0.0f;
-                out.push_back(d);
-            }
-    return out;
-}
+// The signed-zero cases' scene and directions, shared with the accuracy report.
+using acc::axisDirections;
+using acc::axisScene;
 
 TEST(Stability, AxisParallelRaysSignedZeros) {
     const Scene s = axisScene();
