@@ -60,7 +60,7 @@ void addTraceFlags(CLI::App* app, TraceFlags& f) {
     app->add_flag("--no-shadows", f.noShadows, "primary rays only");
     app->add_option("--effects", f.effects,
                     "effects to keep of those the scene calls for, comma-separated: shadows, reflection, refraction, "
-                    "specular, emission, smooth-normals; 'all', 'none', or -NAME to switch one off (never turns on "
+                    "specular, emission, smooth-normals, textures; 'all', 'none', or -NAME to switch one off (never turns on "
                     "what the scene does not call for)")
         ->capture_default_str();
     app->add_option("--max-depth", f.maxDepth,

@@ -27,6 +27,7 @@ const bool REFRACTION = (EFFECTS & kFxRefraction) != 0u;
 const bool SPECULAR = (EFFECTS & kFxSpecular) != 0u;
 const bool EMISSION = (EFFECTS & kFxEmission) != 0u;
 const bool SMOOTH_NORMALS = (EFFECTS & kFxSmoothNormals) != 0u;
+const bool TEXTURES = (EFFECTS & kFxTextures) != 0u;
 const bool BOUNCES = (REFLECTION || REFRACTION) && MAX_DEPTH > 0u;
 
 // Loop guard for Mesa's llvmpipe: it ends every loop of an invocation once the loops of that
@@ -46,6 +47,8 @@ layout(std430, set = kSetFrame, binding = kBindingHitPrim) writeonly buffer HitP
 layout(std430, set = kSetFrame, binding = kBindingCounters) buffer CounterBlock { TraceCounters counters; };
 layout(std430, set = kSetFrame, binding = kBindingTileOwners) writeonly buffer TileOwnerBlock { uint tileOwners[]; };
 layout(std430, set = kSetFrame, binding = kBindingNormals) restrict readonly buffer NormalBlock { vec4 cornerNormals[]; };
+layout(std430, set = kSetFrame, binding = kBindingTexCoords) restrict readonly buffer TexCoordBlock { vec2 cornerUVs[]; };
+layout(std430, set = kSetFrame, binding = kBindingTexels) restrict readonly buffer TexelBlock { uint texels[]; };
 // Set kSetGrid: the grid a frame walks.
 layout(std430, set = kSetGrid, binding = kBindingCellStart) restrict readonly buffer CellBlock { uint cellStart[]; };
 layout(std430, set = kSetGrid, binding = kBindingRefs) restrict readonly buffer RefBlock { uint refs[]; };

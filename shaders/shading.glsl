@@ -48,6 +48,29 @@ vec3 shadingNormal(uint prim, vec2 b, vec3 n) {
     return dot(s, n) < 0.0 ? -s : s;
 }
 
+// Texel (x, y) of the texture at `first` (width w) as linear reflectance (shared/layout.h kTexelGamma).
+vec3 texelColor(uint first, uint w, uint x, uint y) {
+    return pow(unpackUnorm4x8(texels[first + y * w + x]).rgb, vec3(kTexelGamma));
+}
+
+// The diffuse colour at barycentrics b of triangle prim (TEXTURES): its material's texture,
+// sampled bilinearly at the interpolated texture coordinates with wrapping, as scene/texture.h
+// describes and sampleTexture computes for the oracle; `albedo` where the material has none.
+vec3 textureAlbedo(Material mat, uint prim, vec2 b, vec3 albedo) {
+    if (!TEXTURES || mat.texInfo.x == kNoTexture) return albedo;
+    vec2 uv = (1.0 - b.x - b.y) * cornerUVs[3u * prim] + b.x * cornerUVs[3u * prim + 1u] + b.y * cornerUVs[3u * prim + 2u];
+    uint first = mat.texInfo.x, w = mat.texInfo.y, h = mat.texInfo.z;
+    uv -= floor(uv);
+    float x = uv.x * float(w) - 0.5, y = (1.0 - uv.y) * float(h) - 0.5;
+    float x0 = floor(x), y0 = floor(y);
+    float fx = x - x0, fy = y - y0;
+    uint i0 = uint(int(x0) + int(w)) % w, i1 = (i0 + 1u) % w;
+    uint j0 = uint(int(y0) + int(h)) % h, j1 = (j0 + 1u) % h;
+    vec3 top = mix(texelColor(first, w, i0, j0), texelColor(first, w, i1, j0), fx);
+    vec3 bottom = mix(texelColor(first, w, i0, j1), texelColor(first, w, i1, j1), fx);
+    return mix(top, bottom, fy);
+}
+
 float maxComponent(vec3 v) { return max(v.x, max(v.y, v.z)); }
 
 // Ray kinds, for the counters.
@@ -159,6 +182,7 @@ void shadePixel(uvec2 px) {
         hitSurface(hp, d, n, albedo);
         if (kind == kRayPrimary) n0 = n;
         Material mat = materials[floatBitsToUint(triVerts[3u * hp].w)];
+        if (TEXTURES) albedo = textureAlbedo(mat, hp, hb, albedo);
         // Beer: what the medium absorbed on the way here.
         if (REFRACTION && inside) w *= pow(mat.absorb.rgb, vec3(ht));
         if (EMISSION) color += w * mat.emission.rgb;

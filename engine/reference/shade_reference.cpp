@@ -7,6 +7,7 @@
 #include <thread>
 
 #include "reference/brute_force.h"
+#include "scene/texture.h"
 #include "shared/layout.h"
 
 namespace gt {
@@ -44,6 +45,18 @@ glm::dvec3 refractD(const glm::dvec3& i, const glm::dvec3& n, double eta) {
     const double k = 1.0 - eta * eta * (1.0 - c * c);
     if (k < 0.0) return glm::dvec3(0.0);
     return eta * i - (eta * c + std::sqrt(k)) * n;
+}
+
+// The diffuse colour at barycentrics b of triangle prim: its material's texture sampled at the
+// interpolated texture coordinates (shading.glsl textureAlbedo) where textures are on, else albedo.
+glm::dvec3 surfaceAlbedo(const Scene& scene, const EffectSet& fx, const Material& mat, uint32_t prim,
+                         const glm::dvec2& b) {
+    if (!fx.textures || !mat.textured() || size_t(mat.texture) >= scene.textures.size() ||
+        scene.cornerUVs.size() != 3 * scene.triangles.size())
+        return glm::dvec3(mat.albedo);
+    const glm::dvec2 uv = (1.0 - b.x - b.y) * glm::dvec2(scene.cornerUVs[3 * prim]) +
+                          b.x * glm::dvec2(scene.cornerUVs[3 * prim + 1]) + b.y * glm::dvec2(scene.cornerUVs[3 * prim + 2]);
+    return sampleTexture(scene.textures[size_t(mat.texture)], uv);
 }
 
 struct StackRay {
@@ -136,7 +149,7 @@ glm::dvec3 shadeRayReference(const Scene& scene, const RefShadeOptions& opt, con
         n = len > 0.0 ? n / len : -d;
         if (glm::dot(n, d) > 0.0) n = -n;
         const Material& mat = scene.materials[scene.materialIds[hp]];
-        const glm::dvec3 albedo(mat.albedo);
+        const glm::dvec3 albedo = surfaceAlbedo(scene, fx, mat, hp, b);
         if (fx.refraction && ray.inside) w *= glm::pow(glm::dvec3(mat.filter), glm::dvec3(hit.t));
         if (fx.emission) color += w * glm::dvec3(mat.emission);
         glm::dvec3 ns = n;

@@ -1,6 +1,7 @@
 #pragma once
 // The oracle of the shaded image: the double brute force (brute_force.h) walked by the same
-// shading as shaders/shading.glsl — the same materials, point light, Lambert with the ambient
+// shading as shaders/shading.glsl — the same materials (diffuse textures sampled alike,
+// scene/texture.h), point light, Lambert with the ambient
 // term, Blinn-Phong, emission, mirror reflection, glass (Schlick Fresnel, total internal
 // reflection, Beer absorption), the same bounce rules (a LIFO stack of kRayStack rays, traced only
 // above kMinThroughput and up to maxDepth bounces), and the same secondary-ray origins (the

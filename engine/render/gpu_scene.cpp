@@ -2,7 +2,9 @@
 
 #include <cstring>
 
+#include "scene/texture.h"
 #include "shared/layout.h"
+#include "util/error.h"
 
 namespace gt {
 
@@ -33,6 +35,21 @@ GpuScene::GpuScene(const vk::Context& ctx, const Scene& scene) {
     }
     triangles_ = vk::createStorageBuffer(ctx, packed_.data(), packed_.size() * sizeof(glm::vec4), "triangles");
 
+    effects_ = sceneEffects(scene);
+    // Textures (kFxTextures only): every texture's texels one after another, each material's
+    // texture placed by its first texel and size; one dummy word for a scene without.
+    std::vector<uint32_t> texels(1, 0u), texelStart;
+    if (effects_.textures) {
+        texels.clear();
+        for (const Texture& t : scene.textures) {
+            texelStart.push_back(uint32_t(texels.size()));
+            if (texels.size() + t.texels.size() > kMaxSceneTexels)
+                throw Error(scene.name + ": the textures hold more than " + std::to_string(kMaxSceneTexels) +
+                            " texels together");
+            texels.insert(texels.end(), t.texels.begin(), t.texels.end());
+        }
+        if (texels.empty()) texels.push_back(0u);
+    }
     // Materials: the shared/layout.h Material per material (a default one when the scene has none).
     std::vector<gpu::Material> mats;
     for (const Material& m : scene.materials) {
@@ -42,24 +59,34 @@ GpuScene::GpuScene(const vk::Context& ctx, const Scene& scene) {
         g.mirror = glm::vec4(m.mirror, m.transmission);
         g.absorb = glm::vec4(m.filter, m.ior);
         g.emission = glm::vec4(m.emission, 0.0f);
+        g.texInfo = glm::uvec4(gpu::kNoTexture, 0u, 0u, 0u);
+        if (effects_.textures && m.textured() && size_t(m.texture) < scene.textures.size()) {
+            const Texture& t = scene.textures[size_t(m.texture)];
+            g.texInfo = glm::uvec4(texelStart[size_t(m.texture)], t.width, t.height, 0u);
+        }
         mats.push_back(g);
     }
     if (mats.empty()) {
         gpu::Material g{};
         g.albedo = glm::vec4(0.8f);
         g.absorb = glm::vec4(1.0f, 1.0f, 1.0f, 1.5f);
+        g.texInfo = glm::uvec4(gpu::kNoTexture, 0u, 0u, 0u);
         mats.push_back(g);
     }
     materials_ = vk::createStorageBuffer(ctx, mats.data(), mats.size() * sizeof(gpu::Material), "materials");
 
     // Shading normals per corner, where the scene has them (its effect set then has smooth normals).
-    effects_ = sceneEffects(scene);
     std::vector<glm::vec4> normals(1, glm::vec4(0.0f));
     if (effects_.smoothNormals) {
         normals.resize(3 * size_t(numTriangles_));
         for (size_t i = 0; i < normals.size(); ++i) normals[i] = glm::vec4(scene.cornerNormals[i], 0.0f);
     }
     normals_ = vk::createStorageBuffer(ctx, normals.data(), normals.size() * sizeof(glm::vec4), "corner normals");
+    // Texture coordinates per corner, where a material is textured.
+    std::vector<glm::vec2> uvs(1, glm::vec2(0.0f));
+    if (effects_.textures) uvs = scene.cornerUVs;
+    texCoords_ = vk::createStorageBuffer(ctx, uvs.data(), uvs.size() * sizeof(glm::vec2), "corner texture coordinates");
+    texels_ = vk::createStorageBuffer(ctx, texels.data(), texels.size() * sizeof(uint32_t), "texels");
 }
 
 }  // namespace gt

@@ -34,12 +34,16 @@ public:
     const vk::Buffer& triangles() const { return triangles_; }
     const vk::Buffer& materials() const { return materials_; }
     const vk::Buffer& cornerNormals() const { return normals_; }  // kBindingNormals (one dummy vec4 without)
+    const vk::Buffer& texCoords() const { return texCoords_; }     // kBindingTexCoords (one dummy vec2 without)
+    const vk::Buffer& texels() const { return texels_; }           // kBindingTexels (one dummy word without)
     // What the scene's materials and light call for (scene/effects.h).
     const EffectSet& effects() const { return effects_; }
     // The uploaded triangle array, kept on the host: each grid makes its references' inline
     // copies from it.
     const std::vector<glm::vec4>& packedTriangles() const { return packed_; }
-    uint64_t bytes() const { return triangles_.size + materials_.size + normals_.size; }
+    uint64_t bytes() const {
+        return triangles_.size + materials_.size + normals_.size + texCoords_.size + texels_.size;
+    }
 
 private:
     uint32_t numTriangles_ = 0;
@@ -49,7 +53,7 @@ private:
     Bounds bounds_;
     EffectSet effects_;
     std::vector<glm::vec4> packed_;
-    vk::Buffer triangles_, materials_, normals_;
+    vk::Buffer triangles_, materials_, normals_, texCoords_, texels_;
 };
 
 }  // namespace gt

@@ -198,6 +198,8 @@ void Renderer::writeFrameSet() {
     bufs[gpu::kBindingCounters] = &counters_;
     bufs[gpu::kBindingTileOwners] = &tileOwners_;
     bufs[gpu::kBindingNormals] = &scene_->cornerNormals();
+    bufs[gpu::kBindingTexCoords] = &scene_->texCoords();
+    bufs[gpu::kBindingTexels] = &scene_->texels();
     VkDescriptorBufferInfo infos[gpu::kBindingCount];
     VkDescriptorImageInfo image{VK_NULL_HANDLE, color_.view.get(), VK_IMAGE_LAYOUT_GENERAL};
     VkWriteDescriptorSet writes[gpu::kBindingCount];

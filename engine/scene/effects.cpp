@@ -18,6 +18,7 @@ const EffectName kEffectNames[] = {
     {"shadows", &EffectSet::shadows},   {"reflection", &EffectSet::reflection},
     {"refraction", &EffectSet::refraction}, {"specular", &EffectSet::specular},
     {"emission", &EffectSet::emission}, {"smooth-normals", &EffectSet::smoothNormals},
+    {"textures", &EffectSet::textures},
 };
 
 }  // namespace
@@ -29,6 +30,7 @@ uint32_t EffectSet::bits() const {
     if (specular) b |= gpu::kFxSpecular;
     if (emission) b |= gpu::kFxEmission;
     if (smoothNormals) b |= gpu::kFxSmoothNormals;
+    if (textures) b |= gpu::kFxTextures;
     return b;
 }
 
@@ -40,6 +42,7 @@ EffectSet EffectSet::fromBits(uint32_t bits, bool shadows, uint32_t maxDepth) {
     e.specular = (bits & gpu::kFxSpecular) != 0;
     e.emission = (bits & gpu::kFxEmission) != 0;
     e.smoothNormals = (bits & gpu::kFxSmoothNormals) != 0;
+    e.textures = (bits & gpu::kFxTextures) != 0;
     e.maxDepth = (e.reflection || e.refraction) ? maxDepth : 0;
     return e;
 }
@@ -63,7 +66,9 @@ EffectSet sceneEffects(const Scene& scene) {
         e.refraction |= m.refracts();
         e.specular |= m.highlights();
         e.emission |= m.emits();
+        e.textures |= m.textured() && size_t(m.texture) < scene.textures.size();
     }
+    e.textures &= scene.cornerUVs.size() == 3 * scene.triangles.size() && !scene.triangles.empty();
     e.smoothNormals = !scene.cornerNormals.empty() && scene.cornerNormals.size() == 3 * scene.triangles.size();
     e.maxDepth = (e.reflection || e.refraction) ? kDefaultMaxDepth : 0;
     return e;

@@ -16,6 +16,7 @@ struct EffectSet {
     bool specular = false;      // a Blinn-Phong highlight (specular > 0 and shininess > 0)
     bool emission = false;      // an emissive material
     bool smoothNormals = false; // the scene has shading normals
+    bool textures = false;      // a textured material, and texture coordinates to sample it by
     uint32_t maxDepth = 0;      // bounces the materials can use: 0 without mirrors and glass
 
     // The kFx* bits (shadows excluded: they have their own switch).
@@ -32,7 +33,8 @@ inline constexpr uint32_t kDefaultMaxDepth = 5;
 
 EffectSet sceneEffects(const Scene& scene);
 
-// The names --effects takes: shadows, reflection, refraction, specular, emission, smooth-normals.
+// The names --effects takes: shadows, reflection, refraction, specular, emission, smooth-normals,
+// textures.
 // Returns the subset of `scene` left on by a comma-separated list of names to keep ("all",
 // "none" and names prefixed with '-' to switch one off are accepted too); never turns on what
 // the scene does not call for. Throws gt::Error naming an unknown effect.

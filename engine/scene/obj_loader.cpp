@@ -15,7 +15,9 @@
 #include <sstream>
 #include <string_view>
 
+#include "scene/normals.h"
 #include "scene/text_file.h"
+#include "scene/texture.h"
 #include "util/error.h"
 
 // How an OBJ file becomes a Scene:
@@ -28,7 +30,9 @@
 //   4. buildScene(): faces are fan-triangulated here, in file order, and given the material
 //      their `usemtl` names. The names are read by the validator: tinyobjloader keeps only the
 //      first word of a `usemtl` name but the whole line of a `newmtl` name, so "usemtl Material
-//      name with spaces" would not find its own material.
+//      name with spaces" would not find its own material. Per corner they get the file's vn and
+//      vt where every face has them; map_Kd textures are read (attachTextures); a file without
+//      vn gets computed normals (scene/normals.h).
 // tinyobjloader runs with triangulate = false: its own triangulation splits quads along the
 // shorter diagonal and ear-clips larger polygons (dropping triangles it cannot clip), which
 // would break "triangle i is the i-th fan triangle in file order". Without triangulation it
@@ -260,8 +264,8 @@ private:
                  std::to_string(summary_.vertexCount) + " vertices before this line)");
     }
 
-    // Texture and normal indices are not used; they only have to be well-formed and non-zero
-    // (tinyobjloader rejects the whole file on a zero).
+    // Texture and normal indices only have to be well-formed and non-zero here (tinyobjloader
+    // rejects the whole file on a zero); buildScene ignores those that refer to nothing.
     void checkOtherIndex(std::string_view tok, std::string_view s, const char* what) {
         int64_t idx = 0;
         if (!parseIndex(s, idx)) fail(badRef(tok));
@@ -306,14 +310,45 @@ public:
                 *warn += std::string("material library ") + e.what() + "; using the default material\n";
             return false;
         }
+        recordTextureLines(text, file);
         std::istringstream in(std::move(text));
         tinyobj::LoadMtl(matMap, materials, &in, warn, err);
         return true;
     }
 
+    // Where a material's map_Kd is (the last one, which tinyobjloader keeps): the MTL file and line.
+    struct Place {
+        std::string file;
+        size_t line = 0;
+    };
+    const Place* textureLine(const std::string& material) const {
+        const auto it = mapKd_.find(material);
+        return it == mapKd_.end() ? nullptr : &it->second;
+    }
+
 private:
+    // The map_Kd lines of an MTL text, by the material they follow; names are read as
+    // tinyobjloader reads them (the rest of the newmtl line, trailing blanks trimmed).
+    void recordTextureLines(const std::string& text, const std::string& file) {
+        std::istringstream in(text);
+        std::string name;
+        size_t line = 0;
+        for (std::string l; std::getline(in, l);) {
+            ++line;
+            while (!l.empty() && (isBlank(l.back()) || l.back() == '\r')) l.pop_back();
+            std::string_view rest(l);
+            while (!rest.empty() && isBlank(rest.front())) rest.remove_prefix(1);
+            auto keyword = [&](std::string_view kw) {
+                return rest.size() > kw.size() && rest.substr(0, kw.size()) == kw && isBlank(rest[kw.size()]);
+            };
+            if (keyword("newmtl")) name = std::string(rest.substr(7));
+            else if (keyword("map_Kd")) mapKd_[name] = {file, line};
+        }
+    }
+
     std::filesystem::path dir_;
     std::set<std::string> tried_;
+    std::map<std::string, Place> mapKd_;
 };
 
 // A value of an MTL colour, clamped to [lo, hi]; non-finite values give `fallback`.
@@ -400,9 +435,57 @@ void addCornerNormals(Scene& scene, const tinyobj::attrib_t& attrib, const tinyo
     for (const glm::vec3& n : ns) scene.cornerNormals.push_back(n);
 }
 
+// The vt coordinates of fan triangle (0, k, k + 1), appended to scene.cornerUVs while every corner
+// so far had finite ones (as addCornerNormals).
+void addCornerUVs(Scene& scene, const tinyobj::attrib_t& attrib, const tinyobj::mesh_t& mesh, size_t first, size_t k) {
+    if (scene.cornerUVs.size() != 3 * (scene.triangles.size() - 1)) return;
+    glm::vec2 uv[3];
+    const size_t corner[3] = {first, first + k, first + k + 1};
+    for (int c = 0; c < 3; ++c) {
+        const int ti = mesh.indices[corner[c]].texcoord_index;
+        if (ti < 0 || 2 * size_t(ti) + 1 >= attrib.texcoords.size()) return;
+        uv[c] = glm::vec2(float(attrib.texcoords[2 * ti]), float(attrib.texcoords[2 * ti + 1]));
+        if (!std::isfinite(uv[c].x) || !std::isfinite(uv[c].y)) return;
+    }
+    for (const glm::vec2& t : uv) scene.cornerUVs.push_back(t);
+}
+
+// The diffuse textures (map_Kd) of the scene's MTL materials, resolved against the MTL file's
+// folder and each read once. One that cannot be read, or a file without texture coordinates on
+// every face, is a warning naming the texture, the MTL file and line; the material keeps Kd.
+void attachTextures(Scene& scene, const std::vector<tinyobj::material_t>& mtls, const MtlLibraryReader& reader,
+                    std::string& warn) {
+    std::map<std::string, int32_t> loaded;
+    for (size_t i = 0; i < mtls.size(); ++i) {
+        const std::string& name = mtls[i].diffuse_texname;
+        if (name.empty()) continue;
+        const MtlLibraryReader::Place* place = reader.textureLine(mtls[i].name);
+        const std::string where = place ? at(place->file, place->line) + ": map_Kd " + shown(name) : "map_Kd " + shown(name);
+        if (scene.cornerUVs.size() != 3 * scene.triangles.size()) {
+            warn += where + ": not every face has texture coordinates (vt); using Kd\n";
+            continue;
+        }
+        std::filesystem::path p(name);
+        if (p.is_relative() && place) p = std::filesystem::path(place->file).parent_path() / p;
+        const std::string file = p.lexically_normal().string();
+        auto it = loaded.find(file);
+        if (it == loaded.end()) {
+            int32_t index = -1;
+            try {
+                scene.textures.push_back(loadTexture(file));
+                index = int32_t(scene.textures.size() - 1);
+            } catch (const Error& e) {
+                warn += where + ": " + e.what() + "; using Kd\n";
+            }
+            it = loaded.emplace(file, index).first;
+        }
+        scene.materials[i].texture = it->second;
+    }
+}
+
 Scene buildScene(const std::string& path, const ObjSummary& summary, const tinyobj::attrib_t& attrib,
                  const std::vector<tinyobj::shape_t>& shapes,
-                 const std::vector<tinyobj::material_t>& mtls, std::string& warn) {
+                 const std::vector<tinyobj::material_t>& mtls, const MtlLibraryReader& reader, std::string& warn) {
     auto internal = [&](const std::string& what) {
         return Error(path + ": internal error: tinyobjloader disagrees with the validator (" + what +
                      ")");
@@ -483,6 +566,7 @@ Scene buildScene(const std::string& path, const ObjSummary& summary, const tinyo
                 scene.triangles.emplace_back(v0, vertex(k), vertex(k + 1));
                 scene.materialIds.push_back(material);
                 addCornerNormals(scene, attrib, mesh, first, k);
+                addCornerUVs(scene, attrib, mesh, first, k);
             }
             first += n;
         }
@@ -491,8 +575,13 @@ Scene buildScene(const std::string& path, const ObjSummary& summary, const tinyo
     if (face != summary.faceSizes.size()) internal("face count");
     // Shading normals only where every corner of the file has one.
     if (scene.cornerNormals.size() != 3 * scene.triangles.size()) scene.cornerNormals.clear();
+    // Texture coordinates likewise.
+    if (scene.cornerUVs.size() != 3 * scene.triangles.size()) scene.cornerUVs.clear();
+    attachTextures(scene, mtls, reader, warn);
     if (scene.materials.empty()) scene.materials.push_back(Material{});
     scene.setWorldVertices(world);
+    // Without vn: normals computed from the faces (scene/normals.h), smooth within the crease angle.
+    computeCornerNormals(scene);
     return scene;
 }
 
@@ -517,7 +606,7 @@ Scene loadObj(const std::string& path) {
     if (!ok) throw Error(path + ": " + (err.empty() ? std::string("tinyobjloader failed") : err));
     if (!err.empty()) warn += err;
 
-    Scene scene = buildScene(path, summary, attrib, shapes, materials, warn);
+    Scene scene = buildScene(path, summary, attrib, shapes, materials, mtlReader, warn);
     scene.lightFollowsCamera = true;  // an OBJ has no light: the view's own (scene.h cameraLight)
     printWarnings(warn, path);
     return scene;

@@ -7,6 +7,7 @@
 #include <map>
 #include <utility>
 
+#include "scene/normals.h"
 #include "util/error.h"
 
 // The procedural scenes. Every generator is a pure function of its parameters; "random" also
@@ -495,6 +496,7 @@ Scene makeProceduralScene(const std::string& name) {
     }
     scene.name = name;
     scene.recentre();  // the local frame (scene.h); the generators build near the world origin, where it is 0
+    computeCornerNormals(scene);  // smooth spheres and knot; flat-faced scenes keep none (scene/normals.h)
     return scene;
 }
 

@@ -44,10 +44,22 @@ struct Material {
     float ior = 1.5f;             // index of refraction (Ni), used where transmission > 0
     glm::vec3 filter{1.0f};       // Tf: transmittance per unit distance inside (Beer), 1 = clear
     glm::vec3 emission{0.0f};     // Ke: emitted radiance, added where a ray hits the surface
+    // Diffuse texture (MTL map_Kd, scene-file "texture"): index into Scene::textures, -1 for none.
+    // Where set (and the scene has texture coordinates) its bilinear sample replaces albedo.
+    int32_t texture = -1;
     bool reflects() const { return mirror.x > 0.0f || mirror.y > 0.0f || mirror.z > 0.0f || transmission > 0.0f; }
     bool refracts() const { return transmission > 0.0f; }
     bool highlights() const { return shininess > 0.0f && (specular.x > 0.0f || specular.y > 0.0f || specular.z > 0.0f); }
     bool emits() const { return emission.x > 0.0f || emission.y > 0.0f || emission.z > 0.0f; }
+    bool textured() const { return texture >= 0; }
+};
+
+// A decoded image (scene/texture.h loadTexture): RGBA8 texels, R in the low byte, row 0 = the
+// image's top, as the GPU reads them (shared/layout.h kBindingTexels).
+struct Texture {
+    std::string path;  // the file it was read from
+    uint32_t width = 0, height = 0;
+    std::vector<uint32_t> texels;  // width * height
 };
 
 // The origin of the local frame for a scene whose box (in world coordinates) is `worldBox`:
@@ -126,6 +138,10 @@ struct Scene {
     // vn or computed for smooth meshes; empty: the geometric normal shades. The geometric normal
     // always decides ray offsets and sidedness. Directions: the same in both frames.
     std::vector<glm::vec3> cornerNormals;
+    // Optional texture coordinates, three per triangle (corners in triangle order; u right, v up,
+    // as OBJ's vt), and the textures materials refer to. Empty: no material is textured.
+    std::vector<glm::vec2> cornerUVs;
+    std::vector<Texture> textures;
 };
 
 }  // namespace gt

@@ -15,6 +15,7 @@
 #include "scene/obj_loader.h"
 #include "scene/procedural.h"
 #include "scene/text_file.h"
+#include "scene/texture.h"
 #include "util/error.h"
 
 // How a scene file becomes a Scene:
@@ -357,15 +358,35 @@ void appendCornerNormals(Scene& out, const Scene& part, glm::dvec3 scale) {
                 continue;
             }
             const glm::dvec3 n = glm::dvec3(part.cornerNormals[3 * i + c]) / scale;
-            out.cornerNormals.push_back(glm::vec3(glm::normalize(n)));
+            // (A degenerate triangle's computed normal is zero, and stays so: the shading uses the geometric one.)
+            out.cornerNormals.push_back(glm::length(n) > 0.0 ? glm::vec3(glm::normalize(n)) : glm::vec3(0.0f));
         }
+}
+
+// The index of texture t in out.textures: the one read from the same file, else t appended.
+int32_t addTexture(Scene& out, const Texture& t) {
+    for (size_t i = 0; i < out.textures.size(); ++i)
+        if (out.textures[i].path == t.path) return int32_t(i);
+    out.textures.push_back(t);
+    return int32_t(out.textures.size() - 1);
+}
+
+// Texture coordinates of `part` (times uvScale) after out's, all or none as the normals: where only
+// one side has them the other's corners get (0, 0). Called before part's triangles are appended.
+void appendCornerUVs(Scene& out, const Scene& part, glm::dvec2 uvScale) {
+    const bool partHas = part.cornerUVs.size() == 3 * part.triangles.size() && !part.triangles.empty();
+    if (!partHas && out.cornerUVs.empty()) return;
+    out.cornerUVs.resize(3 * out.triangles.size(), glm::vec2(0.0f));
+    for (size_t i = 0; i < 3 * part.triangles.size(); ++i)
+        out.cornerUVs.push_back(partHas ? glm::vec2(glm::dvec2(part.cornerUVs[i]) * uvScale) : glm::vec2(0.0f));
 }
 
 // A mesh placed by the scene file: world position p' = p * scale + translate (scale > 0).
 struct Placement {
     const Scene* part;
     glm::dvec3 scale, translate;
-    std::optional<Material> material;  // replaces the mesh's own materials
+    std::optional<Material> material;  // replaces the mesh's own materials (its texture: out's)
+    glm::dvec2 uvScale;                // the material's "uv_scale"
     Node where;                        // for errors
 };
 
@@ -387,8 +408,16 @@ void appendMesh(Scene& out, const Placement& pl) {
         out.vertices.emplace_back(out.toLocal(q));
     }
     appendCornerNormals(out, part, pl.scale);
-    if (pl.material) out.materials.push_back(*pl.material);
-    else out.materials.insert(out.materials.end(), part.materials.begin(), part.materials.end());
+    appendCornerUVs(out, part, pl.uvScale);
+    if (pl.material) {
+        out.materials.push_back(*pl.material);
+    } else {
+        // The mesh's own materials, their textures (MTL map_Kd) appended after out's.
+        for (Material m : part.materials) {
+            if (m.textured()) m.texture = addTexture(out, part.textures[size_t(m.texture)]);
+            out.materials.push_back(std::move(m));
+        }
+    }
     for (size_t i = 0; i < part.triangles.size(); ++i) {
         out.triangles.push_back(part.triangles[i] + glm::uvec3(uint32_t(vBase)));
         out.materialIds.push_back(uint32_t(mBase + (pl.material ? 0 : part.materialIds[i])));
@@ -399,6 +428,7 @@ const Range kShininessRange{0.0, 10000.0};
 const Range kIorRange{1.0, 4.0};
 const Range kEmissionRange{0.0, 1e6};
 const Range kIntensityRange{0.0, 1e6};
+const Range kUvScaleRange{-1e6, 1e6};
 
 // A number or an array of 3 numbers in r, as a colour.
 glm::vec3 colorOrNumber(const Node& n, const Range& r) {
@@ -519,23 +549,17 @@ private:
             const Node file = mesh.required("file");
             const std::string fileName = file.text();
             std::optional<Material> material;
-            if (auto m = mesh.optional("material")) {
-                m->expectObject({"name", "albedo", "specular", "shininess", "mirror", "transmission", "ior",
-                                 "filter", "emission"});
-                Material mat;
-                mat.name = fs::path(fileName).stem().string();
-                if (auto n = m->optional("name")) mat.name = n->text();
-                if (auto a = m->optional("albedo")) mat.albedo = glm::vec3(a->vec3(kAlbedoRange));
-                readMaterialEffects(*m, mat);
-                material = mat;
-            }
+            glm::dvec2 uvScale(1.0);
+            if (auto m = mesh.optional("material")) material = readMaterial(*m, fileName, scene, uvScale);
 
             const Scene& part = loadMesh(file, fileName);
+            if (material && material->textured() && part.cornerUVs.size() != 3 * part.triangles.size())
+                mesh.child("material").child("texture").fail(fileName + " has no texture coordinates (vt) on every face");
             triangles += part.triangles.size();
             if (triangles > kMaxSceneTriangles)
                 mesh.fail("the scene would have more than " + std::to_string(kMaxSceneTriangles) +
                           " triangles, the limit for a scene file");
-            placed.push_back({&part, scale, translate, material, t ? *t : mesh});
+            placed.push_back({&part, scale, translate, material, uvScale, t ? *t : mesh});
         }
 
         // The local frame of the whole scene: its origin from the world box of everything
@@ -549,6 +573,42 @@ private:
         }
         scene.setOrigin(chooseLocalOrigin(box));
         for (const Placement& pl : placed) appendMesh(scene, pl);
+    }
+
+    // A mesh's "material": its texture, read once however often it is named, goes into `scene`
+    // (Material::texture indexes scene.textures); "uv_scale" multiplies the mesh's texture coordinates.
+    Material readMaterial(const Node& m, const std::string& fileName, Scene& scene, glm::dvec2& uvScale) {
+        m.expectObject({"name", "albedo", "specular", "shininess", "mirror", "transmission", "ior", "filter",
+                        "emission", "texture", "uv_scale"});
+        Material mat;
+        mat.name = fs::path(fileName).stem().string();
+        if (auto n = m.optional("name")) mat.name = n->text();
+        if (auto a = m.optional("albedo")) mat.albedo = glm::vec3(a->vec3(kAlbedoRange));
+        readMaterialEffects(m, mat);
+        if (auto t = m.optional("texture")) {
+            fs::path p(t->text());
+            if (p.is_relative()) p = fs::path(path_).parent_path() / p;
+            const std::string file = p.lexically_normal().string();
+            for (size_t i = 0; i < scene.textures.size() && !mat.textured(); ++i)
+                if (scene.textures[i].path == file) mat.texture = int32_t(i);
+            try {
+                if (!mat.textured()) mat.texture = addTexture(scene, loadTexture(file));
+            } catch (const Error& e) {
+                t->fail(e.what());
+            }
+        }
+        if (auto s = m.optional("uv_scale")) {
+            if (!mat.textured()) s->fail("\"uv_scale\" needs a \"texture\" in the same material");
+            if (s->value().is_number()) {
+                uvScale = glm::dvec2(s->number(kUvScaleRange));
+            } else if (s->value().is_array() && s->value().size() == 2) {
+                uvScale = glm::dvec2(s->element(0).number(kUvScaleRange), s->element(1).number(kUvScaleRange));
+            } else {
+                s->fail("expected a number or an array of 2 numbers in " + kUvScaleRange.str() + ", got " +
+                        typeName(s->value()));
+            }
+        }
+        return mat;
     }
 
     // loadObj() of a mesh path relative to the scene file; each file is loaded once however

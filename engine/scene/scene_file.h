@@ -10,7 +10,9 @@
 //                                                    the mesh's own (MTL) materials; more keys:
 //                                                    "specular" and "shininess" (Blinn-Phong),
 //                                                    "mirror", "transmission", "ior", "filter"
-//                                                    (glass, Beer), "emission" (docs/cli.md)
+//                                                    (glass, Beer), "emission", "texture" (an
+//                                                    image relative to the JSON file; the mesh
+//                                                    needs vt) and "uv_scale" (docs/cli.md)
 //         "transform": { "scale": 2.0 or [sx, sy, sz], "translate": [x, y, z] } }  optional;
 //                                                    p' = p * scale + translate
 //     ],

@@ -61,7 +61,12 @@ GT_CONST kBindingTileOwners = 14; // [frame] uint[tilesX * tilesY] (kSpecTileOwn
                                  // lets tests check the interleaved deal
 GT_CONST kBindingNormals = 15;   // [frame] vec4[3 * numTriangles] (kFxSmoothNormals): per-corner shading normal
                                  // (xyz), corners in triangle order; one dummy vec4 otherwise
-GT_CONST kBindingCount = 16;
+GT_CONST kBindingTexCoords = 16; // [frame] vec2[3 * numTriangles] (kFxTextures): per-corner texture coordinates
+                                 // (OBJ vt: u right, v up), corners in triangle order; one dummy otherwise
+GT_CONST kBindingTexels = 17;    // [frame] uint[] (kFxTextures): every texture's texels, RGBA8 (R in the low
+                                 // byte), row 0 = the image's top, one texture after another; where each
+                                 // starts and its size are in Material::texInfo; one dummy word otherwise
+GT_CONST kBindingCount = 18;
 
 // ---- specialization constant ids -------------------------------------------------------------
 GT_CONST kSpecShadows = 0;      // bool: trace one shadow ray per primary hit
@@ -102,7 +107,8 @@ GT_CONST kFxRefraction = 2u;     // refracted rays through glass (Schlick Fresne
 GT_CONST kFxSpecular = 4u;       // Blinn-Phong highlights
 GT_CONST kFxEmission = 8u;       // emissive surfaces add their radiance
 GT_CONST kFxSmoothNormals = 16u; // interpolated shading normals (kBindingNormals)
-GT_CONST kFxAll = 31u;
+GT_CONST kFxTextures = 32u;      // diffuse textures (kBindingTexCoords, kBindingTexels, Material::texInfo)
+GT_CONST kFxAll = 63u;
 // A secondary ray is cast only where its throughput (largest channel) is above this.
 GT_CONSTF kMinThroughput = 1.0f / 512.0f;
 // Secondary rays a pixel may hold pending at once (glass splits one ray into two).
@@ -212,7 +218,16 @@ struct Material {
     vec4 mirror;    // rgb: mirror reflectance, a: transmission (fraction refracted)
     vec4 absorb;    // rgb: transmittance per unit distance inside (Tf, Beer), a: index of refraction
     vec4 emission;  // rgb: emitted radiance (Ke), a: unused
+    uvec4 texInfo;  // kFxTextures: x: first texel's index in kBindingTexels (kNoTexture: untextured, the
+                    // albedo shades), y: width, z: height (texels), w: unused
 };
+// Material::texInfo.x of an untextured material.
+GT_CONST kNoTexture = 0xFFFFFFFFu;
+
+// How a texel's 8-bit channel c becomes a linear reflectance (the inverse of packColor's gamma,
+// so that a texture shows its own colours where it is fully lit): (c / 255)^kTexelGamma. The
+// shader (shading.glsl textureAlbedo) and the oracle (scene/texture.h sampleTexture) decode alike.
+GT_CONSTF kTexelGamma = 2.2f;
 
 struct TraceCounters {
     uint rays;          // rays traced (all kinds)
@@ -235,7 +250,8 @@ static_assert(offsetof(FrameParams, gridRes) == 8 * 16);
 static_assert(offsetof(FrameParams, light) == 9 * 16);
 static_assert(offsetof(FrameParams, image) == 11 * 16);
 static_assert(offsetof(FrameParams, occupancy) == 13 * 16);
-static_assert(sizeof(Material) == 5 * 16);
+static_assert(sizeof(Material) == 6 * 16);
+static_assert(offsetof(Material, texInfo) == 5 * 16);
 static_assert(offsetof(Material, absorb) == 3 * 16);
 static_assert(sizeof(AdaptiveVoxel) == 16);
 static_assert(offsetof(AdaptiveVoxel, hiYZ) == 8);
@@ -269,6 +285,8 @@ inline constexpr BindingDecl kBindings[kBindingCount] = {
     {kBindingRefTris, kSetGrid, BindingType::Storage},
     {kBindingTileOwners, kSetFrame, BindingType::Storage},
     {kBindingNormals, kSetFrame, BindingType::Storage},
+    {kBindingTexCoords, kSetFrame, BindingType::Storage},
+    {kBindingTexels, kSetFrame, BindingType::Storage},
 };
 constexpr bool bindingTableInOrder() {
     for (uint b = 0; b < kBindingCount; ++b)

@@ -11,6 +11,7 @@
 #include "util/io.h"
 
 #include "render/gpu_fixture.h"
+#include "render/gpu_scene.h"
 #include "scene/effects.h"
 #include "scene/procedural.h"
 
@@ -55,6 +56,24 @@ TEST(EffectsGpu, DiffuseSceneCastsNoSecondaryRays) {
     EXPECT_EQ(c.counters.raysReflection, 0u);
     EXPECT_EQ(c.counters.raysRefraction, 0u);
     EXPECT_EQ(c.counters.rays, c.counters.raysPrimary + c.counters.raysShadow);
+}
+
+// A scene without textures compiles none in and uploads one dummy texel and texture coordinate.
+TEST(EffectsGpu, SceneWithoutTexturesUploadsOnlyDummies) {
+    const Scene s = makeProceduralScene("cornell");
+    const Counted c = renderCounted(s);
+    EXPECT_FALSE(c.effects.textures);
+    const GpuScene g(gpu(), s);
+    EXPECT_FALSE(g.effects().textures);
+    EXPECT_EQ(g.texels().size, sizeof(uint32_t));
+    EXPECT_EQ(g.texCoords().size, 2 * sizeof(float));
+
+    const SceneFile f = loadSceneFile(std::string(GT_SOURCE_DIR) + "/assets/scenes/textured-spheres.json");
+    const GpuScene t(gpu(), f.scene);
+    EXPECT_TRUE(t.effects().textures);
+    EXPECT_EQ(t.texels().size, 64u * 64u * 4u);  // textures/checker.png
+    EXPECT_EQ(t.texCoords().size, 3 * f.scene.triangles.size() * 2 * sizeof(float));
+    expectNoNewValidationErrors();
 }
 
 TEST(EffectsGpu, MirrorCastsReflectionRays) {
@@ -138,7 +157,7 @@ TEST_P(EffectGolden, MatchesReferenceImage) {
     EXPECT_LE(double(bad) / expected.size(), 0.001) << name << ": " << bad << " pixels differ";
 }
 
-INSTANTIATE_TEST_SUITE_P(Scenes, EffectGolden, ::testing::Values("cornell-mirror-glass", "spheres"),
+INSTANTIATE_TEST_SUITE_P(Scenes, EffectGolden, ::testing::Values("cornell-mirror-glass", "spheres", "textured-spheres"),
                          [](const auto& info) {
                              std::string n = info.param;
                              for (char& ch : n)

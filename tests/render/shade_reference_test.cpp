@@ -45,10 +45,11 @@ struct Compared {
     std::vector<uint32_t> gpu;
 };
 
-Compared compare(const Scene& scene, const Camera& cam, const std::string& what) {
+Compared compare(const Scene& scene, const Camera& cam, const std::string& what, uint32_t effects = gpu::kFxAll) {
     const UniformGrid grid = buildUniformGrid(scene, GridBuildOptions{});
     Renderer r(gpu(), scene, grid);
     TraceOptions opt;
+    opt.effects = effects;
     opt.width = kW;
     opt.height = kH;
     opt.countStats = true;
@@ -148,6 +149,31 @@ TEST(ShadeReference, SceneFiles) {
         EXPECT_GT(c.ref.rays.reflection, 0u) << name;
         EXPECT_GT(c.ref.rays.refraction, 0u) << name;
     }
+}
+
+// Diffuse textures: the checker floor of textured-spheres, seen directly, in the metal sphere
+// and through the glass one, sampled alike by the shader and the oracle (bilinear, wrapping,
+// the same decoded texels) within the tolerances above; the icosphere shades by computed normals.
+// Switched off, both sides shade the floor by its albedo again.
+TEST(ShadeReference, Textures) {
+    const SceneFile f = loadSceneFile(std::string(GT_SOURCE_DIR) + "/assets/scenes/textured-spheres.json");
+    ASSERT_TRUE(f.camera);
+    const EffectSet fx = sceneEffects(f.scene);
+    EXPECT_TRUE(fx.textures && fx.smoothNormals && fx.reflection && fx.refraction);
+    const Compared c = compare(f.scene, cameraOf(f), "textured-spheres");
+    EXPECT_GT(c.ref.rays.reflection, 0u);
+    EXPECT_GT(c.ref.rays.refraction, 0u);
+    const Compared off = compare(f.scene, cameraOf(f), "textured-spheres, textures off", gpu::kFxAll & ~gpu::kFxTextures);
+    EXPECT_NE(c.gpu, off.gpu);
+    // The checker shows: across the floor's pixels, both of its greys.
+    size_t dark = 0, light = 0;
+    for (uint32_t px : c.gpu) {
+        const int g = int((px >> 8) & 255u);
+        dark += g < 70;
+        light += g > 150;
+    }
+    EXPECT_GT(dark, c.gpu.size() / 20);
+    EXPECT_GT(light, c.gpu.size() / 20);
 }
 
 // Several lights, points and directions, from the scene's "lights": every light adds its share

@@ -6,6 +6,7 @@
 
 #include <gtest/gtest.h>
 
+#include "shared/layout.h"
 #include "scene/effects.h"
 #include "scene/obj_loader.h"
 #include "scene/procedural.h"
@@ -32,13 +33,21 @@ Scene objWithMaterial(const std::string& name, const std::string& mtlBody) {
 }
 
 TEST(Effects, DiffuseSceneCallsForShadowsOnly) {
-    for (const char* name : {"cornell", "sphereflake:1", "teapot-stadium:512", "random:100:1"}) {
+    // Flat-faced scenes: no computed normals either (scene/normals.h), and no textures.
+    for (const char* name : {"cornell", "random:100:1"}) {
         const EffectSet e = sceneEffects(makeProceduralScene(name));
         EXPECT_TRUE(e.shadows) << name;
-        EXPECT_FALSE(e.reflection || e.refraction || e.specular || e.emission || e.smoothNormals) << name;
+        EXPECT_FALSE(e.reflection || e.refraction || e.specular || e.emission || e.smoothNormals || e.textures) << name;
         EXPECT_EQ(e.maxDepth, 0u) << name;
         EXPECT_EQ(e.bits(), 0u) << name;
         EXPECT_EQ(e.names(), "shadows") << name;
+    }
+    // The tessellated spheres and the knot get smooth computed normals, nothing else.
+    for (const char* name : {"sphereflake:1", "teapot-stadium:512"}) {
+        const EffectSet e = sceneEffects(makeProceduralScene(name));
+        EXPECT_TRUE(e.smoothNormals) << name;
+        EXPECT_EQ(e.bits(), gpu::kFxSmoothNormals) << name;
+        EXPECT_EQ(e.names(), "shadows,smooth-normals") << name;
     }
 }
 

@@ -1,0 +1,25 @@
+#pragma once
+// Shading normals computed for meshes that bring none (an OBJ without vn, the procedural
+// scenes): per corner, the angle-weighted average of the normals of the triangles around its
+// vertex whose normal lies within the crease angle of the corner's own triangle. A tessellated
+// sphere then shades smooth while a cube's edges (90 degrees) stay sharp. Triangles count as
+// neighbours where they share a vertex index (the OBJ's, the generator's), not merely a position.
+// The normals are computed once on the host, in double from the local float vertices, and the
+// GPU (kBindingNormals) and the oracle read the same floats.
+#include "scene/scene.h"
+
+namespace gt {
+
+// Neighbouring faces further apart than this keep a crease between them (degrees).
+inline constexpr double kCreaseAngleDeg = 60.0;
+// A vertex shared by more triangles than this (a fan's apex) gives its corners their own
+// triangle's normal: the crease test is quadratic in the count.
+inline constexpr uint32_t kMaxSmoothValence = 256;
+
+// Sets scene.cornerNormals (three per triangle) where the scene has none and smoothing changes
+// some corner's normal; a mesh of flat faces keeps none (and costs no smooth-normal pass).
+// Degenerate triangles get a zero normal, which the shading replaces by the geometric one.
+// Returns whether it set them.
+bool computeCornerNormals(Scene& scene, double creaseDeg = kCreaseAngleDeg);
+
+}  // namespace gt
