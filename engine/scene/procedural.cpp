@@ -496,7 +496,9 @@ Scene makeProceduralScene(const std::string& name) {
     }
     scene.name = name;
     scene.recentre();  // the local frame (scene.h); the generators build near the world origin, where it is 0
-    computeCornerNormals(scene);  // smooth spheres and knot; flat-faced scenes keep none (scene/normals.h)
+    // The tessellated spheres and the knot shade smooth (scene/normals.h); the Cornell box (whose
+    // published quads are not all planar) and the random triangles keep their faces.
+    if (n.base == "sphereflake" || n.base == "teapot-stadium") computeCornerNormals(scene);
     return scene;
 }
 

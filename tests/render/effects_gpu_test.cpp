@@ -58,15 +58,16 @@ TEST(EffectsGpu, DiffuseSceneCastsNoSecondaryRays) {
     EXPECT_EQ(c.counters.rays, c.counters.raysPrimary + c.counters.raysShadow);
 }
 
-// A scene without textures compiles none in and uploads one dummy texel and texture coordinate.
+// A scene without textures compiles none in and uploads one dummy texel and texture coordinate
+// (in buffers of the 16-byte minimum vk::createBuffer gives every buffer).
 TEST(EffectsGpu, SceneWithoutTexturesUploadsOnlyDummies) {
     const Scene s = makeProceduralScene("cornell");
     const Counted c = renderCounted(s);
     EXPECT_FALSE(c.effects.textures);
     const GpuScene g(gpu(), s);
     EXPECT_FALSE(g.effects().textures);
-    EXPECT_EQ(g.texels().size, sizeof(uint32_t));
-    EXPECT_EQ(g.texCoords().size, 2 * sizeof(float));
+    EXPECT_EQ(g.texels().size, 16u);
+    EXPECT_EQ(g.texCoords().size, 16u);
 
     const SceneFile f = loadSceneFile(std::string(GT_SOURCE_DIR) + "/assets/scenes/textured-spheres.json");
     const GpuScene t(gpu(), f.scene);

@@ -33,7 +33,7 @@ Scene objWithMaterial(const std::string& name, const std::string& mtlBody) {
 }
 
 TEST(Effects, DiffuseSceneCallsForShadowsOnly) {
-    // Flat-faced scenes: no computed normals either (scene/normals.h), and no textures.
+    // Flat-faced scenes: no computed normals (scene/normals.h) and no textures.
     for (const char* name : {"cornell", "random:100:1"}) {
         const EffectSet e = sceneEffects(makeProceduralScene(name));
         EXPECT_TRUE(e.shadows) << name;

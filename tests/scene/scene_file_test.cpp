@@ -277,7 +277,7 @@ TEST_F(SceneFileTest, ValueErrorsNameTheKeyPath) {
         {R"({"meshes": [{"file": "tri.obj", "material": {"albedo": [1, 1, 1.5]}}]})",
          ": meshes[0].material.albedo[2]: expected a finite number in [0, 1], got 1.5"},
         {R"({"meshes": [{"file": "tri.obj", "material": {"colour": [1, 1, 1]}}]})",
-         ": meshes[0].material.colour: unknown key (known here: name, albedo, specular, shininess, mirror, transmission, ior, filter, emission)"},
+         ": meshes[0].material.colour: unknown key (known here: name, albedo, specular, shininess, mirror, transmission, ior, filter, emission, texture, uv_scale)"},
         {R"({"procedural": "nope"})", ": procedural: unknown scene 'nope'"},
         {R"({"procedural": "random:0"})", ": procedural: procedural scene 'random:0': count must be"},
         {R"({"procedural": ["cornell"]})", ": procedural: expected a string, got an array"},
