@@ -7,6 +7,7 @@
 #include <map>
 #include <utility>
 
+#include "scene/normals.h"
 #include "util/error.h"
 
 // The procedural scenes. Every generator is a pure function of its parameters; "random" also
@@ -495,6 +496,9 @@ Scene makeProceduralScene(const std::string& name) {
     }
     scene.name = name;
     scene.recentre();  // the local frame (scene.h); the generators build near the world origin, where it is 0
+    // The tessellated spheres and the knot shade smooth (scene/normals.h); the Cornell box (whose
+    // published quads are not all planar) and the random triangles keep their faces.
+    if (n.base == "sphereflake" || n.base == "teapot-stadium") computeCornerNormals(scene);
     return scene;
 }
 
