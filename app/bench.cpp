@@ -41,6 +41,9 @@ void addBenchFlags(CLI::App* app, BenchArgs& a) {
     app->add_option("--frames", a.frames, "timed frames per run (median)")->check(CLI::Range(1, 10000))->capture_default_str();
     app->add_option("--device", a.device, "Vulkan device: index or name substring");
     app->add_flag("--no-variants", a.noVariants, "only the default configuration (primary and primary+shadow)");
+    app->add_flag("--trace-only", a.traceOnly,
+                  "time each variant a second time trace-only (camera rays to their nearest hit, t and triangle out, "
+                  "no shading, no shadow rays) and report it beside the shaded figure");
     app->add_option("--lambda", a.build.lambda, "base configuration: uniform grid density (default: the device's)")
         ->check(numberIn(0.0, 1000.0, true, false));
     app->add_option("--expand", a.build.expand, "base configuration: adaptive voxel expansion rounds (0 = off)")
@@ -131,8 +134,14 @@ std::vector<Variant> variants() {
         add("uniform-bbox", G::Uniform, [](Variant& x) { x.bbox = true; });
         add("uniform-radii-flip", G::Uniform, [](Variant& x) { x.change = [](TraceOptions& o) { o.emptyRadii = !o.emptyRadii; }; });
         add("adaptive-tree", G::Adaptive, [](Variant& x) { x.change = [](TraceOptions& o) { o.treeLookup = true; }; });
+        add("adaptive-flat-map", G::Adaptive, [](Variant& x) { x.change = [](TraceOptions& o) { o.brickedMap = false; }; });
+        add("adaptive-bricked-map", G::Adaptive, [](Variant& x) { x.change = [](TraceOptions& o) { o.brickedMap = true; }; });
         add("adaptive-refine-flip", G::Adaptive, [](Variant& x) { x.refineFlip = true; });
         if (!shadows) {
+            // Trace-only: the camera ray to its nearest hit, no shading (what hagrid's kernel and a
+            // ray-tracing pipeline's closest-hit trace time).
+            add("trace-only", G::Default, [](Variant& x) { x.change = [](TraceOptions& o) { o.traceOnly = true; }; });
+            add("adaptive-trace-only", G::Adaptive, [](Variant& x) { x.change = [](TraceOptions& o) { o.traceOnly = true; }; });
             // The floor tracer: a straightforward GLSL uniform-grid tracer (one workgroup per
             // tile, no shared memory, bounding-box insertion, Moller-Trumbore), on the same device;
             // with the watertight test it prices exactness.
@@ -220,9 +229,33 @@ bool selected(const BenchArgs& a, const Variant& v) {
     return a.variantList.empty() || ("," + a.variantList + ",").find("," + v.name + ",") != std::string::npos;
 }
 
+// What the renderer's frame binds, per structure, and the total.
+nlohmann::json boundBytesJson(const Renderer& r) {
+    nlohmann::json j = nlohmann::json::object();
+    uint64_t total = 0;
+    for (const auto& [name, bytes] : r.boundBytes()) {
+        j[name] = bytes;
+        total += bytes;
+    }
+    j["total"] = total;
+    return j;
+}
+
+// The same configuration timed trace-only (camera rays, t and triangle out), then set back.
+nlohmann::json timeTraceOnly(Renderer& r, const Camera& cam, const BenchCase& c, int frames) {
+    const TraceOptions shaded = r.options();
+    TraceOptions o = shaded;
+    o.traceOnly = true;
+    r.setOptions(o);
+    const FrameTimes t = timeFrames(r, cam, frames);
+    r.setOptions(shaded);
+    return {{"frame_ms_median", t.median}, {"cpu_ms_median", t.cpuMedian},
+            {"mrays_pixels", double(c.w) * c.h / (t.median * 1e3)}};
+}
+
 // Runs one variant of one case: timed frames, then one counting frame (not timed).
 nlohmann::json runVariant(const vk::Context& ctx, const BenchCase& c, const Scene& scene, const Camera& cam,
-                          CaseGrids& grids, const Variant& v, int frames) {
+                          CaseGrids& grids, const Variant& v, int frames, bool traceOnly) {
     nlohmann::json row = {{"device", ctx.deviceName()}, {"driver", ctx.driver()}, {"scene", c.scene}, {"view", c.view},
                           {"width", c.w}, {"height", c.h}, {"fov", c.fov}, {"tris", scene.triangles.size()},
                           {"variant", v.name}};
@@ -236,6 +269,9 @@ nlohmann::json runVariant(const vk::Context& ctx, const BenchCase& c, const Scen
         r.setOptions(o);
         const FrameTimes t = timeFrames(r, cam, frames);
         const TraceOptions used = r.options();
+        const nlohmann::json bound = boundBytesJson(r);
+        const bool alsoTraceOnly = traceOnly && !used.traceOnly && !used.baseline;
+        const nlohmann::json traced = alsoTraceOnly ? timeTraceOnly(r, cam, c, frames) : nlohmann::json();
         TraceOptions counted = used;
         counted.countStats = true;
         r.setOptions(counted);
@@ -247,6 +283,11 @@ nlohmann::json runVariant(const vk::Context& ctx, const BenchCase& c, const Scen
                     c.view.c_str(), c.w, c.h, scene.triangles.size(), v.name.c_str(), gridKindName(b.kind),
                     used.persistent ? "persistent" : "tile", r.scheduleFellBack() ? " (fallback)" : "",
                     r.sharedCacheInUse() ? ", shared" : "", b.buildMs, t.median, t.cpuMedian, pixMrays, totalMrays);
+        if (alsoTraceOnly)
+            std::printf("| %s | %s | %ux%u | %zu | %s, trace-only | | %.3f | %.3f | %.1f | %.1f |\n", c.scene.c_str(),
+                        c.view.c_str(), c.w, c.h, scene.triangles.size(), v.name.c_str(), traced["frame_ms_median"].get<double>(),
+                        traced["cpu_ms_median"].get<double>(), traced["mrays_pixels"].get<double>(),
+                        traced["mrays_pixels"].get<double>());
         std::fflush(stdout);
         row.update({{"grid", gridKindName(b.kind)}, {"shadows", used.shadows}, {"persistent", o.persistent},
                     {"persistent_actual", used.persistent}, {"schedule_fell_back", r.scheduleFellBack()},
@@ -258,7 +299,9 @@ nlohmann::json runVariant(const vk::Context& ctx, const BenchCase& c, const Scen
                     {"frame_ms_p95", t.p95}, {"frame_ms", t.ms}, {"cpu_ms_median", t.cpuMedian}, {"mrays_pixels", pixMrays}, {"rays", k.rays},
                     {"primary_hits", k.hits}, {"mrays_total", totalMrays},
                     {"cells_per_ray", double(k.cellsVisited) / std::max(1u, k.rays)},
-                    {"tris_per_ray", double(k.trisTested) / std::max(1u, k.rays)}, {"pipeline_stats", r.pipelineStats()}});
+                    {"tris_per_ray", double(k.trisTested) / std::max(1u, k.rays)}, {"pipeline_stats", r.pipelineStats()},
+                    {"bricked_map", r.brickedMapInUse()}, {"trace_only", used.traceOnly}, {"bound_bytes", bound}});
+        if (alsoTraceOnly) row["trace_only_timing"] = traced;
     } catch (const Error& e) {
         std::printf("| %s | %s | %ux%u | %zu | %s | failed: %s |\n", c.scene.c_str(), c.view.c_str(), c.w, c.h,
                     scene.triangles.size(), v.name.c_str(), e.what());
@@ -298,7 +341,7 @@ int runBench(const BenchArgs& a) {
                     gridKindName(base.grid));
         CaseGrids grids(ctx, scene, base);
         for (const Variant& v : variants())
-            if (selected(a, v)) results.push_back(runVariant(ctx, c, scene, cam, grids, v, a.frames));
+            if (selected(a, v)) results.push_back(runVariant(ctx, c, scene, cam, grids, v, a.frames, a.traceOnly));
     }
     if (!a.json.empty()) {
         const std::string text = results.dump(1) + "\n";

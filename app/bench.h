@@ -21,6 +21,7 @@ struct BenchArgs {
     std::string res;                 // ... and whose image size is this, WxH ('' = any)
     int frames = 7;
     bool noVariants = false;         // only default and primary-default
+    bool traceOnly = false;          // each variant also timed trace-only (camera rays, no shading)
     std::string variantList;         // comma-separated variant names to run ('' = all)
     TraceFlags build;                // grid build parameters of the base configuration
 };

@@ -89,9 +89,18 @@ std::string countingFrame(Renderer& r, const Camera& cam, double medianMs) {
     const double rays = std::max(1u, c.rays);
     std::printf("rays: %u (%u primary hits), %.2f cells visited and %.2f triangles tested per ray\n", c.rays, c.hits,
                 c.cellsVisited / rays, c.trisTested / rays);
-    char buf[160];
-    std::snprintf(buf, sizeof buf, " rays=%u cells_per_ray=%.3f tris_per_ray=%.3f total_mrays=%.3f", c.rays,
-                  c.cellsVisited / rays, c.trisTested / rays, c.rays / (medianMs * 1e3));
+    // The GPU data the frame binds and reads, per structure.
+    uint64_t total = 0;
+    std::printf("bytes bound:");
+    for (const auto& [name, bytes] : r.boundBytes()) {
+        std::printf(" %s=%llu", name, static_cast<unsigned long long>(bytes));
+        total += bytes;
+    }
+    std::printf(" total=%llu (%.2f MiB)\n", static_cast<unsigned long long>(total), double(total) / 1048576.0);
+    char buf[200];
+    std::snprintf(buf, sizeof buf, " rays=%u cells_per_ray=%.3f tris_per_ray=%.3f total_mrays=%.3f bound_bytes=%llu", c.rays,
+                  c.cellsVisited / rays, c.trisTested / rays, c.rays / (medianMs * 1e3),
+                  static_cast<unsigned long long>(total));
     return buf + rayKinds(c);
 }
 

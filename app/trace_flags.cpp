@@ -26,6 +26,11 @@ void addBuildFlags(CLI::App* app, TraceFlags& f) {
     app->add_option("--lookup", f.lookup, "adaptive grid voxel lookup: auto (the map where built) | tree | map")
         ->check(CLI::IsMember({"auto", "tree", "map"}))
         ->capture_default_str();
+    app->add_option("--voxel-map", f.voxelMap,
+                    "adaptive map lookup's layout: auto (the device's) | flat (4 bytes a sub-voxel) | bricked (a table "
+                    "over 4^3 blocks, bricks only where a block spans several voxels; the same voxels)")
+        ->check(CLI::IsMember({"auto", "flat", "bricked"}))
+        ->capture_default_str();
     app->add_option("--expand", f.expand,
                     "adaptive grid: rounds of voxel expansion (each voxel's walk box grows by a layer per face over "
                     "neighbours listing only its triangles); 0 = off, default: the device's")
@@ -58,6 +63,9 @@ void addTraceFlags(CLI::App* app, TraceFlags& f) {
         ->check(CLI::IsMember({"auto", "on", "off"}))
         ->capture_default_str();
     app->add_flag("--no-shadows", f.noShadows, "primary rays only");
+    app->add_flag("--trace-only", f.traceOnly,
+                  "camera rays traced to their nearest hit (t and triangle kept), no shading and no other ray: the "
+                  "work a trace-only kernel (hagrid, a ray query) times; the image is grey where a ray hit");
     app->add_option("--effects", f.effects,
                     "effects to keep of those the scene calls for, comma-separated: shadows, reflection, refraction, "
                     "specular, emission, smooth-normals; 'all', 'none', or -NAME to switch one off (never turns on "
@@ -79,6 +87,7 @@ void addTraceFlags(CLI::App* app, TraceFlags& f) {
 
 void checkTraceFlags(const TraceFlags& f) {
     if (f.baseline && f.grid == "adaptive") throw Error("--baseline walks the uniform grid: drop --grid adaptive");
+    if (f.baseline && f.traceOnly) throw Error("--trace-only runs the real kernel: drop --baseline");
     restrictEffects(EffectSet{true, true, true, true, true, true, kDefaultMaxDepth}, f.effects);  // names known
     if (!f.groups.empty()) {
         uint32_t gx, gy;
@@ -117,6 +126,8 @@ TraceConfig resolveConfig(const TraceFlags& f, const vk::Context& ctx, const Sce
     if (f.sharedCache != "auto") c.trace.sharedCache = f.sharedCache == "on";
     if (f.emptyRadii != "auto") c.trace.emptyRadii = f.emptyRadii == "on";
     if (f.lookup != "auto") c.trace.treeLookup = f.lookup == "tree";
+    if (f.voxelMap != "auto") c.trace.brickedMap = f.voxelMap == "bricked";
+    c.trace.traceOnly = f.traceOnly;
     if (!f.groups.empty()) parseSize("--groups", f.groups, c.trace.groupsX, c.trace.groupsY);
     c.trace.baseline = f.baseline;
     c.trace.baselineWoop = f.triangleTest == "watertight";

@@ -25,6 +25,7 @@ struct TraceFlags {
     int maxPerVoxel = -1;           // adaptive K; -1 = device default
     double latticeLambda = 0;       // 0 = default
     std::string lookup = "auto";    // auto | tree | map
+    std::string voxelMap = "auto";  // auto | flat | bricked (the map lookup's layout)
     int expand = -1;                // adaptive voxel expansion rounds; -1 = device default
     double refineCost = -1;         // -1 = device default
     double maxBuildMb = 0;          // 0 = no limit beyond the build's own bounds
@@ -33,6 +34,7 @@ struct TraceFlags {
     std::string groups;             // persistent workgroups WxH ('' = from the device)
     std::string sharedCache = "auto", emptyRadii = "auto";
     bool noShadows = false;
+    bool traceOnly = false;         // camera rays only: t and triangle, no shading
     std::string effects = "all";    // --effects: which of the scene's effects stay on
     int maxDepth = -1;              // --max-depth: bounces; -1 = the scene's
     bool baseline = false;

@@ -62,6 +62,16 @@ const uint kRayPrimary = 0u, kRayShadow = 1u, kRayReflection = 2u, kRayRefractio
 void shadePixel(uvec2 px) {
     if (px.x >= frame.image.x || px.y >= frame.image.y) return;
     TraceStats st = TraceStats(0u, 0u);
+    if (TRACE_ONLY) {
+        // The camera ray alone: its t and triangle (the renderer keeps them), a flat grey or the
+        // miss colour for the image; no shading and no other ray.
+        float ht = 1.0 / 0.0;
+        uint hp = kMissPrim;
+        vec2 hb = vec2(0.0);
+        bool h = traceScene(frame.eye.xyz, primaryDirection(px), 0.0, 1.0 / 0.0, false, kMissPrim, ht, hp, hb, st);
+        writePixel(px, h ? vec3(0.5) : missColor(px), ht, hp, 1u, st.cells, st.tris);
+        return;
+    }
 
     // The ray stack: origin, direction, throughput, the triangle it leaves, and depth | kind << 8
     // | inside << 16 (inside: the ray travels in a refracting medium).

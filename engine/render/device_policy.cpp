@@ -90,6 +90,8 @@ TraceOptions defaultTraceOptions(const vk::Context& ctx, GridKind grid, bool sha
     // Adaptive lookup: the per-sub-voxel map where the build made one (H200: bunny +6 % over
     // the tree descent).
     o.treeLookup = false;
+    // Map layout: bricked (see docs/benchmarks.md, "Bricked voxel map").
+    o.brickedMap = true;
     o.inlineTriangles = true;
     return o;
 }

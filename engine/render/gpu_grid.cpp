@@ -25,9 +25,9 @@ constexpr double kMinEmptyBlockFraction = 0.05;
 // Adaptive grid with the tree lookup and no shared-memory cache: at most this many coarse
 // start nodes in global memory.
 constexpr uint32_t kMaxStartNodes = 1u << 20;
-// Lookup variants a grid can have: uniform (bits, bits cached, radii), adaptive (map, tree,
-// tree cached).
-constexpr uint32_t kMaxLookups = 4;
+// Lookup variants a grid can have: uniform (bits, bits cached, radii), adaptive (flat map,
+// bricked map, tree, tree cached).
+constexpr uint32_t kMaxLookups = 5;
 
 }  // namespace
 
@@ -44,7 +44,7 @@ GpuGrid::GpuGrid(const vk::Context& ctx, const GpuScene& scene, const UniformGri
     if (uniform_) uploadUniform();
     else uploadAdaptive();
     uploadInlineTriangles(scene);
-    bytes_ = cellStart_.size + refs_.size + voxels_.size + tree_.size + voxelMap_.size + refTris_.size;
+    placeholder_ = vk::createStorageBuffer(ctx_, nullptr, 16, "unused binding");
     setLayout_ = createTraceSetLayout(ctx_, gpu::kSetGrid);
     pool_ = createTracePool(ctx_, gpu::kSetGrid, kMaxLookups);
 }
@@ -55,7 +55,6 @@ void GpuGrid::uploadUniform() {
     refs_ = vk::createStorageBuffer(ctx_, uniform_->refs.data(), uniform_->refs.size() * 4, "grid references");
     voxels_ = vk::createStorageBuffer(ctx_, nullptr, 16, "voxels (unused)");
     tree_ = vk::createStorageBuffer(ctx_, nullptr, 16, "tree (unused)");
-    voxelMap_ = vk::createStorageBuffer(ctx_, nullptr, 16, "voxel map (unused)");
 }
 
 // The adaptive grid's arrays (voxels packed to the GPU layout); the uniform grid's binding gets
@@ -81,7 +80,48 @@ void GpuGrid::uploadAdaptive() {
     packed.push_back({0u, 0u, 0u, next});  // sentinel: the end of the last range
     voxels_ = vk::createStorageBuffer(ctx_, packed.data(), packed.size() * sizeof(gpu::AdaptiveVoxel), "voxels");
     tree_ = vk::createStorageBuffer(ctx_, adaptive_->tree.data(), adaptive_->tree.size() * sizeof(AdaptiveNode), "split tree");
-    voxelMap_ = vk::createStorageBuffer(ctx_, adaptive_->voxelMap.data(), adaptive_->voxelMap.size() * 4, "voxel map");
+}
+
+// The adaptive map lookup's data, uploaded the first time a lookup reads it: the flat map, or
+// the bricked map built from it (a quarter to a tenth of its bytes on the meshes).
+void GpuGrid::ensureMap(bool bricked) {
+    if (!bricked && !voxelMap_.get())
+        voxelMap_ = vk::createStorageBuffer(ctx_, adaptive_->voxelMap.data(), adaptive_->voxelMap.size() * 4, "voxel map");
+    if (bricked && !bricked_) {
+        bricked_ = buildBrickedMap(*adaptive_);
+        brickTable_ = vk::createStorageBuffer(ctx_, bricked_->table.data(), bricked_->table.size() * 4, "brick table");
+        bricks_ = vk::createStorageBuffer(ctx_, bricked_->bricks.data(), bricked_->bricks.size() * 4, "bricks");
+    }
+}
+
+uint64_t GpuGrid::bytes() const {
+    uint64_t b = cellStart_.size + refs_.size + voxels_.size + tree_.size + voxelMap_.size + refTris_.size +
+                 brickTable_.size + bricks_.size;
+    for (const std::unique_ptr<Lookup>& l : lookups_) b += l->buffer.size;
+    return b;
+}
+
+std::vector<std::pair<const char*, uint64_t>> GpuGrid::boundBytes(const Lookup& l, bool inlineTriangles) const {
+    std::vector<std::pair<const char*, uint64_t>> out;
+    const bool inl = inlineTriangles && refTrisAvailable_;
+    if (inl) out.emplace_back("inline_triangles", refTris_.size);
+    else out.emplace_back("references", refs_.size);
+    if (uniform_) {
+        out.emplace_back("cell_starts", cellStart_.size);
+        if (l.skipEmpty || l.sharedCache) out.emplace_back(l.occ.radii.empty() ? "occupancy" : "empty_radii", l.buffer.size);
+        return out;
+    }
+    out.emplace_back("adaptive_voxels", voxels_.size);
+    if (l.treeLookup) {
+        out.emplace_back("split_tree", tree_.size);
+        out.emplace_back("start_nodes", l.buffer.size);
+    } else if (l.brickedMap) {
+        out.emplace_back("brick_table", brickTable_.size);
+        out.emplace_back("bricks", bricks_.size);
+    } else {
+        out.emplace_back("voxel_map", voxelMap_.size);
+    }
+    return out;
 }
 
 // Inline copies of each reference's triangle (v0.w = triangle index), where they fit the
@@ -111,15 +151,18 @@ void GpuGrid::uploadInlineTriangles(const GpuScene& scene) {
 // radii where asked for and not cached. Adaptive grid: with the tree lookup, for each coarse cell
 // of 2^shift sub-voxels per axis the deepest split-tree node whose box contains it, where
 // descents start; the map lookup reads none, so nothing is built or cached for it.
-const GpuGrid::Lookup& GpuGrid::lookup(bool sharedCache, bool emptyRadii, bool treeLookup) {
+const GpuGrid::Lookup& GpuGrid::lookup(bool sharedCache, bool emptyRadii, bool treeLookup, bool brickedMap) {
     // The variant as it takes effect on this grid.
     Lookup want;
     want.treeLookup = usesTreeLookup(treeLookup);
+    want.brickedMap = adaptive_ && !want.treeLookup && brickedMap;
     want.sharedCache = sharedCache && (uniform_ || want.treeLookup);
     want.emptyRadii = uniform_ && emptyRadii && !want.sharedCache;
     for (const std::unique_ptr<Lookup>& l : lookups_)
-        if (l->sharedCache == want.sharedCache && l->emptyRadii == want.emptyRadii && l->treeLookup == want.treeLookup)
+        if (l->sharedCache == want.sharedCache && l->emptyRadii == want.emptyRadii && l->treeLookup == want.treeLookup &&
+            l->brickedMap == want.brickedMap)
             return *l;
+    if (adaptive_ && !want.treeLookup) ensureMap(want.brickedMap);
 
     auto l = std::make_unique<Lookup>(std::move(want));
     const uint32_t limit = ctx_.limits().maxComputeSharedMemorySize;
@@ -189,8 +232,10 @@ void GpuGrid::writeSet(const Lookup& l) const {
     bufs[gpu::kBindingOccupancy] = &l.buffer;
     bufs[gpu::kBindingVoxels] = &voxels_;
     bufs[gpu::kBindingTree] = &tree_;
-    bufs[gpu::kBindingVoxelMap] = &voxelMap_;
+    bufs[gpu::kBindingVoxelMap] = voxelMap_.get() ? &voxelMap_ : &placeholder_;
     bufs[gpu::kBindingRefTris] = &refTris_;
+    bufs[gpu::kBindingBrickTable] = brickTable_.get() ? &brickTable_ : &placeholder_;
+    bufs[gpu::kBindingBricks] = bricks_.get() ? &bricks_ : &placeholder_;
     VkDescriptorBufferInfo infos[gpu::kBindingCount];
     VkWriteDescriptorSet writes[gpu::kBindingCount];
     uint32_t n = 0;

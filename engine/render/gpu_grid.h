@@ -6,9 +6,12 @@
 // The CPU grid must outlive its GpuGrid (lookup variants are built from it on first use).
 #include <cstdint>
 #include <memory>
+#include <optional>
+#include <utility>
 #include <vector>
 
 #include "accel/adaptive_grid.h"
+#include "accel/bricked_map.h"
 #include "accel/uniform_grid.h"
 #include "render/gpu_scene.h"
 #include "util/bounds.h"
@@ -41,12 +44,14 @@ public:
     bool inlineTrianglesAvailable() const { return refTrisAvailable_; }
     // Whether lookups descend the split tree: asked for, or the build made no map.
     bool usesTreeLookup(bool requested) const { return adaptive_ && (requested || !adaptive_->hasMap()); }
-    // Bytes uploaded for this grid (lookup variants not counted).
-    uint64_t bytes() const { return bytes_; }
+    // Bytes uploaded for this grid so far (lookup variants' data and maps built on first use
+    // included).
+    uint64_t bytes() const;
 
     // The lookup data a walk reads, for one combination of the trace options that shape it.
     struct Lookup {
         bool sharedCache = false, emptyRadii = false, treeLookup = false;  // the variant, as in force
+        bool brickedMap = false;     // adaptive map lookup: the bricked map, else the flat one
         Occupancy occ;               // uniform: occupancy bits (+ radii); adaptive tree lookup: start
                                      // nodes in occ.words; map lookup: one unused word
         uint32_t sharedWords = 1;    // 32-bit words the shared-memory cache holds (1 when off)
@@ -57,7 +62,13 @@ public:
     };
     // Built, uploaded and given its descriptor set on first use, then kept: toggling an option
     // back costs nothing. Not thread-safe (the thread that records frames calls it).
-    const Lookup& lookup(bool sharedCache, bool emptyRadii, bool treeLookup);
+    const Lookup& lookup(bool sharedCache, bool emptyRadii, bool treeLookup, bool brickedMap);
+
+    // What a frame binds with lookup l and reads, per structure (name, bytes), placeholders
+    // left out; inline triangles only where the frame reads them.
+    std::vector<std::pair<const char*, uint64_t>> boundBytes(const Lookup& l, bool inlineTriangles) const;
+    // The bricked map, where one was built (a lookup asked for it).
+    const BrickedMap* brickedMap() const { return bricked_ ? &*bricked_ : nullptr; }
 
 private:
     GpuGrid(const vk::Context& ctx, const GpuScene& scene, const UniformGrid* uniform, const AdaptiveGrid* adaptive);
@@ -66,13 +77,16 @@ private:
     void uploadInlineTriangles(const GpuScene& scene);
     void buildStartNodes(Occupancy& occ, uint32_t maxWords) const;
     void writeSet(const Lookup& l) const;
+    void ensureMap(bool bricked);
 
     const vk::Context& ctx_;
     const UniformGrid* uniform_ = nullptr;  // exactly one of the two is set
     const AdaptiveGrid* adaptive_ = nullptr;
     bool refTrisAvailable_ = false;
-    uint64_t bytes_ = 0;
-    vk::Buffer cellStart_, refs_, voxels_, tree_, voxelMap_, refTris_;
+    // The maps are uploaded on first use (a lookup that reads them); until then, and for the
+    // uniform grid, their bindings take the placeholder.
+    vk::Buffer cellStart_, refs_, voxels_, tree_, voxelMap_, refTris_, brickTable_, bricks_, placeholder_;
+    std::optional<BrickedMap> bricked_;
     vk::UniqueDescriptorSetLayout setLayout_;
     vk::UniqueDescriptorPool pool_;
     std::vector<std::unique_ptr<Lookup>> lookups_;

@@ -119,6 +119,11 @@ void Renderer::prepare(const TraceOptions& options) {
         o.sharedCache = false;
         o.shadows = false;
     }
+    if (o.traceOnly) {
+        // The camera ray's t and triangle are the frame's output.
+        o.shadows = false;
+        o.dumpHits = true;
+    }
     if (prepared_ && o == requested_) return;
     requested_ = o;
     opt_ = o;
@@ -132,7 +137,7 @@ void Renderer::apply() {
         throw Error("the baseline tracer walks the uniform grid only");
     if (opt_.width == 0 || opt_.height == 0) throw Error("image size must be at least 1x1");
     if (opt_.debugView >= gpu::kViewCount) throw Error("unknown debug view " + std::to_string(opt_.debugView));
-    lookup_ = &grid_->lookup(opt_.sharedCache, opt_.emptyRadii, opt_.treeLookup);
+    lookup_ = &grid_->lookup(opt_.sharedCache, opt_.emptyRadii, opt_.treeLookup, opt_.brickedMap);
     scheduleFor({opt_.width, opt_.height}, groupsX_, groupsY_);
     ensureOutputs();
     selectPipeline();
@@ -238,6 +243,8 @@ void Renderer::selectPipeline() {
     spec.set(gpu::kSpecLoopGuard, loopGuard_);
     spec.set(gpu::kSpecGridKind, grid_->kind() == GridKind::Uniform ? gpu::kGridUniform : gpu::kGridAdaptive);
     spec.set(gpu::kSpecTreeLookup, lookup_->treeLookup);
+    spec.set(gpu::kSpecBrickedMap, lookup_->brickedMap);
+    spec.set(gpu::kSpecTraceOnly, opt_.traceOnly && !opt_.baseline);
     spec.set(gpu::kSpecInlineTris, opt_.inlineTriangles && grid_->inlineTrianglesAvailable());
     spec.set(gpu::kSpecEmptyRadii, !lookup_->occ.radii.empty());
     spec.set(gpu::kSpecBaselineWoop, opt_.baselineWoop);
@@ -489,13 +496,27 @@ std::string Renderer::describe() const {
     } else if (lookup_->treeLookup)
         s << "tree lookup from " << occ.blocks.x << "x" << occ.blocks.y << "x" << occ.blocks.z << " coarse start nodes";
     else
-        s << "map lookup";
+        s << (lookup_->brickedMap ? "bricked map lookup" : "flat map lookup");
     s << "; shared cache ";
     if (lookup_->sharedCache)
         s << "on (" << lookup_->sharedWords * 4 << " bytes of " << (uniform ? "occupancy bits" : "start nodes") << ")";
     else if (opt_.sharedCache) s << "off (the map lookup reads no cacheable data)";
     else s << "off";
     return s.str();
+}
+
+}  // namespace gt
+
+namespace gt {
+
+std::vector<std::pair<const char*, uint64_t>> Renderer::boundBytes() const {
+    std::vector<std::pair<const char*, uint64_t>> out;
+    out.emplace_back("triangles", scene_->triangles().size);
+    out.emplace_back("materials", scene_->materials().size);
+    if ((effects().bits() & gpu::kFxSmoothNormals) != 0u) out.emplace_back("normals", scene_->cornerNormals().size);
+    if (!lookup_) return out;
+    for (const auto& e : grid_->boundBytes(*lookup_, opt_.inlineTriangles && !opt_.baseline)) out.push_back(e);
+    return out;
 }
 
 }  // namespace gt

@@ -61,7 +61,13 @@ GT_CONST kBindingTileOwners = 14; // [frame] uint[tilesX * tilesY] (kSpecTileOwn
                                  // lets tests check the interleaved deal
 GT_CONST kBindingNormals = 15;   // [frame] vec4[3 * numTriangles] (kFxSmoothNormals): per-corner shading normal
                                  // (xyz), corners in triangle order; one dummy vec4 otherwise
-GT_CONST kBindingCount = 16;
+// Bindings 16-18 are declared by other parts of the kernel; 19-20 hold the bricked voxel map.
+GT_CONST kBindingBrickTable = 19; // [grid] uint[blocks]: the adaptive map's coarse table, one entry per block of
+                                 // kBrickEdge^3 sub-voxels (x fastest): brickEntry* below (kSpecBrickedMap)
+GT_CONST kBindingBricks = 20;    // [grid] uint[]: the bricks the coarse table points into: a wide brick is
+                                 // kBrickCells voxel indices, a narrow one a base index then kBrickCells
+                                 // 16-bit offsets from it, two to a word (low half first)
+GT_CONST kBindingCount = 21;     // one more than the highest binding number (the table may have gaps)
 
 // ---- specialization constant ids -------------------------------------------------------------
 GT_CONST kSpecShadows = 0;      // bool: trace one shadow ray per primary hit
@@ -95,6 +101,38 @@ GT_CONST kSpecOffsetMode = 15;  // uint: where a shadow ray starts (kOffsetRobus
 GT_CONST kSpecEffects = 16;     // uint: the effect set compiled in, kFx* bits below (what the scene calls for,
                                 // less what --effects switched off); an absent effect casts no ray
 GT_CONST kSpecMaxDepth = 17;    // uint: secondary bounces a path may take (0: primary and shadow rays only)
+GT_CONST kSpecBrickedMap = 20;  // bool: the adaptive map lookup reads the bricked map (kBindingBrickTable,
+                                // kBindingBricks) instead of the flat one (kBindingVoxelMap)
+GT_CONST kSpecTraceOnly = 21;   // bool: the camera ray only, its t and triangle written (kBindingHitT/HitPrim),
+                                // no shading and no other ray: the work a trace-only tracer times
+
+// ---- bricked voxel map (kSpecBrickedMap; built by gt::buildBrickedMap, read by dda_adaptive.glsl
+// and BrickedMap::lookup through these functions) ----------------------------------------------
+// The lattice is cut into blocks of kBrickEdge^3 sub-voxels. A block whose sub-voxels all map to
+// one voxel stores that voxel in its table entry (kBrickUniform set); any other block points at a
+// brick: wide (32-bit voxel indices) or, where its indices lie within 2^16 of its smallest,
+// narrow (kBrickNarrow set: that base, then 16-bit offsets).
+GT_CONST kBrickShift = 2;                 // log2 of the block edge
+GT_CONST kBrickEdge = 1u << kBrickShift;  // sub-voxels per block edge
+GT_CONST kBrickCells = kBrickEdge * kBrickEdge * kBrickEdge;
+GT_CONST kBrickUniform = 0x80000000u;     // table entry: the block's one voxel in the low 31 bits
+GT_CONST kBrickNarrow = 0x40000000u;      // table entry: a narrow brick at word (entry & kBrickOffsetMask)
+GT_CONST kBrickOffsetMask = 0x3FFFFFFFu;  // table entry: the brick's first word in kBindingBricks
+GT_CONST kBrickWideWords = kBrickCells;
+GT_CONST kBrickNarrowWords = 1u + kBrickCells / 2u;
+// A sub-voxel's slot in its block (x fastest) from its lattice coordinates.
+GT_FN uint brickSlot(uint x, uint y, uint z) {
+    return (x & (kBrickEdge - 1u)) | ((y & (kBrickEdge - 1u)) << kBrickShift) | ((z & (kBrickEdge - 1u)) << (2u * kBrickShift));
+}
+GT_FN bool brickIsUniform(uint entry) { return (entry & kBrickUniform) != 0u; }
+GT_FN bool brickIsNarrow(uint entry) { return (entry & kBrickNarrow) != 0u; }
+GT_FN uint brickVoxel(uint entry) { return entry & ~kBrickUniform; }
+GT_FN uint brickWord(uint entry) { return entry & kBrickOffsetMask; }
+// Word of a brick holding slot s, and the slot's voxel from that word (and the base of a narrow brick).
+GT_FN uint brickSlotWord(uint entry, uint slot) { return brickWord(entry) + (brickIsNarrow(entry) ? 1u + (slot >> 1u) : slot); }
+GT_FN uint brickSlotVoxel(uint entry, uint slot, uint word, uint base) {
+    return brickIsNarrow(entry) ? base + ((word >> ((slot & 1u) * 16u)) & 0xFFFFu) : word;
+}
 
 // kSpecEffects bits. Shadows stay kSpecShadows (their own switch since the first kernel).
 GT_CONST kFxReflection = 1u;     // mirror rays (mirror materials, and glass's Fresnel reflection)
@@ -252,7 +290,7 @@ struct BindingDecl {
     uint binding, set;
     BindingType type;
 };
-inline constexpr BindingDecl kBindings[kBindingCount] = {
+inline constexpr BindingDecl kBindings[] = {
     {kBindingFrame, kSetFrame, BindingType::UniformDynamic},
     {kBindingTriangles, kSetFrame, BindingType::Storage},
     {kBindingCellStart, kSetGrid, BindingType::Storage},
@@ -269,13 +307,18 @@ inline constexpr BindingDecl kBindings[kBindingCount] = {
     {kBindingRefTris, kSetGrid, BindingType::Storage},
     {kBindingTileOwners, kSetFrame, BindingType::Storage},
     {kBindingNormals, kSetFrame, BindingType::Storage},
+    {kBindingBrickTable, kSetGrid, BindingType::Storage},
+    {kBindingBricks, kSetGrid, BindingType::Storage},
 };
 constexpr bool bindingTableInOrder() {
-    for (uint b = 0; b < kBindingCount; ++b)
-        if (kBindings[b].binding != b || kBindings[b].set > kSetGrid) return false;
+    uint next = 0;
+    for (const BindingDecl& b : kBindings) {
+        if (b.binding < next || b.binding >= kBindingCount || b.set > kSetGrid) return false;
+        next = b.binding + 1;
+    }
     return true;
 }
-static_assert(bindingTableInOrder(), "kBindings lists every binding once, in order, in set 0 or 1");
+static_assert(bindingTableInOrder(), "kBindings lists each binding at most once, in increasing order, in set 0 or 1");
 static_assert(kViewCount == 5 && kSpecDebugView == 14);
 }  // namespace gt::gpu
 #endif

@@ -235,6 +235,17 @@ TEST(GpuVariants, UniformVariantsAgreeExactly) {
         EXPECT_EQ(differingPixels(g, ref), 0u);
         EXPECT_EQ(g.color, ref.color);
     }
+    // Trace-only (camera rays, no shading): the same hits, the image grey where a ray hit.
+    for (bool persistent : {false, true}) {
+        SCOPED_TRACE(persistent ? "trace-only, persistent" : "trace-only");
+        TraceOptions o = base;
+        o.traceOnly = true;
+        o.persistent = persistent;
+        const GpuFrame g = renderVariant(renderers[0], cam, o, false);
+        EXPECT_EQ(differingPixels(g, ref), 0u);
+        EXPECT_FALSE(renderers[0].options().shadows);
+        EXPECT_NE(g.color, ref.color) << "the trace-only image should not be shaded";
+    }
 }
 
 // The adaptive grid's configurations: map and tree lookups, the start-node cache, both
@@ -260,16 +271,23 @@ void expectAdaptiveVariantsAgree(const Scene& scene, const Camera& cam, bool exp
     for (uint32_t p : ref.prim) hits += p != 0xFFFFFFFFu;
     EXPECT_GT(hits, ref.prim.size() / 20) << "camera should see the scene";
     const std::vector<NamedVariant> table = {
-        {"map lookup", [](TraceOptions&) {}},
-        {"map lookup, persistent", [](TraceOptions& o) { o.persistent = true; }},
+        {"bricked map lookup", [](TraceOptions& o) { o.brickedMap = true; }},
+        {"bricked map lookup, persistent", [](TraceOptions& o) { o.brickedMap = true, o.persistent = true; }},
+        {"flat map lookup", [](TraceOptions& o) { o.brickedMap = false; }},
+        {"flat map lookup, persistent", [](TraceOptions& o) { o.brickedMap = false, o.persistent = true; }},
+        {"trace-only, bricked map", [](TraceOptions& o) { o.brickedMap = true, o.traceOnly = true; }},
+        {"trace-only, flat map", [](TraceOptions& o) { o.brickedMap = false, o.traceOnly = true; }},
+        {"trace-only, tree lookup", [](TraceOptions& o) { o.treeLookup = true, o.traceOnly = true; }},
         {"map lookup, shared cache asked for (nothing to cache)", [](TraceOptions& o) { o.sharedCache = true; }},
         {"tree lookup", [](TraceOptions& o) { o.treeLookup = true; }},
         {"tree lookup, cached start nodes", [](TraceOptions& o) { o.treeLookup = true, o.sharedCache = true; }},
         {"method (persistent, cached start nodes)",
          [](TraceOptions& o) { o.treeLookup = true, o.sharedCache = true, o.persistent = true; }},
-        {"refined below K, map", [](TraceOptions&) {}, 1},
+        {"refined below K, bricked map", [](TraceOptions& o) { o.brickedMap = true; }, 1},
+        {"refined below K, flat map", [](TraceOptions& o) { o.brickedMap = false; }, 1},
         {"refined below K, tree, persistent", [](TraceOptions& o) { o.treeLookup = true, o.persistent = true; }, 1},
-        {"unexpanded, map", [](TraceOptions&) {}, 2},
+        {"unexpanded, bricked map", [](TraceOptions& o) { o.brickedMap = true; }, 2},
+        {"unexpanded, flat map", [](TraceOptions& o) { o.brickedMap = false; }, 2},
         {"unexpanded, tree, cached start nodes", [](TraceOptions& o) { o.treeLookup = true, o.sharedCache = true; }, 2},
     };
     for (const NamedVariant& v : table) {
@@ -279,6 +297,7 @@ void expectAdaptiveVariantsAgree(const Scene& scene, const Camera& cam, bool exp
         const bool tree = o.treeLookup || !grids[v.grid].hasMap();
         const GpuFrame g = renderVariant(renderers[v.grid], cam, o, o.sharedCache && tree);
         EXPECT_EQ(differingPixels(g, ref), 0u) << "differs from the uniform grid";
+        EXPECT_EQ(renderers[v.grid].brickedMapInUse(), o.brickedMap && !tree);
     }
 }
 
