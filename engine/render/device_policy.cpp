@@ -90,8 +90,14 @@ TraceOptions defaultTraceOptions(const vk::Context& ctx, GridKind grid, bool sha
     // Adaptive lookup: the per-sub-voxel map where the build made one (H200: bunny +6 % over
     // the tree descent).
     o.treeLookup = false;
-    // Map layout: bricked (see docs/benchmarks.md, "Bricked voxel map").
-    o.brickedMap = true;
+    // Map layout: the flat map. On llvmpipe (2 cores) it measured 8 % less CPU time per frame than
+    // the bricked map with primary rays and 4 % with shadows (geometric means over the lavapipe
+    // suite, two rounds; the bricked lookup's second dependent load costs more than the smaller
+    // map saves in cache there). The bricked map (Sponza's map 20.8 -> 7.5 MiB, the same hits) is
+    // not yet measured on a GPU, so GPUs keep the flat map that their defaults were measured
+    // with; `--voxel-map bricked` and the bench variant adaptive-bricked-map measure it
+    // (docs/benchmarks.md, "Bricked voxel map").
+    o.brickedMap = false;
     o.inlineTriangles = true;
     return o;
 }

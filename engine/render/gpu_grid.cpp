@@ -83,7 +83,7 @@ void GpuGrid::uploadAdaptive() {
 }
 
 // The adaptive map lookup's data, uploaded the first time a lookup reads it: the flat map, or
-// the bricked map built from it (a quarter to a tenth of its bytes on the meshes).
+// the bricked map built from it (28-57 % of its bytes over the benchmark suite).
 void GpuGrid::ensureMap(bool bricked) {
     if (!bricked && !voxelMap_.get())
         voxelMap_ = vk::createStorageBuffer(ctx_, adaptive_->voxelMap.data(), adaptive_->voxelMap.size() * 4, "voxel map");

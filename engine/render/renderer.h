@@ -44,7 +44,7 @@ struct TraceOptions {
                                  // (not with the shared-memory cache, which holds bits)
     bool treeLookup = false;     // adaptive grid: descend the split tree, else the per-sub-voxel map where
                                  // the build made one
-    bool brickedMap = true;      // adaptive map lookup: the bricked map (coarse table + bricks), else the
+    bool brickedMap = false;     // adaptive map lookup: the bricked map (coarse table + bricks), else the
                                  // flat per-sub-voxel map
     bool inlineTriangles = true; // each reference carries a copy of its triangle (where it fits)
     bool traceOnly = false;      // the camera ray only: t and triangle kept (as dumpHits), no shading, no
