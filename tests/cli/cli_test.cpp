@@ -254,6 +254,8 @@ TEST_F(Cli, BadFlagsAreRejectedWithTheValidRange) {
         {{"--target", "0,0,1e999"}, "--target 0,0,1e999"},
         {{"--up", "0,0,0"}, "--up 0,0,0: must not be the zero vector"},
         {{"--grid", "kd"}, "--grid"},
+        {{"--voxel-map", "sparse"}, "--voxel-map"},
+        {{"--baseline", "--trace-only"}, "--trace-only runs the real kernel: drop --baseline"},
         {{"--out", (dir_ / "no/such/dir/x.png").string()}, "folder " + (dir_ / "no/such/dir").string() + " does not exist"},
         {{"--out", dir_.string()}, "--out " + dir_.string() + ": is a directory"},
         {{"--dump-hits", (dir_ / "nodir/hits").string()}, "--dump-hits " + (dir_ / "nodir/hits_t.bin").string()},
