@@ -63,7 +63,7 @@ GT_CONST kBindingNormals = 15;   // [frame] vec4[3 * numTriangles] (kFxSmoothNor
                                  // (xyz), corners in triangle order; one dummy vec4 otherwise
 // Bindings 16-18 are declared by other parts of the kernel; 19-20 hold the bricked voxel map.
 GT_CONST kBindingBrickTable = 19; // [grid] uint[blocks]: the adaptive map's coarse table, one entry per block of
-                                 // kBrickEdge^3 sub-voxels (x fastest): brickEntry* below (kSpecBrickedMap)
+                                 // kBrickEdge^3 sub-voxels (x fastest), read through brickIsUniform etc. below (kSpecBrickedMap)
 GT_CONST kBindingBricks = 20;    // [grid] uint[]: the bricks the coarse table points into: a wide brick is
                                  // kBrickCells voxel indices, a narrow one a base index then kBrickCells
                                  // 16-bit offsets from it, two to a word (low half first)
