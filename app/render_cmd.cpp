@@ -131,7 +131,8 @@ int runRender(const RenderArgs& a) {
     std::printf("grid: %s\n%s", cfg.describeGrid().c_str(), g.stats.c_str());
     std::printf("%s\n", renderer.describe().c_str());
     const EffectSet fx = renderer.effects();
-    std::printf("effects: %s (max depth %u)\n", fx.names().c_str(), fx.maxDepth);
+    std::printf("effects: %s (max depth %u, light samples %u, spp %u)\n", fx.names().c_str(), fx.maxDepth,
+                renderer.lightSamples(), fx.multiSample ? renderer.options().spp : 1u);
     if (const std::string ps = renderer.pipelineStats(); !ps.empty()) std::printf("pipeline: %s\n", ps.c_str());
 
     const FrameTimes times = timeFrames(renderer, cam, a.frames);
@@ -149,10 +150,11 @@ int runRender(const RenderArgs& a) {
     const std::string schedule = std::string(used.persistent ? "persistent" : "tile") +
                                  (renderer.scheduleFellBack() ? "(fallback)" : "");
     std::printf("device=%s scene=%s tris=%zu res=%ux%u grid=%s build_ms=%.3f frame_ms=%.4f p95_ms=%.4f mrays=%.3f "
-                "shadows=%d effects=%s max_depth=%u shared=%d schedule=%s groups=%ux%u driver=%s%s\n",
+                "shadows=%d effects=%s max_depth=%u light_samples=%u spp=%u shared=%d schedule=%s groups=%ux%u driver=%s%s\n",
                 noSpaces(ctx.deviceName()).c_str(), noSpaces(scene.name).c_str(), scene.triangles.size(), width, height,
                 a.trace.baseline ? "uniform-baseline" : gridKindName(cfg.grid), g.buildMs, times.median, times.p95,
                 double(width) * height / (times.median * 1e3), int(used.shadows), fx.names().c_str(), fx.maxDepth,
+                renderer.lightSamples(), fx.multiSample ? used.spp : 1u,
                 int(renderer.sharedCacheInUse()),
                 schedule.c_str(), renderer.groupsX(), renderer.groupsY(),
                 ctx.driver().empty() ? "unknown" : noSpaces(ctx.driver()).c_str(), extra.c_str());

@@ -60,13 +60,26 @@ void addTraceFlags(CLI::App* app, TraceFlags& f) {
     app->add_flag("--no-shadows", f.noShadows, "primary rays only");
     app->add_option("--effects", f.effects,
                     "effects to keep of those the scene calls for, comma-separated: shadows, reflection, refraction, "
-                    "specular, emission, smooth-normals; 'all', 'none', or -NAME to switch one off (never turns on "
+                    "specular, emission, smooth-normals, soft-shadows, multi-sample; 'all', 'none', or -NAME to switch one off (never turns on "
                     "what the scene does not call for)")
         ->capture_default_str();
     app->add_option("--max-depth", f.maxDepth,
                     "secondary bounces (reflection, refraction) per path, 0-64; default: the scene's (0 without "
                     "mirrors and glass)")
         ->check(CLI::Range(0, 64));
+    app->add_option("--light-samples", f.lightSamples,
+                    "shadow-ray samples per hit on each area light (soft shadows), stratified, 1-1024; default: " +
+                        std::to_string(kDefaultLightSamples) +
+                        " where the scene has area lights or emissive triangles (a point light always casts one)")
+        ->check(CLI::Range(1, int(gpu::kMaxLightSamples)));
+    app->add_option("--spp", f.spp,
+                    "camera rays per pixel, stratified and jittered in the pixel (multi-sample anti-aliasing), "
+                    "1-1024; 1: one ray through the centre")
+        ->check(CLI::Range(1, int(gpu::kMaxSpp)))
+        ->capture_default_str();
+    app->add_option("--seed", f.seed, "random seed of the light samples and jitter (the same seed renders the same image)")
+        ->check(CLI::Range(0, 2147483647))
+        ->capture_default_str();
     app->add_flag("--baseline", f.baseline,
                   "run the yardstick kernel instead: a textbook uniform-grid tracer (one workgroup per tile, no shared "
                   "memory, primary rays; with --bbox-insertion the floor tracer of the benchmark)");
@@ -79,7 +92,7 @@ void addTraceFlags(CLI::App* app, TraceFlags& f) {
 
 void checkTraceFlags(const TraceFlags& f) {
     if (f.baseline && f.grid == "adaptive") throw Error("--baseline walks the uniform grid: drop --grid adaptive");
-    restrictEffects(EffectSet{true, true, true, true, true, true, kDefaultMaxDepth}, f.effects);  // names known
+    restrictEffects(EffectSet::everything(), f.effects);  // names known
     if (!f.groups.empty()) {
         uint32_t gx, gy;
         parseSize("--groups", f.groups, gx, gy);
@@ -106,11 +119,16 @@ TraceConfig resolveConfig(const TraceFlags& f, const vk::Context& ctx, const Sce
     c.uniform.maxBuildBytes = c.adaptive.maxBuildBytes = limit;
 
     // The scene's effects, less those --effects and --no-shadows switch off.
-    const EffectSet kept = restrictEffects(sceneEffects(scene), f.effects);
+    EffectSet called = sceneEffects(scene);
+    called.multiSample = f.spp > 1;  // the options call for it, not the scene
+    const EffectSet kept = restrictEffects(called, f.effects);
     const bool shadows = !f.noShadows && kept.shadows;
     c.trace = defaultTraceOptions(ctx, c.grid, shadows);
     c.trace.effects = kept.bits();
     c.trace.maxDepth = f.maxDepth;
+    c.trace.lightSamples = uint32_t(f.lightSamples);
+    c.trace.spp = uint32_t(f.spp);
+    c.trace.seed = uint32_t(f.seed);
     c.trace.width = width;
     c.trace.height = height;
     if (f.schedule != "auto") c.trace.persistent = f.schedule == "persistent";

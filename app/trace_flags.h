@@ -35,6 +35,9 @@ struct TraceFlags {
     bool noShadows = false;
     std::string effects = "all";    // --effects: which of the scene's effects stay on
     int maxDepth = -1;              // --max-depth: bounces; -1 = the scene's
+    int lightSamples = 0;           // --light-samples: per hit on an area light; 0 = the scene's default
+    int spp = 1;                    // --spp: camera rays per pixel
+    int seed = 0;                   // --seed: the frames' random seed
     bool baseline = false;
     std::string triangleTest = "mt";  // baseline kernel: mt | watertight
 };

@@ -28,6 +28,12 @@ const bool SPECULAR = (EFFECTS & kFxSpecular) != 0u;
 const bool EMISSION = (EFFECTS & kFxEmission) != 0u;
 const bool SMOOTH_NORMALS = (EFFECTS & kFxSmoothNormals) != 0u;
 const bool BOUNCES = (REFLECTION || REFRACTION) && MAX_DEPTH > 0u;
+layout(constant_id = kSpecLightSamples) const uint LIGHT_SAMPLES = 1u;
+layout(constant_id = kSpecSpp) const uint SPP = 1u;
+const bool SOFT_SHADOWS = (EFFECTS & kFxSoftShadows) != 0u;
+const bool MULTI_SAMPLE = (EFFECTS & kFxMultiSample) != 0u && SPP > 1u;
+// Emissive triangles sampled as lights (they are area lights, and they emit).
+const bool EMISSIVE_LIGHTS = SOFT_SHADOWS && EMISSION;
 
 // Loop guard for Mesa's llvmpipe: it ends every loop of an invocation once the loops of that
 // invocation have run 65535 iterations in total (LP_MAX_TGSI_LOOP_ITERATIONS, shared by all
@@ -46,6 +52,7 @@ layout(std430, set = kSetFrame, binding = kBindingHitPrim) writeonly buffer HitP
 layout(std430, set = kSetFrame, binding = kBindingCounters) buffer CounterBlock { TraceCounters counters; };
 layout(std430, set = kSetFrame, binding = kBindingTileOwners) writeonly buffer TileOwnerBlock { uint tileOwners[]; };
 layout(std430, set = kSetFrame, binding = kBindingNormals) restrict readonly buffer NormalBlock { vec4 cornerNormals[]; };
+layout(std430, set = kSetFrame, binding = kBindingLightTris) restrict readonly buffer LightTriBlock { LightTri lightTris[]; };
 // Set kSetGrid: the grid a frame walks.
 layout(std430, set = kSetGrid, binding = kBindingCellStart) restrict readonly buffer CellBlock { uint cellStart[]; };
 layout(std430, set = kSetGrid, binding = kBindingRefs) restrict readonly buffer RefBlock { uint refs[]; };

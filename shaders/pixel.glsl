@@ -4,12 +4,14 @@
 
 // The primary ray through the pixel centre (frame.right and frame.up carry tan(fov/2)·W/H and
 // tan(fov/2)).
-vec3 primaryDirection(uvec2 px) {
+// The camera ray through point `at` of the pixel ([0, 1)^2 from its top-left corner).
+vec3 primaryDirectionAt(uvec2 px, vec2 at) {
     vec2 size = vec2(frame.image.xy);
-    float sx = 2.0 * (float(px.x) + 0.5) / size.x - 1.0;
-    float sy = 1.0 - 2.0 * (float(px.y) + 0.5) / size.y;
+    float sx = 2.0 * (float(px.x) + at.x) / size.x - 1.0;
+    float sy = 1.0 - 2.0 * (float(px.y) + at.y) / size.y;
     return normalize(frame.forward.xyz + sx * frame.right.xyz + sy * frame.up.xyz);
 }
+vec3 primaryDirection(uvec2 px) { return primaryDirectionAt(px, vec2(0.5)); }
 
 // Triangle prim's unit normal facing the ray direction d (-d for a degenerate triangle) and
 // its material's albedo.
@@ -50,7 +52,7 @@ void writePixel(uvec2 px, vec3 color, float t, uint prim, uint rays, uint cells,
     if (LOOP_GUARD != 0u && subgroupAdd(gLoopTicks) >= LOOP_GUARD) atomicAdd(counters.loopLimited, 1u);
     if (COUNT_STATS) {
         atomicAdd(counters.rays, rays);
-        atomicAdd(counters.raysPrimary, 1u);  // one camera ray per pixel
+        atomicAdd(counters.raysPrimary, MULTI_SAMPLE ? SPP : 1u);  // camera rays per pixel
         atomicAdd(counters.cellsVisited, cells);
         atomicAdd(counters.trisTested, tris);
         if (prim != kMissPrim) atomicAdd(counters.hits, 1u);

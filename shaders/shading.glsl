@@ -1,5 +1,5 @@
-// Lambert shading from the frame's lights (points and directions) with one hard shadow ray per lit
-// light and hit (the camera
+// Lambert shading from the frame's lights (points and directions, one hard shadow ray per lit light
+// and hit; area lights and emissive triangles, LIGHT_SAMPLES shadow rays each: soft shadows) (the camera
 // ray, surface, Lambert term and pixel outputs in pixel.glsl, shared with baseline.comp).
 #include "pixel.glsl"
 
@@ -50,18 +50,113 @@ vec3 shadingNormal(uint prim, vec2 b, vec3 n) {
 
 float maxComponent(vec3 v) { return max(v.x, max(v.y, v.z)); }
 
+// ---- light samples (SOFT_SHADOWS) ---------------------------------------------------------
+// The oracle (engine/reference/shade_reference.cpp) draws the same samples: the random numbers
+// come from shared/layout.h (sampleRandom, unitFloat) and the arithmetic below is repeated there.
+
+// Sample s of n over the unit square, stratified (shared/layout.h squareSide): jittered cells of
+// an m x m grid where n = m·m, else n strips along x.
+vec2 stratified(uint s, uint n, float r1, float r2) {
+    uint m = squareSide(n);
+    if (m != 0u) return vec2((float(s % m) + r1) / float(m), (float(s / m) + r2) / float(m));
+    return vec2((float(s) + r1) / float(n), r2);
+}
+
+// Samples light li casts per hit: LIGHT_SAMPLES for an area light (li == frame.lightInfo.x: the
+// emissive triangles), one for a point or a direction.
+uint lightSampleCount(uint li) {
+    if (!SOFT_SHADOWS) return 1u;
+    if (li >= frame.lightInfo.x) return LIGHT_SAMPLES;
+    uint kind = lightKind(frame.lightInfo.y, li);
+    return (kind == kLightSphere || kind == kLightRect) ? LIGHT_SAMPLES : 1u;
+}
+
+// The emissive triangle whose selection range holds the 24-bit number u (binary search).
+uint pickLightTri(uint u) {
+    uint lo = 0u, hi = frame.sampling.x - 1u;
+    while (lo < hi) {
+        LOOP_TICK();
+        uint mid = (lo + hi) / 2u;
+        if (lightTris[mid].cdfHi > u) hi = mid; else lo = mid + 1u;
+    }
+    return lo;
+}
+
+// Sample s of light li seen from p (the hit on triangle hp): q, the point it shines from (or,
+// `directional`, the direction its rays travel), and what it sends: intensity (a scalar, times
+// `tint` for emissive triangles) with n·l still to apply. False: nothing reaches p (behind a
+// rectangle, or the triangle p lies on). `far` marks a target on a triangle, whose shadow ray
+// stops short of it (kLightTriReach).
+bool sampleLight(uint li, uint s, vec3 p, uint hp, uvec3 key, out vec3 q, out bool directional,
+                 out float intensity, out vec3 tint, out bool far) {
+    tint = vec3(1.0);
+    far = false;
+    directional = false;
+    uint n = lightSampleCount(li);
+    uint kind = li < frame.lightInfo.x ? lightKind(frame.lightInfo.y, li) : kLightPoint;
+    if (li < frame.lightInfo.x && (!SOFT_SHADOWS || kind == kLightPoint || kind == kLightDirectional)) {
+        q = frame.lights[li].xyz;
+        directional = kind == kLightDirectional;
+        intensity = frame.lights[li].w;
+        return true;
+    }
+    uint sk = lightSampleKey(key.z, li, s, 0u);
+    float r1 = unitFloat(sampleRandom(frame.sampling.y, key.x, key.y, sk));
+    float r2 = unitFloat(sampleRandom(frame.sampling.y, key.x, key.y, sk + 1u));
+    vec2 u = stratified(s, n, r1, r2);
+    if (li < frame.lightInfo.x) {
+        vec4 lt = frame.lights[li];
+        intensity = lt.w / float(n);
+        if (kind == kLightSphere) {
+            float z = 1.0 - 2.0 * u.x, rxy = sqrt(max(0.0, 1.0 - z * z)), phi = 6.2831853071795864 * u.y;
+            q = lt.xyz + frame.lightEdgeU[li].w * vec3(rxy * cos(phi), rxy * sin(phi), z);
+        } else {
+            vec3 eu = frame.lightEdgeU[li].xyz, ev = frame.lightEdgeV[li].xyz;
+            q = lt.xyz + u.x * eu + u.y * ev;
+            if (dot(cross(eu, ev), p - q) <= 0.0) return false;  // behind the rectangle
+        }
+        return true;
+    }
+    // An emissive triangle, chosen by area, and a uniform point on it: radiance Ke from there
+    // lights p by Ke·cos'·(area / p) / (pi·r²) per sample (times n·l and albedo below).
+    LightTri lt = lightTris[pickLightTri(sampleRandom(frame.sampling.y, key.x, key.y, sk + 2u) >> 8u)];
+    uint base = 3u * lt.prim;
+    vec3 v0 = triVerts[base].xyz, v1 = triVerts[base + 1u].xyz, v2 = triVerts[base + 2u].xyz;
+    float su = sqrt(u.x);
+    q = (1.0 - su) * v0 + (su * (1.0 - u.y)) * v1 + (su * u.y) * v2;
+    far = true;
+    intensity = 0.0;
+    vec3 toQ = q - p;
+    float r2len = dot(toQ, toQ);
+    vec3 ng = cross(v1 - v0, v2 - v0);
+    float ngl = length(ng);
+    if (lt.prim == hp || !(r2len > 0.0) || !(ngl > 0.0)) return false;
+    float cosL = abs(dot(ng / ngl, toQ)) / sqrt(r2len);
+    intensity = cosL * lt.areaOverP / (3.14159265358979324 * r2len * float(n));
+    tint = materials[floatBitsToUint(triVerts[base].w)].emission.rgb;
+    return true;
+}
+
+// The camera sample cs of pixel px (MULTI_SAMPLE): its stratified, jittered point in the pixel.
+vec2 jitter(uvec2 px, uint cs) {
+    uint pixel = px.y * frame.image.x + px.x;
+    float r1 = unitFloat(sampleRandom(frame.sampling.y, pixel, cs, kJitterKey));
+    float r2 = unitFloat(sampleRandom(frame.sampling.y, pixel, cs, kJitterKey + 1u));
+    return stratified(cs, SPP, r1, r2);
+}
+
 // Ray kinds, for the counters.
 const uint kRayPrimary = 0u, kRayShadow = 1u, kRayReflection = 2u, kRayRefraction = 3u;
 
-// One pixel: a loop over its rays, not recursion. The camera ray, then for each lit hit its
-// shadow ray (SHADOWS), and (BOUNCES) the secondary rays its material sends on: a mirror's
+// One camera ray's path: a loop over its rays, not recursion. The camera ray, then for each lit
+// hit its shadow rays (SHADOWS; one per light, LIGHT_SAMPLES per area light), and (BOUNCES) the secondary rays its material sends on: a mirror's
 // reflection, glass's Fresnel-weighted reflection and refraction, each with its throughput,
 // kept on a small stack (kRayStack) and traced only above kMinThroughput and up to MAX_DEPTH
 // bounces. One traceScene call site keeps the shader small (the walk is inlined once). For a
 // diffuse scene (no bounce compiled in) it computes exactly what Lambert with one shadow ray did.
-void shadePixel(uvec2 px) {
-    if (px.x >= frame.image.x || px.y >= frame.image.y) return;
-    TraceStats st = TraceStats(0u, 0u);
+// cs: the pixel's camera sample (the random numbers' key); its first sets t, prim and n0.
+vec3 tracePath(uvec2 px, vec3 dir, uint cs, inout TraceStats st, inout uint rays, inout uvec4 kinds,
+               inout float t, inout uint prim, inout vec3 n0) {
 
     // The ray stack: origin, direction, throughput, the triangle it leaves, and depth | kind << 8
     // | inside << 16 (inside: the ray travels in a refracting medium).
@@ -69,7 +164,7 @@ void shadePixel(uvec2 px) {
     uint stSkip[kRayStack], stInfo[kRayStack];
     int top = 1;
     stO[0] = frame.eye.xyz;
-    stD[0] = primaryDirection(px);
+    stD[0] = dir;
     stW[0] = vec3(1.0);
     stSkip[0] = kMissPrim;
     stInfo[0] = kRayPrimary << 8;
@@ -77,19 +172,16 @@ void shadePixel(uvec2 px) {
     // The last hit's lights still to visit (litNext < frame.lightInfo.x): its point, normals,
     // incoming direction, diffuse weight and albedo, specular colour and exponent; and the
     // pending shadow ray with what its light adds when it reaches the light.
-    uint litNext = 0u, litCount = 0u, litSkip = kMissPrim;
+    // litSample: the next sample of light litNext; litHit: lit hits so far (the samples' key).
+    uint litNext = 0u, litCount = 0u, litSkip = kMissPrim, litSample = 0u, litHit = 0u;
+    uvec3 key = uvec3(px.y * frame.image.x + px.x, cs, 0u);
     vec3 litP = vec3(0.0), litN = vec3(0.0), litNs = vec3(0.0), litD = vec3(0.0), litW = vec3(0.0),
          litAlbedo = vec3(0.0);
     vec4 litSpec = vec4(0.0);
     vec3 shO = vec3(0.0), shD = vec3(0.0), shAdd = vec3(0.0);
     float shEnd = 0.0;
 
-    float t = 1.0 / 0.0;        // primary hit
-    uint prim = kMissPrim;
-    vec3 n0 = vec3(0.0);
     vec3 color = vec3(0.0);
-    uint rays = 0u;
-    uvec4 kinds = uvec4(0u);
     for (;;) {
         LOOP_TICK();
         vec3 o, d, w;
@@ -99,24 +191,34 @@ void shadePixel(uvec2 px) {
         // does is traced by this iteration.
         bool shadowRay = false;
         while (litNext < litCount) {
-            uint li = litNext++;
-            vec4 lt = frame.lights[li];
-            bool directional = ((frame.lightInfo.y >> li) & 1u) != 0u;
-            vec3 l = directional ? -lt.xyz : normalize(lt.xyz - litP);
+            LOOP_TICK();
+            uint li = litNext, si = litSample++;
+            if (litSample >= lightSampleCount(li)) {
+                litSample = 0u;
+                ++litNext;
+            }
+            vec3 q, tint;
+            bool directional, far;
+            float intensity;
+            key.z = litHit;
+            if (!sampleLight(li, si, litP, litSkip, key, q, directional, intensity, tint, far)) continue;
+            vec3 l = directional ? -q : normalize(q - litP);
             float ndl = max(dot(litNs, l), 0.0);
-            vec3 add = litW * litAlbedo * ((1.0 - frame.shading.x) * lt.w * ndl);
+            vec3 add = litW * litAlbedo * ((1.0 - frame.shading.x) * intensity * ndl);
             if (SPECULAR && ndl > 0.0 && litSpec.a > 0.0) {
                 vec3 hv = normalize(l - litD);
-                add += litW * litSpec.rgb * lt.w * pow(max(dot(litNs, hv), 0.0), litSpec.a);
+                add += litW * litSpec.rgb * intensity * pow(max(dot(litNs, hv), 0.0), litSpec.a);
             }
+            if (EMISSIVE_LIGHTS) add *= tint;
             if (SHADOWS && ndl > 0.0) {
                 // The shadow ray's origin (OFFSET_MODE; the robust offset unless the accuracy sweep
                 // asks for a fixed epsilon along the normal or none).
                 if (OFFSET_MODE == kOffsetRobust) shO = offsetRay(litP, litN);
                 else if (OFFSET_MODE == kOffsetFixed) shO = litP + frame.shading.y * litN;
                 else shO = litP;
-                shD = directional ? l : normalize(lt.xyz - shO);
-                shEnd = directional ? 1.0 / 0.0 : length(lt.xyz - shO);
+                shD = directional ? l : normalize(q - shO);
+                shEnd = directional ? 1.0 / 0.0 : length(q - shO);
+                if (EMISSIVE_LIGHTS && far) shEnd *= kLightTriReach;
                 shAdd = add;
                 shadowRay = true;
                 break;
@@ -141,7 +243,7 @@ void shadePixel(uvec2 px) {
             if (!h) color += shAdd;
             continue;
         }
-        if (kind == kRayPrimary) {
+        if (kind == kRayPrimary && cs == 0u) {
             t = ht;
             prim = hp;
         }
@@ -157,7 +259,7 @@ void shadePixel(uvec2 px) {
         vec3 p = v0 + hb.x * (v1 - v0) + hb.y * (v2 - v0);
         vec3 n, albedo;
         hitSurface(hp, d, n, albedo);
-        if (kind == kRayPrimary) n0 = n;
+        if (kind == kRayPrimary && cs == 0u) n0 = n;
         Material mat = materials[floatBitsToUint(triVerts[3u * hp].w)];
         // Beer: what the medium absorbed on the way here.
         if (REFRACTION && inside) w *= pow(mat.absorb.rgb, vec3(ht));
@@ -175,7 +277,9 @@ void shadePixel(uvec2 px) {
         if (maxComponent(local) > 0.0) {
             color += local * albedo * (frame.shading.x + uintBitsToFloat(frame.lightInfo.z) * (0.5 + 0.5 * ns.y));
             litNext = 0u;
-            litCount = min(frame.lightInfo.x, kMaxLights);
+            litCount = min(frame.lightInfo.x, kMaxLights) + (EMISSIVE_LIGHTS && frame.sampling.x > 0u ? 1u : 0u);
+            litSample = 0u;
+            if (SOFT_SHADOWS) ++litHit;
             litP = p; litN = n; litNs = ns; litD = d; litW = local; litAlbedo = albedo;
             litSpec = mat.specular;
             litSkip = hp;
@@ -227,6 +331,30 @@ void shadePixel(uvec2 px) {
         }
     }
 
+    return color;
+}
+
+// One pixel: its camera rays (SPP of them, jittered, where MULTI_SAMPLE; else one through the
+// centre), their colours averaged; the outputs and counters.
+void shadePixel(uvec2 px) {
+    if (px.x >= frame.image.x || px.y >= frame.image.y) return;
+    TraceStats st = TraceStats(0u, 0u);
+    float t = 1.0 / 0.0;  // the first camera ray's hit
+    uint prim = kMissPrim;
+    vec3 n0 = vec3(0.0);
+    uint rays = 0u;
+    uvec4 kinds = uvec4(0u);
+    vec3 color;
+    if (MULTI_SAMPLE) {
+        color = vec3(0.0);
+        for (uint cs = 0u; cs < SPP; ++cs) {
+            LOOP_TICK();
+            color += tracePath(px, primaryDirectionAt(px, jitter(px, cs)), cs, st, rays, kinds, t, prim, n0);
+        }
+        color /= float(SPP);
+    } else {
+        color = tracePath(px, primaryDirection(px), 0u, st, rays, kinds, t, prim, n0);
+    }
     if (DEBUG_VIEW != kViewShaded) color = debugColor(px, prim, t, n0, st);
     writePixel(px, color, t, prim, rays, st.cells, st.tris);
     if (COUNT_STATS) {

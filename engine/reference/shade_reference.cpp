@@ -7,6 +7,7 @@
 #include <thread>
 
 #include "reference/brute_force.h"
+#include "scene/emissive.h"
 #include "shared/layout.h"
 
 namespace gt {
@@ -44,6 +45,75 @@ glm::dvec3 refractD(const glm::dvec3& i, const glm::dvec3& n, double eta) {
     const double k = 1.0 - eta * eta * (1.0 - c * c);
     if (k < 0.0) return glm::dvec3(0.0);
     return eta * i - (eta * c + std::sqrt(k)) * n;
+}
+
+// shading.glsl stratified(), in float as there.
+glm::dvec2 stratified(uint32_t s, uint32_t n, float r1, float r2) {
+    const uint32_t m = gpu::squareSide(n);
+    if (m != 0) return {(float(s % m) + r1) / float(m), (float(s / m) + r2) / float(m)};
+    return {(float(s) + r1) / float(n), r2};
+}
+
+// One light sample as shading.glsl sampleLight() draws it: where it shines from (q, or the
+// direction of its rays), its intensity and tint, and whether the shadow ray stops short.
+struct LightDraw {
+    glm::dvec3 q{0.0};
+    bool directional = false, far = false;
+    double intensity = 0.0;
+    glm::dvec3 tint{1.0};
+};
+
+uint32_t sampleCount(const RefShadeOptions& opt, const std::vector<Light>& lights, size_t li) {
+    if (!opt.effects.softShadows) return 1;
+    if (li >= lights.size()) return opt.lightSamples;
+    return lights[li].isArea() ? opt.lightSamples : 1;
+}
+
+// Sample s of light li (li == lights.size(): the emissive triangles) seen from p on triangle hp.
+bool drawLight(const Scene& scene, const RefShadeOptions& opt, const std::vector<Light>& lights, size_t li,
+               uint32_t s, const glm::dvec3& p, uint32_t hp, const RefSampleKey& key, uint32_t hit, LightDraw& out) {
+    const uint32_t n = sampleCount(opt, lights, li);
+    if (li < lights.size() && (!opt.effects.softShadows || !lights[li].isArea())) {
+        const Light& lt = lights[li];
+        out.directional = lt.directional;
+        out.q = lt.directional ? lt.direction : lt.centre();
+        out.intensity = lt.intensity * opt.lightIntensity;
+        return true;
+    }
+    const uint32_t sk = gpu::lightSampleKey(hit, uint32_t(li), s, 0);
+    const float r1 = gpu::unitFloat(gpu::sampleRandom(opt.seed, key.pixel, key.cameraSample, sk));
+    const float r2 = gpu::unitFloat(gpu::sampleRandom(opt.seed, key.pixel, key.cameraSample, sk + 1));
+    const glm::dvec2 u = stratified(s, n, r1, r2);
+    if (li < lights.size()) {
+        const Light& lt = lights[li];
+        out.intensity = lt.intensity * opt.lightIntensity / double(n);
+        if (lt.area == AreaShape::Sphere) {
+            const double z = 1.0 - 2.0 * u.x, rxy = std::sqrt(std::max(0.0, 1.0 - z * z));
+            const double phi = 2.0 * M_PI * u.y;
+            out.q = lt.position + lt.radius * glm::dvec3(rxy * std::cos(phi), rxy * std::sin(phi), z);
+        } else {
+            out.q = lt.position + u.x * lt.edgeU + u.y * lt.edgeV;
+            if (glm::dot(glm::cross(lt.edgeU, lt.edgeV), p - out.q) <= 0.0) return false;
+        }
+        return true;
+    }
+    // An emissive triangle chosen by area (the same integer ranges), a uniform point on it.
+    const uint32_t pick = gpu::sampleRandom(opt.seed, key.pixel, key.cameraSample, sk + 2) >> 8;
+    const auto it = std::upper_bound(opt.lightTris.begin(), opt.lightTris.end(), pick,
+                                     [](uint32_t v, const gpu::LightTri& t) { return v < t.cdfHi; });
+    const gpu::LightTri& lt = it == opt.lightTris.end() ? opt.lightTris.back() : *it;
+    const glm::uvec3 tri = scene.triangles[lt.prim];
+    const glm::dvec3 v0(scene.vertices[tri.x]), v1(scene.vertices[tri.y]), v2(scene.vertices[tri.z]);
+    const double su = std::sqrt(u.x);
+    out.q = (1.0 - su) * v0 + (su * (1.0 - u.y)) * v1 + (su * u.y) * v2;
+    out.far = true;
+    const glm::dvec3 toQ = out.q - p, ng = glm::cross(v1 - v0, v2 - v0);
+    const double r2len = glm::dot(toQ, toQ), ngl = glm::length(ng);
+    if (lt.prim == hp || !(r2len > 0.0) || !(ngl > 0.0)) return false;
+    const double cosL = std::abs(glm::dot(ng / ngl, toQ)) / std::sqrt(r2len);
+    out.intensity = cosL * double(lt.areaOverP) / (M_PI * r2len * double(n));
+    out.tint = glm::dvec3(scene.materials[scene.materialIds[lt.prim]].emission);
+    return true;
 }
 
 struct StackRay {
@@ -99,7 +169,8 @@ std::vector<uint32_t> RefShadedImage::packed() const {
 
 glm::dvec3 shadeRayReference(const Scene& scene, const RefShadeOptions& opt, const std::vector<Light>& lights,
                              const glm::dvec3& o0, const glm::dvec3& d0, const glm::dvec3& miss,
-                             RefRayCounts& counts, bool inside0) {
+                             RefRayCounts& counts, bool inside0, const RefSampleKey& key) {
+    uint32_t hitIndex = 0;  // lit hits so far (the light samples' key, as shading.glsl litHit)
     const EffectSet& fx = opt.effects;
     const bool bounces = (fx.reflection || fx.refraction) && fx.maxDepth > 0;
     const double ambient = opt.ambient;
@@ -156,26 +227,33 @@ glm::dvec3 shadeRayReference(const Scene& scene, const RefShadeOptions& opt, con
         // Direct light: the ambient term, then each light with its shadow ray when lit.
         if (maxComponent(local) > 0.0) {
             color += local * albedo * (ambient + opt.sky * (0.5 + 0.5 * ns.y));
-            for (const Light& lt : lights) {
-                const double intensity = lt.intensity * opt.lightIntensity;
-                const glm::dvec3 l = lt.directional ? -lt.direction : glm::normalize(lt.position - p);
-                const double ndl = std::max(glm::dot(ns, l), 0.0);
-                glm::dvec3 add = local * albedo * ((1.0 - ambient) * intensity * ndl);
-                if (fx.specular && ndl > 0.0 && mat.shininess > 0.0f) {
-                    const glm::dvec3 hv = glm::normalize(l - d);
-                    add += local * glm::dvec3(mat.specular) * intensity *
-                           std::pow(std::max(glm::dot(ns, hv), 0.0), double(mat.shininess));
+            if (fx.softShadows) ++hitIndex;
+            const bool emissive = fx.softShadows && fx.emission && !opt.lightTris.empty();
+            const size_t count = lights.size() + (emissive ? 1 : 0);
+            for (size_t li = 0; li < count; ++li)
+                for (uint32_t si = 0; si < sampleCount(opt, lights, li); ++si) {
+                    LightDraw ld;
+                    if (!drawLight(scene, opt, lights, li, si, p, hp, key, hitIndex, ld)) continue;
+                    const double intensity = ld.intensity;
+                    const glm::dvec3 l = ld.directional ? -ld.q : glm::normalize(ld.q - p);
+                    const double ndl = std::max(glm::dot(ns, l), 0.0);
+                    glm::dvec3 add = local * albedo * ((1.0 - ambient) * intensity * ndl);
+                    if (fx.specular && ndl > 0.0 && mat.shininess > 0.0f) {
+                        const glm::dvec3 hv = glm::normalize(l - d);
+                        add += local * glm::dvec3(mat.specular) * intensity *
+                               std::pow(std::max(glm::dot(ns, hv), 0.0), double(mat.shininess));
+                    }
+                    if (emissive) add *= ld.tint;
+                    if (fx.shadows && ndl > 0.0) {
+                        const glm::dvec3 so = offsetRayRef(p, n);
+                        double end = ld.directional ? std::numeric_limits<double>::infinity() : glm::length(ld.q - so);
+                        if (ld.far) end *= double(gpu::kLightTriReach);
+                        const glm::dvec3 sd = ld.directional ? l : glm::normalize(ld.q - so);
+                        ++counts.shadow;
+                        if (traceSkipping(scene, so, sd, end, hp).hit()) continue;
+                    }
+                    color += add;
                 }
-                if (fx.shadows && ndl > 0.0) {
-                    const glm::dvec3 so = offsetRayRef(p, n);
-                    const double end = lt.directional ? std::numeric_limits<double>::infinity()
-                                                      : glm::length(lt.position - so);
-                    const glm::dvec3 sd = lt.directional ? l : glm::normalize(lt.position - so);
-                    ++counts.shadow;
-                    if (traceSkipping(scene, so, sd, end, hp).hit()) continue;
-                }
-                color += add;
-            }
         }
 
         if (bounces && ray.depth < fx.maxDepth) {
@@ -235,14 +313,30 @@ RefShadedImage renderShadedReference(const Scene& scene, const Camera& cam, uint
     const std::vector<Light> light = localLights(scene, cam);
     RefShadeOptions o = opt;
     o.sky = scene.frameSky();
+    o.lightTris = emissiveTriangles(scene);
+    const uint32_t spp = opt.effects.multiSample ? std::max(1u, opt.spp) : 1u;
     std::vector<RefRayCounts> rowCounts(height);
     std::atomic<uint32_t> nextRow{0};
+    // A pixel: its camera samples (shading.glsl shadePixel and jitter), averaged.
+    auto pixel = [&](uint32_t x, uint32_t y, RefRayCounts& counts) {
+        const RefSampleKey key0{y * width + x, 0};
+        const glm::dvec3 miss = missColorRef(y, height);
+        if (spp == 1)
+            return shadeRayReference(scene, o, light, eye, cam.direction(basis, x, y, width, height), miss, counts,
+                                     false, key0);
+        glm::dvec3 sum(0.0);
+        for (uint32_t cs = 0; cs < spp; ++cs) {
+            const float r1 = gpu::unitFloat(gpu::sampleRandom(o.seed, key0.pixel, cs, gpu::kJitterKey));
+            const float r2 = gpu::unitFloat(gpu::sampleRandom(o.seed, key0.pixel, cs, gpu::kJitterKey + 1));
+            const glm::dvec2 at = stratified(cs, spp, r1, r2);
+            sum += shadeRayReference(scene, o, light, eye, cam.directionAt(basis, x, y, at.x, at.y, width, height),
+                                     miss, counts, false, RefSampleKey{key0.pixel, cs});
+        }
+        return sum / double(spp);
+    };
     auto worker = [&] {
         for (uint32_t y = nextRow++; y < height; y = nextRow++)
-            for (uint32_t x = 0; x < width; ++x)
-                img.color[size_t(y) * width + x] =
-                    shadeRayReference(scene, o, light, eye, cam.direction(basis, x, y, width, height),
-                                      missColorRef(y, height), rowCounts[y]);
+            for (uint32_t x = 0; x < width; ++x) img.color[size_t(y) * width + x] = pixel(x, y, rowCounts[y]);
     };
     const unsigned hw = std::max(1u, std::thread::hardware_concurrency());
     const unsigned n = std::min<unsigned>(hw, height);

@@ -16,6 +16,7 @@
 #include "scene/camera.h"
 #include "scene/effects.h"
 #include "scene/scene.h"
+#include "shared/layout.h"
 
 namespace gt {
 
@@ -25,6 +26,18 @@ struct RefShadeOptions {
     double ambient = 0.12;         // TraceOptions::ambient
     double sky = 0.0;              // the sky term (Scene::frameSky; renderShadedReference sets it)
     double lightIntensity = 1.0;   // a factor on every light's own intensity
+    // Sampling (the renderer's TraceOptions resolved): light samples per hit on an area light
+    // (Renderer::lightSamples()), camera rays per pixel (used where effects.multiSample), the seed.
+    uint32_t lightSamples = 1;
+    uint32_t spp = 1;
+    uint32_t seed = 0;
+    // The emissive triangles sampled as lights (scene/emissive.h; renderShadedReference sets it).
+    std::vector<gpu::LightTri> lightTris;
+};
+
+// Which random numbers a camera ray draws: its pixel (y·width + x) and camera sample.
+struct RefSampleKey {
+    uint32_t pixel = 0, cameraSample = 0;
 };
 
 // Ray counts by kind, in the order of the shader's kinds.
@@ -50,9 +63,10 @@ std::vector<Light> localLights(const Scene& scene, const Camera& cam);
 // of what happens within glass). Adds the rays it traced to `counts`.
 glm::dvec3 shadeRayReference(const Scene& scene, const RefShadeOptions& opt, const std::vector<Light>& lights,
                              const glm::dvec3& o, const glm::dvec3& d, const glm::dvec3& miss,
-                             RefRayCounts& counts, bool inside = false);
+                             RefRayCounts& counts, bool inside = false, const RefSampleKey& key = {});
 
-// The shaded image of a world camera, threaded over rows.
+// The shaded image of a world camera, threaded over rows: with multi-sampling the mean of
+// opt.spp jittered camera rays per pixel (the shader's strata and random numbers).
 RefShadedImage renderShadedReference(const Scene& scene, const Camera& cam, uint32_t width, uint32_t height,
                                      const RefShadeOptions& opt);
 

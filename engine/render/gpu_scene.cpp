@@ -2,6 +2,7 @@
 
 #include <cstring>
 
+#include "scene/emissive.h"
 #include "shared/layout.h"
 
 namespace gt {
@@ -15,7 +16,7 @@ GpuScene::GpuScene(const vk::Context& ctx, const Scene& scene) {
     if (lights_.size() > gpu::kMaxLights) lights_.resize(gpu::kMaxLights);
     for (const Light& l : lights_)
         if (!l.directional) {
-            light_ = l.position;  // the baseline kernel's point light
+            light_ = l.centre();  // the baseline kernel's point light
             break;
         }
     origin_ = scene.origin;
@@ -60,6 +61,13 @@ GpuScene::GpuScene(const vk::Context& ctx, const Scene& scene) {
         for (size_t i = 0; i < normals.size(); ++i) normals[i] = glm::vec4(scene.cornerNormals[i], 0.0f);
     }
     normals_ = vk::createStorageBuffer(ctx, normals.data(), normals.size() * sizeof(glm::vec4), "corner normals");
+
+    // Emissive triangles as lights, where the scene has them (soft shadows then sample them).
+    std::vector<gpu::LightTri> lightTris = emissiveTriangles(scene);
+    numLightTris_ = uint32_t(lightTris.size());
+    if (lightTris.empty()) lightTris.push_back(gpu::LightTri{});
+    lightTris_ = vk::createStorageBuffer(ctx, lightTris.data(), lightTris.size() * sizeof(gpu::LightTri),
+                                         "emissive triangles");
 }
 
 }  // namespace gt

@@ -34,22 +34,26 @@ public:
     const vk::Buffer& triangles() const { return triangles_; }
     const vk::Buffer& materials() const { return materials_; }
     const vk::Buffer& cornerNormals() const { return normals_; }  // kBindingNormals (one dummy vec4 without)
+    // kBindingLightTris: the emissive triangles sampled as lights (scene/emissive.h; one dummy
+    // entry without), and how many there are.
+    const vk::Buffer& lightTriangles() const { return lightTris_; }
+    uint32_t lightTriangleCount() const { return numLightTris_; }
     // What the scene's materials and light call for (scene/effects.h).
     const EffectSet& effects() const { return effects_; }
     // The uploaded triangle array, kept on the host: each grid makes its references' inline
     // copies from it.
     const std::vector<glm::vec4>& packedTriangles() const { return packed_; }
-    uint64_t bytes() const { return triangles_.size + materials_.size + normals_.size; }
+    uint64_t bytes() const { return triangles_.size + materials_.size + normals_.size + lightTris_.size; }
 
 private:
-    uint32_t numTriangles_ = 0;
+    uint32_t numTriangles_ = 0, numLightTris_ = 0;
     glm::dvec3 light_{0}, origin_{0};
     std::vector<Light> lights_;
     bool followsCamera_ = false;
     Bounds bounds_;
     EffectSet effects_;
     std::vector<glm::vec4> packed_;
-    vk::Buffer triangles_, materials_, normals_;
+    vk::Buffer triangles_, materials_, normals_, lightTris_;
 };
 
 }  // namespace gt

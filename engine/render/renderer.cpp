@@ -198,6 +198,7 @@ void Renderer::writeFrameSet() {
     bufs[gpu::kBindingCounters] = &counters_;
     bufs[gpu::kBindingTileOwners] = &tileOwners_;
     bufs[gpu::kBindingNormals] = &scene_->cornerNormals();
+    bufs[gpu::kBindingLightTris] = &scene_->lightTriangles();
     VkDescriptorBufferInfo infos[gpu::kBindingCount];
     VkDescriptorImageInfo image{VK_NULL_HANDLE, color_.view.get(), VK_IMAGE_LAYOUT_GENERAL};
     VkWriteDescriptorSet writes[gpu::kBindingCount];
@@ -247,6 +248,8 @@ void Renderer::selectPipeline() {
     const EffectSet fx = effects();
     spec.set(gpu::kSpecEffects, opt_.baseline ? 0u : fx.bits());
     spec.set(gpu::kSpecMaxDepth, opt_.baseline ? 0u : fx.maxDepth);
+    spec.set(gpu::kSpecLightSamples, opt_.baseline ? 1u : lightSamples());
+    spec.set(gpu::kSpecSpp, opt_.baseline || !fx.multiSample ? 1u : opt_.spp);
     spec.set(gpu::kSpecOffsetMode, opt_.shadowOffset == TraceOptions::ShadowOffset::Fixed  ? gpu::kOffsetFixed
                                    : opt_.shadowOffset == TraceOptions::ShadowOffset::None ? gpu::kOffsetNone
                                                                                            : gpu::kOffsetRobust);
@@ -262,6 +265,25 @@ void Renderer::selectPipeline() {
 }
 
 static_assert(kMaxSceneLights == gpu::kMaxLights, "a scene file's lights all fit a frame");
+
+// Light i of a frame: its kind bits and vectors, a point moved into the local frame in double (a
+// direction and an area light's edges are the same in both). Without soft shadows an area light
+// shines as a point at its centre.
+void Renderer::packLight(const Light& l, bool softShadows, uint32_t i, gpu::FrameParams& fp) const {
+    uint32_t kind = l.directional ? gpu::kLightDirectional : gpu::kLightPoint;
+    glm::dvec3 v = l.directional ? glm::normalize(l.direction) : l.centre() - scene_->origin();
+    if (softShadows && l.area == AreaShape::Sphere) {
+        kind = gpu::kLightSphere;
+        fp.lightEdgeU[i] = glm::vec4(0.0f, 0.0f, 0.0f, float(l.radius));
+    } else if (softShadows && l.area == AreaShape::Rect) {
+        kind = gpu::kLightRect;
+        v = l.position - scene_->origin();
+        fp.lightEdgeU[i] = glm::vec4(glm::vec3(l.edgeU), 0.0f);
+        fp.lightEdgeV[i] = glm::vec4(glm::vec3(l.edgeV), 0.0f);
+    }
+    fp.lights[i] = glm::vec4(glm::vec3(v), float(l.intensity));
+    fp.lightInfo.y |= kind << (2u * i);
+}
 
 gpu::FrameParams Renderer::frameParams(const Camera& camera, VkExtent2D extent, uint32_t gx, uint32_t gy) const {
     const Camera::Basis b = camera.basis(extent.width, extent.height);
@@ -293,12 +315,10 @@ gpu::FrameParams Renderer::frameParams(const Camera& camera, VkExtent2D extent, 
     fp.light = glm::vec4(glm::vec3(baselineLight - scene_->origin()), 1.0f);
     fp.lightInfo = glm::uvec4(uint32_t(std::min<size_t>(lights.size(), gpu::kMaxLights)), 0u,
                               glm::floatBitsToUint(sky), 0u);
-    for (uint32_t i = 0; i < fp.lightInfo.x; ++i) {
-        const Light& l = lights[i];
-        const glm::dvec3 v = l.directional ? glm::normalize(l.direction) : l.position - scene_->origin();
-        fp.lights[i] = glm::vec4(glm::vec3(v), float(l.intensity));
-        if (l.directional) fp.lightInfo.y |= 1u << i;
-    }
+    const EffectSet fx = effects();
+    for (uint32_t i = 0; i < fp.lightInfo.x; ++i) packLight(lights[i], fx.softShadows, i, fp);
+    // Emissive triangles are sampled where soft shadows and emission are both on.
+    fp.sampling = glm::uvec4(fx.softShadows && fx.emission ? scene_->lightTriangleCount() : 0u, opt_.seed, 0u, 0u);
     // Shading and the debug views' scales (the depth view's far distance: the grid box's far side).
     float depthRange = opt_.depthRange;
     if (!(depthRange > 0.0f)) {
@@ -468,7 +488,18 @@ std::vector<glm::uvec2> Renderer::readTileOwners() const {
 EffectSet Renderer::effects() const {
     const EffectSet& scene = scene_->effects();
     const uint32_t depth = opt_.maxDepth < 0 ? scene.maxDepth : uint32_t(opt_.maxDepth);
-    return EffectSet::fromBits(scene.bits() & opt_.effects, opt_.shadows, std::min<uint32_t>(depth, 64));
+    // Multi-sampling is called for by the options (spp > 1), not by the scene.
+    const uint32_t called = scene.bits() | (opt_.spp > 1 ? gpu::kFxMultiSample : 0u);
+    EffectSet fx = EffectSet::fromBits(called & opt_.effects, opt_.shadows, std::min<uint32_t>(depth, 64));
+    // Soft shadows sample the lights with shadow rays: nothing to sample without shadows.
+    if (!opt_.shadows) fx.softShadows = false;
+    return fx;
+}
+
+uint32_t Renderer::lightSamples() const {
+    if (!effects().softShadows) return 1;
+    const uint32_t n = opt_.lightSamples == 0 ? kDefaultLightSamples : opt_.lightSamples;
+    return std::min<uint32_t>(n, gpu::kMaxLightSamples);
 }
 
 std::string Renderer::describe() const {

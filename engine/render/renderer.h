@@ -66,6 +66,15 @@ struct TraceOptions {
     // scene calls for (GpuScene::effects()), never more. Default: all the scene calls for.
     uint32_t effects = gpu::kFxAll;
     int maxDepth = -1;           // bounces; -1: the scene's (0 without mirrors and glass)
+    // Shadow-ray samples per hit on each area light (soft shadows); 0: the scene's default
+    // (kDefaultLightSamples where it calls for soft shadows, else 1). A point or directional light
+    // always casts one.
+    uint32_t lightSamples = 0;
+    // Camera rays per pixel, stratified and jittered within the pixel (multi-sample where > 1);
+    // 1: one ray through the pixel centre, and no jitter code compiled in.
+    uint32_t spp = 1;
+    // The random seed of the frame's samples (fixed: the same options render the same image).
+    uint32_t seed = 0;
     bool operator==(const TraceOptions&) const = default;
 };
 
@@ -152,6 +161,9 @@ public:
     std::string describe() const;
     // The effect set the pipeline in force compiles in (the scene's, less what the options switched off).
     EffectSet effects() const;
+    // Light samples per hit on an area light in force (TraceOptions::lightSamples resolved; 1
+    // without soft shadows).
+    uint32_t lightSamples() const;
     // The driver compiler's statistics of the trace pipeline (registers, ...), where offered.
     std::string pipelineStats() const { return vk::pipelineStatistics(ctx_, pipeline_); }
     // Pipeline variants compiled so far (each kept for a later switch back).
@@ -168,6 +180,7 @@ private:
     void scheduleFor(VkExtent2D extent, uint32_t& gx, uint32_t& gy) const;
     // The one place a frame's parameters are filled (camera, grid, light, image, schedule).
     gpu::FrameParams frameParams(const Camera& camera, VkExtent2D extent, uint32_t gx, uint32_t gy) const;
+    void packLight(const Light& l, bool softShadows, uint32_t i, gpu::FrameParams& fp) const;
     double submitHeadless(const Camera& camera, FrameResult& result);
 
     const vk::Context& ctx_;

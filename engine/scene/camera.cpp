@@ -54,8 +54,13 @@ Camera::Basis Camera::basis(uint32_t width, uint32_t height) const {
 
 glm::dvec3 Camera::direction(const Basis& b, uint32_t x, uint32_t y, uint32_t width,
                              uint32_t height) const {
-    const double sx = 2.0 * (x + 0.5) / width - 1.0;
-    const double sy = 1.0 - 2.0 * (y + 0.5) / height;
+    return directionAt(b, x, y, 0.5, 0.5, width, height);
+}
+
+glm::dvec3 Camera::directionAt(const Basis& b, uint32_t x, uint32_t y, double ax, double ay, uint32_t width,
+                               uint32_t height) const {
+    const double sx = 2.0 * (x + ax) / width - 1.0;
+    const double sy = 1.0 - 2.0 * (y + ay) / height;
     return glm::normalize(b.f + sx * b.r + sy * b.u);
 }
 

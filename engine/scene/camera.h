@@ -27,6 +27,9 @@ struct Camera {
     Basis basis(uint32_t width, uint32_t height) const;
     // Normalized primary ray direction through the centre of pixel (x, y), in double precision.
     glm::dvec3 direction(const Basis& b, uint32_t x, uint32_t y, uint32_t width, uint32_t height) const;
+    // Through point (x + ax, y + ay) of the image, (ax, ay) in [0, 1)^2 within the pixel.
+    glm::dvec3 directionAt(const Basis& b, uint32_t x, uint32_t y, double ax, double ay, uint32_t width,
+                           uint32_t height) const;
 };
 
 }  // namespace gt

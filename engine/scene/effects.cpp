@@ -18,6 +18,7 @@ const EffectName kEffectNames[] = {
     {"shadows", &EffectSet::shadows},   {"reflection", &EffectSet::reflection},
     {"refraction", &EffectSet::refraction}, {"specular", &EffectSet::specular},
     {"emission", &EffectSet::emission}, {"smooth-normals", &EffectSet::smoothNormals},
+    {"soft-shadows", &EffectSet::softShadows}, {"multi-sample", &EffectSet::multiSample},
 };
 
 }  // namespace
@@ -29,6 +30,8 @@ uint32_t EffectSet::bits() const {
     if (specular) b |= gpu::kFxSpecular;
     if (emission) b |= gpu::kFxEmission;
     if (smoothNormals) b |= gpu::kFxSmoothNormals;
+    if (softShadows) b |= gpu::kFxSoftShadows;
+    if (multiSample) b |= gpu::kFxMultiSample;
     return b;
 }
 
@@ -40,7 +43,16 @@ EffectSet EffectSet::fromBits(uint32_t bits, bool shadows, uint32_t maxDepth) {
     e.specular = (bits & gpu::kFxSpecular) != 0;
     e.emission = (bits & gpu::kFxEmission) != 0;
     e.smoothNormals = (bits & gpu::kFxSmoothNormals) != 0;
+    e.softShadows = (bits & gpu::kFxSoftShadows) != 0;
+    e.multiSample = (bits & gpu::kFxMultiSample) != 0;
     e.maxDepth = (e.reflection || e.refraction) ? maxDepth : 0;
+    return e;
+}
+
+EffectSet EffectSet::everything() {
+    EffectSet e;
+    for (const EffectName& n : kEffectNames) e.*n.flag = true;
+    e.maxDepth = kDefaultMaxDepth;
     return e;
 }
 
@@ -65,6 +77,10 @@ EffectSet sceneEffects(const Scene& scene) {
         e.emission |= m.emits();
     }
     e.smoothNormals = !scene.cornerNormals.empty() && scene.cornerNormals.size() == 3 * scene.triangles.size();
+    // Soft shadows: an area light of the scene's own, or emissive triangles (lights too).
+    if (!scene.lightFollowsCamera)
+        for (const Light& l : scene.effectiveLights()) e.softShadows |= l.isArea();
+    e.softShadows |= e.emission;
     e.maxDepth = (e.reflection || e.refraction) ? kDefaultMaxDepth : 0;
     return e;
 }

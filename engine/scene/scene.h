@@ -57,12 +57,24 @@ struct Material {
 glm::dvec3 chooseLocalOrigin(const Boundsd& worldBox);
 
 // A light, in world coordinates: a point light at `position`, or a directional light whose
-// parallel rays travel along `direction` (unit; the sun), both of radiance `intensity`.
+// parallel rays travel along `direction` (unit; the sun), both of radiance `intensity`; or an
+// area light (soft shadows): a sphere of `radius` about `position`, or a rectangle with corner
+// `position` and edges `edgeU`, `edgeV`, shining to the side of cross(edgeU, edgeV). An area light
+// is the point light spread evenly over its surface: each of its samples is a point light of
+// intensity / samples at a uniformly drawn point (no fall-off with distance, as for the point
+// light), so a sphere of radius 0 is the point light.
+enum class AreaShape { None, Sphere, Rect };
 struct Light {
     bool directional = false;
     glm::dvec3 position{0.0};
     glm::dvec3 direction{0.0, -1.0, 0.0};
     double intensity = 1.0;
+    AreaShape area = AreaShape::None;
+    double radius = 0.0;
+    glm::dvec3 edgeU{0.0}, edgeV{0.0};
+    bool isArea() const { return area != AreaShape::None; }
+    // Where the light shines from when soft shadows are off (an area light's centre).
+    glm::dvec3 centre() const { return area == AreaShape::Rect ? position + 0.5 * (edgeU + edgeV) : position; }
     bool operator==(const Light&) const = default;
 };
 

@@ -399,6 +399,7 @@ const Range kShininessRange{0.0, 10000.0};
 const Range kIorRange{1.0, 4.0};
 const Range kEmissionRange{0.0, 1e6};
 const Range kIntensityRange{0.0, 1e6};
+const Range kRadiusRange{0.0, kMaxSceneCoordinate};
 
 // A number or an array of 3 numbers in r, as a colour.
 glm::vec3 colorOrNumber(const Node& n, const Range& r) {
@@ -456,36 +457,76 @@ public:
     }
 
 private:
-    // "lights": [{"type": "point", "position": [..]} or {"type": "directional", "direction": [..]},
-    // each with an optional "intensity"].
+    // "lights": [{"type": "point", "position": [..]}, {"type": "directional", "direction": [..]},
+    // {"type": "sphere", "center": [..], "radius": r} or {"type": "rect", "corner": [..], "edge1": [..],
+    // "edge2": [..]}, each with an optional "intensity"].
     static void readLights(const Node& lights, Scene& scene) {
         if (!lights.value().is_array()) lights.fail("expected an array of lights, got " + typeName(lights.value()));
         if (lights.value().empty()) lights.fail("expected at least one light");
         if (lights.value().size() > kMaxSceneLights)
             lights.fail(std::to_string(lights.value().size()) + " lights; at most " + std::to_string(kMaxSceneLights) +
                         " are allowed");
-        for (size_t i = 0; i < lights.value().size(); ++i) {
-            const Node e = lights.element(i);
-            e.expectObject({"type", "position", "direction", "intensity"});
-            Light light;
-            const Node type = e.required("type");
-            const std::string kind = type.text();
-            if (kind == "point") {
-                if (e.optional("direction")) e.child("direction").fail("a point light has a \"position\", not a direction");
-                light.position = e.required("position").vec3(kCoordinateRange);
-            } else if (kind == "directional") {
-                if (e.optional("position")) e.child("position").fail("a directional light has a \"direction\", not a position");
-                const Node dn = e.required("direction");
-                const glm::dvec3 d = dn.vec3(kCoordinateRange);
-                if (!(glm::length(d) >= 1e-9)) dn.fail("must not be the zero vector");
-                light.directional = true;
-                light.direction = glm::normalize(d);
-            } else {
-                type.fail("unknown light type '" + kind + "' (known: point, directional)");
-            }
-            if (auto v = e.optional("intensity")) light.intensity = v->number(kIntensityRange);
-            scene.lights.push_back(light);
+        for (size_t i = 0; i < lights.value().size(); ++i) scene.lights.push_back(readLight(lights.element(i)));
+    }
+
+    // The keys each light type takes besides "type" and "intensity".
+    struct LightType {
+        const char* name;
+        std::vector<const char*> keys;
+    };
+    static const std::vector<LightType>& lightTypes() {
+        static const std::vector<LightType> types = {{"point", {"position"}},
+                                                     {"directional", {"direction"}},
+                                                     {"sphere", {"center", "radius"}},
+                                                     {"rect", {"corner", "edge1", "edge2"}}};
+        return types;
+    }
+
+    static Light readLight(const Node& e) {
+        e.expectObject({"type", "intensity", "position", "direction", "center", "radius", "corner", "edge1", "edge2"});
+        const Node type = e.required("type");
+        const std::string kind = type.text();
+        const LightType* lt = nullptr;
+        std::string known;
+        for (const LightType& t : lightTypes()) {
+            if (kind == t.name) lt = &t;
+            known += std::string(known.empty() ? "" : ", ") + t.name;
         }
+        if (!lt) type.fail("unknown light type '" + kind + "' (known: " + known + ")");
+        // A key of another type is a mistake worth naming (a point light with a "radius").
+        for (auto it = e.value().begin(); it != e.value().end(); ++it) {
+            const std::string& k = it.key();
+            if (k == "type" || k == "intensity") continue;
+            if (std::none_of(lt->keys.begin(), lt->keys.end(), [&](const char* n) { return k == n; })) {
+                std::string keys;
+                for (const char* n : lt->keys) keys += std::string(keys.empty() ? "" : ", ") + "\"" + n + "\"";
+                e.child(k).fail("a " + kind + " light takes " + keys + " (and \"intensity\"), not \"" + k + "\"");
+            }
+        }
+        Light light;
+        if (kind == "point") {
+            light.position = e.required("position").vec3(kCoordinateRange);
+        } else if (kind == "directional") {
+            const Node dn = e.required("direction");
+            const glm::dvec3 d = dn.vec3(kCoordinateRange);
+            if (!(glm::length(d) >= 1e-9)) dn.fail("must not be the zero vector");
+            light.directional = true;
+            light.direction = glm::normalize(d);
+        } else if (kind == "sphere") {
+            light.area = AreaShape::Sphere;
+            light.position = e.required("center").vec3(kCoordinateRange);
+            light.radius = e.required("radius").number(kRadiusRange);
+        } else {
+            light.area = AreaShape::Rect;
+            light.position = e.required("corner").vec3(kCoordinateRange);
+            light.edgeU = e.required("edge1").vec3(kCoordinateRange);
+            const Node e2 = e.required("edge2");
+            light.edgeV = e2.vec3(kCoordinateRange);
+            if (!(glm::length(glm::cross(light.edgeU, light.edgeV)) > 0.0))
+                e2.fail("the edges must span a rectangle (they are parallel or zero)");
+        }
+        if (auto v = e.optional("intensity")) light.intensity = v->number(kIntensityRange);
+        return light;
     }
 
     void readMeshes(const Node& meshes, Scene& scene) {

@@ -18,6 +18,11 @@
 //     "lights": [                                    optional; 1 to kMaxSceneLights of
 //       { "type": "point", "position": [x, y, z] },
 //       { "type": "directional", "direction": [x, y, z] },   where its rays travel
+//       { "type": "sphere", "center": [x, y, z], "radius": r },        area light (soft shadows)
+//       { "type": "rect", "corner": [x, y, z], "edge1": [..], "edge2": [..] },  area light: the
+//                                                    parallelogram corner + a·edge1 + b·edge2,
+//                                                    a, b in [0, 1], shining to the side of
+//                                                    edge1 x edge2
 //       ... each with an optional "intensity" (default 1) ],
 //     "camera": { "eye": [..], "target": [..], "up": [0, 1, 0], "fov": 45 }  optional;
 //                                                    up and fov (degrees) may be left out

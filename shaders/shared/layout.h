@@ -61,7 +61,11 @@ GT_CONST kBindingTileOwners = 14; // [frame] uint[tilesX * tilesY] (kSpecTileOwn
                                  // lets tests check the interleaved deal
 GT_CONST kBindingNormals = 15;   // [frame] vec4[3 * numTriangles] (kFxSmoothNormals): per-corner shading normal
                                  // (xyz), corners in triangle order; one dummy vec4 otherwise
-GT_CONST kBindingCount = 16;
+// 16 and 17 are kept for surface textures.
+GT_CONST kBindingLightTris = 18; // [frame] LightTri[max(1, emissive triangles)] (kFxSoftShadows with kFxEmission):
+                                 // the emissive triangles sampled as lights, with their area-weighted
+                                 // selection ranges; one dummy entry where the scene has none
+GT_CONST kBindingCount = 19;     // one more than the highest binding number
 
 // ---- specialization constant ids -------------------------------------------------------------
 GT_CONST kSpecShadows = 0;      // bool: trace one shadow ray per primary hit
@@ -95,6 +99,8 @@ GT_CONST kSpecOffsetMode = 15;  // uint: where a shadow ray starts (kOffsetRobus
 GT_CONST kSpecEffects = 16;     // uint: the effect set compiled in, kFx* bits below (what the scene calls for,
                                 // less what --effects switched off); an absent effect casts no ray
 GT_CONST kSpecMaxDepth = 17;    // uint: secondary bounces a path may take (0: primary and shadow rays only)
+GT_CONST kSpecLightSamples = 18; // uint: shadow-ray samples per hit on each area light (kFxSoftShadows), >= 1
+GT_CONST kSpecSpp = 19;          // uint: camera rays per pixel (kFxMultiSample where > 1), >= 1
 
 // kSpecEffects bits. Shadows stay kSpecShadows (their own switch since the first kernel).
 GT_CONST kFxReflection = 1u;     // mirror rays (mirror materials, and glass's Fresnel reflection)
@@ -102,13 +108,68 @@ GT_CONST kFxRefraction = 2u;     // refracted rays through glass (Schlick Fresne
 GT_CONST kFxSpecular = 4u;       // Blinn-Phong highlights
 GT_CONST kFxEmission = 8u;       // emissive surfaces add their radiance
 GT_CONST kFxSmoothNormals = 16u; // interpolated shading normals (kBindingNormals)
-GT_CONST kFxAll = 31u;
+GT_CONST kFxSoftShadows = 64u;   // area lights (spheres, rectangles) and, with kFxEmission, emissive triangles
+                                 // sampled kSpecLightSamples times per hit, one shadow ray per sample;
+                                 // off: each area light shines as a point at its centre
+GT_CONST kFxMultiSample = 128u;  // kSpecSpp stratified, jittered camera rays per pixel, averaged
+GT_CONST kFxAll = 31u | 32u | 64u | 128u;  // 32: surface textures
 // A secondary ray is cast only where its throughput (largest channel) is above this.
 GT_CONSTF kMinThroughput = 1.0f / 512.0f;
 // Secondary rays a pixel may hold pending at once (glass splits one ray into two).
 GT_CONST kRayStack = 8;
 // Lights a frame carries (FrameParams::lights); scene files may list at most this many.
 GT_CONST kMaxLights = 4;
+
+// Light kinds, two bits per light in FrameParams::lightInfo.y (light i at bits 2i, 2i+1).
+GT_CONST kLightPoint = 0;
+GT_CONST kLightDirectional = 1;
+GT_CONST kLightSphere = 2;  // lights[i].xyz centre, lightEdgeU[i].w radius
+GT_CONST kLightRect = 3;    // lights[i].xyz corner, lightEdgeU[i].xyz and lightEdgeV[i].xyz its edges; it
+                            // shines to the side of cross(U, V)
+GT_FN uint lightKind(uint kinds, uint i) { return (kinds >> (2u * i)) & 3u; }
+
+// The random numbers of sampling (light samples, sub-pixel jitter): one integer hash, the same
+// code on the GPU and in the oracle, so both draw the same sequence. pcgHash is the PCG hash
+// (Jarzynski & Olano, "Hash Functions for GPU Rendering", JCGT 2020); sampleRandom chains it over
+// the frame seed, the pixel, the pixel's camera sample and a sample key; unitFloat maps the top
+// 24 bits to [0, 1) exactly (both sides get the same float).
+GT_FN uint pcgHash(uint x) {
+    uint state = x * 747796405u + 2891336453u;
+    uint word = ((state >> ((state >> 28u) + 4u)) ^ state) * 277803737u;
+    return (word >> 22u) ^ word;
+}
+GT_FN uint sampleRandom(uint seed, uint pixel, uint cameraSample, uint key) {
+    return pcgHash(key + pcgHash(cameraSample + pcgHash(pixel + pcgHash(seed))));
+}
+GT_FN float unitFloat(uint r) { return float(r >> 8u) * (1.0f / 16777216.0f); }
+// Sample keys: light sample s of light li at the path's hit h, dimension k (0..2); the camera
+// jitter's two dimensions.
+GT_FN uint lightSampleKey(uint hit, uint li, uint s, uint k) { return ((hit * 8u + li) * 4096u + s) * 4u + k; }
+GT_CONST kJitterKey = 0xFFFFFFF0u;
+// Stratification of sample s of n over the unit square: an m x m grid of jittered cells where
+// n = m·m, else n strips along the first dimension (the second free). Returns m, or 0 for strips.
+GT_FN uint squareSide(uint n) {
+    uint m = 1u;
+    while ((m + 1u) * (m + 1u) <= n) ++m;
+    return m * m == n ? m : 0u;
+}
+// Light samples per hit at most (the keys above hold 4096; llvmpipe's loop limit bounds it lower).
+GT_CONST kMaxLightSamples = 1024;
+// A shadow ray toward a point on an emissive triangle stops at this fraction of the distance, so
+// that it does not find the triangle it aims at.
+GT_CONSTF kLightTriReach = 1.0f - 1.0f / 1024.0f;
+GT_CONST kMaxSpp = 1024;
+
+// One emissive triangle sampled as a light (kBindingLightTris): chosen where unitFloat's 24 bits
+// r >> 8 lie in [cdfLo, cdfHi) (area-weighted, the last ending at 2^24), then a uniform point on
+// it; areaOverP is its area over its probability (cdfHi − cdfLo) / 2^24, in float, the estimator's
+// weight. FrameParams::sampling.x counts them.
+struct LightTri {
+    uint prim;
+    uint cdfLo;
+    uint cdfHi;
+    float areaOverP;
+};
 
 // kSpecOffsetMode values: the robust offset (offsetRay, Wächter & Binder; the default), a fixed
 // distance along the normal (FrameParams.shading.y, world units), or the hit point itself. Every
@@ -170,11 +231,17 @@ struct FrameParams {
     uvec4 occupancy;   // xyz: blocks (coarse cells) per axis, w: log2 of their edge in cells
     // The lights the shading loop visits (light above is lights[0] as a point, for the baseline
     // kernel): xyz: a point light's position or the direction a directional light's rays travel
-    // (unit), w: intensity; lightInfo x: count (at most kMaxLights), y: bit i set where light i
-    // is directional, z: the sky term's strength (float bits; 0 but where the light follows the
-    // camera, scene.h kDefaultSky).
+    // (unit), a sphere's centre or a rectangle's corner, w: intensity; lightInfo x: count (at most
+    // kMaxLights), y: each light's kind (kLight*, two bits each, lightKind), z: the sky term's
+    // strength (float bits; 0 but where the light follows the camera, scene.h kDefaultSky).
     vec4 lights[kMaxLights];
     uvec4 lightInfo;
+    // Area lights (kLightSphere: w radius; kLightRect: the two edges, xyz).
+    vec4 lightEdgeU[kMaxLights];
+    vec4 lightEdgeV[kMaxLights];
+    // x: emissive triangles in kBindingLightTris (0: none sampled), y: the frame's random seed
+    // (fixed, TraceOptions::seed, so that a frame renders the same twice), z, w: unused.
+    uvec4 sampling;
 };
 
 // One adaptive-grid voxel in 16 bytes, read with one aligned 16-byte load (the host's
@@ -228,7 +295,10 @@ struct TraceCounters {
 };
 
 #ifdef __cplusplus
-static_assert(sizeof(FrameParams) == (15 + kMaxLights) * 16);
+static_assert(sizeof(FrameParams) == (16 + 3 * kMaxLights) * 16);
+static_assert(offsetof(FrameParams, lightEdgeU) == (15 + kMaxLights) * 16);
+static_assert(offsetof(FrameParams, sampling) == (15 + 3 * kMaxLights) * 16);
+static_assert(sizeof(LightTri) == 16);
 static_assert(offsetof(FrameParams, lights) == 14 * 16);
 static_assert(offsetof(FrameParams, eye) == 0);
 static_assert(offsetof(FrameParams, gridRes) == 8 * 16);
@@ -252,7 +322,7 @@ struct BindingDecl {
     uint binding, set;
     BindingType type;
 };
-inline constexpr BindingDecl kBindings[kBindingCount] = {
+inline constexpr BindingDecl kBindings[] = {
     {kBindingFrame, kSetFrame, BindingType::UniformDynamic},
     {kBindingTriangles, kSetFrame, BindingType::Storage},
     {kBindingCellStart, kSetGrid, BindingType::Storage},
@@ -269,13 +339,18 @@ inline constexpr BindingDecl kBindings[kBindingCount] = {
     {kBindingRefTris, kSetGrid, BindingType::Storage},
     {kBindingTileOwners, kSetFrame, BindingType::Storage},
     {kBindingNormals, kSetFrame, BindingType::Storage},
+    {kBindingLightTris, kSetFrame, BindingType::Storage},
 };
+// Binding numbers ascend (numbers kept for later bindings may be missing) and stay below kBindingCount.
 constexpr bool bindingTableInOrder() {
-    for (uint b = 0; b < kBindingCount; ++b)
-        if (kBindings[b].binding != b || kBindings[b].set > kSetGrid) return false;
-    return true;
+    uint next = 0;
+    for (const BindingDecl& d : kBindings) {
+        if (d.binding < next || d.binding >= kBindingCount || d.set > kSetGrid) return false;
+        next = d.binding + 1u;
+    }
+    return next == kBindingCount;
 }
-static_assert(bindingTableInOrder(), "kBindings lists every binding once, in order, in set 0 or 1");
+static_assert(bindingTableInOrder(), "kBindings lists each binding once, in ascending order, in set 0 or 1");
 static_assert(kViewCount == 5 && kSpecDebugView == 14);
 }  // namespace gt::gpu
 #endif
