@@ -104,7 +104,8 @@ TEST(EffectsGpu, GlassCastsRefractionRays) {
 }
 
 // Golden images of the effect scenes (assets/scenes), 160x120 with their own cameras, on the
-// uniform grid: the same tolerance as tests/render/golden_test.cpp (a channel off by more than
+// uniform grid (cornell: the box lit by an area light at its ceiling lamp, soft shadows of 16
+// samples per hit at seed 0; the hard-shadow point-light box is tests/golden/cornell.png): the same tolerance as tests/render/golden_test.cpp (a channel off by more than
 // 8/255 in at most 0.1 % of the pixels). GT_BLESS=1 writes them (make golden); a test never does.
 class EffectGolden : public ::testing::TestWithParam<const char*> {};
 
@@ -138,7 +139,7 @@ TEST_P(EffectGolden, MatchesReferenceImage) {
     EXPECT_LE(double(bad) / expected.size(), 0.001) << name << ": " << bad << " pixels differ";
 }
 
-INSTANTIATE_TEST_SUITE_P(Scenes, EffectGolden, ::testing::Values("cornell-mirror-glass", "spheres"),
+INSTANTIATE_TEST_SUITE_P(Scenes, EffectGolden, ::testing::Values("cornell-mirror-glass", "spheres", "cornell"),
                          [](const auto& info) {
                              std::string n = info.param;
                              for (char& ch : n)

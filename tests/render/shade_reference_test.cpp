@@ -45,10 +45,9 @@ struct Compared {
     std::vector<uint32_t> gpu;
 };
 
-Compared compare(const Scene& scene, const Camera& cam, const std::string& what) {
+Compared compare(const Scene& scene, const Camera& cam, const std::string& what, TraceOptions opt = {}) {
     const UniformGrid grid = buildUniformGrid(scene, GridBuildOptions{});
     Renderer r(gpu(), scene, grid);
-    TraceOptions opt;
     opt.width = kW;
     opt.height = kH;
     opt.countStats = true;
@@ -61,6 +60,9 @@ Compared compare(const Scene& scene, const Camera& cam, const std::string& what)
     RefShadeOptions ro;
     ro.effects = r.effects();
     ro.ambient = opt.ambient;
+    ro.lightSamples = r.lightSamples();
+    ro.spp = opt.spp;
+    ro.seed = opt.seed;
     c.ref = renderShadedReference(scene, cam, kW, kH, ro);
     const std::vector<uint32_t> expected = c.ref.packed();
 
@@ -272,6 +274,141 @@ TEST(ShadeReference, TotalInternalReflectionAtTheCriticalAngle) {
         EXPECT_EQ(counts.shadow, 0u);  // glass has no diffuse share
     }
 }
+
+
+// ---- soft shadows, emissive triangles, multi-sampling ------------------------------------------
+// The GPU draws the same samples as the oracle (shared/layout.h sampleRandom with the same keys,
+// the same strata), so at a fixed seed the images agree within the tolerances above (kChannelTol,
+// kPixelFrac: a sample point differs only by float rounding, which may move a shadow ray across
+// an occluder's edge). The rays by kind must be equal: every decision that counts a ray (a hit
+// facing a sample, the light's side of a rectangle, the triangle picked by its integer range)
+// is made on the same numbers on both sides.
+
+namespace softfx {
+
+void expectSameRays(const Compared& c, const std::string& what) {
+    EXPECT_EQ(uint64_t(c.counters.raysPrimary), c.ref.rays.primary) << what;
+    EXPECT_EQ(uint64_t(c.counters.raysShadow), c.ref.rays.shadow) << what;
+    EXPECT_EQ(uint64_t(c.counters.raysReflection), c.ref.rays.reflection) << what;
+    EXPECT_EQ(uint64_t(c.counters.raysRefraction), c.ref.rays.refraction) << what;
+}
+
+SceneFile sceneFile(const char* name) {
+    return loadSceneFile(std::string(GT_SOURCE_DIR) + "/assets/scenes/" + name + ".json");
+}
+
+// Shadow rays a frame casts are the light samples of every lit hit: with n samples per area
+// light, n per hit that faces the light.
+TEST(SoftShadows, RectLightMatchesReference) {
+    const SceneFile f = sceneFile("cornell");
+    TraceOptions opt;
+    opt.lightSamples = 4;
+    opt.seed = 7;
+    const Compared c = compare(f.scene, cameraOf(f), "cornell, rect light, 4 samples", opt);
+    expectSameRays(c, "rect light");
+    EXPECT_GT(c.ref.rays.shadow, c.ref.rays.primary);  // several samples per lit hit
+    EXPECT_EQ(c.ref.rays.reflection + c.ref.rays.refraction, 0u);
+}
+
+TEST(SoftShadows, SphereLightMatchesReference) {
+    SceneFile f = sceneFile("spheres");
+    Light sphere;
+    sphere.area = AreaShape::Sphere;
+    sphere.position = glm::dvec3(-2.0, 5.0, 3.0);
+    sphere.radius = 1.0;
+    f.scene.lights = {sphere};
+    TraceOptions opt;
+    opt.lightSamples = 9;  // 3x3 strata
+    const Compared c = compare(f.scene, cameraOf(f), "spheres, sphere light, 9 samples", opt);
+    expectSameRays(c, "sphere light");
+    EXPECT_GT(c.ref.rays.shadow, c.ref.rays.primary);
+}
+
+TEST(SoftShadows, EmissiveTrianglesMatchReference) {
+    const SceneFile f = sceneFile("cornell-emissive");
+    TraceOptions opt;
+    opt.lightSamples = 5;  // not a square: strips
+    const Compared c = compare(f.scene, cameraOf(f), "cornell, emissive lamp, 5 samples", opt);
+    expectSameRays(c, "emissive triangles");
+    EXPECT_GT(c.ref.rays.shadow, c.ref.rays.primary);
+}
+
+TEST(SoftShadows, MultiSampleMatchesReference) {
+    const Scene s = makeProceduralScene("cornell");
+    TraceOptions opt;
+    opt.spp = 4;
+    opt.seed = 3;
+    const Compared c = compare(s, Camera::defaultFor(s.bounds(), kW, kH), "cornell, 4 spp", opt);
+    expectSameRays(c, "4 spp");
+    EXPECT_EQ(c.ref.rays.primary, 4ull * kW * kH);
+}
+
+TEST(SoftShadows, AreaLightAndMultiSampleTogether) {
+    const SceneFile f = sceneFile("cornell");
+    TraceOptions opt;
+    opt.lightSamples = 4;
+    opt.spp = 2;
+    expectSameRays(compare(f.scene, cameraOf(f), "cornell, rect light, 4 samples, 2 spp", opt), "both");
+}
+
+// Without area lights soft shadows are compiled out: exactly one shadow ray per light per lit
+// hit (the oracle's count, whatever --light-samples says), the same image as the default.
+TEST(SoftShadows, NoAreaLightCastsOneShadowRayPerLight) {
+    const Scene s = makeProceduralScene("cornell");
+    const Camera cam = Camera::defaultFor(s.bounds(), kW, kH);
+    const Compared base = compare(s, cam, "cornell, point light");
+    TraceOptions opt;
+    opt.lightSamples = 16;
+    const Compared asked = compare(s, cam, "cornell, point light, 16 samples asked", opt);
+    EXPECT_EQ(asked.counters.raysShadow, base.counters.raysShadow);
+    EXPECT_EQ(asked.gpu, base.gpu);
+    EXPECT_LE(base.counters.raysShadow, base.counters.hits);  // one light, at most one ray per hit
+    EXPECT_EQ(uint64_t(base.counters.raysShadow), base.ref.rays.shadow);
+
+    const UniformGrid grid = buildUniformGrid(s, GridBuildOptions{});
+    Renderer r(gpu(), s, grid);
+    r.setOptions(opt);
+    EXPECT_FALSE(r.effects().softShadows);
+    EXPECT_EQ(r.effects().bits() & gpu::kFxSoftShadows, 0u);
+    EXPECT_EQ(r.lightSamples(), 1u);
+}
+
+// Two renders with the same seed are identical; another seed draws other samples.
+TEST(SoftShadows, ImagesAreReproducible) {
+    const SceneFile f = sceneFile("cornell");
+    const UniformGrid grid = buildUniformGrid(f.scene, GridBuildOptions{});
+    auto render = [&](uint32_t seed) {
+        Renderer r(gpu(), f.scene, grid);
+        TraceOptions opt;
+        opt.width = kW;
+        opt.height = kH;
+        opt.lightSamples = 4;
+        opt.spp = 2;
+        opt.seed = seed;
+        r.setOptions(opt);
+        r.render(cameraOf(f));
+        return r.readColor();
+    };
+    const std::vector<uint32_t> a = render(1), b = render(1), c = render(2);
+    EXPECT_EQ(a, b);
+    EXPECT_NE(a, c);
+    expectNoNewValidationErrors();
+}
+
+// Switching soft shadows off shines each area light from its centre: one shadow ray per lit hit.
+TEST(SoftShadows, SwitchedOffAreaLightIsAPointAtItsCentre) {
+    SceneFile f = sceneFile("cornell");
+    TraceOptions opt;
+    opt.effects = gpu::kFxAll & ~gpu::kFxSoftShadows;
+    const Compared off = compare(f.scene, cameraOf(f), "cornell, rect light as a point", opt);
+    f.scene.lights[0] = Light{};
+    f.scene.lights[0].position = sceneFile("cornell").scene.lights[0].centre();
+    const Compared point = compare(f.scene, cameraOf(f), "cornell, point at the rect's centre");
+    EXPECT_EQ(off.gpu, point.gpu);
+    EXPECT_EQ(off.counters.raysShadow, point.counters.raysShadow);
+}
+
+}  // namespace softfx
 
 }  // namespace
 }  // namespace gt::test

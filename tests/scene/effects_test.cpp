@@ -10,6 +10,7 @@
 #include "scene/obj_loader.h"
 #include "scene/procedural.h"
 #include "scene/scene_file.h"
+#include "shared/layout.h"
 #include "util/error.h"
 
 namespace gt {
@@ -104,6 +105,35 @@ TEST(Effects, SceneFileMaterialKeys) {
     } catch (const Error& err) {
         EXPECT_NE(std::string(err.what()).find("meshes[0].material.ior"), std::string::npos) << err.what();
     }
+}
+
+// Soft shadows: an area light of the scene's own, or emissive triangles (MTL Ke, scene-file
+// "emission"); a point or directional light and the light that follows the camera call for none.
+TEST(Effects, AreaLightsAndEmissiveTrianglesCallForSoftShadows) {
+    Scene s = makeProceduralScene("cornell");
+    EXPECT_FALSE(sceneEffects(s).softShadows);
+    EXPECT_EQ(sceneEffects(s).bits() & gpu::kFxSoftShadows, 0u);
+    Light rect;
+    rect.area = AreaShape::Rect;
+    rect.edgeU = {1, 0, 0};
+    rect.edgeV = {0, 0, 1};
+    s.lights = {rect};
+    EXPECT_TRUE(sceneEffects(s).softShadows);
+    EXPECT_NE(sceneEffects(s).bits() & gpu::kFxSoftShadows, 0u);
+    EXPECT_EQ(sceneEffects(s).names(), "shadows,soft-shadows");
+    s.lightFollowsCamera = true;  // the scene's lights are not used
+    EXPECT_FALSE(sceneEffects(s).softShadows);
+
+    const Scene lamp = objWithMaterial("lamp", "Kd 0.5 0.5 0.5\nKe 4 4 4\n");
+    EXPECT_TRUE(sceneEffects(lamp).emission);
+    EXPECT_TRUE(sceneEffects(lamp).softShadows);
+    EXPECT_FALSE(sceneEffects(lamp).multiSample);  // no scene calls for it: --spp does
+    EXPECT_FALSE(restrictEffects(sceneEffects(lamp), "-soft-shadows").softShadows);
+    EXPECT_TRUE(restrictEffects(sceneEffects(lamp), "-soft-shadows").emission);
+    EffectSet called = sceneEffects(lamp);
+    called.multiSample = true;
+    EXPECT_NE(restrictEffects(called, "all").bits() & gpu::kFxMultiSample, 0u);
+    EXPECT_FALSE(restrictEffects(called, "-multi-sample").multiSample);
 }
 
 TEST(Effects, SwitchingOffNeverOn) {

@@ -124,6 +124,51 @@ TEST_F(SceneFileTest, LightsArrayOfPointAndDirectionalLights) {
     EXPECT_EQ(s.effectiveLights(), s.lights);
 }
 
+TEST_F(SceneFileTest, AreaLightsSphereAndRect) {
+    const SceneFile f = loadSceneFile(write("scene.json", R"({
+        "procedural": "cornell",
+        "lights": [{"type": "sphere", "center": [1, 2, 3], "radius": 0.5, "intensity": 2},
+                   {"type": "rect", "corner": [0, 5, 0], "edge1": [2, 0, 0], "edge2": [0, 0, 4]}]
+    })"));
+    const Scene& s = f.scene;
+    ASSERT_EQ(s.lights.size(), 2u);
+    EXPECT_EQ(s.lights[0].area, AreaShape::Sphere);
+    EXPECT_EQ(s.lights[0].position, glm::dvec3(1, 2, 3));
+    EXPECT_EQ(s.lights[0].radius, 0.5);
+    EXPECT_EQ(s.lights[0].intensity, 2.0);
+    EXPECT_EQ(s.lights[1].area, AreaShape::Rect);
+    EXPECT_EQ(s.lights[1].edgeU, glm::dvec3(2, 0, 0));
+    EXPECT_EQ(s.lights[1].edgeV, glm::dvec3(0, 0, 4));
+    EXPECT_EQ(s.lights[1].centre(), glm::dvec3(1, 5, 2));
+    EXPECT_FALSE(s.lights[1].directional);
+}
+
+TEST_F(SceneFileTest, AreaLightErrorsNameTheKey) {
+    const std::string head = R"({"procedural": "cornell", "lights": [)";
+    auto err = [&](const std::string& light) { return error(head + light + "]}"); };
+    EXPECT_NE(err(R"({"type": "sphere", "center": [0, 0, 0]})").find("lights[0]: missing required key 'radius'"),
+              std::string::npos);
+    EXPECT_NE(err(R"({"type": "sphere", "center": [0, 0, 0], "radius": -1})").find("lights[0].radius: expected a finite number"),
+              std::string::npos);
+    EXPECT_NE(err(R"({"type": "sphere", "position": [0, 0, 0], "radius": 1})")
+                  .find("lights[0].position: a sphere light takes \"center\", \"radius\""),
+              std::string::npos);
+    EXPECT_NE(err(R"({"type": "rect", "corner": [0, 0, 0], "edge1": [1, 0, 0]})").find("lights[0]: missing required key 'edge2'"),
+              std::string::npos);
+    EXPECT_NE(err(R"({"type": "rect", "corner": [0, 0, 0], "edge1": [1, 0, 0], "edge2": [2, 0, 0]})")
+                  .find("lights[0].edge2: the edges must span a rectangle"),
+              std::string::npos);
+    EXPECT_NE(err(R"({"type": "rect", "corner": [0, 0], "edge1": [1, 0, 0], "edge2": [0, 1, 0]})")
+                  .find("lights[0].corner: expected an array of 3 numbers"),
+              std::string::npos);
+    EXPECT_NE(err(R"({"type": "point", "position": [0, 0, 0], "radius": 1})")
+                  .find("lights[0].radius: a point light takes \"position\""),
+              std::string::npos);
+    EXPECT_NE(err(R"({"type": "rect", "corner": [0, 0, 0], "edge1": [1, 0, 0], "edge2": [0, 1, 0], "size": 1})")
+                  .find("lights[0].size: unknown key"),
+              std::string::npos);
+}
+
 TEST_F(SceneFileTest, LightsErrorsNameTheKey) {
     const std::string head = R"({"procedural": "cornell", )";
     EXPECT_NE(error(head + R"("lights": 3})").find("lights: expected an array of lights"), std::string::npos);
