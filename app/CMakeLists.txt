@@ -31,7 +31,7 @@ add_library(gt_view_logic STATIC view/fly_camera.cpp view/camera_path.cpp view/f
 target_include_directories(gt_view_logic PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(gt_view_logic PUBLIC gt_scene)
 
-add_executable(gridtrace main.cpp scene_args.cpp trace_flags.cpp render_cmd.cpp bench.cpp
+add_executable(gridtrace main.cpp scene_args.cpp trace_flags.cpp render_cmd.cpp bench.cpp bench_effects.cpp
   view/view_cmd.cpp view/viewer.cpp view/panel.cpp view/window.cpp view/presenter.cpp view/overlay.cpp
   view/grid_set.cpp ${GT_BENCH_CASES_H})
 target_include_directories(gridtrace PRIVATE ${CMAKE_CURRENT_BINARY_DIR} ${CMAKE_CURRENT_SOURCE_DIR})

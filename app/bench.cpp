@@ -27,8 +27,15 @@
 namespace gt::app {
 
 void addBenchFlags(CLI::App* app, BenchArgs& a) {
-    app->add_option("--suite", a.suite, "lavapipe (512x512 cases) | gpu (adds 1920x1080 and 4K cases)")
-        ->check(CLI::IsMember({"lavapipe", "gpu"}))
+    app->add_option("--suite", a.suite,
+                    "lavapipe (512x512 cases) | gpu (adds 1920x1080 and 4K cases) | effects (one scene with the "
+                    "effects added one at a time, and unused effects compiled in or out; --res, --frames apply)")
+        ->check(CLI::IsMember({"lavapipe", "gpu", "effects"}))
+        ->capture_default_str();
+    app->add_option("--effects-scene", a.effectsScene, "--suite effects: the scene the effects are added to")
+        ->capture_default_str();
+    app->add_option("--plain-scene", a.plainScene,
+                    "--suite effects: a scene calling for no effect but shadows, to render with unused effects compiled in")
         ->capture_default_str();
     app->add_option("--cases", a.cases, "cases file (default: the built-in assets/bench/cases.json)");
     app->add_option("--assets", a.assets, "folder with bunny.obj, sponza_dabrovic.obj, ... (cases skip without it)")
@@ -270,6 +277,7 @@ nlohmann::json runVariant(const vk::Context& ctx, const BenchCase& c, const Scen
 }  // namespace
 
 int runBench(const BenchArgs& a) {
+    if (a.suite == "effects") return runEffectsBench(a);
     const std::vector<BenchCase> cases = loadCases(a);
     vk::ContextOptions co;
     co.device = a.device;

@@ -23,8 +23,13 @@ struct BenchArgs {
     bool noVariants = false;         // only default and primary-default
     std::string variantList;         // comma-separated variant names to run ('' = all)
     TraceFlags build;                // grid build parameters of the base configuration
+    // --suite effects: the scene that calls for every effect, and the one that calls for none.
+    std::string effectsScene = "assets/scenes/cornell-effects.json";
+    std::string plainScene = "cornell";
 };
 void addBenchFlags(CLI::App* app, BenchArgs& a);
 int runBench(const BenchArgs& args);
+// --suite effects (app/bench_effects.cpp).
+int runEffectsBench(const BenchArgs& args);
 
 }  // namespace gt::app

@@ -54,10 +54,9 @@ float maxComponent(vec3 v) { return max(v.x, max(v.y, v.z)); }
 // The oracle (engine/reference/shade_reference.cpp) draws the same samples: the random numbers
 // come from shared/layout.h (sampleRandom, unitFloat) and the arithmetic below is repeated there.
 
-// Sample s of n over the unit square, stratified (shared/layout.h squareSide): jittered cells of
-// an m x m grid where n = m·m, else n strips along x.
-vec2 stratified(uint s, uint n, float r1, float r2) {
-    uint m = squareSide(n);
+// Sample s of n over the unit square, stratified (m: shared/layout.h squareSide(n), from the
+// host): jittered cells of an m x m grid where n = m·m, else n strips along x.
+vec2 stratified(uint s, uint n, uint m, float r1, float r2) {
     if (m != 0u) return vec2((float(s % m) + r1) / float(m), (float(s / m) + r2) / float(m));
     return vec2((float(s) + r1) / float(n), r2);
 }
@@ -103,7 +102,7 @@ bool sampleLight(uint li, uint s, vec3 p, uint hp, uvec3 key, out vec3 q, out bo
     uint sk = lightSampleKey(key.z, li, s, 0u);
     float r1 = unitFloat(sampleRandom(frame.sampling.y, key.x, key.y, sk));
     float r2 = unitFloat(sampleRandom(frame.sampling.y, key.x, key.y, sk + 1u));
-    vec2 u = stratified(s, n, r1, r2);
+    vec2 u = stratified(s, n, n == 1u ? 1u : frame.sampling.z, r1, r2);
     if (li < frame.lightInfo.x) {
         vec4 lt = frame.lights[li];
         intensity = lt.w / float(n);
@@ -142,7 +141,7 @@ vec2 jitter(uvec2 px, uint cs) {
     uint pixel = px.y * frame.image.x + px.x;
     float r1 = unitFloat(sampleRandom(frame.sampling.y, pixel, cs, kJitterKey));
     float r2 = unitFloat(sampleRandom(frame.sampling.y, pixel, cs, kJitterKey + 1u));
-    return stratified(cs, SPP, r1, r2);
+    return stratified(cs, SPP, frame.sampling.w, r1, r2);
 }
 
 // Ray kinds, for the counters.

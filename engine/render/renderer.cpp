@@ -123,6 +123,13 @@ void Renderer::prepare(const TraceOptions& options) {
     requested_ = o;
     opt_ = o;
     scheduleFellBack_ = false;
+    // llvmpipe's loop budget is per invocation: a persistent invocation shades many tiles, and a
+    // pixel of many light or camera samples can spend more than the guard's margin (2048
+    // iterations) between two checks, so tiles would end unshaded without a report. One
+    // workgroup per tile then.
+    if (loopGuard_ && opt_.persistent && effects().softShadows && lightSamples() > 1) opt_.persistent = false;
+    if (loopGuard_ && opt_.persistent && effects().multiSample) opt_.persistent = false;
+    if (opt_.persistent != o.persistent) scheduleFellBack_ = true;
     apply();
 }
 
@@ -249,7 +256,7 @@ void Renderer::selectPipeline() {
     spec.set(gpu::kSpecEffects, opt_.baseline ? 0u : fx.bits());
     spec.set(gpu::kSpecMaxDepth, opt_.baseline ? 0u : fx.maxDepth);
     spec.set(gpu::kSpecLightSamples, opt_.baseline ? 1u : lightSamples());
-    spec.set(gpu::kSpecSpp, opt_.baseline || !fx.multiSample ? 1u : opt_.spp);
+    spec.set(gpu::kSpecSpp, opt_.baseline || !fx.multiSample ? 1u : std::min<uint32_t>(opt_.spp, gpu::kMaxSpp));
     spec.set(gpu::kSpecOffsetMode, opt_.shadowOffset == TraceOptions::ShadowOffset::Fixed  ? gpu::kOffsetFixed
                                    : opt_.shadowOffset == TraceOptions::ShadowOffset::None ? gpu::kOffsetNone
                                                                                            : gpu::kOffsetRobust);
@@ -318,7 +325,9 @@ gpu::FrameParams Renderer::frameParams(const Camera& camera, VkExtent2D extent, 
     const EffectSet fx = effects();
     for (uint32_t i = 0; i < fp.lightInfo.x; ++i) packLight(lights[i], fx.softShadows, i, fp);
     // Emissive triangles are sampled where soft shadows and emission are both on.
-    fp.sampling = glm::uvec4(fx.softShadows && fx.emission ? scene_->lightTriangleCount() : 0u, opt_.seed, 0u, 0u);
+    const uint32_t spp = fx.multiSample ? std::min<uint32_t>(opt_.spp, gpu::kMaxSpp) : 1u;
+    fp.sampling = glm::uvec4(fx.softShadows && fx.emission ? scene_->lightTriangleCount() : 0u, opt_.seed,
+                             gpu::squareSide(lightSamples()), gpu::squareSide(spp));
     // Shading and the debug views' scales (the depth view's far distance: the grid box's far side).
     float depthRange = opt_.depthRange;
     if (!(depthRange > 0.0f)) {
@@ -489,7 +498,7 @@ EffectSet Renderer::effects() const {
     const EffectSet& scene = scene_->effects();
     const uint32_t depth = opt_.maxDepth < 0 ? scene.maxDepth : uint32_t(opt_.maxDepth);
     // Multi-sampling is called for by the options (spp > 1), not by the scene.
-    const uint32_t called = scene.bits() | (opt_.spp > 1 ? gpu::kFxMultiSample : 0u);
+    const uint32_t called = scene.bits() | (opt_.spp > 1 ? gpu::kFxMultiSample : 0u) | opt_.forceEffects;
     EffectSet fx = EffectSet::fromBits(called & opt_.effects, opt_.shadows, std::min<uint32_t>(depth, 64));
     // Soft shadows sample the lights with shadow rays: nothing to sample without shadows.
     if (!opt_.shadows) fx.softShadows = false;

@@ -73,6 +73,9 @@ struct TraceOptions {
     // Camera rays per pixel, stratified and jittered within the pixel (multi-sample where > 1);
     // 1: one ray through the pixel centre, and no jitter code compiled in.
     uint32_t spp = 1;
+    // Benchmark only: kFx* bits compiled in although the scene does not call for them, to price
+    // the code of an effect a scene does not use (gridtrace bench --suite effects). 0 otherwise.
+    uint32_t forceEffects = 0;
     // The random seed of the frame's samples (fixed: the same options render the same image).
     uint32_t seed = 0;
     bool operator==(const TraceOptions&) const = default;

@@ -148,6 +148,7 @@ GT_FN uint lightSampleKey(uint hit, uint li, uint s, uint k) { return ((hit * 8u
 GT_CONST kJitterKey = 0xFFFFFFF0u;
 // Stratification of sample s of n over the unit square: an m x m grid of jittered cells where
 // n = m·m, else n strips along the first dimension (the second free). Returns m, or 0 for strips.
+// The host computes it (FrameParams::sampling.zw) so that the shader runs no loop for it.
 GT_FN uint squareSide(uint n) {
     uint m = 1u;
     while ((m + 1u) * (m + 1u) <= n) ++m;
@@ -240,7 +241,8 @@ struct FrameParams {
     vec4 lightEdgeU[kMaxLights];
     vec4 lightEdgeV[kMaxLights];
     // x: emissive triangles in kBindingLightTris (0: none sampled), y: the frame's random seed
-    // (fixed, TraceOptions::seed, so that a frame renders the same twice), z, w: unused.
+    // (fixed, TraceOptions::seed, so that a frame renders the same twice), z: squareSide of the
+    // light samples, w: squareSide of the camera samples.
     uvec4 sampling;
 };
 
