@@ -3,6 +3,7 @@
 #include <cstring>
 
 #include "scene/texture.h"
+#include "scene/emissive.h"
 #include "shared/layout.h"
 #include "util/error.h"
 
@@ -17,7 +18,7 @@ GpuScene::GpuScene(const vk::Context& ctx, const Scene& scene) {
     if (lights_.size() > gpu::kMaxLights) lights_.resize(gpu::kMaxLights);
     for (const Light& l : lights_)
         if (!l.directional) {
-            light_ = l.position;  // the baseline kernel's point light
+            light_ = l.centre();  // the baseline kernel's point light
             break;
         }
     origin_ = scene.origin;
@@ -87,6 +88,13 @@ GpuScene::GpuScene(const vk::Context& ctx, const Scene& scene) {
     if (effects_.textures) uvs = scene.cornerUVs;
     texCoords_ = vk::createStorageBuffer(ctx, uvs.data(), uvs.size() * sizeof(glm::vec2), "corner texture coordinates");
     texels_ = vk::createStorageBuffer(ctx, texels.data(), texels.size() * sizeof(uint32_t), "texels");
+
+    // Emissive triangles as lights, where the scene has them (soft shadows then sample them).
+    std::vector<gpu::LightTri> lightTris = emissiveTriangles(scene);
+    numLightTris_ = uint32_t(lightTris.size());
+    if (lightTris.empty()) lightTris.push_back(gpu::LightTri{});
+    lightTris_ = vk::createStorageBuffer(ctx, lightTris.data(), lightTris.size() * sizeof(gpu::LightTri),
+                                         "emissive triangles");
 }
 
 }  // namespace gt

@@ -36,24 +36,28 @@ public:
     const vk::Buffer& cornerNormals() const { return normals_; }  // kBindingNormals (one dummy vec4 without)
     const vk::Buffer& texCoords() const { return texCoords_; }     // kBindingTexCoords (one dummy vec2 without)
     const vk::Buffer& texels() const { return texels_; }           // kBindingTexels (one dummy word without)
+    // kBindingLightTris: the emissive triangles sampled as lights (scene/emissive.h; one dummy
+    // entry without), and how many there are.
+    const vk::Buffer& lightTriangles() const { return lightTris_; }
+    uint32_t lightTriangleCount() const { return numLightTris_; }
     // What the scene's materials and light call for (scene/effects.h).
     const EffectSet& effects() const { return effects_; }
     // The uploaded triangle array, kept on the host: each grid makes its references' inline
     // copies from it.
     const std::vector<glm::vec4>& packedTriangles() const { return packed_; }
     uint64_t bytes() const {
-        return triangles_.size + materials_.size + normals_.size + texCoords_.size + texels_.size;
+        return triangles_.size + materials_.size + normals_.size + texCoords_.size + texels_.size + lightTris_.size;
     }
 
 private:
-    uint32_t numTriangles_ = 0;
+    uint32_t numTriangles_ = 0, numLightTris_ = 0;
     glm::dvec3 light_{0}, origin_{0};
     std::vector<Light> lights_;
     bool followsCamera_ = false;
     Bounds bounds_;
     EffectSet effects_;
     std::vector<glm::vec4> packed_;
-    vk::Buffer triangles_, materials_, normals_, texCoords_, texels_;
+    vk::Buffer triangles_, materials_, normals_, texCoords_, texels_, lightTris_;
 };
 
 }  // namespace gt

@@ -19,6 +19,7 @@ const EffectName kEffectNames[] = {
     {"refraction", &EffectSet::refraction}, {"specular", &EffectSet::specular},
     {"emission", &EffectSet::emission}, {"smooth-normals", &EffectSet::smoothNormals},
     {"textures", &EffectSet::textures},
+    {"soft-shadows", &EffectSet::softShadows}, {"multi-sample", &EffectSet::multiSample},
 };
 
 }  // namespace
@@ -31,6 +32,8 @@ uint32_t EffectSet::bits() const {
     if (emission) b |= gpu::kFxEmission;
     if (smoothNormals) b |= gpu::kFxSmoothNormals;
     if (textures) b |= gpu::kFxTextures;
+    if (softShadows) b |= gpu::kFxSoftShadows;
+    if (multiSample) b |= gpu::kFxMultiSample;
     return b;
 }
 
@@ -43,7 +46,16 @@ EffectSet EffectSet::fromBits(uint32_t bits, bool shadows, uint32_t maxDepth) {
     e.emission = (bits & gpu::kFxEmission) != 0;
     e.smoothNormals = (bits & gpu::kFxSmoothNormals) != 0;
     e.textures = (bits & gpu::kFxTextures) != 0;
+    e.softShadows = (bits & gpu::kFxSoftShadows) != 0;
+    e.multiSample = (bits & gpu::kFxMultiSample) != 0;
     e.maxDepth = (e.reflection || e.refraction) ? maxDepth : 0;
+    return e;
+}
+
+EffectSet EffectSet::everything() {
+    EffectSet e;
+    for (const EffectName& n : kEffectNames) e.*n.flag = true;
+    e.maxDepth = kDefaultMaxDepth;
     return e;
 }
 
@@ -70,6 +82,10 @@ EffectSet sceneEffects(const Scene& scene) {
     }
     e.textures &= scene.cornerUVs.size() == 3 * scene.triangles.size() && !scene.triangles.empty();
     e.smoothNormals = !scene.cornerNormals.empty() && scene.cornerNormals.size() == 3 * scene.triangles.size();
+    // Soft shadows: an area light of the scene's own, or emissive triangles (lights too).
+    if (!scene.lightFollowsCamera)
+        for (const Light& l : scene.effectiveLights()) e.softShadows |= l.isArea();
+    e.softShadows |= e.emission;
     e.maxDepth = (e.reflection || e.refraction) ? kDefaultMaxDepth : 0;
     return e;
 }
