@@ -7,6 +7,7 @@
 #include <CLI/CLI.hpp>
 
 #include "cli_util.h"
+#include "render/fit_check.h"
 #include "timing.h"
 #include "util/error.h"
 #include "util/io.h"
@@ -39,15 +40,20 @@ struct GridAndRenderer {
     std::string stats;
 };
 
+// What may fit where a built grid (exact sizes) does not: the estimate before the build let it through.
+constexpr const char* kBuiltHint = "the estimate before the build was too low; use --grid uniform or a smaller --lambda";
+
 GridAndRenderer buildGrid(const vk::Context& ctx, const Scene& scene, const TraceConfig& cfg) {
     GridAndRenderer g;
     if (cfg.grid == GridKind::Adaptive) {
         g.adaptive = std::make_unique<AdaptiveGrid>(buildAdaptiveGrid(scene, cfg.adaptive));
+        checkBuffersFit(ctx, scene.name, gridBuffers(scene, *g.adaptive), kBuiltHint);
         g.renderer = std::make_unique<Renderer>(ctx, scene, *g.adaptive);
         g.buildMs = g.adaptive->stats.buildMs;
         g.stats = g.adaptive->stats.summary();
     } else {
         g.uniform = std::make_unique<UniformGrid>(buildUniformGrid(scene, cfg.uniform));
+        checkBuffersFit(ctx, scene.name, gridBuffers(scene, *g.uniform), kBuiltHint);
         g.renderer = std::make_unique<Renderer>(ctx, scene, *g.uniform);
         g.buildMs = g.uniform->stats.buildMs;
         g.stats = g.uniform->stats.summary();
@@ -117,6 +123,7 @@ int runRender(const RenderArgs& a) {
     vk::Context ctx(co);
     TraceConfig cfg = resolveConfig(a.trace, ctx, scene, width, height);
     cfg.trace.dumpHits = !a.dumpHits.empty();
+    checkSceneFits(ctx, scene, cfg.grid, cfg.uniform, cfg.adaptive);
     GridAndRenderer g = buildGrid(ctx, scene, cfg);
     Renderer& renderer = *g.renderer;
     renderer.setOptions(cfg.trace);
@@ -148,13 +155,21 @@ int runRender(const RenderArgs& a) {
     const TraceOptions& used = renderer.options();  // as applied (--baseline forces some; the fallback)
     const std::string schedule = std::string(used.persistent ? "persistent" : "tile") +
                                  (renderer.scheduleFellBack() ? "(fallback)" : "");
+    // The inline triangle copies as in force (left out where they do not fit: the fallback) and
+    // the descriptors the references take (1: bound whole).
+    const char* inlineTris = renderer.inlineTrianglesFellBack() ? "off(fallback)"
+                             : used.inlineTriangles ? "on" : "off";
+    const uint32_t shift = renderer.grid().refChunkShift();
+    const uint64_t refCount = g.uniform ? g.uniform->refs.size() : g.adaptive->refs.size();
+    const uint32_t refChunks = shift ? uint32_t((refCount + (uint64_t(1) << shift) - 1) >> shift) : 1u;
     std::printf("device=%s scene=%s tris=%zu res=%ux%u grid=%s build_ms=%.3f frame_ms=%.4f p95_ms=%.4f mrays=%.3f "
-                "shadows=%d effects=%s max_depth=%u shared=%d schedule=%s groups=%ux%u driver=%s%s\n",
+                "shadows=%d effects=%s max_depth=%u shared=%d schedule=%s inline_tris=%s ref_chunks=%u groups=%ux%u "
+                "driver=%s%s\n",
                 noSpaces(ctx.deviceName()).c_str(), noSpaces(scene.name).c_str(), scene.triangles.size(), width, height,
                 a.trace.baseline ? "uniform-baseline" : gridKindName(cfg.grid), g.buildMs, times.median, times.p95,
                 double(width) * height / (times.median * 1e3), int(used.shadows), fx.names().c_str(), fx.maxDepth,
                 int(renderer.sharedCacheInUse()),
-                schedule.c_str(), renderer.groupsX(), renderer.groupsY(),
+                schedule.c_str(), inlineTris, refChunks, renderer.groupsX(), renderer.groupsY(),
                 ctx.driver().empty() ? "unknown" : noSpaces(ctx.driver()).c_str(), extra.c_str());
     return 0;
 }

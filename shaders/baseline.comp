@@ -57,7 +57,7 @@ void main() {
                     v1 = refTris[3u * k + 1u].xyz;
                     v2 = refTris[3u * k + 2u].xyz;
                 } else {
-                    tri = refs[k];
+                    tri = gridRef(k);
                     v0 = triVerts[3u * tri].xyz;
                     v1 = triVerts[3u * tri + 1u].xyz;
                     v2 = triVerts[3u * tri + 2u].xyz;

@@ -22,6 +22,7 @@ layout(constant_id = kSpecOffsetMode) const uint OFFSET_MODE = kOffsetRobust;
 // The scene's effect set (kFx* bits): each effect's code is compiled in only where it is set.
 layout(constant_id = kSpecEffects) const uint EFFECTS = 0u;
 layout(constant_id = kSpecMaxDepth) const uint MAX_DEPTH = 0u;
+layout(constant_id = kSpecRefChunkShift) const uint REF_CHUNK_SHIFT = 0u;
 const bool REFLECTION = (EFFECTS & kFxReflection) != 0u;
 const bool REFRACTION = (EFFECTS & kFxRefraction) != 0u;
 const bool SPECULAR = (EFFECTS & kFxSpecular) != 0u;
@@ -54,6 +55,25 @@ layout(std430, set = kSetGrid, binding = kBindingVoxels) restrict readonly buffe
 layout(std430, set = kSetGrid, binding = kBindingTree) restrict readonly buffer TreeBlock { uvec2 treeNodes[]; };
 layout(std430, set = kSetGrid, binding = kBindingVoxelMap) restrict readonly buffer VoxelMapBlock { uint voxelMap[]; };
 layout(std430, set = kSetGrid, binding = kBindingRefTris) restrict readonly buffer RefTriBlock { vec4 refTris[]; };
+layout(std430, set = kSetGrid, binding = kBindingRefChunks) restrict readonly buffer RefChunkBlock { uint d[]; } refChunks[kRefChunkSlots];
+
+// Reference k of the grid (the one reader of kBindingRefs): one array, or chunks of
+// 2^REF_CHUNK_SHIFT where the array passes the device's per-descriptor range (layout.h). Each
+// chunk is named by a constant index, which needs no descriptor-indexing feature.
+uint gridRef(uint k) {
+    if (REF_CHUNK_SHIFT == 0u) return refs[k];
+    uint j = k & ((1u << REF_CHUNK_SHIFT) - 1u);
+    switch (k >> REF_CHUNK_SHIFT) {
+        case 0u: return refs[j];
+        case 1u: return refChunks[0].d[j];
+        case 2u: return refChunks[1].d[j];
+        case 3u: return refChunks[2].d[j];
+        case 4u: return refChunks[3].d[j];
+        case 5u: return refChunks[4].d[j];
+        case 6u: return refChunks[5].d[j];
+        default: return refChunks[6].d[j];
+    }
+}
 
 // The grid's lookup data (occupancy bits or tree start nodes), loaded once per workgroup (SHARED_CACHE).
 shared uint sOccupancy[SHARED_WORDS];

@@ -48,7 +48,7 @@ void testRef(uint k, RayShear sh, float tMin, float tMax, uint skipPrim, inout f
         v1 = refTris[3u * k + 1u].xyz;
         v2 = refTris[3u * k + 2u].xyz;
     } else {
-        tri = refs[k];
+        tri = gridRef(k);
         if (tri == skipPrim) return;
         v0 = triVerts[3u * tri].xyz;
         v1 = triVerts[3u * tri + 1u].xyz;

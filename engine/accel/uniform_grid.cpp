@@ -263,6 +263,25 @@ void fillStats(UniformGrid& g, size_t numTris) {
 
 }  // namespace
 
+UniformGridEstimate estimateUniformGrid(const Scene& scene, const GridBuildOptions& options, size_t samples) {
+    UniformGridEstimate e;
+    UniformGrid g;
+    layGrid(g, scene, options);
+    e.res = g.res;
+    e.cells = g.cellCount();
+    const size_t n = scene.triangleCount();
+    if (n == 0) return e;
+    // Every stride-th triangle (evenly spread over the file's order), counted exactly as the
+    // build counts them, scaled to all of them.
+    const size_t stride = std::max<size_t>(1, n / std::max<size_t>(samples, 1));
+    uint64_t found = 0, counted = 0;
+    for (size_t i = 0; i < n; i += stride, ++counted)
+        forEachCell(g, scene, uint32_t(i), options.exactInsertion, [&](uint32_t) { ++found; });
+    e.refsPerTriangle = double(found) / double(counted);
+    e.refs = uint64_t(e.refsPerTriangle * double(n) + 0.5);
+    return e;
+}
+
 UniformGrid buildUniformGrid(const Scene& scene, const GridBuildOptions& options) {
     PhaseClock clock;
     const size_t numTris = scene.triangleCount();

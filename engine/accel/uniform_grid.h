@@ -78,6 +78,17 @@ glm::uvec3 gridResolution(const Bounds& box, size_t triangles, double lambda, ui
 
 UniformGrid buildUniformGrid(const Scene& scene, const GridBuildOptions& options = {});
 
+// What a build with these options would make, without building it: the resolution and cells
+// exactly, the references estimated from `samples` triangles spread over the scene, each
+// counted as the build counts it (for checking what fits a device before building).
+struct UniformGridEstimate {
+    glm::uvec3 res{0};
+    uint64_t cells = 0;
+    uint64_t refs = 0;
+    double refsPerTriangle = 0;
+};
+UniformGridEstimate estimateUniformGrid(const Scene& scene, const GridBuildOptions& options, size_t samples = 4096);
+
 // Occupancy bitmask over macro blocks of 2^shift cells per axis (bit set = some cell of the
 // block is non-empty), as the shader reads it. Chooses the smallest shift whose mask fits in
 // maxWords 32-bit words (maxWords = 0: no limit) and is at least minShift. The traversal also

@@ -52,7 +52,7 @@ GpuGrid::GpuGrid(const vk::Context& ctx, const GpuScene& scene, const UniformGri
 // The uniform grid's arrays; the adaptive grid's bindings get 16-byte placeholders.
 void GpuGrid::uploadUniform() {
     cellStart_ = vk::createStorageBuffer(ctx_, uniform_->cellStart.data(), uniform_->cellStart.size() * 4, "grid cells");
-    refs_ = vk::createStorageBuffer(ctx_, uniform_->refs.data(), uniform_->refs.size() * 4, "grid references");
+    uploadRefs(uniform_->refs, "grid references");
     voxels_ = vk::createStorageBuffer(ctx_, nullptr, 16, "voxels (unused)");
     tree_ = vk::createStorageBuffer(ctx_, nullptr, 16, "tree (unused)");
     voxelMap_ = vk::createStorageBuffer(ctx_, nullptr, 16, "voxel map (unused)");
@@ -64,7 +64,7 @@ void GpuGrid::uploadAdaptive() {
     static_assert(sizeof(AdaptiveNode) == 8);
     static_assert(kAdaptiveMaxLatticePerAxis <= 0x10000, "voxel boxes are packed in 16-bit fields");
     cellStart_ = vk::createStorageBuffer(ctx_, nullptr, 16, "grid cells (unused)");
-    refs_ = vk::createStorageBuffer(ctx_, adaptive_->refs.data(), adaptive_->refs.size() * 4, "voxel references");
+    uploadRefs(adaptive_->refs, "voxel references");
     std::vector<gpu::AdaptiveVoxel> packed;
     packed.reserve(adaptive_->voxels.size() + 1);
     // The GPU layout keeps only the start of each reference range, so the ranges must follow
@@ -82,6 +82,14 @@ void GpuGrid::uploadAdaptive() {
     voxels_ = vk::createStorageBuffer(ctx_, packed.data(), packed.size() * sizeof(gpu::AdaptiveVoxel), "voxels");
     tree_ = vk::createStorageBuffer(ctx_, adaptive_->tree.data(), adaptive_->tree.size() * sizeof(AdaptiveNode), "split tree");
     voxelMap_ = vk::createStorageBuffer(ctx_, adaptive_->voxelMap.data(), adaptive_->voxelMap.size() * 4, "voxel map");
+}
+
+// The references: one buffer, bound whole where it fits the device's per-descriptor range, else
+// in chunks of the largest power of two of references within it (kBindingRefChunks, layout.h).
+void GpuGrid::uploadRefs(const std::vector<uint32_t>& refs, const char* what) {
+    const uint64_t bytes = uint64_t(refs.size()) * 4;
+    refChunkShift_ = gt::refChunkShift(refs.size(), ctx_.limits().maxStorageBufferRange, ctx_.limits().minStorageBufferOffsetAlignment);
+    refs_ = vk::createStorageBuffer(ctx_, refs.data(), bytes, what, refChunkShift_ != 0);
 }
 
 // Inline copies of each reference's triangle (v0.w = triangle index), where they fit the
@@ -196,7 +204,7 @@ void GpuGrid::writeSet(const Lookup& l) const {
     uint32_t n = 0;
     for (const gpu::BindingDecl& b : gpu::kBindings) {
         if (b.set != gpu::kSetGrid) continue;
-        infos[n] = {bufs[b.binding]->get(), 0, VK_WHOLE_SIZE};
+        infos[n] = {bufs[b.binding]->get(), 0, b.binding == gpu::kBindingRefs ? refChunkRange(0) : VK_WHOLE_SIZE};
         writes[n] = {VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET};
         writes[n].dstSet = l.set;
         writes[n].dstBinding = b.binding;
@@ -206,6 +214,45 @@ void GpuGrid::writeSet(const Lookup& l) const {
         ++n;
     }
     vkUpdateDescriptorSets(ctx_.device(), n, writes, 0, nullptr);
+
+    // Reference chunks 1..kRefChunkSlots; slots past the last chunk bind chunk 0 again.
+    VkDescriptorBufferInfo chunks[gpu::kRefChunkSlots];
+    for (uint32_t i = 0; i < gpu::kRefChunkSlots; ++i) {
+        const uint64_t offset = refChunkShift_ ? (uint64_t(i) + 1) << (refChunkShift_ + 2) : refs_.size;
+        chunks[i] = offset < refs_.size ? VkDescriptorBufferInfo{refs_.get(), offset, refChunkRange(i + 1)}
+                                        : VkDescriptorBufferInfo{refs_.get(), 0, refChunkRange(0)};
+    }
+    VkWriteDescriptorSet w{VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET};
+    w.dstSet = l.set;
+    w.dstBinding = gpu::kBindingRefChunks;
+    w.descriptorCount = gpu::kRefChunkSlots;
+    w.descriptorType = VK_DESCRIPTOR_TYPE_STORAGE_BUFFER;
+    w.pBufferInfo = chunks;
+    vkUpdateDescriptorSets(ctx_.device(), 1, &w, 0, nullptr);
+}
+
+// Bytes chunk c of the references binds (the whole buffer when unsplit).
+VkDeviceSize GpuGrid::refChunkRange(uint32_t c) const {
+    if (refChunkShift_ == 0) return VK_WHOLE_SIZE;
+    const uint64_t chunk = uint64_t(1) << (refChunkShift_ + 2), offset = uint64_t(c) * chunk;
+    return std::min<uint64_t>(chunk, refs_.size - offset);
+}
+
+uint32_t refChunkShift(uint64_t refs, uint64_t maxRangeBytes, uint64_t offsetAlignment) {
+    if (refs * 4 <= maxRangeBytes) return 0;
+    uint32_t shift = 0;
+    while ((uint64_t(4) << (shift + 1)) <= maxRangeBytes) ++shift;
+    const uint64_t chunkBytes = uint64_t(4) << shift;
+    const uint64_t chunks = (refs + (uint64_t(1) << shift) - 1) >> shift;
+    if (chunkBytes % std::max<uint64_t>(offsetAlignment, 1) != 0)
+        throw Error("grid references: chunks of " + std::to_string(chunkBytes) +
+                    " bytes do not meet the device's minStorageBufferOffsetAlignment (" + std::to_string(offsetAlignment) + ")");
+    if (chunks > 1 + gpu::kRefChunkSlots)
+        throw Error("grid references: " + std::to_string(refs) + " references (" + std::to_string(refs * 4) +
+                    " bytes) need " + std::to_string(chunks) + " chunks of maxStorageBufferRange (" +
+                    std::to_string(maxRangeBytes) + " bytes), more than the " + std::to_string(1 + gpu::kRefChunkSlots) +
+                    " the shaders bind; use the uniform grid, a smaller --lambda or a smaller scene");
+    return shift;
 }
 
 }  // namespace gt

@@ -21,6 +21,11 @@ namespace gt {
 enum class GridKind { Uniform, Adaptive };
 const char* gridKindName(GridKind g);
 
+// How a reference array of `refs` entries is bound: 0 when it fits one descriptor of
+// maxRangeBytes, else log2 of the references per chunk (the largest power of two within the
+// range). Throws gt::Error when it needs more chunks than the shaders bind (1 + kRefChunkSlots).
+uint32_t refChunkShift(uint64_t refs, uint64_t maxRangeBytes, uint64_t offsetAlignment);
+
 class GpuGrid {
 public:
     GpuGrid(const vk::Context& ctx, const GpuScene& scene, const UniformGrid& grid);
@@ -41,6 +46,8 @@ public:
     bool inlineTrianglesAvailable() const { return refTrisAvailable_; }
     // Whether lookups descend the split tree: asked for, or the build made no map.
     bool usesTreeLookup(bool requested) const { return adaptive_ && (requested || !adaptive_->hasMap()); }
+    // References per chunk = 2^refChunkShift() (kSpecRefChunkShift; 0 = bound whole).
+    uint32_t refChunkShift() const { return refChunkShift_; }
     // Bytes uploaded for this grid (lookup variants not counted).
     uint64_t bytes() const { return bytes_; }
 
@@ -63,7 +70,9 @@ private:
     GpuGrid(const vk::Context& ctx, const GpuScene& scene, const UniformGrid* uniform, const AdaptiveGrid* adaptive);
     void uploadUniform();
     void uploadAdaptive();
+    void uploadRefs(const std::vector<uint32_t>& refs, const char* what);
     void uploadInlineTriangles(const GpuScene& scene);
+    VkDeviceSize refChunkRange(uint32_t chunk) const;
     void buildStartNodes(Occupancy& occ, uint32_t maxWords) const;
     void writeSet(const Lookup& l) const;
 
@@ -71,6 +80,7 @@ private:
     const UniformGrid* uniform_ = nullptr;  // exactly one of the two is set
     const AdaptiveGrid* adaptive_ = nullptr;
     bool refTrisAvailable_ = false;
+    uint32_t refChunkShift_ = 0;
     uint64_t bytes_ = 0;
     vk::Buffer cellStart_, refs_, voxels_, tree_, voxelMap_, refTris_;
     vk::UniqueDescriptorSetLayout setLayout_;

@@ -239,6 +239,7 @@ void Renderer::selectPipeline() {
     spec.set(gpu::kSpecGridKind, grid_->kind() == GridKind::Uniform ? gpu::kGridUniform : gpu::kGridAdaptive);
     spec.set(gpu::kSpecTreeLookup, lookup_->treeLookup);
     spec.set(gpu::kSpecInlineTris, opt_.inlineTriangles && grid_->inlineTrianglesAvailable());
+    spec.set(gpu::kSpecRefChunkShift, grid_->refChunkShift());
     spec.set(gpu::kSpecEmptyRadii, !lookup_->occ.radii.empty());
     spec.set(gpu::kSpecBaselineWoop, opt_.baselineWoop);
     spec.set(gpu::kSpecTileOwners, opt_.tileOwners);
@@ -409,8 +410,10 @@ double Renderer::submitHeadless(const Camera& camera, FrameResult& result) {
     VkSubmitInfo si{VK_STRUCTURE_TYPE_SUBMIT_INFO};
     si.commandBufferCount = 1;
     si.pCommandBuffers = &cmd_;
-    VK_CHECK(vkQueueSubmit(ctx_.queue(), 1, &si, fence_.get()));
-    ctx_.waitFence(fence_.get(), "trace dispatch");
+    const std::string what = "trace dispatch (" + std::to_string(opt_.width) + "x" + std::to_string(opt_.height) +
+                             " pixels, grid " + std::to_string(grid_->bytes() >> 20) + " MiB)";
+    ctx_.submit(si, fence_.get(), what.c_str());
+    ctx_.waitFence(fence_.get(), what.c_str());
     result = collect(kHeadlessSlot);
     return result.gpuMs;
 }

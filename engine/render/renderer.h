@@ -150,6 +150,9 @@ public:
     bool emptyRadiiInUse() const { return lookup_ && !lookup_->occ.radii.empty(); }
     bool emptySkippingInUse() const { return lookup_ && lookup_->skipEmpty; }
     std::string describe() const;
+    // Inline triangle copies: asked for but left out because they do not fit the device
+    // (GpuGrid::inlineTrianglesAvailable); the summary line reports it as a fallback.
+    bool inlineTrianglesFellBack() const { return opt_.inlineTriangles && grid_ && !grid_->inlineTrianglesAvailable(); }
     // The effect set the pipeline in force compiles in (the scene's, less what the options switched off).
     EffectSet effects() const;
     // The driver compiler's statistics of the trace pipeline (registers, ...), where offered.

@@ -21,6 +21,9 @@ vk::UniqueDescriptorSetLayout createTraceSetLayout(const vk::Context& ctx, uint3
     std::vector<VkDescriptorSetLayoutBinding> bindings;
     for (const gpu::BindingDecl& b : gpu::kBindings)
         if (b.set == set) bindings.push_back({b.binding, traceDescriptorType(b.type), 1, VK_SHADER_STAGE_COMPUTE_BIT, nullptr});
+    for (const gpu::ChunkBindingDecl& b : gpu::kChunkBindings)
+        if (b.set == set)
+            bindings.push_back({b.binding, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, b.count, VK_SHADER_STAGE_COMPUTE_BIT, nullptr});
     VkDescriptorSetLayoutCreateInfo ci{VK_STRUCTURE_TYPE_DESCRIPTOR_SET_LAYOUT_CREATE_INFO};
     ci.bindingCount = uint32_t(bindings.size());
     ci.pBindings = bindings.data();
@@ -33,6 +36,8 @@ vk::UniqueDescriptorPool createTracePool(const vk::Context& ctx, uint32_t set, u
     std::map<VkDescriptorType, uint32_t> counts;
     for (const gpu::BindingDecl& b : gpu::kBindings)
         if (b.set == set) counts[traceDescriptorType(b.type)] += sets;
+    for (const gpu::ChunkBindingDecl& b : gpu::kChunkBindings)
+        if (b.set == set) counts[VK_DESCRIPTOR_TYPE_STORAGE_BUFFER] += b.count * sets;
     std::vector<VkDescriptorPoolSize> sizes;
     for (const auto& [type, count] : counts) sizes.push_back({type, count});
     VkDescriptorPoolCreateInfo ci{VK_STRUCTURE_TYPE_DESCRIPTOR_POOL_CREATE_INFO};

@@ -20,11 +20,15 @@ struct Buffer {
 };
 
 // `what` names the buffer in error messages (e.g. "triangles"). Sizes of 0 allocate 16 bytes.
-// Storage buffers larger than maxStorageBufferRange are refused with a message naming the limit.
+// Storage buffers larger than maxStorageBufferRange are refused with a message naming the limit,
+// unless boundInChunks (the caller binds it in ranges within the limit); any buffer larger than
+// maxMemoryAllocationSize is refused likewise. A failed vkCreateBuffer or vkAllocateMemory
+// (out of device or host memory) throws gt::Error naming the buffer, its size and the heap.
 Buffer createBuffer(const Context& ctx, VkDeviceSize size, VkBufferUsageFlags usage, MemoryUse use,
-                    const std::string& what);
+                    const std::string& what, bool boundInChunks = false);
 // Device-local storage buffer holding `bytes` of data (staging copy when not mappable).
-Buffer createStorageBuffer(const Context& ctx, const void* data, VkDeviceSize bytes, const std::string& what);
+Buffer createStorageBuffer(const Context& ctx, const void* data, VkDeviceSize bytes, const std::string& what,
+                           bool boundInChunks = false);
 // Copies `bytes` from the start of a buffer into host memory (directly or via a staging buffer).
 void readBuffer(const Context& ctx, const Buffer& src, void* dst, VkDeviceSize bytes);
 

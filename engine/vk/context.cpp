@@ -231,6 +231,51 @@ void Context::choosePhysicalDevice(const ContextOptions& options) {
     props_ = props[chosen];
     info_ = {uint32_t(chosen), props_.deviceName, props_.deviceType, props_.apiVersion, props_.driverVersion};
     vkGetPhysicalDeviceMemoryProperties(physical_, &memProps_);
+    queryBufferLimits();
+}
+
+namespace {
+
+// GT_DEVICE_LIMITS: "key=bytes" pairs separated by commas (keys storage_range, allocation,
+// heap); a malformed entry is an error, so a test cannot pass with its override ignored.
+void applyLimitOverrides(Context::BufferLimits& l) {
+    const char* env = std::getenv("GT_DEVICE_LIMITS");
+    if (!env || !*env) return;
+    std::string spec = env;
+    size_t pos = 0;
+    while (pos < spec.size()) {
+        const size_t end = std::min(spec.find(',', pos), spec.size());
+        const std::string item = spec.substr(pos, end - pos);
+        const size_t eq = item.find('=');
+        char* tail = nullptr;
+        const unsigned long long v = eq == std::string::npos ? 0 : std::strtoull(item.c_str() + eq + 1, &tail, 10);
+        const std::string key = item.substr(0, eq);
+        uint64_t* field = key == "storage_range" ? &l.storageRange : key == "allocation" ? &l.allocation
+                          : key == "heap"        ? &l.deviceLocalHeap : nullptr;
+        if (!field || !tail || *tail != '\0' || v == 0)
+            throw Error("GT_DEVICE_LIMITS: bad entry '" + item + "' (want storage_range=, allocation= or heap= bytes)");
+        *field = std::min<uint64_t>(*field, v);
+        pos = end + 1;
+    }
+}
+
+}  // namespace
+
+void Context::queryBufferLimits() {
+    bufferLimits_.storageRange = props_.limits.maxStorageBufferRange;
+    bufferLimits_.allocation = uint64_t(1) << 32;
+    if (props_.apiVersion >= VK_API_VERSION_1_1) {
+        VkPhysicalDeviceMaintenance3Properties m3{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_MAINTENANCE_3_PROPERTIES};
+        VkPhysicalDeviceProperties2 p2{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_PROPERTIES_2};
+        p2.pNext = &m3;
+        vkGetPhysicalDeviceProperties2(physical_, &p2);
+        bufferLimits_.allocation = m3.maxMemoryAllocationSize;
+    }
+    for (uint32_t i = 0; i < memProps_.memoryHeapCount; ++i)
+        if (memProps_.memoryHeaps[i].flags & VK_MEMORY_HEAP_DEVICE_LOCAL_BIT)
+            bufferLimits_.deviceLocalHeap = std::max<uint64_t>(bufferLimits_.deviceLocalHeap, memProps_.memoryHeaps[i].size);
+    applyLimitOverrides(bufferLimits_);
+    props_.limits.maxStorageBufferRange = uint32_t(std::min<uint64_t>(bufferLimits_.storageRange, UINT32_MAX));
 }
 
 // What the device reports: the driver's name and version text (e.g. "llvmpipe Mesa 22.3.6
@@ -325,12 +370,40 @@ uint32_t Context::findMemoryType(uint32_t typeBits, VkMemoryPropertyFlags requir
     return uint32_t(best);
 }
 
+namespace {
+
+// What a lost device or a fence that never signals means, for the message.
+[[noreturn]] void throwGpuFailure(VkResult r, const std::string& what, const std::string& device, const char* call) {
+    if (r == VK_ERROR_DEVICE_LOST)
+        throw Error(what + ": the GPU was lost (VK_ERROR_DEVICE_LOST from " + call + ") on " + device +
+                    ": the driver reset the device, most likely after a shader that ran too long or faulted; "
+                    "try a smaller image (--res) or scene");
+    if (r == VK_ERROR_OUT_OF_DEVICE_MEMORY || r == VK_ERROR_OUT_OF_HOST_MEMORY)
+        throw Error(what + ": out of memory (" + std::string(resultName(r)) + " from " + call + ") on " + device);
+    throw Error(what + ": " + call + " failed with " + resultName(r) + " on " + device);
+}
+
+}  // namespace
+
 void Context::waitFence(VkFence fence, const char* what) const {
     // Generous timeout: a software rasterizer on two cores can take a while on big frames.
-    const uint64_t timeoutNs = 600ull * 1000 * 1000 * 1000;
-    VkResult r = vkWaitForFences(device_, 1, &fence, VK_TRUE, timeoutNs);
-    if (r == VK_TIMEOUT) throw Error(std::string(what) + ": the GPU did not finish within 600 s");
-    if (r != VK_SUCCESS) throwVkError(r, what, __FILE__, __LINE__);
+    const uint64_t seconds = waitTimeoutSeconds();
+    VkResult r = vkWaitForFences(device_, 1, &fence, VK_TRUE, seconds * 1000000000ull);
+    if (r == VK_TIMEOUT)
+        throw Error(std::string(what) + ": the GPU did not finish within " + std::to_string(seconds) + " s on " +
+                    info_.name + ", a likely hang (GT_GPU_TIMEOUT_S sets the wait)");
+    if (r != VK_SUCCESS) throwGpuFailure(r, what, info_.name, "vkWaitForFences");
+}
+
+void Context::submit(const VkSubmitInfo& info, VkFence fence, const char* what) const {
+    const VkResult r = vkQueueSubmit(queue_, 1, &info, fence);
+    if (r != VK_SUCCESS) throwGpuFailure(r, what, info_.name, "vkQueueSubmit");
+}
+
+uint64_t Context::waitTimeoutSeconds() {
+    const char* env = std::getenv("GT_GPU_TIMEOUT_S");
+    const unsigned long long v = env ? std::strtoull(env, nullptr, 10) : 0;
+    return v > 0 ? v : 600;
 }
 
 void Context::submitAndWait(const std::function<void(VkCommandBuffer)>& record) const {
@@ -352,8 +425,8 @@ void Context::submitAndWait(const std::function<void(VkCommandBuffer)>& record) 
     VkSubmitInfo si{VK_STRUCTURE_TYPE_SUBMIT_INFO};
     si.commandBufferCount = 1;
     si.pCommandBuffers = &cmd;
-    VK_CHECK(vkQueueSubmit(queue_, 1, &si, fence.get()));
-    waitFence(fence.get(), "one-shot submission");
+    submit(si, fence.get(), "one-shot submission (upload or readback)");
+    waitFence(fence.get(), "one-shot submission (upload or readback)");
     vkFreeCommandBuffers(device_, pool_.get(), 1, &cmd);
 }
 

@@ -55,6 +55,15 @@ public:
     const VkPhysicalDeviceProperties& properties() const { return props_; }
     const VkPhysicalDeviceLimits& limits() const { return props_.limits; }
     const DeviceInfo& info() const { return info_; }
+    // The sizes one buffer must fit: a descriptor's range (maxStorageBufferRange), one allocation
+    // (maxMemoryAllocationSize, VK 1.1; 2^32 where the device does not say) and the largest
+    // device-local heap. GT_DEVICE_LIMITS (e.g. "storage_range=65536,allocation=1048576,heap=...",
+    // bytes) lowers them for tests of the fit check and the chunked bindings; limits() then
+    // reports the lowered maxStorageBufferRange too.
+    struct BufferLimits {
+        uint64_t storageRange = 0, allocation = 0, deviceLocalHeap = 0;
+    };
+    const BufferLimits& bufferLimits() const { return bufferLimits_; }
     std::string deviceName() const { return info_.name; }
     // Driver name and version text where the driver reports them (VK_KHR_driver_properties), else "".
     const std::string& driver() const { return driver_; }
@@ -80,7 +89,12 @@ public:
     // Records into a fresh primary command buffer, submits, waits for completion.
     void submitAndWait(const std::function<void(VkCommandBuffer)>& record) const;
     // Waits for a fence and turns VK_ERROR_DEVICE_LOST / timeouts into gt::Error.
+    // The wait is GT_GPU_TIMEOUT_S seconds (default 600: a software rasterizer on two cores can
+    // take minutes on big frames); past it the message reports a likely hang.
     void waitFence(VkFence fence, const char* what) const;
+    static uint64_t waitTimeoutSeconds();
+    // vkQueueSubmit on the queue; a lost device or no memory throws gt::Error naming `what`.
+    void submit(const VkSubmitInfo& info, VkFence fence, const char* what) const;
 
     static VKAPI_ATTR VkBool32 VKAPI_CALL debugCallback(VkDebugUtilsMessageSeverityFlagBitsEXT severity,
                                                         VkDebugUtilsMessageTypeFlagsEXT types,
@@ -92,6 +106,7 @@ private:
     void choosePhysicalDevice(const ContextOptions& options);
     void queryDeviceInfo();
     void createDevice(const ContextOptions& options);
+    void queryBufferLimits();
 
     VkInstance instance_ = VK_NULL_HANDLE;
     VkDebugUtilsMessengerEXT messenger_ = VK_NULL_HANDLE;
@@ -103,6 +118,7 @@ private:
     VkPhysicalDeviceProperties props_{};
     VkPhysicalDeviceMemoryProperties memProps_{};
     DeviceInfo info_;
+    BufferLimits bufferLimits_;
     uint32_t computeUnits_ = 0;
     uint32_t warpsPerUnit_ = 0;
     bool pipelineStats_ = false;

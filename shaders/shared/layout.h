@@ -62,6 +62,15 @@ GT_CONST kBindingTileOwners = 14; // [frame] uint[tilesX * tilesY] (kSpecTileOwn
 GT_CONST kBindingNormals = 15;   // [frame] vec4[3 * numTriangles] (kFxSmoothNormals): per-corner shading normal
                                  // (xyz), corners in triangle order; one dummy vec4 otherwise
 GT_CONST kBindingCount = 16;
+// Large grids: the references past the first chunk, in kRefChunkSlots further descriptors of one
+// binding array (binding numbers 16-20 are other features'). A device binds at most
+// maxStorageBufferRange bytes per descriptor (128 MiB on llvmpipe), so a reference array larger
+// than that is one buffer bound in chunks of 2^kSpecRefChunkShift references: chunk 0 at
+// kBindingRefs, chunk c >= 1 at element c - 1 of kBindingRefChunks (unused elements bind chunk 0
+// again). gridRef() in bindings.glsl is the one reader. Not in kBindings (a table of single
+// descriptors, one per binding number); kChunkBindings below lists it.
+GT_CONST kBindingRefChunks = 21;  // [grid] uint[] x kRefChunkSlots: reference chunks 1..kRefChunkSlots
+GT_CONST kRefChunkSlots = 7;      // so at most 8 chunks: 1 GiB of references on llvmpipe
 
 // ---- specialization constant ids -------------------------------------------------------------
 GT_CONST kSpecShadows = 0;      // bool: trace one shadow ray per primary hit
@@ -95,6 +104,8 @@ GT_CONST kSpecOffsetMode = 15;  // uint: where a shadow ray starts (kOffsetRobus
 GT_CONST kSpecEffects = 16;     // uint: the effect set compiled in, kFx* bits below (what the scene calls for,
                                 // less what --effects switched off); an absent effect casts no ray
 GT_CONST kSpecMaxDepth = 17;    // uint: secondary bounces a path may take (0: primary and shadow rays only)
+GT_CONST kSpecRefChunkShift = 22; // uint: references per chunk of kBindingRefs/kBindingRefChunks = 2^shift;
+                                // 0 = one chunk (no split: gridRef reads kBindingRefs directly)
 
 // kSpecEffects bits. Shadows stay kSpecShadows (their own switch since the first kernel).
 GT_CONST kFxReflection = 1u;     // mirror rays (mirror materials, and glass's Fresnel reflection)
@@ -270,6 +281,13 @@ inline constexpr BindingDecl kBindings[kBindingCount] = {
     {kBindingTileOwners, kSetFrame, BindingType::Storage},
     {kBindingNormals, kSetFrame, BindingType::Storage},
 };
+// Bindings of several descriptors (a binding array), outside kBindings.
+struct ChunkBindingDecl {
+    uint binding, set, count;
+};
+inline constexpr ChunkBindingDecl kChunkBindings[] = {
+    {kBindingRefChunks, kSetGrid, kRefChunkSlots},
+};
 constexpr bool bindingTableInOrder() {
     for (uint b = 0; b < kBindingCount; ++b)
         if (kBindings[b].binding != b || kBindings[b].set > kSetGrid) return false;
@@ -277,6 +295,7 @@ constexpr bool bindingTableInOrder() {
 }
 static_assert(bindingTableInOrder(), "kBindings lists every binding once, in order, in set 0 or 1");
 static_assert(kViewCount == 5 && kSpecDebugView == 14);
+static_assert(kRefChunkSlots == 7, "gridRef() in bindings.glsl names each slot in a case of its own");
 }  // namespace gt::gpu
 #endif
 #undef GT_CONST

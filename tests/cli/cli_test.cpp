@@ -324,6 +324,76 @@ TEST_F(CliGpu, SceneFileCameraAndAtomicOutput) {
     EXPECT_EQ(readFile(precious_), before);
 }
 
+// Runs gridtrace with one environment variable set (the device-limit and allocation-failure
+// hooks of the engine), then unsets it.
+RunResult runWithEnv(const char* name, const std::string& value, const std::vector<std::string>& args,
+                     const fs::path& dir) {
+    setenv(name, value.c_str(), 1);
+    RunResult r = runGridtrace(args, dir);
+    unsetenv(name);
+    return r;
+}
+
+// A scene whose references pass what the device can bind (here 8 chunks of a 64 KiB range) is
+// refused before its grid is built: the message names the scene, the buffer, its estimated
+// size, the limit and a lambda that fits; exit 1; the existing output is untouched.
+TEST_F(CliGpu, SceneTooLargeForTheDeviceIsRefusedBeforeTheBuild) {
+    // 1000 triangles in 500 stacked unit squares: each crosses a whole layer of cells.
+    std::string obj;
+    for (int i = 0; i < 500; ++i) {
+        const std::string z = std::to_string(i / 500.0);
+        obj += "v 0 0 " + z + "\nv 1 0 " + z + "\nv 1 1 " + z + "\nv 0 1 " + z + "\n";
+        const int b = 4 * i + 1;
+        obj += "f " + std::to_string(b) + " " + std::to_string(b + 1) + " " + std::to_string(b + 2) + "\n";
+        obj += "f " + std::to_string(b) + " " + std::to_string(b + 2) + " " + std::to_string(b + 3) + "\n";
+    }
+    const std::string file = write("layers.obj", obj);
+    const std::string before = readFile(precious_);
+    const std::vector<std::string> args = {"render", "--scene", file, "--grid", "uniform", "--lambda", "16",
+                                           "--res", "16x16", "--frames", "1", "--out", precious_};
+    RunResult r = runWithEnv("GT_DEVICE_LIMITS", "storage_range=65536", args, dir_);
+    EXPECT_EQ(r.exitCode, 1) << r.output;
+    EXPECT_CONTAINS(r.output, "layers.obj' does not fit");
+    EXPECT_CONTAINS(r.output, "(checked before the build)");
+    EXPECT_CONTAINS(r.output, "the grid references buffer needs");
+    EXPECT_CONTAINS(r.output, "(estimated), more than 8 chunks of maxStorageBufferRange (0.5 MiB in all)");
+    EXPECT_CONTAINS(r.output, "--grid uniform --lambda");
+    EXPECT_EQ(r.output.find("grid: uniform"), std::string::npos) << "the grid was built:\n" << r.output;
+    EXPECT_EQ(readFile(precious_), before);
+    EXPECT_TRUE(tempLeftovers(dir_).empty());
+
+    // The same scene on the device as it is renders, its references in one descriptor.
+    r = runGridtrace({"render", "--scene", file, "--grid", "uniform", "--lambda", "16", "--res", "16x16", "--frames",
+                      "1", "--out", ""}, dir_);
+    EXPECT_EQ(r.exitCode, 0) << r.output;
+    EXPECT_CONTAINS(r.output, " ref_chunks=1 ");
+    // With a 256 KiB range its references are bound in chunks and the frame renders.
+    r = runWithEnv("GT_DEVICE_LIMITS", "storage_range=262144",
+                   {"render", "--scene", file, "--grid", "uniform", "--lambda", "16", "--res", "16x16", "--frames", "1",
+                    "--out", ""}, dir_);
+    EXPECT_EQ(r.exitCode, 0) << r.output;
+    EXPECT_EQ(r.output.find(" ref_chunks=1 "), std::string::npos) << r.output;
+    EXPECT_CONTAINS(r.output, " inline_tris=off(fallback) ");
+}
+
+// An allocation that fails (out of device memory, injected) ends the run with a message naming
+// the buffer and its size, exit 1, and the existing output untouched.
+TEST_F(CliGpu, OutOfDeviceMemoryIsReportedWithTheBuffer) {
+    const std::string before = readFile(precious_);
+    RunResult r = runWithEnv("GT_FAIL_ALLOCATION", "grid references",
+                             {"render", "--scene", "random:2000", "--grid", "uniform", "--res", "16x16", "--frames", "1",
+                              "--out", precious_}, dir_);
+    EXPECT_EQ(r.exitCode, 1) << r.output;
+    EXPECT_CONTAINS(r.output, "out of memory (VK_ERROR_OUT_OF_DEVICE_MEMORY from vkAllocateMemory) allocating the grid "
+                              "references buffer (");
+    EXPECT_CONTAINS(r.output, "largest device-local heap");
+    EXPECT_EQ(readFile(precious_), before);
+    // A malformed limit is refused, not ignored.
+    r = runWithEnv("GT_DEVICE_LIMITS", "storage_range=lots", {"render", "--scene", "random:10", "--out", ""}, dir_);
+    EXPECT_EQ(r.exitCode, 1) << r.output;
+    EXPECT_CONTAINS(r.output, "GT_DEVICE_LIMITS: bad entry 'storage_range=lots'");
+}
+
 // `accuracy` writes its JSON and Markdown (the sweep itself is tested in tests/accuracy); an
 // unknown knob is refused with the suite's knobs named.
 TEST_F(CliGpu, AccuracyWritesJsonAndMarkdown) {

@@ -1,0 +1,152 @@
+// Large scenes: the references bound in chunks (kBindingRefChunks) render bit-identical to the
+// same references bound whole, and the fit check's predictions and messages. The chunked path
+// is reached on a small scene by lowering the device's maxStorageBufferRange for one context
+// (GT_DEVICE_LIMITS, vk/context.h), so no large scene is needed.
+#include <cstdlib>
+
+#include <gtest/gtest.h>
+
+#include "accel/adaptive_grid.h"
+#include "accel/uniform_grid.h"
+#include "render/fit_check.h"
+#include "render/gpu_fixture.h"
+#include "render/gpu_grid.h"
+#include "render/renderer.h"
+#include "scene/camera.h"
+#include "scene/procedural.h"
+#include "util/error.h"
+
+namespace gt {
+namespace {
+
+constexpr uint32_t kW = 64, kH = 48;
+
+// A context whose descriptors reach at most `rangeBytes` (the variable is set only while the
+// context is made: it reads it once).
+std::unique_ptr<vk::Context> contextWithRange(uint64_t rangeBytes) {
+    const std::string spec = "storage_range=" + std::to_string(rangeBytes);
+    setenv("GT_DEVICE_LIMITS", spec.c_str(), 1);
+    vk::ContextOptions o;
+    o.validation = true;
+    o.quiet = true;
+    auto ctx = std::make_unique<vk::Context>(o);
+    unsetenv("GT_DEVICE_LIMITS");
+    return ctx;
+}
+
+struct Frame {
+    std::vector<uint32_t> color, prim;
+    std::vector<float> t;
+    uint32_t shift = 0;
+};
+
+template <typename Grid>
+Frame renderFrame(vk::Context& ctx, const Scene& scene, const Grid& grid, const Camera& cam, bool inlineTris) {
+    Renderer r(ctx, scene, grid);
+    TraceOptions o;
+    o.width = kW;
+    o.height = kH;
+    o.dumpHits = true;
+    o.inlineTriangles = inlineTris;
+    r.setOptions(o);
+    r.render(cam);
+    return {r.readColor(), r.readHitPrim(), r.readHitT(), r.grid().refChunkShift()};
+}
+
+// The smallest power-of-two range that holds every other buffer but splits the references
+// into at least three chunks (and at most the 8 the shaders bind).
+uint64_t splittingRange(uint64_t refBytes, uint64_t otherBytes) {
+    uint64_t range = 4096;
+    while (range < otherBytes || range * (1 + gpu::kRefChunkSlots) < refBytes) range *= 2;
+    return range;
+}
+
+template <typename Grid>
+void expectChunkedMatchesWhole(const Scene& scene, const Grid& grid, uint64_t cellBytes) {
+    const uint64_t refBytes = grid.refs.size() * 4ull;
+    const uint64_t range = splittingRange(refBytes, std::max<uint64_t>(scene.triangleCount() * 48, cellBytes));
+    ASSERT_GE(refBytes, 3 * range) << "the scene must make the references span several chunks";
+    const Camera cam = Camera::defaultFor(scene.bounds(), kW, kH);
+    for (bool inlineTris : {false, true}) {
+        const Frame whole = renderFrame(test::gpu(), scene, grid, cam, inlineTris);
+        std::unique_ptr<vk::Context> small = contextWithRange(range);
+        const Frame chunked = renderFrame(*small, scene, grid, cam, inlineTris);
+        EXPECT_EQ(whole.shift, 0u);
+        EXPECT_NE(chunked.shift, 0u) << "range " << range << " for " << refBytes << " bytes of references";
+        EXPECT_EQ(chunked.color, whole.color) << "inline " << inlineTris;
+        EXPECT_EQ(chunked.prim, whole.prim) << "inline " << inlineTris;
+        EXPECT_EQ(chunked.t, whole.t) << "inline " << inlineTris;
+        EXPECT_EQ(small->validationErrors(), 0u);
+        uint64_t hits = 0;
+        for (uint32_t p : whole.prim) hits += p != 0xFFFFFFFFu;
+        EXPECT_GT(hits, uint64_t(kW) * kH / 4) << "the frame must hit the scene";
+    }
+    test::expectNoNewValidationErrors();
+}
+
+TEST(LargeScene, ChunkedReferencesMatchWholeUniform) {
+    const Scene scene = makeProceduralScene("random:3000");
+    GridBuildOptions o;
+    o.lambda = 64;  // fine cells: many references a triangle, few triangles
+    const UniformGrid grid = buildUniformGrid(scene, o);
+    expectChunkedMatchesWhole(scene, grid, grid.cellStart.size() * 4ull);
+}
+
+TEST(LargeScene, ChunkedReferencesMatchWholeAdaptive) {
+    const Scene scene = makeProceduralScene("random:3000");
+    AdaptiveBuildOptions o;
+    o.maxMapSubVoxels = 1u << 14;  // a small map, so the references dominate
+    const AdaptiveGrid grid = buildAdaptiveGrid(scene, o);
+    const uint64_t other = std::max<uint64_t>({(grid.voxels.size() + 1) * 16ull, grid.tree.size() * 8ull,
+                                               grid.voxelMap.size() * 4ull});
+    expectChunkedMatchesWhole(scene, grid, other);
+}
+
+TEST(LargeScene, ChunkShiftSplitsOnlyPastTheRange) {
+    EXPECT_EQ(refChunkShift(1000, 4000, 16), 0u);
+    EXPECT_EQ(refChunkShift(1001, 4096, 16), 10u);  // 1024 references (4096 bytes) a chunk
+    EXPECT_EQ(refChunkShift(8 * 1024, 4096, 16), 10u);
+    EXPECT_THROW(refChunkShift(8 * 1024 + 1, 4096, 16), Error);  // a ninth chunk
+    EXPECT_EQ(chunkedRefCapacity(5000), 8u * 4096);
+}
+
+// The estimate before the build is within a factor of the exact count (random triangles are
+// the hard case: wide, and oriented every way).
+TEST(LargeScene, UniformEstimateNearTheBuild) {
+    for (const char* name : {"random:20000", "sphereflake:2"}) {
+        const Scene scene = makeProceduralScene(name);
+        const GridBuildOptions o;
+        const UniformGridEstimate e = estimateUniformGrid(scene, o, 2048);
+        const UniformGrid g = buildUniformGrid(scene, o);
+        EXPECT_EQ(e.cells, g.cellCount()) << name;
+        EXPECT_NEAR(double(e.refs), double(g.refs.size()), 0.1 * double(g.refs.size())) << name;
+    }
+}
+
+// A scene predicted too big: the message names the scene, the buffer, its size and the limit,
+// and a lambda that fits; after a build, the exact sizes give the same kind of message.
+TEST(LargeScene, FitCheckNamesBufferAndLimit) {
+    const Scene scene = makeProceduralScene("random:3000");
+    GridBuildOptions o;
+    o.lambda = 64;
+    const UniformGrid grid = buildUniformGrid(scene, o);
+    const uint64_t refBytes = grid.refs.size() * 4ull;
+    // Eight chunks hold a quarter of the references: too small at lambda 64.
+    std::unique_ptr<vk::Context> small = contextWithRange(std::max<uint64_t>(refBytes / 32, 3000 * 48 + 4096));
+    try {
+        checkSceneFits(*small, scene, GridKind::Uniform, o, {});
+        FAIL() << "expected a refusal";
+    } catch (const Error& e) {
+        const std::string m = e.what();
+        EXPECT_NE(m.find("random:3000"), std::string::npos) << m;
+        EXPECT_NE(m.find("grid references buffer needs"), std::string::npos) << m;
+        EXPECT_NE(m.find("chunks of maxStorageBufferRange"), std::string::npos) << m;
+        EXPECT_NE(m.find("--lambda"), std::string::npos) << m;
+    }
+    EXPECT_THROW(checkBuffersFit(*small, scene.name, gridBuffers(scene, grid), ""), Error);
+    EXPECT_NO_THROW(checkBuffersFit(test::gpu(), scene.name, gridBuffers(scene, grid), ""));
+    EXPECT_NO_THROW(checkSceneFits(test::gpu(), scene, GridKind::Uniform, o, {}));
+}
+
+}  // namespace
+}  // namespace gt
