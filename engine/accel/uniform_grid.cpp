@@ -271,14 +271,49 @@ UniformGridEstimate estimateUniformGrid(const Scene& scene, const GridBuildOptio
     e.cells = g.cellCount();
     const size_t n = scene.triangleCount();
     if (n == 0) return e;
-    // Every stride-th triangle (evenly spread over the file's order), counted exactly as the
-    // build counts them, scaled to all of them.
+    // Every triangle's candidate cells (its bounding box's, no SAT: cheap). Triangles with more
+    // than 16 times the mean (the heavy tail: a floor under a million small triangles) are
+    // counted exactly; the rest are scaled by the ratio of listed to candidate cells on about
+    // `samples` of them spread over the file's order, counted as the build counts them.
+    const glm::dvec3 origin(g.box.lo), size(g.cellSize);
+    auto candidateCells = [&](size_t i) {
+        const glm::uvec3 t = scene.triangles[i];
+        if (hasRepeatedVertex(scene.vertices[t.x], scene.vertices[t.y], scene.vertices[t.z])) return 0.0;  // as findCells
+        const glm::dvec3 a(scene.vertices[t.x]), b(scene.vertices[t.y]), c(scene.vertices[t.z]);
+        const glm::dvec3 lo = glm::min(a, glm::min(b, c)), hi = glm::max(a, glm::max(b, c));
+        double cells = 1;
+        for (int k = 0; k < 3; ++k) {
+            uint32_t first, last;
+            cellRange(origin[k], size[k], g.enlarge[k], g.res[k], lo[k], hi[k], first, last);
+            cells *= double(last - first + 1);
+        }
+        return cells;
+    };
+    double total = 0;
+    for (size_t i = 0; i < n; ++i) total += candidateCells(i);
+    const double heavy = 16.0 * total / double(n);
     const size_t stride = std::max<size_t>(1, n / std::max<size_t>(samples, 1));
-    uint64_t found = 0, counted = 0;
-    for (size_t i = 0; i < n; i += stride, ++counted)
-        forEachCell(g, scene, uint32_t(i), options.exactInsertion, [&](uint32_t) { ++found; });
-    e.refsPerTriangle = double(found) / double(counted);
-    e.refs = uint64_t(e.refsPerTriangle * double(n) + 0.5);
+    double rest = 0, sampledCandidates = 0, sampledListed = 0, exact = 0;
+    auto listed = [&](size_t i) {
+        double found = 0;
+        forEachCell(g, scene, uint32_t(i), options.exactInsertion, [&](uint32_t) { found += 1; });
+        return found;
+    };
+    for (size_t i = 0; i < n; ++i) {
+        const double cells = candidateCells(i);
+        if (cells > heavy) {
+            exact += listed(i);
+            continue;
+        }
+        rest += cells;
+        if (i % stride == 0 && cells > 0) {
+            sampledCandidates += cells;
+            sampledListed += listed(i);
+        }
+    }
+    const double ratio = sampledCandidates > 0 ? sampledListed / sampledCandidates : 1.0;
+    e.refs = uint64_t(exact + rest * ratio + 0.5);
+    e.refsPerTriangle = double(e.refs) / double(n);
     return e;
 }
 

@@ -84,18 +84,35 @@ void expectChunkedMatchesWhole(const Scene& scene, const Grid& grid, uint64_t ce
     test::expectNoNewValidationErrors();
 }
 
+// 2·layers triangles in stacked unit squares, tilted a little so the camera (from +z) sees the
+// stack's edges too: each triangle crosses a whole layer of cells, so the references outweigh
+// every other buffer.
+Scene layeredScene(int layers) {
+    Scene s;
+    s.name = "layers";
+    s.materials.push_back(Material{});
+    for (int i = 0; i < layers; ++i) {
+        const float z = float(i) / float(layers);
+        const glm::vec3 a(0, 0, z), b(1, 0, z + 0.2f), c(1, 1, z + 0.2f), d(0, 1, z);
+        s.addTriangle(a, b, c, 0);
+        s.addTriangle(a, c, d, 0);
+    }
+    return s;
+}
+
 TEST(LargeScene, ChunkedReferencesMatchWholeUniform) {
-    const Scene scene = makeProceduralScene("random:3000");
+    const Scene scene = layeredScene(500);
     GridBuildOptions o;
-    o.lambda = 64;  // fine cells: many references a triangle, few triangles
+    o.lambda = 16;
     const UniformGrid grid = buildUniformGrid(scene, o);
     expectChunkedMatchesWhole(scene, grid, grid.cellStart.size() * 4ull);
 }
 
 TEST(LargeScene, ChunkedReferencesMatchWholeAdaptive) {
-    const Scene scene = makeProceduralScene("random:3000");
+    const Scene scene = layeredScene(500);
     AdaptiveBuildOptions o;
-    o.maxMapSubVoxels = 1u << 14;  // a small map, so the references dominate
+    o.maxPerVoxel = 64;            // long voxel lists,
+    o.maxMapSubVoxels = 1u << 14;  // a small map: the references dominate
     const AdaptiveGrid grid = buildAdaptiveGrid(scene, o);
     const uint64_t other = std::max<uint64_t>({(grid.voxels.size() + 1) * 16ull, grid.tree.size() * 8ull,
                                                grid.voxelMap.size() * 4ull});
@@ -104,7 +121,7 @@ TEST(LargeScene, ChunkedReferencesMatchWholeAdaptive) {
 
 TEST(LargeScene, ChunkShiftSplitsOnlyPastTheRange) {
     EXPECT_EQ(refChunkShift(1000, 4000, 16), 0u);
-    EXPECT_EQ(refChunkShift(1001, 4096, 16), 10u);  // 1024 references (4096 bytes) a chunk
+    EXPECT_EQ(refChunkShift(1025, 4096, 16), 10u);  // 1024 references (4096 bytes) a chunk
     EXPECT_EQ(refChunkShift(8 * 1024, 4096, 16), 10u);
     EXPECT_THROW(refChunkShift(8 * 1024 + 1, 4096, 16), Error);  // a ninth chunk
     EXPECT_EQ(chunkedRefCapacity(5000), 8u * 4096);
@@ -126,19 +143,22 @@ TEST(LargeScene, UniformEstimateNearTheBuild) {
 // A scene predicted too big: the message names the scene, the buffer, its size and the limit,
 // and a lambda that fits; after a build, the exact sizes give the same kind of message.
 TEST(LargeScene, FitCheckNamesBufferAndLimit) {
-    const Scene scene = makeProceduralScene("random:3000");
+    const Scene scene = layeredScene(500);
     GridBuildOptions o;
-    o.lambda = 64;
+    o.lambda = 16;
     const UniformGrid grid = buildUniformGrid(scene, o);
     const uint64_t refBytes = grid.refs.size() * 4ull;
-    // Eight chunks hold a quarter of the references: too small at lambda 64.
-    std::unique_ptr<vk::Context> small = contextWithRange(std::max<uint64_t>(refBytes / 32, 3000 * 48 + 4096));
+    // A range that holds the cells and triangles, but whose eight chunks do not hold the references.
+    uint64_t range = 4096;
+    while (range < std::max<uint64_t>(grid.cellStart.size() * 4ull, scene.triangleCount() * 48)) range *= 2;
+    ASSERT_GT(refBytes, chunkedRefCapacity(range));
+    std::unique_ptr<vk::Context> small = contextWithRange(range);
     try {
         checkSceneFits(*small, scene, GridKind::Uniform, o, {});
         FAIL() << "expected a refusal";
     } catch (const Error& e) {
         const std::string m = e.what();
-        EXPECT_NE(m.find("random:3000"), std::string::npos) << m;
+        EXPECT_NE(m.find("scene 'layers' does not fit"), std::string::npos) << m;
         EXPECT_NE(m.find("grid references buffer needs"), std::string::npos) << m;
         EXPECT_NE(m.find("chunks of maxStorageBufferRange"), std::string::npos) << m;
         EXPECT_NE(m.find("--lambda"), std::string::npos) << m;
