@@ -19,6 +19,7 @@
 
 #include "bench_cases.json.h"
 #include "cli_util.h"
+#include "render/fit_check.h"
 #include "scene_args.h"
 #include "timing.h"
 #include "util/error.h"
@@ -179,7 +180,9 @@ public:
             const std::string key = "adaptive:" + std::to_string(ao.refineStepCost);
             Entry& e = entries_[key];
             if (!e.renderer) {
+                checkSceneFits(ctx_, scene_, kind, base_.uniform, ao);
                 e.adaptive = std::make_unique<AdaptiveGrid>(buildAdaptiveGrid(scene_, ao));
+                checkBuffersFit(ctx_, scene_.name, gridBuffers(scene_, *e.adaptive), "");
                 e.renderer = std::make_unique<Renderer>(ctx_, scene_, *e.adaptive);
                 const AdaptiveStats& s = e.adaptive->stats;
                 e.buildMs = s.buildMs;
@@ -193,7 +196,9 @@ public:
         const std::string key = "uniform:" + std::to_string(go.lambda) + (go.exactInsertion ? ":exact" : ":bbox");
         Entry& e = entries_[key];
         if (!e.renderer) {
+            checkSceneFits(ctx_, scene_, kind, go, base_.adaptive);
             e.uniform = std::make_unique<UniformGrid>(buildUniformGrid(scene_, go));
+            checkBuffersFit(ctx_, scene_.name, gridBuffers(scene_, *e.uniform), "");
             e.renderer = std::make_unique<Renderer>(ctx_, scene_, *e.uniform);
             e.buildMs = e.uniform->stats.buildMs;
             e.bytes = e.uniform->stats.bytes;

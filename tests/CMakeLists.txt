@@ -44,3 +44,14 @@ if(TARGET view_tests)
   add_dependencies(view_tests gridtrace)
   target_compile_definitions(view_tests PRIVATE GT_GRIDTRACE="$<TARGET_FILE:gridtrace>")
 endif()
+
+# A million triangles on the device (llvmpipe in CI): random:1000000's 77 M references pass
+# llvmpipe's 128 MiB maxStorageBufferRange, so they are bound in chunks (docs/large-scenes.md),
+# and the inline triangle copies fall back to off. Label `large` (ctest -L large; ctest -LE large
+# leaves it out): about a minute of build on two cores.
+if(TARGET gridtrace)
+  add_test(NAME large_scene_random_1m
+           COMMAND gridtrace render --scene random:1000000 --grid uniform --res 32x32 --frames 1 --out "")
+  set_tests_properties(large_scene_random_1m PROPERTIES LABELS large TIMEOUT 900
+                       PASS_REGULAR_EXPRESSION "tris=1000000 .* inline_tris=off\\(fallback\\) ref_chunks=[2-8] ")
+endif()
