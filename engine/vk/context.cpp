@@ -1,6 +1,7 @@
 #include "vk/context.h"
 
 #include <algorithm>
+#include <cerrno>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
@@ -389,9 +390,15 @@ void Context::waitFence(VkFence fence, const char* what) const {
     // Generous timeout: a software rasterizer on two cores can take a while on big frames.
     const uint64_t seconds = waitTimeoutSeconds();
     VkResult r = vkWaitForFences(device_, 1, &fence, VK_TRUE, seconds * 1000000000ull);
-    if (r == VK_TIMEOUT)
-        throw Error(std::string(what) + ": the GPU did not finish within " + std::to_string(seconds) + " s on " +
-                    info_.name + ", a likely hang (GT_GPU_TIMEOUT_S sets the wait)");
+    if (r == VK_TIMEOUT) {
+        // The work may still be running: nothing it uses may be destroyed, and waiting for it
+        // could last forever, so no destructor may run. Report and end the process here.
+        std::fprintf(stderr, "%s: error: %s: the GPU did not finish within %llu s on %s, a likely hang "
+                     "(GT_GPU_TIMEOUT_S sets the wait)\n", program_invocation_short_name, what,
+                     (unsigned long long)seconds, info_.name.c_str());
+        std::fflush(nullptr);
+        std::_Exit(1);
+    }
     if (r != VK_SUCCESS) throwGpuFailure(r, what, info_.name, "vkWaitForFences");
 }
 

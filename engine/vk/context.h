@@ -90,7 +90,8 @@ public:
     void submitAndWait(const std::function<void(VkCommandBuffer)>& record) const;
     // Waits for a fence and turns VK_ERROR_DEVICE_LOST / timeouts into gt::Error.
     // The wait is GT_GPU_TIMEOUT_S seconds (default 600: a software rasterizer on two cores can
-    // take minutes on big frames); past it the message reports a likely hang.
+    // take minutes on big frames); past it the message reports a likely hang and the process
+    // ends at once with exit status 1 (the work may still run: nothing it uses can be freed).
     void waitFence(VkFence fence, const char* what) const;
     static uint64_t waitTimeoutSeconds();
     // vkQueueSubmit on the queue; a lost device or no memory throws gt::Error naming `what`.
