@@ -48,7 +48,7 @@ endif()
 # A million triangles on the device (llvmpipe in CI): random:1000000's 77 M references pass
 # llvmpipe's 128 MiB maxStorageBufferRange, so they are bound in chunks (docs/large-scenes.md),
 # and the inline triangle copies fall back to off. Label `large` (ctest -L large; ctest -LE large
-# leaves it out): about a minute of build on two cores.
+# leaves it out): 61 s with validation on two cores under load (load average 7-9).
 if(TARGET gridtrace)
   add_test(NAME large_scene_random_1m
            COMMAND gridtrace render --scene random:1000000 --grid uniform --res 32x32 --frames 1 --out "")
