@@ -170,6 +170,9 @@ public:
     // What the current frame binds and reads, per structure (name, bytes): the scene's triangles,
     // materials and normals (where read) and the grid's arrays and lookup data.
     std::vector<std::pair<const char*, uint64_t>> boundBytes() const;
+    // Inline triangle copies: asked for but left out because they do not fit the device
+    // (GpuGrid::inlineTrianglesAvailable); the summary line reports it as a fallback.
+    bool inlineTrianglesFellBack() const { return opt_.inlineTriangles && grid_ && !grid_->inlineTrianglesAvailable(); }
     // The effect set the pipeline in force compiles in (the scene's, less what the options switched off).
     EffectSet effects() const;
     // Light samples per hit on an area light in force (TraceOptions::lightSamples resolved; 1

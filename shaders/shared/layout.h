@@ -76,6 +76,15 @@ GT_CONST kBindingBricks = 20;    // [grid] uint[]: the bricks the coarse table p
                                  // kBrickCells voxel indices, a narrow one a base index then kBrickCells
                                  // 16-bit offsets from it, two to a word (low half first)
 GT_CONST kBindingCount = 21;     // one more than the highest binding number
+// Large grids: the references past the first chunk, in kRefChunkSlots further descriptors of one
+// binding array (not in kBindings). A device binds at most
+// maxStorageBufferRange bytes per descriptor (128 MiB on llvmpipe), so a reference array larger
+// than that is one buffer bound in chunks of 2^kSpecRefChunkShift references: chunk 0 at
+// kBindingRefs, chunk c >= 1 at element c - 1 of kBindingRefChunks (unused elements bind chunk 0
+// again). gridRef() in bindings.glsl is the one reader. Not in kBindings (a table of single
+// descriptors, one per binding number); kChunkBindings below lists it.
+GT_CONST kBindingRefChunks = 21;  // [grid] uint[] x kRefChunkSlots: reference chunks 1..kRefChunkSlots
+GT_CONST kRefChunkSlots = 7;      // so at most 8 chunks: 1 GiB of references on llvmpipe
 
 // ---- specialization constant ids -------------------------------------------------------------
 GT_CONST kSpecShadows = 0;      // bool: trace one shadow ray per primary hit
@@ -143,6 +152,8 @@ GT_FN uint brickSlotWord(uint entry, uint slot) { return brickWord(entry) + (bri
 GT_FN uint brickSlotVoxel(uint entry, uint slot, uint word, uint base) {
     return brickIsNarrow(entry) ? base + ((word >> ((slot & 1u) * 16u)) & 0xFFFFu) : word;
 }
+GT_CONST kSpecRefChunkShift = 22; // uint: references per chunk of kBindingRefs/kBindingRefChunks = 2^shift;
+                                // 0 = one chunk (no split: gridRef reads kBindingRefs directly)
 
 // kSpecEffects bits. Shadows stay kSpecShadows (their own switch since the first kernel).
 GT_CONST kFxReflection = 1u;     // mirror rays (mirror materials, and glass's Fresnel reflection)
@@ -401,6 +412,13 @@ inline constexpr BindingDecl kBindings[] = {
     {kBindingBricks, kSetGrid, BindingType::Storage},
 };
 // Binding numbers ascend (numbers kept for later bindings may be missing) and stay below kBindingCount.
+// Bindings of several descriptors (a binding array), outside kBindings.
+struct ChunkBindingDecl {
+    uint binding, set, count;
+};
+inline constexpr ChunkBindingDecl kChunkBindings[] = {
+    {kBindingRefChunks, kSetGrid, kRefChunkSlots},
+};
 constexpr bool bindingTableInOrder() {
     uint next = 0;
     for (const BindingDecl& d : kBindings) {
@@ -411,6 +429,7 @@ constexpr bool bindingTableInOrder() {
 }
 static_assert(bindingTableInOrder(), "kBindings lists each binding once, in ascending order, in set 0 or 1");
 static_assert(kViewCount == 5 && kSpecDebugView == 14);
+static_assert(kRefChunkSlots == 7, "gridRef() in bindings.glsl names each slot in a case of its own");
 }  // namespace gt::gpu
 #endif
 #undef GT_CONST
