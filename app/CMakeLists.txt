@@ -33,6 +33,7 @@ add_library(gt_accuracy STATIC accuracy.cpp accuracy_cases.cpp accuracy_metrics.
   timing.cpp ${GT_ACCURACY_PLOT_H} ${GT_ACCURACY_REPORTS_H})
 target_include_directories(gt_accuracy PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} PRIVATE ${CMAKE_CURRENT_BINARY_DIR})
 target_link_libraries(gt_accuracy PUBLIC gt_render CLI11::CLI11)
+target_compile_definitions(gt_accuracy PRIVATE GT_SCENES_DIR="${CMAKE_SOURCE_DIR}/assets/scenes")
 
 # The window's parts that need no window (fly camera, camera paths, frame statistics, the
 # resolution governor, output names): a library of their own, so tests/view links them alone.

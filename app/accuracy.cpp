@@ -25,7 +25,9 @@
 #include "cli_util.h"
 #include "accel/uniform_grid_dda.h"
 #include "render/device_policy.h"
+#include "scene/effects.h"
 #include "scene/procedural.h"
+#include "scene/scene_file.h"
 #include "timing.h"
 #include "util/error.h"
 #include "util/io.h"
@@ -73,6 +75,10 @@ struct Suite {
     std::vector<uint32_t> ks{3, 4, 6, 8, 12};
     std::vector<uint32_t> expands{0, 4, 16, 32};
     std::vector<double> latticeLambdas{2, 4, 8, 16};
+    // Sampling knobs: values swept, the converged reference's value, the image size.
+    std::vector<uint32_t> spps{1, 2, 4, 8}, lightSamples{1, 4, 16, 64}, depths{0, 1, 2, 3, 5, 8};
+    uint32_t sppReference = 32, lightReference = 256, depthReference = 16;
+    uint32_t samplingSize = 128;
     std::vector<std::string> knobs;
 };
 
@@ -92,7 +98,8 @@ Suite makeSuite(const std::string& name) {
     s.flakeDetails = {1, 2, 3, 4, 5};
     s.speedScenes = {"sphereflake", "random"};  // random: evenly filled, where the lattice density matters
     s.knobs = {"triangle-test", "enlargement-uniform", "enlargement-adaptive", "shadow-offset", "sphereflake-detail",
-               "lambda", "max-per-voxel", "expand", "lattice-lambda", "schedule", "shared-cache"};
+               "spp", "light-samples", "max-depth", "lambda", "max-per-voxel", "expand", "lattice-lambda", "schedule",
+               "shared-cache"};
     if (name == "tiny") {
         s.frames = 2;
         s.closedSize = 64;
@@ -133,6 +140,11 @@ Suite makeSuite(const std::string& name) {
         s.ks = {2, 3, 4, 6, 8, 12, 16};
         s.expands = {0, 2, 4, 8, 16, 32, 64};
         s.latticeLambdas = {1, 2, 4, 8, 16, 32};
+        s.spps = {1, 2, 4, 8, 16, 32};
+        s.lightSamples = {1, 2, 4, 9, 16, 36, 64};
+        s.sppReference = 128;
+        s.lightReference = 1024;
+        s.samplingSize = 256;
     }
     return s;
 }
@@ -275,6 +287,16 @@ View sceneView(const std::string& scene, uint32_t w, uint32_t h) {
     return v;
 }
 
+// The project's scene files (assets/scenes): beside the sources the binary was built from, else
+// under the working folder (a copy of the repository elsewhere).
+std::string scenesDir() {
+    for (const std::string d : {std::string(GT_SCENES_DIR), std::string("assets/scenes")})
+        if (std::filesystem::exists(d + "/cornell.json")) return d;
+    throw Error("accuracy: the scene files of the sampling knobs (assets/scenes) are neither in " +
+                std::string(GT_SCENES_DIR) + " nor under the working folder; run from the repository or leave out "
+                "--knobs spp,light-samples,max-depth");
+}
+
 class Sweep {
 public:
     Sweep(const vk::Context& ctx, const Suite& s, const AccuracyProgress& progress) : ctx_(ctx), s_(s), progress_(progress) {
@@ -288,6 +310,7 @@ public:
         if (knob == "enlargement-adaptive") return enlargement(true);
         if (knob == "shadow-offset") return shadowOffset();
         if (knob == "sphereflake-detail") return flakeDetail();
+        if (knob == "spp" || knob == "light-samples" || knob == "max-depth") return sampling(knob);
         return speedKnob(knob);
     }
 
@@ -525,6 +548,73 @@ private:
         k.doc["metric"]["description"] =
             "acne: pixels shaded as shadowed where the double reference sees the light; leaks: lit where it is "
             "shadowed; over pixels away from shadow and silhouette boundaries whose primary hit is the reference's";
+        return k.doc;
+    }
+
+    // Sampling: samples per pixel and light samples on the area-lit Cornell box, bounces in the
+    // Cornell box with a mirror and a glass sphere (assets/scenes); each value's image against a
+    // converged one of the same scene, camera and seed (many more samples, or many more bounces).
+    json sampling(const std::string& name) {
+        struct Spec {
+            std::string title, file, what;
+            std::vector<uint32_t> values;
+            uint32_t reference, def;
+        };
+        const Spec spec = name == "spp"             ? Spec{"Samples per pixel (--spp)", "cornell.json", "spp", s_.spps,
+                                                           s_.sppReference, 1}
+                          : name == "light-samples" ? Spec{"Light samples per hit (--light-samples)", "cornell.json",
+                                                           "light samples", s_.lightSamples, s_.lightReference,
+                                                           kDefaultLightSamples}
+                                                    : Spec{"Bounces (--max-depth)", "cornell-mirror-glass.json", "depth",
+                                                           s_.depths, s_.depthReference, kDefaultMaxDepth};
+        Knob k(name, spec.title, "accuracy",
+               "assets/scenes/" + spec.file + " at its camera, " + std::to_string(s_.samplingSize) + "x" +
+                   std::to_string(s_.samplingSize) + ", the device's default grid and options, seed 0; error against the " +
+                   spec.what + " " + std::to_string(spec.reference) + " image",
+               "RGB 0..255");
+        const SceneFile f = loadSceneFile(scenesDir() + "/" + spec.file);
+        View v;
+        v.name = spec.file;
+        v.scene = f.scene;
+        v.cam = f.camera ? *f.camera : Camera::defaultFor(v.scene.worldBounds(), s_.samplingSize, s_.samplingSize);
+        v.width = v.height = s_.samplingSize;
+        const GridKind kind = defaultGrid(ctx_, v.scene);
+        Built b = buildGrid(ctx_, v.scene, kind, uo_, ao_);
+        auto options = [&](uint32_t value) {
+            TraceOptions o = defaultTraceOptions(ctx_, kind, true);
+            o.width = v.width;
+            o.height = v.height;
+            if (name == "spp") o.spp = value;
+            else if (name == "light-samples") o.lightSamples = value;
+            else o.maxDepth = int(value);
+            return o;
+        };
+        // The converged image: one untimed frame.
+        TraceOptions ro = options(spec.reference);
+        b.r->setOptions(ro);
+        b.r->render(v.cam);
+        const std::vector<uint32_t> reference = b.r->readColor();
+        for (uint32_t value : spec.values)
+            k.addPoint(std::to_string(value), spec.what + " " + std::to_string(value), value == spec.def, {{"value_n", value}});
+        for (size_t c = 0; c < spec.values.size(); ++c) {
+            const uint32_t value = spec.values[c];
+            const Frame fr = measure(*b.r, v.cam, options(value), s_.frames, false);
+            const acc::ImageError e = acc::compareImages(fr.color, reference);
+            json cj = caseTimes(spec.file, v, fr.times);
+            cj["grid"] = gridKindName(kind);
+            cj["grid_bytes"] = b.bytes;
+            cj["errors"] = {{"rmse", e.rmse}, {"differing pixels", e.differing}};
+            cj["psnr_db"] = std::isfinite(e.psnr) ? json(e.psnr) : json(nullptr);
+            json& p = k.point(std::to_string(value));
+            p["cases"].push_back(cj);
+            p["psnr_db"] = cj["psnr_db"];
+            char buf[64];
+            std::snprintf(buf, sizeof buf, "RMSE %.3f", e.rmse);
+            say(name, c + 1, spec.values.size(), v, spec.what + " " + std::to_string(value), fr.times, buf);
+        }
+        k.finish({"rmse", "differing pixels"}, "rmse");
+        k.doc["metric"]["description"] = "root mean square RGB difference (0..255) against the " + spec.what + " " +
+                                         std::to_string(spec.reference) + " image; PSNR in psnr_db";
         return k.doc;
     }
 

@@ -228,6 +228,23 @@ void Viewer::panelAccuracy() {
     // textbook one in the baseline kernel.
     show("triangle test", "triangle-test", "watertight");
     show("triangle test", "triangle-test", "baseline-mt", "baseline-watertight");
+    // Sampling and bounces, where the scene calls for them: sliders, and the measured error of
+    // the value in force (the report's figures are for its own scenes: the Cornell box lit by
+    // its lamp, and with a mirror and a glass sphere).
+    const EffectSet fx = renderer_->effects();
+    if (fx.softShadows) {
+        int ls = int(renderer_->lightSamples());
+        if (ImGui::SliderInt("light samples", &ls, 1, 256, "%d", ImGuiSliderFlags_Logarithmic)) options_.lightSamples = uint32_t(ls);
+        show("light samples", "light-samples", std::to_string(renderer_->lightSamples()));
+    }
+    int spp = int(std::max(1u, options_.spp));
+    if (ImGui::SliderInt("samples per pixel", &spp, 1, 64, "%d", ImGuiSliderFlags_Logarithmic)) options_.spp = uint32_t(spp);
+    show("samples per pixel", "spp", std::to_string(std::max(1u, options_.spp)));
+    if (fx.reflection || fx.refraction) {
+        int depth = int(fx.maxDepth);
+        if (ImGui::SliderInt("bounces", &depth, 0, 16)) options_.maxDepth = depth;
+        show("bounces", "max-depth", std::to_string(fx.maxDepth));
+    }
     // The enlargement at insertion of the grid shown, as built.
     char e[64];
     if (shown_ == GridKind::Uniform) {
