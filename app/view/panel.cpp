@@ -248,7 +248,7 @@ void Viewer::panelAccuracy() {
     // The enlargement at insertion of the grid shown, as built.
     char e[64];
     if (shown_ == GridKind::Uniform) {
-        std::snprintf(e, sizeof e, "%g", grids_.params().uniform.cellEnlargement);
+        std::snprintf(e, sizeof e, "%g+%gulps", grids_.params().uniform.cellEnlargement, grids_.params().uniform.enlargementUlps);
         show("insertion enlargement", "enlargement-uniform", e);
     } else {
         std::snprintf(e, sizeof e, "%g+%gulps", grids_.params().adaptive.cellEnlargement, grids_.params().adaptive.enlargementUlps);

@@ -67,8 +67,9 @@ TEST(AccuracyFigures, BuiltInReportsHaveTheWindowsKnobs) {
     for (const char* key : {"robust", "none", "fixed:1e-4"}) EXPECT_TRUE(f.line("shadow-offset", key)) << key;
     EXPECT_TRUE(f.line("triangle-test", "watertight"));
     EXPECT_TRUE(f.line("triangle-test", "baseline-mt", "baseline-watertight"));
-    EXPECT_TRUE(f.line("enlargement-uniform", "0.0001"));
+    EXPECT_TRUE(f.line("enlargement-uniform", "0.0001+4ulps"));
     EXPECT_TRUE(f.line("enlargement-adaptive", "0.0001+4ulps"));
+    for (const char* knob : {"spp", "light-samples", "max-depth"}) EXPECT_TRUE(f.has(knob, knob == std::string("spp") ? "1" : knob == std::string("light-samples") ? "16" : "5")) << knob;
 }
 
 TEST(AccuracyFigures, FixedOffsetKeysAsTheSweepNamesThem) {
