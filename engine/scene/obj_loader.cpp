@@ -465,9 +465,19 @@ void attachTextures(Scene& scene, const std::vector<tinyobj::material_t>& mtls, 
             warn += where + ": not every face has texture coordinates (vt); using Kd\n";
             continue;
         }
-        std::filesystem::path p(name);
-        if (p.is_relative() && place) p = std::filesystem::path(place->file).parent_path() / p;
-        const std::string file = p.lexically_normal().string();
+        // MTL files written on Windows name textures with backslashes (".\wood.jpg"): where
+        // the name as written is not a file, the same name with forward slashes is tried.
+        auto resolve = [&](const std::string& n) {
+            std::filesystem::path p(n);
+            if (p.is_relative() && place) p = std::filesystem::path(place->file).parent_path() / p;
+            return p.lexically_normal().string();
+        };
+        std::string file = resolve(name);
+        if (std::error_code ec; name.find('\\') != std::string::npos && !std::filesystem::exists(file, ec)) {
+            std::string slashed = name;
+            std::replace(slashed.begin(), slashed.end(), '\\', '/');
+            if (std::filesystem::exists(resolve(slashed), ec)) file = resolve(slashed);
+        }
         auto it = loaded.find(file);
         if (it == loaded.end()) {
             int32_t index = -1;

@@ -110,6 +110,18 @@ TEST_F(TextureTest, ObjWithVtAndMapKd) {
     EXPECT_TRUE(restrictEffects(e, "textures").textures);
 }
 
+// MTL files written on Windows separate folders with backslashes (assimp's spider.mtl:
+// "map_Kd .\\wal67ar_small.jpg"): the texture is found with forward slashes.
+TEST_F(TextureTest, MapKdWithBackslashesIsFound) {
+    write("quad.mtl", "newmtl tex\nKd 0.1 0.2 0.3\nmap_Kd .\\img\\tex.png\n");
+    std::string warnings;
+    const Scene s = load(write("quad.obj", kTexturedQuad), warnings);
+    EXPECT_EQ(warnings, "");
+    ASSERT_EQ(s.textures.size(), 1u);
+    EXPECT_EQ(s.textures[0].path, (dir_ / "img" / "tex.png").lexically_normal().string());
+    EXPECT_EQ(s.materials[0].texture, 0);
+}
+
 TEST_F(TextureTest, BilinearWrappingSample) {
     Texture t;
     t.width = 4;
