@@ -15,12 +15,12 @@ V=default,primary-default,uniform,primary-uniform,adaptive,primary-adaptive,meth
 V=$V,method-adaptive,primary-method-adaptive,primary-baseline,primary-baseline-woop
 V=$V,primary-baseline-lambda4,primary-baseline-lambda8,primary-baseline-lambda16
 V=$V,adaptive-flat-map,adaptive-bricked-map,primary-trace-only,primary-adaptive-trace-only
-timeout 250 bash $B/run.sh bench --suite gpu --assets $A --frames 10 --variants $V --json $R/suite.json > $R/suite.log 2>&1
+timeout 200 bash $B/run.sh bench --suite gpu --assets $A --frames 10 --variants $V --json $R/suite.json > $R/suite.log 2>&1
 echo "suite rc=$?" | tee -a $R/times.log; date | tee -a $R/times.log
 awk '/"mrays_pixels":/{m=$2} /"mrays_total":/{t=$2} /"scene":/{sc=$2} /"view":/{vw=$2} /"width":/{w=$2} /"variant":/{v=$2} /"grid":/{g=$2} /"build_ms":/{b=$2} /"frame_ms_median":/{f=$2} /"bound_bytes":/{bb=$2} /^ *}/{if (m!="") print sc, vw, w, v, g, m, t, f, b, bb; m=""}' $R/suite.json | tr -d '",' > $R/summary.log
-timeout 60 bash $B/run.sh bench --suite effects --frames 10 > $R/effects.log 2>&1
+timeout 40 bash $B/run.sh bench --suite effects --frames 10 > $R/effects.log 2>&1
 echo "effects rc=$?" | tee -a $R/times.log
-timeout 120 bash $B/run.sh accuracy --suite quick --out $R/accuracy --no-plots > $R/accuracy.log 2>&1
+timeout 100 bash $B/run.sh accuracy --suite quick --out $R/accuracy --no-plots > $R/accuracy.log 2>&1
 echo "accuracy rc=$?" | tee -a $R/times.log; date | tee -a $R/times.log
 cp $R/*.log $R/suite.json $OUT/; cp $R/accuracy/accuracy.json $R/accuracy/accuracy.md $OUT/ 2>/dev/null
 cat $R/render.log; grep -E "hagrid 1920" $R/summary.log
