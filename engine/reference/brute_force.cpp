@@ -97,13 +97,17 @@ std::vector<RefHit> renderBruteForce(const Scene& scene, const Camera& cam, uint
     const Camera::Basis basis = cam.basis(width, height);
     const glm::dvec3 eye = scene.toLocal(cam.eye);
 
-    // Rows handed out through an atomic counter to however many threads the machine has.
+    forEachRow(height, [&](uint32_t y) {
+        for (uint32_t x = 0; x < width; ++x)
+            hits[size_t(y) * width + x] = traceBruteForce(scene, eye, cam.direction(basis, x, y, width, height));
+    });
+    return hits;
+}
+
+void forEachRow(uint32_t height, const std::function<void(uint32_t)>& row) {
     std::atomic<uint32_t> nextRow{0};
     auto worker = [&] {
-        for (uint32_t y = nextRow++; y < height; y = nextRow++)
-            for (uint32_t x = 0; x < width; ++x)
-                hits[size_t(y) * width + x] =
-                    traceBruteForce(scene, eye, cam.direction(basis, x, y, width, height));
+        for (uint32_t y = nextRow++; y < height; y = nextRow++) row(y);
     };
     const unsigned hw = std::max(1u, std::thread::hardware_concurrency());
     const unsigned n = std::min<unsigned>(hw, height);
@@ -111,7 +115,6 @@ std::vector<RefHit> renderBruteForce(const Scene& scene, const Camera& cam, uint
     for (unsigned i = 1; i < n; ++i) pool.emplace_back(worker);
     worker();
     for (std::thread& th : pool) th.join();
-    return hits;
 }
 
 }  // namespace gt

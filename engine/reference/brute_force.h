@@ -5,6 +5,7 @@
 // into the local frame in double, as the renderer does.
 #include <cstdint>
 #include <limits>
+#include <functional>
 #include <vector>
 
 #include <glm/glm.hpp>
@@ -27,6 +28,10 @@ bool intersectTriangleD(const glm::dvec3& o, const glm::dvec3& d, const glm::dve
 // Nearest hit of a ray (local frame, d normalized); ties keep the lower triangle index.
 RefHit traceBruteForce(const Scene& scene, const glm::dvec3& o, const glm::dvec3& d,
                        double tMin = 0.0, double tMax = std::numeric_limits<double>::infinity());
+
+// Calls row(y) for every y in [0, height), rows handed out through an atomic counter to as many
+// threads as the machine has (the reference renderers' loop; row must be safe to run in parallel).
+void forEachRow(uint32_t height, const std::function<void(uint32_t)>& row);
 
 // Every primary ray of the image of a world camera, threaded over rows. Row-major from the top
 // row. The rays start at cam.eye − scene.origin (double).

@@ -1,10 +1,8 @@
 #include "reference/shade_reference.h"
 
 #include <algorithm>
-#include <atomic>
 #include <bit>
 #include <cmath>
-#include <thread>
 
 #include "reference/brute_force.h"
 #include "scene/texture.h"
@@ -329,7 +327,6 @@ RefShadedImage renderShadedReference(const Scene& scene, const Camera& cam, uint
     o.lightTris = emissiveTriangles(scene);
     const uint32_t spp = opt.effects.multiSample ? std::max(1u, opt.spp) : 1u;
     std::vector<RefRayCounts> rowCounts(height);
-    std::atomic<uint32_t> nextRow{0};
     // A pixel: its camera samples (shading.glsl shadePixel and jitter), averaged.
     auto pixel = [&](uint32_t x, uint32_t y, RefRayCounts& counts) {
         const RefSampleKey key0{y * width + x, 0};
@@ -347,16 +344,9 @@ RefShadedImage renderShadedReference(const Scene& scene, const Camera& cam, uint
         }
         return sum / double(spp);
     };
-    auto worker = [&] {
-        for (uint32_t y = nextRow++; y < height; y = nextRow++)
-            for (uint32_t x = 0; x < width; ++x) img.color[size_t(y) * width + x] = pixel(x, y, rowCounts[y]);
-    };
-    const unsigned hw = std::max(1u, std::thread::hardware_concurrency());
-    const unsigned n = std::min<unsigned>(hw, height);
-    std::vector<std::thread> pool;
-    for (unsigned i = 1; i < n; ++i) pool.emplace_back(worker);
-    worker();
-    for (std::thread& th : pool) th.join();
+    forEachRow(height, [&](uint32_t y) {
+        for (uint32_t x = 0; x < width; ++x) img.color[size_t(y) * width + x] = pixel(x, y, rowCounts[y]);
+    });
     for (const RefRayCounts& c : rowCounts) img.rays += c;
     return img;
 }
