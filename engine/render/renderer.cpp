@@ -1,7 +1,5 @@
 #include "render/renderer.h"
 
-#include "scene/scene_file.h"
-
 #include <algorithm>
 #include <cmath>
 #include <cstring>
@@ -281,8 +279,6 @@ void Renderer::selectPipeline() {
     pipeline_ = it->second.get();
 }
 
-static_assert(kMaxSceneLights == gpu::kMaxLights, "a scene file's lights all fit a frame");
-
 // Light i of a frame: its kind bits and vectors, a point moved into the local frame in double (a
 // direction and an area light's edges are the same in both). Without soft shadows an area light
 // shines as a point at its centre.
@@ -321,17 +317,15 @@ gpu::FrameParams Renderer::frameParams(const Camera& camera, VkExtent2D extent, 
     fp.gridRes = glm::uvec4(res, grid_->cellCount());
     // The lights, points moved into the local frame in double (directions are the same in both):
     // the scene's, or the one that follows the camera with the sky term (Scene::frameLights).
-    std::vector<Light> lights = scene_->lights();
-    float sky = 0.0f;
-    glm::dvec3 baselineLight = scene_->light();
-    if (scene_->lightFollowsCamera()) {
-        lights.assign(1, Light{});
-        lights[0].position = baselineLight = cameraLight(camera);
-        sky = float(kDefaultSky);
-    }
-    fp.light = glm::vec4(glm::vec3(baselineLight - scene_->origin()), 1.0f);
-    fp.lightInfo = glm::uvec4(uint32_t(std::min<size_t>(lights.size(), gpu::kMaxLights)), 0u,
-                              glm::floatBitsToUint(sky), 0u);
+    // (No copy of the scene's list: this runs every frame.)
+    const bool follows = scene_->lightFollowsCamera();
+    Light cameraLit;
+    if (follows) cameraLit.position = cameraLight(camera);
+    const Light* lights = follows ? &cameraLit : scene_->lights().data();
+    const size_t count = follows ? 1 : scene_->lights().size();
+    fp.light = glm::vec4(glm::vec3((follows ? cameraLit.position : scene_->light()) - scene_->origin()), 1.0f);
+    fp.lightInfo = glm::uvec4(uint32_t(std::min<size_t>(count, gpu::kMaxLights)), 0u,
+                              glm::floatBitsToUint(follows ? float(kDefaultSky) : 0.0f), 0u);
     const EffectSet fx = effects();
     for (uint32_t i = 0; i < fp.lightInfo.x; ++i) packLight(lights[i], fx.softShadows, i, fp);
     // Emissive triangles are sampled where soft shadows and emission are both on.
@@ -549,10 +543,6 @@ std::string Renderer::describe() const {
     else s << "off";
     return s.str();
 }
-
-}  // namespace gt
-
-namespace gt {
 
 std::vector<std::pair<const char*, uint64_t>> Renderer::boundBytes() const {
     std::vector<std::pair<const char*, uint64_t>> out;

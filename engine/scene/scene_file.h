@@ -39,6 +39,7 @@
 
 #include "scene/camera.h"
 #include "scene/scene.h"
+#include "shared/layout.h"
 
 namespace gt {
 
@@ -48,7 +49,7 @@ inline constexpr size_t kMaxSceneFileDepth = 32;                // JSON nesting
 inline constexpr size_t kMaxSceneMeshes = 4096;                 // entries of "meshes"
 inline constexpr size_t kMaxSceneTriangles = size_t(1) << 27;   // all meshes together
 inline constexpr double kMaxSceneCoordinate = 1e9;              // |translate|, light, eye, target
-inline constexpr size_t kMaxSceneLights = 4;                   // entries of "lights" (gpu::kMaxLights)
+inline constexpr size_t kMaxSceneLights = gpu::kMaxLights;     // entries of "lights": all fit a frame
 inline constexpr double kMinSceneScale = 1e-6, kMaxSceneScale = 1e6;
 
 struct SceneFile {
