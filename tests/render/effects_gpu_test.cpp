@@ -27,16 +27,11 @@ struct Counted {
 };
 
 Counted renderCounted(const Scene& scene, TraceOptions opt = {}) {
-    const UniformGrid grid = buildUniformGrid(scene, GridBuildOptions{});
-    Renderer r(gpu(), scene, grid);
     opt.width = kW;
     opt.height = kH;
     opt.countStats = true;
-    r.setOptions(opt);
-    r.render(Camera::defaultFor(scene.bounds(), kW, kH));
-    Counted c{r.readCounters(), r.effects(), r.readColor()};
-    expectNoNewValidationErrors();
-    return c;
+    GpuFrame f = renderOnGpu(scene, buildUniformGrid(scene, GridBuildOptions{}), Camera::defaultFor(scene.bounds(), kW, kH), opt);
+    return {f.counters, f.effects, std::move(f.color)};
 }
 
 uint32_t materialNamed(const Scene& s, const std::string& name) {

@@ -38,6 +38,9 @@ GpuFrame renderWith(Renderer& r, const Camera& cam, TraceOptions opt) {
     f.color = r.readColor();
     f.t = r.readHitT();
     f.prim = r.readHitPrim();
+    f.counters = r.readCounters();
+    f.effects = r.effects();
+    f.lightSamples = r.lightSamples();
     expectNoNewValidationErrors();
     return f;
 }

@@ -22,6 +22,9 @@ struct GpuFrame {
     std::vector<uint32_t> color;
     std::vector<float> t;
     std::vector<uint32_t> prim;
+    gpu::TraceCounters counters{};  // rays by kind etc. (counted where opt.countStats)
+    EffectSet effects;              // the effect set the frame compiled in
+    uint32_t lightSamples = 1;      // light samples per hit on an area light in force
 };
 
 GpuFrame renderOnGpu(const Scene& scene, const UniformGrid& grid, const Camera& cam, TraceOptions opt);

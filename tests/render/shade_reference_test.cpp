@@ -46,21 +46,17 @@ struct Compared {
 };
 
 Compared compare(const Scene& scene, const Camera& cam, const std::string& what, TraceOptions opt = {}) {
-    const UniformGrid grid = buildUniformGrid(scene, GridBuildOptions{});
-    Renderer r(gpu(), scene, grid);
     opt.width = kW;
     opt.height = kH;
     opt.countStats = true;
-    r.setOptions(opt);
-    r.render(cam);
+    GpuFrame f = renderOnGpu(scene, buildUniformGrid(scene, GridBuildOptions{}), cam, opt);
     Compared c;
-    c.gpu = r.readColor();
-    c.counters = r.readCounters();
-    expectNoNewValidationErrors();
+    c.gpu = std::move(f.color);
+    c.counters = f.counters;
     RefShadeOptions ro;
-    ro.effects = r.effects();
+    ro.effects = f.effects;
     ro.ambient = opt.ambient;
-    ro.lightSamples = r.lightSamples();
+    ro.lightSamples = f.lightSamples;
     ro.spp = opt.spp;
     ro.seed = opt.seed;
     c.ref = renderShadedReference(scene, cam, kW, kH, ro);
