@@ -20,6 +20,7 @@
 #include <CLI/CLI.hpp>
 
 #include "accuracy_cases.h"
+#include "accuracy_figures.h"
 #include "accuracy_metrics.h"
 #include "accuracy_plot.py.h"
 #include "cli_util.h"
@@ -394,7 +395,7 @@ private:
         const GridKind kind = adaptive ? GridKind::Adaptive : GridKind::Uniform;
         // Both grids enlarge by max(fraction of a cell, ulps of the largest coordinate).
         const std::vector<std::pair<double, double>> values = s_.adaptiveEnlargement;
-        auto key = [&](const std::pair<double, double>& v) { return fmtNum(v.first) + "+" + fmtNum(v.second) + "ulps"; };
+        auto key = [&](const std::pair<double, double>& v) { return enlargementKey(v.first, v.second); };
         auto label = [&](const std::pair<double, double>& v) {
             if (v.first == 0 && v.second == 0) return std::string(adaptive ? "0 (exact voxel boxes)" : "0 (exact cell boxes)");
             return fmtNum(v.first) + (adaptive ? " of a sub-voxel, " : " of a cell, ") + fmtNum(v.second) + " ulps";

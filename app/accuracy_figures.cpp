@@ -54,6 +54,12 @@ std::string fixedOffsetKey(double eps) {
     return buf;
 }
 
+std::string enlargementKey(double fraction, double ulps) {
+    char buf[64];
+    std::snprintf(buf, sizeof buf, "%g+%gulps", fraction, ulps);
+    return buf;
+}
+
 AccuracyFigures AccuracyFigures::fromJson(const json& doc, const std::string& source) {
     const std::string notReport = source + ": not a gridtrace accuracy report (accuracy.json written by `gridtrace accuracy`)";
     if (!doc.is_object() || !doc.contains("format") || doc["format"] != "gridtrace-accuracy/1" || !doc.contains("knobs") ||

@@ -42,5 +42,9 @@ private:
 // The report's key for a fixed shadow-ray offset of `eps` times the scene diagonal
 // ("fixed:1e-4"), as the sweep names its points.
 std::string fixedOffsetKey(double eps);
+// The report's key for an insertion enlargement of `fraction` of a cell (sub-voxel) and `ulps`
+// float ulps of the largest coordinate ("0.0001+4ulps"): the sweep and the window both name the
+// points through it.
+std::string enlargementKey(double fraction, double ulps);
 
 }  // namespace gt::app

@@ -246,13 +246,12 @@ void Viewer::panelAccuracy() {
         show("bounces", "max-depth", std::to_string(fx.maxDepth));
     }
     // The enlargement at insertion of the grid shown, as built.
-    char e[64];
     if (shown_ == GridKind::Uniform) {
-        std::snprintf(e, sizeof e, "%g+%gulps", grids_.params().uniform.cellEnlargement, grids_.params().uniform.enlargementUlps);
-        show("insertion enlargement", "enlargement-uniform", e);
+        const GridBuildOptions& u = grids_.params().uniform;
+        show("insertion enlargement", "enlargement-uniform", enlargementKey(u.cellEnlargement, u.enlargementUlps));
     } else {
-        std::snprintf(e, sizeof e, "%g+%gulps", grids_.params().adaptive.cellEnlargement, grids_.params().adaptive.enlargementUlps);
-        show("insertion enlargement", "enlargement-adaptive", e);
+        const AdaptiveBuildOptions& a = grids_.params().adaptive;
+        show("insertion enlargement", "enlargement-adaptive", enlargementKey(a.cellEnlargement, a.enlargementUlps));
     }
 }
 }  // namespace gt::app

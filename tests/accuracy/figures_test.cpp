@@ -3,6 +3,8 @@
 #include <gtest/gtest.h>
 
 #include "accuracy_figures.h"
+#include "accel/adaptive_grid.h"
+#include "accel/uniform_grid.h"
 #include "util/error.h"
 
 namespace gt::app {
@@ -67,8 +69,8 @@ TEST(AccuracyFigures, BuiltInReportsHaveTheWindowsKnobs) {
     for (const char* key : {"robust", "none", "fixed:1e-4"}) EXPECT_TRUE(f.line("shadow-offset", key)) << key;
     EXPECT_TRUE(f.line("triangle-test", "watertight"));
     EXPECT_TRUE(f.line("triangle-test", "baseline-mt", "baseline-watertight"));
-    EXPECT_TRUE(f.line("enlargement-uniform", "0.0001+4ulps"));
-    EXPECT_TRUE(f.line("enlargement-adaptive", "0.0001+4ulps"));
+    EXPECT_TRUE(f.line("enlargement-uniform", enlargementKey(GridBuildOptions{}.cellEnlargement, GridBuildOptions{}.enlargementUlps)));
+    EXPECT_TRUE(f.line("enlargement-adaptive", enlargementKey(AdaptiveBuildOptions{}.cellEnlargement, AdaptiveBuildOptions{}.enlargementUlps)));
     for (const char* knob : {"spp", "light-samples", "max-depth"}) EXPECT_TRUE(f.has(knob, knob == std::string("spp") ? "1" : knob == std::string("light-samples") ? "16" : "5")) << knob;
 }
 
@@ -76,6 +78,8 @@ TEST(AccuracyFigures, FixedOffsetKeysAsTheSweepNamesThem) {
     EXPECT_EQ(fixedOffsetKey(1e-4), "fixed:1e-4");
     EXPECT_EQ(fixedOffsetKey(1e-2f), "fixed:1e-2");
     EXPECT_EQ(fixedOffsetKey(3e-4), "fixed:0.0003");
+    EXPECT_EQ(enlargementKey(1e-4, 4.0), "0.0001+4ulps");
+    EXPECT_EQ(enlargementKey(0.0, 0.0), "0+0ulps");
 }
 
 }  // namespace
