@@ -139,12 +139,16 @@ bool sampleLight(uint li, uint s, vec3 p, uint hp, uvec3 key, out vec3 q, out bo
         }
         return true;
     }
-    // An emissive triangle, chosen by area, and a uniform point on it: radiance Ke from there
-    // lights p by Ke·cos'·(area / p) / (pi·r²) per sample (times n·l and albedo below).
-    LightTri lt = lightTris[pickLightTri(sampleRandom(frame.sampling.y, key.x, key.y, sk + 2u) >> 8u)];
+    // An emissive triangle, chosen by area with the stratified u.x (so the n samples spread over
+    // the triangles in proportion to their areas instead of clumping), and a uniform point on it
+    // from u.x rescaled within the triangle's range and u.y: radiance Ke from there lights p by
+    // Ke·cos'·(area / p) / (pi·r²) per sample (times n·l and albedo below).
+    float fx = u.x * 16777216.0;
+    LightTri lt = lightTris[pickLightTri(min(uint(fx), 16777215u))];
+    float ux = clamp((fx - float(lt.cdfLo)) / float(lt.cdfHi - lt.cdfLo), 0.0, 1.0);
     uint base = 3u * lt.prim;
     vec3 v0 = triVerts[base].xyz, v1 = triVerts[base + 1u].xyz, v2 = triVerts[base + 2u].xyz;
-    float su = sqrt(u.x);
+    float su = sqrt(ux);
     q = (1.0 - su) * v0 + (su * (1.0 - u.y)) * v1 + (su * u.y) * v2;
     far = true;
     intensity = 0.0;

@@ -108,14 +108,17 @@ bool drawLight(const Scene& scene, const RefShadeOptions& opt, const std::vector
         }
         return true;
     }
-    // An emissive triangle chosen by area (the same integer ranges), a uniform point on it.
-    const uint32_t pick = gpu::sampleRandom(opt.seed, key.pixel, key.cameraSample, sk + 2) >> 8;
+    // An emissive triangle chosen by area with the stratified u.x (the same integer ranges), and
+    // a uniform point on it from u.x rescaled within its range (in float, as the shader) and u.y.
+    const float fx = float(u.x) * 16777216.0f;
+    const uint32_t pick = std::min(uint32_t(fx), 16777215u);
     const auto it = std::upper_bound(opt.lightTris.begin(), opt.lightTris.end(), pick,
                                      [](uint32_t v, const gpu::LightTri& t) { return v < t.cdfHi; });
     const gpu::LightTri& lt = it == opt.lightTris.end() ? opt.lightTris.back() : *it;
+    const float ux = std::clamp((fx - float(lt.cdfLo)) / float(lt.cdfHi - lt.cdfLo), 0.0f, 1.0f);
     const glm::uvec3 tri = scene.triangles[lt.prim];
     const glm::dvec3 v0(scene.vertices[tri.x]), v1(scene.vertices[tri.y]), v2(scene.vertices[tri.z]);
-    const double su = std::sqrt(u.x);
+    const double su = std::sqrt(double(ux));
     out.q = (1.0 - su) * v0 + (su * (1.0 - u.y)) * v1 + (su * u.y) * v2;
     out.far = true;
     const glm::dvec3 toQ = out.q - p, ng = glm::cross(v1 - v0, v2 - v0);

@@ -215,9 +215,9 @@ GT_CONST kMaxLightSamples = 1024;
 GT_CONSTF kLightTriReach = 1.0f - 1.0f / 1024.0f;
 GT_CONST kMaxSpp = 1024;
 
-// One emissive triangle sampled as a light (kBindingLightTris): chosen where unitFloat's 24 bits
-// r >> 8 lie in [cdfLo, cdfHi) (area-weighted, the last ending at 2^24), then a uniform point on
-// it; areaOverP is its area over its probability (cdfHi − cdfLo) / 2^24, in float, the estimator's
+// One emissive triangle sampled as a light (kBindingLightTris): chosen where a light sample's
+// stratified first coordinate, times 2^24, lies in [cdfLo, cdfHi) (area-weighted, the last ending
+// at 2^24), then a uniform point on it from that coordinate rescaled to the range; areaOverP is its area over its probability (cdfHi − cdfLo) / 2^24, in float, the estimator's
 // weight. FrameParams::sampling.x counts them.
 struct LightTri {
     uint prim;
