@@ -60,7 +60,7 @@ struct Suite {
     uint32_t closedSize = 129;    // closed-mesh views (odd: the centre pixel aims at the vertex)
     bool allViews = false;        // every closed-mesh / axis view of the stability suite
     uint32_t sceneSize = 129;     // ordinary scenes compared with the brute force
-    std::vector<std::string> refScenes{"cornell", "sphereflake:1"};
+    std::vector<std::string> refScenes{"cornell:point", "sphereflake:1"};
     uint32_t traversalSize = 65;
     uint32_t shadowW = 96, shadowH = 72;
     std::vector<acc::Placement> placements;
@@ -117,7 +117,7 @@ Suite makeSuite(const std::string& name) {
         s.closedSize = 257;
         s.allViews = true;
         s.sceneSize = 257;
-        s.refScenes = {"cornell", "sphereflake:1", "random:2000", "teapot-stadium:2000"};
+        s.refScenes = {"cornell:point", "sphereflake:1", "random:2000", "teapot-stadium:2000"};
         s.traversalSize = 129;
         s.shadowW = 192;
         s.shadowH = 144;
@@ -135,7 +135,7 @@ Suite makeSuite(const std::string& name) {
         s.flakeDepth = 3;
         s.flakeDetails = {1, 2, 3, 4, 5, 6};
         s.flakeSize = 512;
-        s.speedScenes = {"sphereflake", "teapot-stadium", "random", "cornell"};
+        s.speedScenes = {"sphereflake", "teapot-stadium", "random", "cornell:point"};
         s.speedSize = 512;
         s.lambdas = {1, 2, 4, 8, 16, 32};
         s.ks = {2, 3, 4, 6, 8, 12, 16};
@@ -510,7 +510,7 @@ private:
         std::vector<View> views;
         for (const acc::Placement& pl : s_.placements) views.push_back(acc::shadowView(pl, s_.shadowW, s_.shadowH));
         if (s_.shadowCornell) {
-            View v = sceneView("cornell", s_.shadowW, s_.shadowH);
+            View v = sceneView("cornell:point", s_.shadowW, s_.shadowH);
             v.name = "cornell (mm)";
             views.push_back(std::move(v));
         }

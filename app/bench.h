@@ -26,7 +26,7 @@ struct BenchArgs {
     TraceFlags build;                // grid build parameters of the base configuration
     // --suite effects: the scene that calls for every effect, and the one that calls for none.
     std::string effectsScene = "assets/scenes/cornell-effects.json";
-    std::string plainScene = "cornell";
+    std::string plainScene = "cornell:point";
 };
 void addBenchFlags(CLI::App* app, BenchArgs& a);
 int runBench(const BenchArgs& args);

@@ -112,8 +112,15 @@ uint64_t param(const SceneName& n, size_t i, const char* what, uint64_t def, uin
 //   - everything is turned 180 degrees about the box's vertical centre line
 //     (x -> 556 - x, z -> 559.2 - z), so that the open side faces +Z, where the default camera
 //     is. The red wall then sits at small x, on the viewer's left.
+// It is lit by its ceiling lamp: a rectangular area light 0.5 mm below the lamp quad, shining
+// down (soft shadows). "cornell:point" puts one point light 10 mm below the lamp's centre
+// instead: the hard-shadow box the shadow-ray tests and the golden image cornell.png use.
 
-Scene makeCornell() {
+Scene makeCornell(const SceneName& n) {
+    checkParamCount(n, 1, "cornell[:point]");
+    if (n.params.size() == 1 && n.params[0] != "point")
+        throw Error("procedural scene '" + n.full + "': the only variant is 'point' (usage: cornell[:point])");
+    const bool pointLight = n.params.size() == 1;
     Scene scene;
     MeshBuilder mb{scene};
     const uint32_t white = mb.material("white", {0.725f, 0.71f, 0.68f});
@@ -153,9 +160,21 @@ Scene makeCornell() {
     quad({314.0, 0.0, 456.0}, {314.0, 330.0, 456.0}, {265.0, 330.0, 296.0}, {265.0, 0.0, 296.0}, white);
     quad({265.0, 0.0, 296.0}, {265.0, 330.0, 296.0}, {423.0, 330.0, 247.0}, {423.0, 0.0, 247.0}, white);
 
-    // Point light 10 mm below the centre of the light quad.
     scene.hasLight = true;
-    scene.light = turn({(343.0 + 213.0) / 2, lightY - 10.0, (227.0 + 332.0) / 2});
+    if (pointLight) {
+        // Point light 10 mm below the centre of the light quad.
+        scene.light = turn({(343.0 + 213.0) / 2, lightY - 10.0, (227.0 + 332.0) / 2});
+        return scene;
+    }
+    // The lamp as an area light: corner and edges of the light quad, turned, edges ordered so
+    // that cross(edgeU, edgeV) points down into the box.
+    Light lamp;
+    lamp.area = AreaShape::Rect;
+    lamp.position = {556.0 - 343.0, lightY - 0.5, 559.2 - 332.0};
+    lamp.edgeU = {130.0, 0.0, 0.0};
+    lamp.edgeV = {0.0, 0.0, 105.0};
+    scene.lights = {lamp};
+    scene.light = lamp.centre();
     return scene;
 }
 
@@ -481,8 +500,7 @@ Scene makeProceduralScene(const std::string& name) {
     const SceneName n = splitName(name);
     Scene scene;
     if (n.base == "cornell") {
-        checkParamCount(n, 0, "cornell");
-        scene = makeCornell();
+        scene = makeCornell(n);
     } else if (n.base == "sphereflake") {
         scene = makeSphereflake(n);
     } else if (n.base == "teapot-stadium") {
@@ -491,7 +509,7 @@ Scene makeProceduralScene(const std::string& name) {
         scene = makeRandom(n);
     } else {
         throw Error("unknown scene '" + name +
-                    "'; procedural scenes are: cornell, sphereflake[:depth[:detail]], teapot-stadium[:n], "
+                    "'; procedural scenes are: cornell[:point], sphereflake[:depth[:detail]], teapot-stadium[:n], "
                     "random[:count[:seed]]");
     }
     scene.name = name;

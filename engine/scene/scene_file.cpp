@@ -475,6 +475,7 @@ public:
         if (auto l = root_.optional("light")) {
             out.scene.light = l->vec3(kCoordinateRange);  // world
             out.scene.hasLight = true;
+            out.scene.lights.clear();  // the one point light replaces the procedural scene's lights
         }
         if (auto l = root_.optional("lights")) {
             if (root_.optional("light")) l->fail("give either \"light\" or \"lights\", not both");
@@ -496,6 +497,7 @@ private:
         if (lights.value().size() > kMaxSceneLights)
             lights.fail(std::to_string(lights.value().size()) + " lights; at most " + std::to_string(kMaxSceneLights) +
                         " are allowed");
+        scene.lights.clear();  // the file's lights replace the procedural scene's
         for (size_t i = 0; i < lights.value().size(); ++i) scene.lights.push_back(readLight(lights.element(i)));
     }
 

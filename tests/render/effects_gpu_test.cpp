@@ -42,7 +42,7 @@ uint32_t materialNamed(const Scene& s, const std::string& name) {
 }
 
 TEST(EffectsGpu, DiffuseSceneCastsNoSecondaryRays) {
-    const Scene s = makeProceduralScene("cornell");
+    const Scene s = makeProceduralScene("cornell:point");
     const Counted c = renderCounted(s);
     EXPECT_FALSE(c.effects.reflection || c.effects.refraction);
     EXPECT_EQ(c.effects.maxDepth, 0u);
@@ -56,7 +56,7 @@ TEST(EffectsGpu, DiffuseSceneCastsNoSecondaryRays) {
 // A scene without textures compiles none in and uploads one dummy texel and texture coordinate
 // (in buffers of the 16-byte minimum vk::createBuffer gives every buffer).
 TEST(EffectsGpu, SceneWithoutTexturesUploadsOnlyDummies) {
-    const Scene s = makeProceduralScene("cornell");
+    const Scene s = makeProceduralScene("cornell:point");
     const Counted c = renderCounted(s);
     EXPECT_FALSE(c.effects.textures);
     const GpuScene g(gpu(), s);
@@ -73,7 +73,7 @@ TEST(EffectsGpu, SceneWithoutTexturesUploadsOnlyDummies) {
 }
 
 TEST(EffectsGpu, MirrorCastsReflectionRays) {
-    Scene s = makeProceduralScene("cornell");
+    Scene s = makeProceduralScene("cornell:point");
     s.materials[materialNamed(s, "red")].mirror = glm::vec3(0.9f);
     const Counted c = renderCounted(s);
     EXPECT_TRUE(c.effects.reflection);
@@ -93,7 +93,7 @@ TEST(EffectsGpu, MirrorCastsReflectionRays) {
 }
 
 TEST(EffectsGpu, GlassCastsRefractionRays) {
-    Scene s = makeProceduralScene("cornell");
+    Scene s = makeProceduralScene("cornell:point");
     // The blocks (and walls) share "white": make the first white triangles' material glass via a
     // copy, so that the walls stay diffuse.
     const uint32_t white = materialNamed(s, "white");

@@ -114,7 +114,7 @@ TEST_P(Golden, MatchesReferenceImage) {
 }
 
 std::vector<GoldenCase> goldenCases() {
-    const GoldenCase scenes[] = {{"cornell", "cornell", false, Config::Uniform},
+    const GoldenCase scenes[] = {{"cornell:point", "cornell", false, Config::Uniform},
                                  {"sphereflake:2", "sphereflake_2", false, Config::Uniform},
                                  {"teapot-stadium:4096", "teapot-stadium_4096", false, Config::Uniform},
                                  {"teapot-stadium:4096", "teapot-stadium_4096_teapot", true, Config::Uniform},

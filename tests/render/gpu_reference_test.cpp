@@ -157,7 +157,7 @@ TEST_P(GpuVsReference, BaselineKernelMatches) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Procedural, GpuVsReference,
-                         ::testing::Values("cornell", "sphereflake:2", "teapot-stadium:4096", "random:4000:3"),
+                         ::testing::Values("cornell:point", "sphereflake:2", "teapot-stadium:4096", "random:4000:3"),
                          [](const auto& info) {
                              std::string n = info.param;
                              for (char& ch : n)
@@ -317,7 +317,7 @@ TEST(GpuVariants, AdaptiveVariantsAgreeExactly) {
 // workgroup (tx mod Wx, ty mod Wy); with one workgroup per tile, by workgroup (tx, ty). A deal
 // of contiguous blocks of tiles fails this.
 TEST(GpuVariants, InterleavedTileDeal) {
-    const Scene scene = makeProceduralScene("cornell");
+    const Scene scene = makeProceduralScene("cornell:point");
     const uint32_t w = 75, h = 61;  // 10 x 8 tiles, the last row and column partial
     const Camera cam = Camera::defaultFor(scene.bounds(), w, h);
     const UniformGrid grid = buildUniformGrid(scene, {});
@@ -356,7 +356,7 @@ TEST(GpuVariants, InterleavedTileDeal) {
 
 // Image sizes that are not multiples of the tile size, and one pixel.
 TEST(GpuVariants, OddImageSizes) {
-    const Scene scene = makeProceduralScene("cornell");
+    const Scene scene = makeProceduralScene("cornell:point");
     for (auto [w, h] : {std::pair{1u, 1u}, {13u, 7u}, {65u, 9u}}) {
         const Camera cam = Camera::defaultFor(scene.bounds(), w, h);
         expectAgreement(scene, cam, w, h, TraceOptions{});

@@ -101,14 +101,14 @@ Compared compare(const Scene& scene, const Camera& cam, const std::string& what,
 Camera cameraOf(const SceneFile& f) { return *f.camera; }
 
 TEST(ShadeReference, LambertWithShadows) {
-    const Scene s = makeProceduralScene("cornell");
+    const Scene s = makeProceduralScene("cornell:point");
     const Compared c = compare(s, Camera::defaultFor(s.bounds(), kW, kH), "cornell");
     EXPECT_GT(c.ref.rays.shadow, 0u);
     EXPECT_EQ(c.ref.rays.reflection + c.ref.rays.refraction, 0u);
 }
 
 TEST(ShadeReference, Mirror) {
-    Scene s = makeProceduralScene("cornell");
+    Scene s = makeProceduralScene("cornell:point");
     s.materials[materialNamed(s, "red")].mirror = glm::vec3(0.9f);
     const Compared c = compare(s, Camera::defaultFor(s.bounds(), kW, kH), "cornell, red mirror");
     EXPECT_GT(c.ref.rays.reflection, 0u);
@@ -116,7 +116,7 @@ TEST(ShadeReference, Mirror) {
 }
 
 TEST(ShadeReference, Glass) {
-    Scene s = makeProceduralScene("cornell");
+    Scene s = makeProceduralScene("cornell:point");
     Material glass = s.materials[materialNamed(s, "white")];
     glass.name = "glass";
     glass.transmission = 1.0f;
@@ -129,7 +129,7 @@ TEST(ShadeReference, Glass) {
 }
 
 TEST(ShadeReference, BlinnPhong) {
-    Scene s = makeProceduralScene("cornell");
+    Scene s = makeProceduralScene("cornell:point");
     for (Material& m : s.materials) {
         m.specular = glm::vec3(0.4f);
         m.shininess = 30.0f;
@@ -357,7 +357,7 @@ TEST(SoftShadows, EmissiveTrianglesMatchReference) {
 }
 
 TEST(SoftShadows, MultiSampleMatchesReference) {
-    const Scene s = makeProceduralScene("cornell");
+    const Scene s = makeProceduralScene("cornell:point");
     TraceOptions opt;
     opt.spp = 4;
     opt.seed = 3;
@@ -377,7 +377,7 @@ TEST(SoftShadows, AreaLightAndMultiSampleTogether) {
 // Without area lights soft shadows are compiled out: exactly one shadow ray per light per lit
 // hit (the oracle's count, whatever --light-samples says), the same image as the default.
 TEST(SoftShadows, NoAreaLightCastsOneShadowRayPerLight) {
-    const Scene s = makeProceduralScene("cornell");
+    const Scene s = makeProceduralScene("cornell:point");
     const Camera cam = Camera::defaultFor(s.bounds(), kW, kH);
     const Compared base = compare(s, cam, "cornell, point light");
     TraceOptions opt;

@@ -35,7 +35,7 @@ Scene objWithMaterial(const std::string& name, const std::string& mtlBody) {
 
 TEST(Effects, DiffuseSceneCallsForShadowsOnly) {
     // Flat-faced scenes: no computed normals (scene/normals.h) and no textures.
-    for (const char* name : {"cornell", "random:100:1"}) {
+    for (const char* name : {"cornell:point", "random:100:1"}) {
         const EffectSet e = sceneEffects(makeProceduralScene(name));
         EXPECT_TRUE(e.shadows) << name;
         EXPECT_FALSE(e.reflection || e.refraction || e.specular || e.emission || e.smoothNormals || e.textures) << name;
@@ -53,7 +53,7 @@ TEST(Effects, DiffuseSceneCallsForShadowsOnly) {
 }
 
 TEST(Effects, MirrorAndGlassMaterials) {
-    Scene s = makeProceduralScene("cornell");
+    Scene s = makeProceduralScene("cornell:point");
     s.materials[0].mirror = glm::vec3(0.9f);
     EffectSet e = sceneEffects(s);
     EXPECT_TRUE(e.reflection);
@@ -66,7 +66,7 @@ TEST(Effects, MirrorAndGlassMaterials) {
 }
 
 TEST(Effects, UnusedMaterialCallsForNothing) {
-    Scene s = makeProceduralScene("cornell");
+    Scene s = makeProceduralScene("cornell:point");
     Material glass;
     glass.transmission = 1.0f;
     s.materials.push_back(glass);  // no triangle uses it
@@ -119,7 +119,7 @@ TEST(Effects, SceneFileMaterialKeys) {
 // Soft shadows: an area light of the scene's own, or emissive triangles (MTL Ke, scene-file
 // "emission"); a point or directional light and the light that follows the camera call for none.
 TEST(Effects, AreaLightsAndEmissiveTrianglesCallForSoftShadows) {
-    Scene s = makeProceduralScene("cornell");
+    Scene s = makeProceduralScene("cornell:point");
     EXPECT_FALSE(sceneEffects(s).softShadows);
     EXPECT_EQ(sceneEffects(s).bits() & gpu::kFxSoftShadows, 0u);
     Light rect;

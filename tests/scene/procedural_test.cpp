@@ -10,6 +10,7 @@
 #include <optional>
 
 #include "scene/camera.h"
+#include "scene/effects.h"
 #include "scene/obj_loader.h"
 #include "scene/procedural.h"
 #include "util/error.h"
@@ -234,11 +235,37 @@ TEST(Cornell, PublishedDimensionsTurnedToFacePlusZ) {
     EXPECT_EQ(lightTris, 2u);
     EXPECT_EQ(backTris, 2u);
 
-    // Point light: 10 mm below the light quad's centre.
-    ASSERT_TRUE(s.hasLight);
-    EXPECT_NEAR(s.light.x, 278.0f, 1e-3f);
-    EXPECT_NEAR(s.light.y, 538.0f, 1e-3f);
-    EXPECT_NEAR(s.light.z, 279.7f, 1e-3f);
+}
+
+// The box is lit by its ceiling lamp: a rectangle just under the lamp quad, as large as it,
+// shining down, so the scene calls for soft shadows. cornell:point is the same box with one
+// point light 10 mm under the lamp's centre.
+TEST(Cornell, LitByItsCeilingLampOrAPointUnderIt) {
+    const Scene s = makeProceduralScene("cornell");
+    ASSERT_EQ(s.lights.size(), 1u);
+    const Light& lamp = s.lights[0];
+    EXPECT_EQ(lamp.area, AreaShape::Rect);
+    EXPECT_FALSE(lamp.directional);
+    EXPECT_NEAR(lamp.position.y, 547.5, 1e-9);
+    EXPECT_NEAR(glm::length(lamp.edgeU) * glm::length(lamp.edgeV), 130.0 * 105.0, 1e-9);
+    EXPECT_LT(glm::cross(lamp.edgeU, lamp.edgeV).y, 0.0);  // shines down into the box
+    EXPECT_NEAR(lamp.centre().x, 278.0, 1e-9);
+    EXPECT_NEAR(lamp.centre().z, 279.7, 1e-9);
+    EXPECT_TRUE(sceneEffects(s).softShadows);
+    EXPECT_EQ(s.effectiveLights(), s.lights);
+
+    const Scene p = makeProceduralScene("cornell:point");
+    EXPECT_TRUE(p.lights.empty());
+    ASSERT_TRUE(p.hasLight);
+    EXPECT_NEAR(p.light.x, 278.0f, 1e-3f);
+    EXPECT_NEAR(p.light.y, 538.0f, 1e-3f);
+    EXPECT_NEAR(p.light.z, 279.7f, 1e-3f);
+    EXPECT_FALSE(sceneEffects(p).softShadows);
+    EXPECT_EQ(p.triangles, s.triangles);
+    EXPECT_EQ(p.vertices, s.vertices);
+
+    EXPECT_NE(makeError("cornell:spot").find("the only variant is 'point'"), std::string::npos);
+    EXPECT_NE(makeError("cornell:point:2").find("too many parameters"), std::string::npos);
 }
 
 // What the default camera sees: red on the left, green on the right, white in the middle.

@@ -118,7 +118,7 @@ TEST_F(SceneFileTest, LightsArrayOfPointAndDirectionalLights) {
     EXPECT_FALSE(s.lights[0].directional);
     EXPECT_EQ(s.lights[0].position, glm::dvec3(1, 2, 3));
     EXPECT_EQ(s.lights[0].intensity, 0.5);
-    EXPECT_TRUE(s.lights[1].directional);
+    EXPECT_TRUE(s.lights[1].directional);  // the box's lamp is gone: the file's lights replace it
     EXPECT_EQ(s.lights[1].direction, glm::dvec3(0, -1, 0));  // normalized
     EXPECT_EQ(s.lights[1].intensity, 1.0);
     EXPECT_EQ(s.effectiveLights(), s.lights);
@@ -212,6 +212,7 @@ TEST_F(SceneFileTest, ProceduralMergedFirstWithLightAndCamera) {
     EXPECT_EQ(s.vertices[s.triangles.back()[1]], glm::vec3(101, 100, 100));
     EXPECT_TRUE(s.hasLight);
     EXPECT_EQ(s.light, glm::dvec3(278, 500, 279.5));
+    EXPECT_TRUE(s.lights.empty());  // the file's light replaces the box's lamp
     ASSERT_TRUE(f.camera.has_value());
     EXPECT_EQ(f.camera->eye, glm::dvec3(278, 273, 800));
     EXPECT_EQ(f.camera->target, glm::dvec3(278, 273, 0));
