@@ -36,11 +36,12 @@ target_link_libraries(gt_accuracy PUBLIC gt_render CLI11::CLI11)
 target_compile_definitions(gt_accuracy PRIVATE GT_SCENES_DIR="${CMAKE_SOURCE_DIR}/assets/scenes")
 
 # The window's parts that need no window (fly camera, camera paths, frame statistics, the
-# resolution governor, output names): a library of their own, so tests/view links them alone.
+# resolution governor, output names, frame accumulation): a library of their own, so tests/view
+# links them alone.
 add_library(gt_view_logic STATIC view/fly_camera.cpp view/camera_path.cpp view/frame_stats.cpp
-  view/resolution_governor.cpp view/output_names.cpp)
+  view/resolution_governor.cpp view/output_names.cpp view/accumulation.cpp)
 target_include_directories(gt_view_logic PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(gt_view_logic PUBLIC gt_scene)
+target_link_libraries(gt_view_logic PUBLIC gt_render)
 
 add_executable(gridtrace main.cpp scene_args.cpp trace_flags.cpp render_cmd.cpp bench.cpp bench_effects.cpp
   view/view_cmd.cpp view/viewer.cpp view/panel.cpp view/window.cpp view/presenter.cpp view/overlay.cpp

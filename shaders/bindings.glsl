@@ -12,6 +12,7 @@ layout(constant_id = kSpecGridKind) const uint GRID_KIND = kGridUniform;
 layout(constant_id = kSpecTreeLookup) const bool TREE_LOOKUP = false;
 layout(constant_id = kSpecBrickedMap) const bool BRICKED_MAP = false;
 layout(constant_id = kSpecTraceOnly) const bool TRACE_ONLY = false;
+layout(constant_id = kSpecAccumulate) const bool ACCUMULATE = false;
 layout(constant_id = kSpecInlineTris) const bool INLINE_TRIS = true;
 layout(constant_id = kSpecEmptyRadii) const bool EMPTY_RADII = false;
 layout(constant_id = kSpecBaselineWoop) const bool BASELINE_WOOP = false;
@@ -59,6 +60,7 @@ layout(std430, set = kSetFrame, binding = kBindingNormals) restrict readonly buf
 layout(std430, set = kSetFrame, binding = kBindingTexCoords) restrict readonly buffer TexCoordBlock { vec2 cornerUVs[]; };
 layout(std430, set = kSetFrame, binding = kBindingTexels) restrict readonly buffer TexelBlock { uint texels[]; };
 layout(std430, set = kSetFrame, binding = kBindingLightTris) restrict readonly buffer LightTriBlock { LightTri lightTris[]; };
+layout(std430, set = kSetFrame, binding = kBindingAccum) restrict buffer AccumBlock { vec4 accum[]; };
 // Set kSetGrid: the grid a frame walks.
 layout(std430, set = kSetGrid, binding = kBindingCellStart) restrict readonly buffer CellBlock { uint cellStart[]; };
 layout(std430, set = kSetGrid, binding = kBindingRefs) restrict readonly buffer RefBlock { uint refs[]; };

@@ -40,10 +40,17 @@ uint packColor(vec3 c) {
     return q.r | (q.g << 8) | (q.b << 16) | (255u << 24);
 }
 
-// The pixel's outputs: its colour, the primary hit (DUMP_HITS), the loop-guard report and the
-// counters (COUNT_STATS: rays traced, cells visited and triangles tested for this pixel).
+// The pixel's outputs: its colour (ACCUMULATE: the running mean of the frames since the view
+// changed, in linear colour, which a weight of 1 restarts without reading the old mean), the
+// primary hit (DUMP_HITS), the loop-guard report and the counters (COUNT_STATS: rays traced,
+// cells visited and triangles tested for this pixel).
 void writePixel(uvec2 px, vec3 color, float t, uint prim, uint rays, uint cells, uint tris) {
     uint pixel = px.y * frame.image.x + px.x;
+    if (ACCUMULATE) {
+        float w = frame.forward.w;
+        if (w < 1.0) color = mix(accum[pixel].xyz, color, w);
+        accum[pixel] = vec4(color, 1.0);
+    }
     imageStore(outColor, ivec2(px), uvec4(packColor(color), 0u, 0u, 0u));
     if (DUMP_HITS) {
         outHitT[pixel] = t;

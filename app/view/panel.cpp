@@ -160,6 +160,12 @@ void Viewer::panelTracing() {
         ImGui::Checkbox("shared-memory cache", &options_.sharedCache);
         ImGui::Checkbox("empty radii (uniform grid)", &options_.emptyRadii);
         ImGui::Checkbox("shadows", &options_.shadows);
+        ImGui::Checkbox("accumulate while the view rests", &accumulate_);
+        if (options_.accumulate)
+            ImGui::TextDisabled("showing the mean of %u frames%s", accumulation_.frames(),
+                                accumulation_.frames() >= gpu::kAccumulateFrames ? " (now a moving average)" : "");
+        else if (accumulate_)
+            ImGui::TextDisabled("nothing sampled to refine (no soft shadows or anti-aliasing in force)");
         ImGui::TextDisabled("%zu pipeline variants compiled", renderer_->pipelineVariants());
     }
 }

@@ -29,6 +29,11 @@ void addViewFlags(CLI::App* app, ViewArgs& a) {
     app->add_option("--vsync", a.vsync, "on: FIFO presentation; off: mailbox or immediate where offered")
         ->check(CLI::IsMember({"on", "off"}))
         ->capture_default_str();
+    app->add_option("--accumulate", a.accumulate,
+                    "on: while the view rests, average its frames where they draw random samples (soft shadows, "
+                    "--spp), so the image converges; off: every frame stands alone")
+        ->check(CLI::IsMember({"on", "off"}))
+        ->capture_default_str();
     app->add_option("--show", a.show,
                     "what a pixel shows: shaded | normals | depth | cells (heat map of cells/voxels visited) | tris "
                     "(heat map of triangles tested)")

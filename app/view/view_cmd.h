@@ -19,6 +19,7 @@ struct ViewArgs {
     std::string device;
     bool validation = false;
     std::string vsync = "on";
+    std::string accumulate = "on"; // average the frames of a resting view where they draw random samples
     std::string show = "shaded";   // what a pixel shows: shaded | normals | depth | cells | tris
     double targetMs = 33.0;        // while moving, hold the GPU frame time near this (0 = off)
     double scale = 1.0;            // traced pixels per framebuffer pixel, per axis

@@ -82,6 +82,7 @@ Viewer::Viewer(const ViewArgs& args, Scene scene, const std::optional<Camera>& f
     const char* views[gpu::kViewCount] = {"shaded", "normals", "depth", "cells", "tris"};
     for (uint32_t v = 0; v < gpu::kViewCount; ++v)
         if (args.show == views[v]) options_.debugView = v;
+    accumulate_ = args.accumulate == "on";
     applyOptions();
 }
 
@@ -106,6 +107,14 @@ void Viewer::applyOptions() {
     options_.width = c.width;
     options_.height = c.height;
     renderer_->prepare(options_);
+    // Accumulation where a frame draws random samples (soft shadows, anti-aliasing); a frame
+    // without them would average identical images.
+    const EffectSet fx = renderer_->effects();
+    const bool accumulate = accumulate_ && (fx.softShadows || fx.multiSample);
+    if (options_.accumulate != accumulate) {
+        options_.accumulate = accumulate;
+        renderer_->prepare(options_);
+    }
 }
 
 void Viewer::recreateSwapchain() {
@@ -125,27 +134,36 @@ void Viewer::switchGrid(GridKind kind) {
     }
     shown_ = kind;
     renderer_->setGrid(*g);
+    accumulation_.restart();
     message_ = std::string("showing the ") + gridKindName(kind) + " grid";
     std::printf("grid: %s\n", gridKindName(kind));
     std::fflush(stdout);
 }
 
-// Keys pressed since the last frame (held keys are read in moveCamera); true if there were any.
+// Keys pressed since the last frame (held keys are read in moveCamera); true if one changed
+// what is traced (a grid switch, a camera reset), so that the resolution governor and the
+// accumulation treat it as motion; the panel, screenshots, printing the camera and recording
+// leave the image (and a converging accumulation) as it is.
 bool Viewer::handleKeys() {
     const std::vector<Window::Key> keys = window_.takeKeyPresses();
+    bool changed = false;
     for (const Window::Key& k : keys) {
         if (k.key == GLFW_KEY_ESCAPE) window_.requestClose();
         else if (k.key == GLFW_KEY_F1) uiVisible_ = !uiVisible_;
         else if (k.key == GLFW_KEY_F12) (k.mods & GLFW_MOD_SHIFT ? windowShot_ : tracedShot_) = true;
         else if (overlay_.wantsKeyboard()) continue;  // typing into the panel
-        else if (k.key == GLFW_KEY_G) switchGrid(shown_ == GridKind::Uniform ? GridKind::Adaptive : GridKind::Uniform);
-        else if (k.key == GLFW_KEY_R) fly_.reset();
-        else if (k.key == GLFW_KEY_C) {
+        else if (k.key == GLFW_KEY_G) {
+            switchGrid(shown_ == GridKind::Uniform ? GridKind::Adaptive : GridKind::Uniform);
+            changed = true;
+        } else if (k.key == GLFW_KEY_R) {
+            fly_.reset();
+            changed = true;
+        } else if (k.key == GLFW_KEY_C) {
             std::printf("camera: %s\n", cameraFlags(currentCamera()).c_str());
             std::fflush(stdout);
         } else if (k.key == GLFW_KEY_P) toggleRecording();
     }
-    return !keys.empty();
+    return changed;
 }
 
 // The fly camera from held keys, the mouse (right button held) and the wheel; true if it moved.
@@ -226,7 +244,9 @@ void Viewer::updateTitle(double t) {
 // the traced size is smaller), draw the UI over it in the render pass, and (Shift+F12) copy the
 // result out.
 void Viewer::recordComposite(const Presenter::Frame& f, VkExtent2D traced, VkBuffer windowShot) {
-    renderer_->record(f.cmd, currentCamera(), f.slot, traced);
+    const Camera cam = currentCamera();
+    renderer_->record(f.cmd, cam, f.slot, traced, accumulation_.next(cam, renderer_->options(), traced));
+    lastRecorded_ = traced;
 
     VkImageMemoryBarrier b{VK_STRUCTURE_TYPE_IMAGE_MEMORY_BARRIER};
     b.srcAccessMask = 0;  // after the acquire semaphore, waited at the transfer stage
@@ -281,10 +301,16 @@ void Viewer::recordComposite(const Presenter::Frame& f, VkExtent2D traced, VkBuf
     }
 }
 
-// F12 and --screenshot: a full-resolution frame of the current camera, without the UI.
+// F12 and --screenshot: a full-resolution frame of the current camera, without the UI: the
+// accumulated image where the view has rested at full resolution, else one frame rendered now.
 void Viewer::writeTracedScreenshot(const std::string& path) {
     VK_CHECK(vkDeviceWaitIdle(ctx_.device()));
-    renderer_->render(currentCamera());
+    const TraceOptions& o = renderer_->options();
+    const bool refined = accumulation_.frames() > 1 && lastRecorded_.width == o.width && lastRecorded_.height == o.height;
+    if (!refined) {
+        renderer_->render(currentCamera());
+        accumulation_.restart();  // the mean now holds this one frame
+    }
     const std::vector<uint32_t> px = renderer_->readColor();
     writePng(path, px.data(), renderer_->options().width, renderer_->options().height);
 }
@@ -309,7 +335,10 @@ void Viewer::frame() {
     // Finished grid builds; the grid shown, if rebuilt, is rebound.
     const unsigned changed = grids_.poll();
     const GridKind other = shown_ == GridKind::Uniform ? GridKind::Adaptive : GridKind::Uniform;
-    if (changed & (1u << int(shown_))) renderer_->setGrid(*grids_.gpu(shown_));
+    if (changed & (1u << int(shown_))) {
+        renderer_->setGrid(*grids_.gpu(shown_));
+        accumulation_.restart();
+    }
     if (changed & (1u << int(other))) renderer_->prepareFor(*grids_.gpu(other));  // G then costs nothing
     if (pendingSwitch_ && grids_.gpu(other)) switchGrid(other);
 
@@ -379,9 +408,9 @@ std::string Viewer::summary() const {
     const Percentiles p = stats_.overall();
     const VkExtent2D c = capacity();
     char buf[512];
-    std::snprintf(buf, sizeof buf, "frames=%zu grid=%s res=%ux%u median_ms=%.4f p95_ms=%.4f mrays=%.3f device=%s", stats_.count(),
-                  gridKindName(shown_), c.width, c.height, p.median, p.p95, stats_.overallMrays(),
-                  noSpaces(ctx_.deviceName()).c_str());
+    std::snprintf(buf, sizeof buf, "frames=%zu grid=%s res=%ux%u median_ms=%.4f p95_ms=%.4f mrays=%.3f accumulated=%u device=%s",
+                  stats_.count(), gridKindName(shown_), c.width, c.height, p.median, p.p95, stats_.overallMrays(),
+                  accumulation_.frames(), noSpaces(ctx_.deviceName()).c_str());
     return buf;
 }
 

@@ -13,6 +13,7 @@
 #include "scene/camera.h"
 #include "scene/scene.h"
 #include "trace_flags.h"
+#include "view/accumulation.h"
 #include "view/camera_path.h"
 #include "view/fly_camera.h"
 #include "view/frame_stats.h"
@@ -87,6 +88,9 @@ private:
     ResolutionGovernor governor_;
     FrameStats stats_;
     TraceOptions options_;      // what the UI edits; the renderer's prepare() gets it each frame
+    bool accumulate_ = true;    // average the frames of a resting view where the frame is sampled
+    Accumulation accumulation_;
+    VkExtent2D lastRecorded_{0, 0};  // what the last recorded frame traced
     AccuracyFigures figures_;   // what the accuracy report measured for the settings in force
     float scale_ = 1.0f, uiScale_ = 1.0f;  // uiScale_: the slider's value, applied when released
     double lastTime_ = 0, lastTitle_ = -1;

@@ -181,7 +181,7 @@ void Renderer::scheduleFor(VkExtent2D extent, uint32_t& gx, uint32_t& gy) const 
 // The colour image and the optional per-pixel and per-tile outputs, and the frame set that
 // binds them: made again only when their size or kind changes.
 void Renderer::ensureOutputs() {
-    const OutputKey key{opt_.width, opt_.height, opt_.dumpHits, opt_.tileOwners};
+    const OutputKey key{opt_.width, opt_.height, opt_.dumpHits, opt_.tileOwners, opt_.accumulate};
     if (color_.image && key == outputKey_) return;
     if (color_.image) VK_CHECK(vkDeviceWaitIdle(ctx_.device()));  // frames in flight may still use them
     const VkDeviceSize pixels = VkDeviceSize(opt_.width) * opt_.height;
@@ -194,6 +194,7 @@ void Renderer::ensureOutputs() {
     hitT_ = vk::createStorageBuffer(ctx_, nullptr, opt_.dumpHits ? pixels * 4 : 16, "hit distances");
     hitPrim_ = vk::createStorageBuffer(ctx_, nullptr, opt_.dumpHits ? pixels * 4 : 16, "hit triangles");
     tileOwners_ = vk::createStorageBuffer(ctx_, nullptr, opt_.tileOwners ? tiles * 4 : 16, "tile owners");
+    accum_ = vk::createStorageBuffer(ctx_, nullptr, opt_.accumulate ? pixels * 16 : 16, "accumulated colour");
     outputKey_ = key;
     writeFrameSet();
 }
@@ -211,6 +212,7 @@ void Renderer::writeFrameSet() {
     bufs[gpu::kBindingTexCoords] = &scene_->texCoords();
     bufs[gpu::kBindingTexels] = &scene_->texels();
     bufs[gpu::kBindingLightTris] = &scene_->lightTriangles();
+    bufs[gpu::kBindingAccum] = &accum_;
     VkDescriptorBufferInfo infos[gpu::kBindingCount];
     VkDescriptorImageInfo image{VK_NULL_HANDLE, color_.view.get(), VK_IMAGE_LAYOUT_GENERAL};
     VkWriteDescriptorSet writes[gpu::kBindingCount];
@@ -258,6 +260,7 @@ void Renderer::selectPipeline() {
     spec.set(gpu::kSpecEmptyRadii, !lookup_->occ.radii.empty());
     spec.set(gpu::kSpecBaselineWoop, opt_.baselineWoop);
     spec.set(gpu::kSpecTileOwners, opt_.tileOwners);
+    spec.set(gpu::kSpecAccumulate, opt_.accumulate && !opt_.traceOnly);
     spec.set(gpu::kSpecSkipEmpty, lookup_->skipEmpty);
     spec.set(gpu::kSpecDebugView, opt_.baseline ? gpu::kViewShaded : opt_.debugView);
     const EffectSet fx = effects();
@@ -298,7 +301,8 @@ void Renderer::packLight(const Light& l, bool softShadows, uint32_t i, gpu::Fram
     fp.lightInfo.y |= kind << (2u * i);
 }
 
-gpu::FrameParams Renderer::frameParams(const Camera& camera, VkExtent2D extent, uint32_t gx, uint32_t gy) const {
+gpu::FrameParams Renderer::frameParams(const Camera& camera, VkExtent2D extent, uint32_t gx, uint32_t gy,
+                                       uint32_t accumulated) const {
     const Camera::Basis b = camera.basis(extent.width, extent.height);
     const Bounds& box = grid_->box();
     const glm::uvec3 res = grid_->res();
@@ -307,7 +311,7 @@ gpu::FrameParams Renderer::frameParams(const Camera& camera, VkExtent2D extent, 
     // Camera and grid, in the coordinates the grid was built in.
     const glm::dvec3 eye = camera.eye - scene_->origin();  // the local frame, moved in double
     fp.eye = glm::vec4(glm::vec3(eye), 0.0f);
-    fp.forward = glm::vec4(glm::vec3(b.f), 0.0f);
+    fp.forward = glm::vec4(glm::vec3(b.f), 1.0f / float(std::min(accumulated, gpu::kAccumulateFrames - 1u) + 1u));
     fp.right = glm::vec4(glm::vec3(b.r), 0.0f);
     fp.up = glm::vec4(glm::vec3(b.u), 0.0f);
     fp.gridMin = glm::vec4(box.lo, 0.0f);
@@ -330,7 +334,7 @@ gpu::FrameParams Renderer::frameParams(const Camera& camera, VkExtent2D extent, 
     for (uint32_t i = 0; i < fp.lightInfo.x; ++i) packLight(lights[i], fx.softShadows, i, fp);
     // Emissive triangles are sampled where soft shadows and emission are both on.
     const uint32_t spp = fx.multiSample ? std::min<uint32_t>(opt_.spp, gpu::kMaxSpp) : 1u;
-    fp.sampling = glm::uvec4(fx.softShadows && fx.emission ? scene_->lightTriangleCount() : 0u, opt_.seed,
+    fp.sampling = glm::uvec4(fx.softShadows && fx.emission ? scene_->lightTriangleCount() : 0u, opt_.seed + accumulated,
                              gpu::squareSide(lightSamples()), gpu::squareSide(spp));
     // Shading and the debug views' scales (the depth view's far distance: the grid box's far side).
     float depthRange = opt_.depthRange;
@@ -348,14 +352,15 @@ gpu::FrameParams Renderer::frameParams(const Camera& camera, VkExtent2D extent, 
     return fp;
 }
 
-void Renderer::record(VkCommandBuffer cmd, const Camera& camera, uint32_t slot, VkExtent2D extent) {
+void Renderer::record(VkCommandBuffer cmd, const Camera& camera, uint32_t slot, VkExtent2D extent,
+                      uint32_t accumulated) {
     if (!prepared_) prepare(requested_);
     if (slot >= kFrameSlots) throw Error("frame slot " + std::to_string(slot) + " out of range");
     if (extent.width == 0 || extent.height == 0) extent = {opt_.width, opt_.height};
     extent = {std::min(extent.width, opt_.width), std::min(extent.height, opt_.height)};
     uint32_t gx, gy;
     scheduleFor(extent, gx, gy);
-    const gpu::FrameParams fp = frameParams(camera, extent, gx, gy);
+    const gpu::FrameParams fp = frameParams(camera, extent, gx, gy, accumulated);
     std::memcpy(static_cast<char*>(frameUbo_.mapped) + slot * uboStride_, &fp, sizeof(fp));
     recorded_[slot] = extent;
 
@@ -431,12 +436,12 @@ Renderer::FrameResult Renderer::collect(uint32_t slot) {
     return r;
 }
 
-double Renderer::submitHeadless(const Camera& camera, FrameResult& result) {
+double Renderer::submitHeadless(const Camera& camera, uint32_t accumulated, FrameResult& result) {
     VK_CHECK(vkResetCommandBuffer(cmd_, 0));
     VkCommandBufferBeginInfo bi{VK_STRUCTURE_TYPE_COMMAND_BUFFER_BEGIN_INFO};
     bi.flags = VK_COMMAND_BUFFER_USAGE_ONE_TIME_SUBMIT_BIT;
     VK_CHECK(vkBeginCommandBuffer(cmd_, &bi));
-    record(cmd_, camera, kHeadlessSlot);
+    record(cmd_, camera, kHeadlessSlot, {0, 0}, accumulated);
     VK_CHECK(vkEndCommandBuffer(cmd_));
     VK_CHECK(vkResetFences(ctx_.device(), 1, fence_.ptr()));
     VkSubmitInfo si{VK_STRUCTURE_TYPE_SUBMIT_INFO};
@@ -450,11 +455,11 @@ double Renderer::submitHeadless(const Camera& camera, FrameResult& result) {
     return result.gpuMs;
 }
 
-double Renderer::render(const Camera& camera) {
+double Renderer::render(const Camera& camera, uint32_t accumulated) {
     if (!prepared_) prepare(requested_);
     FrameResult r;
-    double ms = submitHeadless(camera, r);
-    if (r.fellBack) ms = submitHeadless(camera, r);
+    double ms = submitHeadless(camera, accumulated, r);
+    if (r.fellBack) ms = submitHeadless(camera, accumulated, r);
     if (loopGuard_ && r.loopLimited)
         throw Error(std::to_string(r.loopLimited) + " pixels need more loop iterations than llvmpipe allows one "
                     "invocation (65535 in total, Mesa's LP_MAX_TGSI_LOOP_ITERATIONS); their results would be wrong. "

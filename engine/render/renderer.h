@@ -82,6 +82,11 @@ struct TraceOptions {
     uint32_t forceEffects = 0;
     // The random seed of the frame's samples (fixed: the same options render the same image).
     uint32_t seed = 0;
+    // Progressive refinement (the window while the view rests): a frame recorded with
+    // `accumulated` = n > 0 joins the running mean of the n frames before it (kBindingAccum) and
+    // shows the mean; its samples are drawn with seed + n, so each frame adds new ones. Frame 0
+    // restarts the mean. A per-pixel linear-colour buffer (16 bytes a pixel) is kept for it.
+    bool accumulate = false;
     bool operator==(const TraceOptions&) const = default;
 };
 
@@ -124,7 +129,10 @@ public:
     // the dispatch, and leaves the colour image in TRANSFER_SRC_OPTIMAL layout with the shader's
     // writes available to transfer reads (blit or copy). extent: the top-left part of the output to
     // trace (0 = all of it), at most the prepared size; the camera's aspect follows it.
-    void record(VkCommandBuffer cmd, const Camera& camera, uint32_t slot, VkExtent2D extent = {0, 0});
+    // accumulated (TraceOptions::accumulate): frames already in the running mean; the caller
+    // restarts it (0) whenever the camera, the options, the grid or the extent changes.
+    void record(VkCommandBuffer cmd, const Camera& camera, uint32_t slot, VkExtent2D extent = {0, 0},
+                uint32_t accumulated = 0);
     struct FrameResult {
         double gpuMs = 0;          // the dispatch's GPU time (NaN where the device has no timestamps)
         uint32_t loopLimited = 0;  // pixels past llvmpipe's loop limit (see render())
@@ -141,7 +149,7 @@ public:
     // detected: a persistent schedule then falls back to one workgroup per tile
     // (scheduleFellBack() reports it, and options() shows the schedule in force) and renders
     // again; if pixels still fail, gt::Error names the limit.
-    double render(const Camera& camera);
+    double render(const Camera& camera, uint32_t accumulated = 0);
     bool loopGuarded() const { return loopGuard_ != 0; }
     bool scheduleFellBack() const { return scheduleFellBack_; }
 
@@ -193,9 +201,10 @@ private:
     void selectPipeline();
     void scheduleFor(VkExtent2D extent, uint32_t& gx, uint32_t& gy) const;
     // The one place a frame's parameters are filled (camera, grid, light, image, schedule).
-    gpu::FrameParams frameParams(const Camera& camera, VkExtent2D extent, uint32_t gx, uint32_t gy) const;
+    gpu::FrameParams frameParams(const Camera& camera, VkExtent2D extent, uint32_t gx, uint32_t gy,
+                                 uint32_t accumulated) const;
     void packLight(const Light& l, bool softShadows, uint32_t i, gpu::FrameParams& fp) const;
-    double submitHeadless(const Camera& camera, FrameResult& result);
+    double submitHeadless(const Camera& camera, uint32_t accumulated, FrameResult& result);
 
     const vk::Context& ctx_;
     std::unique_ptr<GpuScene> ownScene_;  // headless constructors: the renderer's own copies
@@ -218,11 +227,11 @@ private:
     // Outputs (reallocated when their size or kind changes).
     struct OutputKey {
         uint32_t width = 0, height = 0;
-        bool dumpHits = false, tileOwners = false;
+        bool dumpHits = false, tileOwners = false, accumulate = false;
         bool operator==(const OutputKey&) const = default;
     } outputKey_;
     vk::Image color_;
-    vk::Buffer hitT_, hitPrim_, tileOwners_;
+    vk::Buffer hitT_, hitPrim_, tileOwners_, accum_;
 
     vk::UniqueDescriptorSetLayout frameLayout_, gridLayout_;
     vk::UniquePipelineLayout pipelineLayout_;

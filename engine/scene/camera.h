@@ -14,6 +14,7 @@ struct Camera {
     glm::dvec3 target{0, 0, 0};
     glm::dvec3 up{0, 1, 0};
     double fovDeg = 45.0;
+    bool operator==(const Camera&) const = default;
 
     // Look at the box centre from +Z at the distance where the bounding sphere fits the smaller
     // field of view (vertical when W >= H, horizontal otherwise). The camera is in the frame of

@@ -75,7 +75,9 @@ GT_CONST kBindingBrickTable = 19; // [grid] uint[blocks]: the adaptive map's coa
 GT_CONST kBindingBricks = 20;    // [grid] uint[]: the bricks the coarse table points into: a wide brick is
                                  // kBrickCells voxel indices, a narrow one a base index then kBrickCells
                                  // 16-bit offsets from it, two to a word (low half first)
-GT_CONST kBindingCount = 21;     // one more than the highest binding number
+GT_CONST kBindingAccum = 22;     // [frame] vec4[width * height] (kSpecAccumulate): the running mean of the
+                                 // frames traced since the view last changed, linear colour (xyz)
+GT_CONST kBindingCount = 23;     // one more than the highest binding number
 // Large grids: the references past the first chunk, in kRefChunkSlots further descriptors of one
 // binding array (not in kBindings). A device binds at most
 // maxStorageBufferRange bytes per descriptor (128 MiB on llvmpipe), so a reference array larger
@@ -154,6 +156,12 @@ GT_FN uint brickSlotVoxel(uint entry, uint slot, uint word, uint base) {
 }
 GT_CONST kSpecRefChunkShift = 22; // uint: references per chunk of kBindingRefs/kBindingRefChunks = 2^shift;
                                 // 0 = one chunk (no split: gridRef reads kBindingRefs directly)
+GT_CONST kSpecAccumulate = 23;  // bool: progressive refinement (the window at rest): each pixel's colour joins
+                                // the running mean in kBindingAccum with weight FrameParams::forward.w, and
+                                // the pixel shows the mean
+// Frames the running mean of kSpecAccumulate averages evenly; past them it becomes a moving
+// average over about this many frames (the window keeps refining without a float sum growing).
+GT_CONST kAccumulateFrames = 1024;
 
 // kSpecEffects bits. Shadows stay kSpecShadows (their own switch since the first kernel).
 GT_CONST kFxReflection = 1u;     // mirror rays (mirror materials, and glass's Fresnel reflection)
@@ -269,7 +277,8 @@ GT_CONSTF kOffsetIntScale = 4.0f;
 
 struct FrameParams {
     vec4 eye;          // xyz: camera position
-    vec4 forward;      // xyz: f = normalize(target - eye)
+    vec4 forward;      // xyz: f = normalize(target - eye), w: this frame's weight in the running mean
+                       // (kSpecAccumulate): 1 / (frames in the mean + 1); 1 starts it afresh
     vec4 right;        // xyz: r * tan(fov/2) * W/H
     vec4 up;           // xyz: u * tan(fov/2)
     vec4 gridMin;      // xyz: grid box minimum
@@ -410,6 +419,7 @@ inline constexpr BindingDecl kBindings[] = {
     {kBindingLightTris, kSetFrame, BindingType::Storage},
     {kBindingBrickTable, kSetGrid, BindingType::Storage},
     {kBindingBricks, kSetGrid, BindingType::Storage},
+    {kBindingAccum, kSetFrame, BindingType::Storage},
 };
 // Binding numbers ascend (numbers kept for later bindings may be missing) and stay below kBindingCount.
 // Bindings of several descriptors (a binding array), outside kBindings.

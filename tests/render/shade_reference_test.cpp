@@ -418,6 +418,71 @@ TEST(SoftShadows, ImagesAreReproducible) {
     expectNoNewValidationErrors();
 }
 
+// Accumulation (the window at rest): frame 0 is the plain frame, bit for bit; after N frames
+// (seeds seed .. seed + N - 1) each pixel shows the mean of those N frames in linear colour,
+// which the test forms from N separate renders (8-bit, gamma 2.2 decoded): within 2/255 a
+// channel. A scene that draws no samples averages to its own image.
+TEST(SoftShadows, AccumulatedFramesShowTheMeanOfTheirSeeds) {
+    const SceneFile f = sceneFile("cornell");
+    const UniformGrid grid = buildUniformGrid(f.scene, GridBuildOptions{});
+    TraceOptions opt;
+    opt.width = kW;
+    opt.height = kH;
+    opt.lightSamples = 2;
+    opt.seed = 5;
+    constexpr uint32_t kFrames = 6;
+    std::vector<std::vector<uint32_t>> single;
+    {
+        Renderer r(gpu(), f.scene, grid);
+        for (uint32_t n = 0; n < kFrames; ++n) {
+            TraceOptions o = opt;
+            o.seed = opt.seed + n;
+            r.setOptions(o);
+            r.render(cameraOf(f));
+            single.push_back(r.readColor());
+        }
+    }
+    Renderer r(gpu(), f.scene, grid);
+    TraceOptions acc = opt;
+    acc.accumulate = true;
+    r.setOptions(acc);
+    r.render(cameraOf(f), 0);
+    EXPECT_EQ(r.readColor(), single[0]) << "a restarted mean is the plain frame";
+    for (uint32_t n = 1; n < kFrames; ++n) r.render(cameraOf(f), n);
+    const std::vector<uint32_t> mean = r.readColor();
+    auto decode = [](uint32_t px, int c) { return std::pow(double((px >> (8 * c)) & 255u) / 255.0, 2.2); };
+    int worst = 0;
+    size_t differsFromFirst = 0;
+    for (size_t i = 0; i < mean.size(); ++i) {
+        for (int c = 0; c < 3; ++c) {
+            double sum = 0.0;
+            for (const auto& img : single) sum += decode(img[i], c);
+            const int expected = int(std::lround(std::pow(sum / kFrames, 1.0 / 2.2) * 255.0));
+            worst = std::max(worst, std::abs(int((mean[i] >> (8 * c)) & 255u) - expected));
+        }
+        differsFromFirst += mean[i] != single[0][i];
+    }
+    EXPECT_LE(worst, 2) << "a channel differs from the mean of the separate frames by " << worst << "/255";
+    EXPECT_GT(differsFromFirst, mean.size() / 20) << "the soft shadows' noise should average out";
+
+    // Nothing sampled: the mean of identical frames is the frame.
+    const Scene point = makeProceduralScene("cornell:point");
+    const UniformGrid pg = buildUniformGrid(point, GridBuildOptions{});
+    Renderer pr(gpu(), point, pg);
+    const Camera cam = Camera::defaultFor(point.bounds(), kW, kH);
+    pr.setOptions(opt);
+    pr.render(cam);
+    const std::vector<uint32_t> plain = pr.readColor();
+    pr.setOptions(acc);
+    for (uint32_t n = 0; n < 4; ++n) pr.render(cam, n);
+    const std::vector<uint32_t> same = pr.readColor();
+    int off = 0;
+    for (size_t i = 0; i < plain.size(); ++i)
+        for (int c = 0; c < 3; ++c) off = std::max(off, std::abs(int((plain[i] >> (8 * c)) & 255u) - int((same[i] >> (8 * c)) & 255u)));
+    EXPECT_LE(off, 1);
+    expectNoNewValidationErrors();
+}
+
 // Switching soft shadows off shines each area light from its centre: one shadow ray per lit hit.
 TEST(SoftShadows, SwitchedOffAreaLightIsAPointAtItsCentre) {
     SceneFile f = sceneFile("cornell");

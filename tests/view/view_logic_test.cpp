@@ -1,5 +1,5 @@
 // The window's parts that need no window: the fly camera, camera paths, frame statistics, the
-// resolution governor and output names.
+// resolution governor, output names and frame accumulation.
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -8,6 +8,7 @@
 #include <unistd.h>
 
 #include "util/error.h"
+#include "view/accumulation.h"
 #include "view/camera_path.h"
 #include "view/fly_camera.h"
 #include "view/frame_stats.h"
@@ -173,6 +174,41 @@ TEST(OutputNames, TimestampedWithACounterWhenTaken) {
         EXPECT_EQ(b, a.substr(0, a.size() - 4) + "-2.png");  // the same second: a counter
     }
     fs::remove_all(dir);
+}
+
+// Frames of an unchanged view join the mean; a change of camera, options or traced size, or a
+// restart, begins it again; without accumulation every frame stands alone.
+TEST(Accumulation, CountsFramesOfAnUnchangedViewAndRestartsOnAnyChange) {
+    Accumulation a;
+    TraceOptions o;
+    o.accumulate = true;
+    const Camera cam = testCamera();
+    const VkExtent2D full{64, 48};
+    EXPECT_EQ(a.frames(), 0u);
+    EXPECT_EQ(a.next(cam, o, full), 0u);
+    EXPECT_EQ(a.next(cam, o, full), 1u);
+    EXPECT_EQ(a.next(cam, o, full), 2u);
+    EXPECT_EQ(a.frames(), 3u);
+
+    Camera moved = cam;
+    moved.eye.x += 1e-9;
+    EXPECT_EQ(a.next(moved, o, full), 0u);
+    EXPECT_EQ(a.next(moved, o, full), 1u);
+    EXPECT_EQ(a.next(moved, o, {32, 24}), 0u);  // the governor's lower resolution
+    EXPECT_EQ(a.next(moved, o, full), 0u);
+    TraceOptions other = o;
+    other.lightSamples = 4;
+    EXPECT_EQ(a.next(moved, other, full), 0u);
+    EXPECT_EQ(a.next(moved, other, full), 1u);
+    a.restart();
+    EXPECT_EQ(a.next(moved, other, full), 0u);
+    EXPECT_EQ(a.frames(), 1u);
+
+    TraceOptions off = other;
+    off.accumulate = false;
+    EXPECT_EQ(a.next(moved, off, full), 0u);
+    EXPECT_EQ(a.next(moved, off, full), 0u);
+    EXPECT_EQ(a.frames(), 0u);
 }
 
 }  // namespace

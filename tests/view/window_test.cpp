@@ -56,6 +56,8 @@ struct Child {
 
     void start(const std::vector<std::string>& args, const std::vector<std::string>& env, const fs::path& logFile) {
         log = logFile;
+        exited = false;  // a Child may run one process after another
+        status = 0;
         std::vector<std::string> a = args;
         std::vector<char*> argv;
         for (std::string& s : a) argv.push_back(s.data());
@@ -226,9 +228,11 @@ bool oneColour(const std::vector<uint32_t>& px) {
 }
 
 TEST_F(ViewWindow, OpensMovesSwitchesGridsAndQuits) {
-    // Starts on the adaptive grid (the Cornell box's own default is the uniform grid), so G
+    // The point-lit Cornell box (no sampled effect, so nothing accumulates and screenshots compare
+    // exactly). Starts on the adaptive grid (the box's own default is the uniform grid), so G
     // switches to the uniform one.
-    launch({"view", "--grid", "adaptive", "--res", "320x240", "--vsync", "off", "--screenshot-dir", dir_.string()});
+    launch({"view", "--scene", "cornell:point", "--grid", "adaptive", "--res", "320x240", "--vsync", "off",
+            "--screenshot-dir", dir_.string()});
     const std::string w = windowId();
     // Both grids built (the second on a worker thread while the first is on screen).
     waitFor("grid ready: uniform");
@@ -264,8 +268,8 @@ TEST_F(ViewWindow, OpensMovesSwitchesGridsAndQuits) {
     EXPECT_NE(app_.output().find("grid=uniform"), std::string::npos) << app_.output();
 
     // The printed flags reproduce the view: render with them gives the screenshot taken there.
-    std::vector<std::string> args = {GT_GRIDTRACE, "render", "--res", "320x240", "--frames", "1", "--out",
-                                     (dir_ / "moved.png").string()};
+    std::vector<std::string> args = {GT_GRIDTRACE, "render", "--scene", "cornell:point", "--res", "320x240",
+                                     "--frames", "1", "--out", (dir_ / "moved.png").string()};
     std::istringstream words(flags);
     for (std::string word; words >> word;) args.push_back(word);
     Child render;
@@ -276,7 +280,7 @@ TEST_F(ViewWindow, OpensMovesSwitchesGridsAndQuits) {
 }
 
 TEST_F(ViewWindow, ResizeMinimiseRestoreKeepRendering) {
-    launch({"view", "--res", "320x240", "--screenshot-dir", dir_.string()});
+    launch({"view", "--scene", "cornell:point", "--res", "320x240", "--screenshot-dir", dir_.string()});
     const std::string w = windowId();
     uint32_t sw, sh;
     ASSERT_FALSE(screenshot(w, 1, sw, sh).empty());
@@ -308,22 +312,60 @@ TEST_F(ViewWindow, ResizeMinimiseRestoreKeepRendering) {
 
 TEST_F(ViewWindow, ScriptedFramesMatchRender) {
     const fs::path shot = dir_ / "view.png", ref = dir_ / "render.png";
-    launch({"view", "--res", "320x240", "--frames", "30", "--screenshot", shot.string()});
+    launch({"view", "--scene", "cornell:point", "--res", "320x240", "--frames", "30", "--screenshot", shot.string()});
     expectCleanExit(app_.wait(300s));
     const std::string out = app_.output();
     EXPECT_TRUE(std::regex_search(out, std::regex("frames=30 grid=(uniform|adaptive) res=320x240 median_ms=[0-9.]+ "
-                                                  "p95_ms=[0-9.]+ mrays=[0-9.]+ device=\\S+")))
+                                                  "p95_ms=[0-9.]+ mrays=[0-9.]+ accumulated=0 device=\\S+")))
         << out;
 
     Child render;
-    render.start({GT_GRIDTRACE, "render", "--res", "320x240", "--frames", "1", "--out", ref.string()}, {},
-                 dir_ / "render.log");
+    render.start({GT_GRIDTRACE, "render", "--scene", "cornell:point", "--res", "320x240", "--frames", "1", "--out",
+                  ref.string()},
+                 {}, dir_ / "render.log");
     ASSERT_EQ(render.wait(300s), 0) << render.output();
     uint32_t vw, vh, rw, rh;
     const std::vector<uint32_t> a = readPng(shot.string(), vw, vh), b = readPng(ref.string(), rw, rh);
     EXPECT_EQ(vw, rw);
     EXPECT_EQ(vh, rh);
     EXPECT_TRUE(a == b) << "view --screenshot differs from render's PNG";
+}
+
+// Noise: the mean absolute difference between horizontally neighbouring pixels' channels.
+double neighbourNoise(const std::vector<uint32_t>& px, uint32_t w) {
+    double sum = 0.0;
+    size_t n = 0;
+    for (size_t i = 0; i + 1 < px.size(); ++i) {
+        if ((i + 1) % w == 0) continue;
+        for (int c = 0; c < 3; ++c) sum += std::abs(int((px[i] >> (8 * c)) & 255u) - int((px[i + 1] >> (8 * c)) & 255u));
+        ++n;
+    }
+    return sum / double(3 * n);
+}
+
+// The default scene (the Cornell box under its area lamp: soft shadows) at rest: the frames
+// accumulate, and the screenshot, the mean of 30 frames, is much less noisy than one frame.
+TEST_F(ViewWindow, RestingViewAccumulatesSoftShadows) {
+    const fs::path shot = dir_ / "view.png", ref = dir_ / "render.png";
+    launch({"view", "--res", "160x120", "--light-samples", "2", "--frames", "30", "--screenshot", shot.string()});
+    expectCleanExit(app_.wait(300s));
+    EXPECT_NE(app_.output().find("frames=30 "), std::string::npos) << app_.output();
+    EXPECT_NE(app_.output().find(" accumulated=30 "), std::string::npos) << app_.output();
+    Child render;
+    render.start({GT_GRIDTRACE, "render", "--res", "160x120", "--light-samples", "2", "--frames", "1", "--out", ref.string()},
+                 {}, dir_ / "render.log");
+    ASSERT_EQ(render.wait(300s), 0) << render.output();
+    uint32_t vw, vh, rw, rh;
+    const std::vector<uint32_t> a = readPng(shot.string(), vw, vh), b = readPng(ref.string(), rw, rh);
+    ASSERT_EQ(vw, rw);
+    ASSERT_EQ(vh, rh);
+    const double accumulated = neighbourNoise(a, vw), single = neighbourNoise(b, rw);
+    EXPECT_LT(accumulated, 0.8 * single) << "accumulated " << accumulated << " vs one frame " << single;
+
+    // --accumulate off: every frame stands alone.
+    launch({"view", "--res", "160x120", "--light-samples", "2", "--frames", "5", "--accumulate", "off"});
+    expectCleanExit(app_.wait(300s));
+    EXPECT_NE(app_.output().find(" accumulated=0 "), std::string::npos) << app_.output();
 }
 
 TEST_F(ViewWindow, CameraPathReplaysAndExits) {
