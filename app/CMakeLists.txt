@@ -49,3 +49,8 @@ add_executable(gridtrace main.cpp scene_args.cpp trace_flags.cpp render_cmd.cpp 
 target_include_directories(gridtrace PRIVATE ${CMAKE_CURRENT_BINARY_DIR} ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(gridtrace PRIVATE gt_accuracy gt_view_logic glfw PkgConfig::IMGUI)
 set_target_properties(gridtrace PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
+
+# The grid builds alone, phase by phase, with no Vulkan (docs/build-time.md).
+add_executable(build_time build_time.cpp)
+target_link_libraries(build_time PRIVATE gt_accel)
+set_target_properties(build_time PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})

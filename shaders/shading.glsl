@@ -229,7 +229,8 @@ vec3 tracePath(uvec2 px, vec3 dir, uint cs, inout TraceStats st, inout uint rays
             key.z = litHit;
             if (!sampleLight(li, si, litP, litSkip, key, q, directional, intensity, tint, far)) continue;
             vec3 l = directional ? -q : normalize(q - litP);
-            float ndl = max(dot(litNs, l), 0.0);
+            float ndl = dot(litNs, l);
+            ndl = ndl > kMinLitCosine ? ndl : 0.0;
             vec3 add = litW * litAlbedo * ((1.0 - frame.shading.x) * intensity * ndl);
             if (SPECULAR && ndl > 0.0 && litSpec.a > 0.0) {
                 vec3 hv = normalize(l - litD);

@@ -250,7 +250,8 @@ glm::dvec3 shadeRayReference(const Scene& scene, const RefShadeOptions& opt, con
                     if (!drawLight(scene, opt, lights, li, si, p, hp, key, hitIndex, ld)) continue;
                     const double intensity = ld.intensity;
                     const glm::dvec3 l = ld.directional ? -ld.q : glm::normalize(ld.q - p);
-                    const double ndl = std::max(glm::dot(ns, l), 0.0);
+                    double ndl = glm::dot(ns, l);
+                    ndl = ndl > double(gpu::kMinLitCosine) ? ndl : 0.0;
                     glm::dvec3 add = local * albedo * ((1.0 - ambient) * intensity * ndl);
                     if (fx.specular && ndl > 0.0 && mat.shininess > 0.0f) {
                         const glm::dvec3 hv = glm::normalize(l - d);

@@ -617,7 +617,9 @@ Scene loadObj(const std::string& path) {
     if (!err.empty()) warn += err;
 
     Scene scene = buildScene(path, summary, attrib, shapes, materials, mtlReader, warn);
-    scene.lightFollowsCamera = true;  // an OBJ has no light: the view's own (scene.h cameraLight)
+    // An OBJ has no light but its emissive materials': without them, the view's own (scene.h
+    // cameraLight); with them, they alone light it.
+    scene.lightFollowsCamera = !scene.emitsLight();
     printWarnings(warn, path);
     return scene;
 }

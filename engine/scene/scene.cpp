@@ -73,8 +73,20 @@ std::vector<Light> Scene::frameLights(const Camera& cam) const {
     return {l};
 }
 
+bool Scene::emitsLight() const {
+    for (size_t i = 0; i < triangles.size(); ++i) {
+        const uint32_t m = i < materialIds.size() ? materialIds[i] : 0;
+        if (m >= materials.size() || !materials[m].emits()) continue;
+        const glm::uvec3 t = triangles[i];
+        const glm::dvec3 a(vertices[t.x]), b(vertices[t.y]), c(vertices[t.z]);
+        if (glm::length(glm::cross(b - a, c - a)) > 0.0) return true;
+    }
+    return false;
+}
+
 std::vector<Light> Scene::effectiveLights() const {
     if (!lights.empty()) return lights;
+    if (!hasLight && emitsLight()) return {};
     Light l;
     l.position = lightPosition();
     return {l};

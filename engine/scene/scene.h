@@ -111,11 +111,17 @@ struct Scene {
     // The lights of a scene file's "lights" (world, at most gpu::kMaxLights); when given they
     // replace hasLight/light.
     std::vector<Light> lights;
-    // What lights the scene: `lights` if any, else one point light at lightPosition().
+    // What lights the scene: `lights` if any; none where it has no point light of its own but
+    // emissive triangles (it is lit by them alone: an OBJ's lamp, a scene file's emissive
+    // mesh); else one point light at lightPosition().
     std::vector<Light> effectiveLights() const;
+    // Some triangle of positive area has a material that emits (Ke, "emission"): the scene
+    // brings its own light.
+    bool emitsLight() const;
     // Set by the OBJ loader and by scene files that give no light (of their own or of their
-    // procedural scene): the renderer and the oracle then light the view from cameraLight()
-    // with the sky term kDefaultSky instead of defaultLight(). --light clears it.
+    // procedural scene) and have no emissive triangles: the renderer and the oracle then light
+    // the view from cameraLight() with the sky term kDefaultSky instead of defaultLight().
+    // --light clears it.
     bool lightFollowsCamera = false;
     // The lights of a frame seen by `cam`: one point at cameraLight(cam) where the light follows
     // the camera, else effectiveLights(). World.

@@ -482,8 +482,9 @@ public:
             readLights(*l, out.scene);
         }
         if (auto c = root_.optional("camera")) out.camera = readCamera(*c);
-        // No light of its own nor of its procedural scene: the view's light (scene.h cameraLight).
-        out.scene.lightFollowsCamera = !out.scene.hasLight && out.scene.lights.empty();
+        // No light of its own nor of its procedural scene, and nothing emissive: the view's light
+        // (scene.h cameraLight).
+        out.scene.lightFollowsCamera = !out.scene.hasLight && out.scene.lights.empty() && !out.scene.emitsLight();
         return out;
     }
 

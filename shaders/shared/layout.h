@@ -222,6 +222,10 @@ GT_CONST kMaxLightSamples = 1024;
 // that it does not find the triangle it aims at.
 GT_CONSTF kLightTriReach = 1.0f - 1.0f / 1024.0f;
 GT_CONST kMaxSpp = 1024;
+// A light sample lights a hit only where n·l exceeds this (a cosine of 89.99 degrees): below it
+// its share is under 1/8192 of the light's, and n·l is then mostly rounding (a lamp's
+// coplanar triangles lighting each other), which float and double would decide differently.
+GT_CONSTF kMinLitCosine = 1.0f / 8192.0f;
 
 // One emissive triangle sampled as a light (kBindingLightTris): chosen where a light sample's
 // stratified first coordinate, times 2^24, lies in [cdfLo, cdfHi) (area-weighted, the last ending

@@ -356,6 +356,25 @@ TEST(SoftShadows, EmissiveTrianglesMatchReference) {
     EXPECT_GT(c.ref.rays.shadow, c.ref.rays.primary);
 }
 
+// A scene lit by an emissive mesh alone (no light of its own, none following the camera): the
+// GPU agrees with the oracle, and every shadow ray aims at the lamp.
+TEST(SoftShadows, SceneLitByItsEmissiveMeshAlone) {
+    const SceneFile f = parseSceneFile(R"({
+        "meshes": [{"file": "meshes/cube.obj", "transform": {"scale": [6, 0.05, 6]}},
+                   {"file": "meshes/cube.obj", "transform": {"translate": [0, 1.05, 0]}},
+                   {"file": "meshes/cube.obj", "material": {"name": "lamp", "albedo": [0.8, 0.8, 0.8], "emission": 6},
+                    "transform": {"scale": [1, 0.05, 1], "translate": [0, 3, 0]}}],
+        "camera": {"eye": [2, 5, 7], "target": [0, 0.5, 0]}
+    })", std::string(GT_SOURCE_DIR) + "/assets/scenes/lamp.json");
+    ASSERT_FALSE(f.scene.lightFollowsCamera);
+    ASSERT_TRUE(f.scene.effectiveLights().empty());
+    TraceOptions opt;
+    opt.lightSamples = 4;
+    const Compared c = compare(f.scene, cameraOf(f), "emissive mesh alone, 4 samples", opt);
+    expectSameRays(c, "emissive mesh alone");
+    EXPECT_GT(c.ref.rays.shadow, c.ref.rays.primary);
+}
+
 TEST(SoftShadows, MultiSampleMatchesReference) {
     const Scene s = makeProceduralScene("cornell:point");
     TraceOptions opt;

@@ -145,6 +145,28 @@ TEST(Effects, AreaLightsAndEmissiveTrianglesCallForSoftShadows) {
     EXPECT_FALSE(restrictEffects(called, "-multi-sample").multiSample);
 }
 
+// Emissive triangles are a scene's own light: an OBJ (or a scene file without lights) that has
+// them is lit by them alone, without the light that follows the camera, its sky term or a
+// default point light; one without them keeps the camera's light.
+TEST(Effects, EmissiveTrianglesAreTheScenesOwnLight) {
+    const Scene lamp = objWithMaterial("lamp", "Kd 0.5 0.5 0.5\nKe 4 4 4\n");
+    EXPECT_TRUE(lamp.emitsLight());
+    EXPECT_FALSE(lamp.lightFollowsCamera);
+    EXPECT_TRUE(lamp.effectiveLights().empty());
+    EXPECT_TRUE(lamp.frameLights(Camera{}).empty());
+    EXPECT_EQ(lamp.frameSky(), 0.0);
+    const Scene plain = objWithMaterial("plain", "Kd 0.5 0.5 0.5\n");
+    EXPECT_FALSE(plain.emitsLight());
+    EXPECT_TRUE(plain.lightFollowsCamera);
+    EXPECT_EQ(plain.frameLights(Camera{}).size(), 1u);
+    EXPECT_GT(plain.frameSky(), 0.0);
+    // A point light of its own (--light, a scene file's "light") lights it besides the lamp.
+    Scene lit = lamp;
+    lit.hasLight = true;
+    lit.light = {0, 5, 0};
+    EXPECT_EQ(lit.effectiveLights().size(), 1u);
+}
+
 TEST(Effects, SwitchingOffNeverOn) {
     EffectSet scene;
     scene.reflection = true;
