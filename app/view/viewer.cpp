@@ -83,6 +83,9 @@ Viewer::Viewer(const ViewArgs& args, Scene scene, const std::optional<Camera>& f
     for (uint32_t v = 0; v < gpu::kViewCount; ++v)
         if (args.show == views[v]) options_.debugView = v;
     accumulate_ = args.accumulate == "on";
+    // Accumulating, a frame needs fewer light samples: kWindowLightSamples a frame reach the
+    // headless default's count after a few frames at rest, and keep a moving view 4x lighter.
+    if (accumulate_ && options_.lightSamples == 0) options_.lightSamples = kWindowLightSamples;
     applyOptions();
 }
 

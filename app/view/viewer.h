@@ -30,6 +30,8 @@ namespace gt::app {
 
 class Viewer {
 public:
+    // Light samples per hit and frame while frames accumulate, unless --light-samples says.
+    static constexpr uint32_t kWindowLightSamples = 4;
     // `report`: the accuracy figures the panel shows (empty: the built-in report for the device).
     Viewer(const ViewArgs& args, Scene scene, const std::optional<Camera>& fileCamera, std::vector<PathFrame> path,
            AccuracyFigures report);
