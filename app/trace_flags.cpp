@@ -132,7 +132,8 @@ TraceConfig resolveConfig(const TraceFlags& f, const vk::Context& ctx, const Sce
     called.multiSample = f.spp > 1;  // the options call for it, not the scene
     const EffectSet kept = restrictEffects(called, f.effects);
     const bool shadows = !f.noShadows && kept.shadows;
-    c.trace = defaultTraceOptions(ctx, c.grid, shadows);
+    const bool sampled = kept.multiSample || (kept.softShadows && f.lightSamples != 1);
+    c.trace = defaultTraceOptions(ctx, c.grid, shadows, sampled);
     c.trace.effects = kept.bits();
     c.trace.maxDepth = f.maxDepth;
     c.trace.lightSamples = uint32_t(f.lightSamples);

@@ -74,14 +74,17 @@ AdaptiveBuildOptions defaultAdaptiveBuild(const vk::Context&) {
     return o;
 }
 
-TraceOptions defaultTraceOptions(const vk::Context& ctx, GridKind grid, bool shadows) {
+TraceOptions defaultTraceOptions(const vk::Context& ctx, GridKind grid, bool shadows, bool sampled) {
     TraceOptions o;
     o.shadows = shadows;
     // Schedule: on a CPU driver, persistent interleaved workgroups for the uniform grid with
     // shadow rays (geometric mean of interleaved A/B runs), one workgroup per tile otherwise
     // (primary rays, and the adaptive walk, which llvmpipe runs slower inside the persistent
     // loop); on the H100 one workgroup per tile (Sponza 5,110 vs 3,281 Mrays/s persistent).
-    o.persistent = ctx.isCpu() && shadows && grid == GridKind::Uniform;
+    // Frames of many samples a pixel also take one workgroup per tile on a CPU driver: llvmpipe
+    // bounds the loop iterations of an invocation, and a persistent one shading many tiles of
+    // such pixels would pass it (the renderer would fall back after a wasted frame).
+    o.persistent = ctx.isCpu() && shadows && grid == GridKind::Uniform && !sampled;
     // Shared-memory cache off: neutral on the H100/H200, slower on llvmpipe (docs/benchmarks.md).
     o.sharedCache = false;
     // Empty radii: on GPUs (H100: +1 % geometric mean over the GPU suite, bunny +12 %), off on

@@ -18,7 +18,9 @@ GridKind defaultGrid(const vk::Context& ctx, const Scene& scene);
 GridBuildOptions defaultUniformBuild(const vk::Context& ctx);
 AdaptiveBuildOptions defaultAdaptiveBuild(const vk::Context& ctx);
 // Trace options for a grid kind, with or without shadow rays, on this device (image size 512²).
-TraceOptions defaultTraceOptions(const vk::Context& ctx, GridKind grid, bool shadows);
+// `sampled`: the frame draws several samples a pixel (soft shadows of more than one sample,
+// multi-sampling).
+TraceOptions defaultTraceOptions(const vk::Context& ctx, GridKind grid, bool shadows, bool sampled = false);
 // The method as the paper describes it: interleaved persistent workgroups that cache the grid's
 // lookup data in shared memory (the adaptive grid then uses the tree lookup, whose start nodes
 // are what it caches). A named configuration for the benchmark, not a default.
