@@ -179,6 +179,14 @@ def ours(bench, scene, view, width):
     return d, best
 
 
+# The row of the primary variants whose trace-only timing (bench --trace-only) was fastest.
+def trace_only_best(bench, scene, view, width):
+    rows = [r for r in bench if r.get("scene") == scene and norm_view(r.get("view", "")) == norm_view(view)
+            and r.get("width") == width and r.get("variant") in ("primary-default", "primary-uniform", "primary-adaptive")
+            and r.get("trace_only_timing")]
+    return max(rows, key=lambda r: r["trace_only_timing"]["mrays_pixels"], default=None)
+
+
 def peer_section(out, tables, bench_lp, bench_gpu, lp_path, gpu_path):
     w = out.append
     w("## Peers, on the same cameras\n")
@@ -195,19 +203,25 @@ def peer_section(out, tables, bench_lp, bench_gpu, lp_path, gpu_path):
     else:
         dev = bench_lp[0].get("device", "?")
         w("Ours: %s, `%s`, 512×512.\n" % (dev, lp_path))
-        w("| scene | view | ours default Mrays/s | ours best grid | Embree rtcIntersect1 | ratio | Embree rtcIntersect16 | ratio |")
-        w("|---|---|---:|---:|---:|---:|---:|---:|")
+        w("\"trace-only\": the same variants timed a second time with camera rays to their nearest hit and no "
+          "shading (`bench --trace-only`), the work `rtcIntersect1` does; its ratio uses the faster grid. Empty "
+          "where the run did not time it.\n")
+        w("| scene | view | ours default Mrays/s | ours best grid | Embree rtcIntersect1 | ratio | ours trace-only | ratio | Embree rtcIntersect16 | ratio |")
+        w("|---|---|---:|---:|---:|---:|---:|---:|---:|---:|")
         for r in rows:
             scene = (col(r, "scene") or "").split()[0]
             view = norm_view(col(r, "view") or "")
             d, best = ours(bench_lp, scene, view, 512)
             e1, e16 = first_number(col(r, "rtcIntersect1")), first_number(col(r, "rtcIntersect16"))
             if not best:
-                w("| %s | %s | no bench case | | %s | | %s | |" % (col(r, "scene"), view, num(e1), num(e16)))
+                w("| %s | %s | no bench case | | %s | | | | %s | |" % (col(r, "scene"), view, num(e1), num(e16)))
                 continue
-            w("| %s | %s | %.1f (%s) | %.1f (%s) | %s | %.2f | %s | %.2f |" % (
+            t = trace_only_best(bench_lp, scene, view, 512)
+            tcells = ("%.1f (%s)" % (t["trace_only_timing"]["mrays_pixels"], t["grid"]),
+                      "%.2f" % (t["trace_only_timing"]["mrays_pixels"] / e1)) if t else ("", "")
+            w("| %s | %s | %.1f (%s) | %.1f (%s) | %s | %.2f | %s | %s | %s | %.2f |" % (
                 scene, view, d["mrays_pixels"] if d else 0, d["grid"] if d else "", best["mrays_pixels"], best["grid"],
-                num(e1), best["mrays_pixels"] / e1, num(e16), best["mrays_pixels"] / e16))
+                num(e1), best["mrays_pixels"] / e1, tcells[0], tcells[1], num(e16), best["mrays_pixels"] / e16))
         w("")
     # hagrid and NVIDIA's ray tracing on the H100.
     hh, hrows = find_table(tables, "GPU grid tracer: hagrid")
