@@ -86,6 +86,30 @@ void Viewer::panelTiming() {
     ImGui::PlotLines("##gpu", stats_.plot().data(), int(stats_.plot().size()), 0, "GPU ms, last 120 frames", 0.0f, top * 1.1f,
                      ImVec2(kWidth - 2 * ImGui::GetStyle().WindowPadding.x, 60));
     if (loopLimited_) ImGui::TextColored(ImVec4(1, 0.4f, 0.3f, 1), "%u pixels past llvmpipe's loop limit", loopLimited_);
+    // Next to the time, what the settings in force trade away, as the accuracy report measured
+    // it (the accuracy section below has every setting): the shadow-ray origin where it is not
+    // the robust offset, and the sampling where the frame draws samples.
+    if (figures_.empty()) return;
+    auto traded = [&](const char* what, const char* knob, const std::string& key) {
+        if (const std::optional<std::string> l = figures_.line(knob, key))
+            ImGui::TextColored(ImVec4(1.0f, 0.85f, 0.45f, 1.0f), "%s%s%s", what, *what ? ", " : "", l->c_str());
+    };
+    bool any = false;
+    if (options_.shadows && options_.shadowOffset != TraceOptions::ShadowOffset::Robust) {
+        traded("shadow-ray origin", "shadow-offset",
+               options_.shadowOffset == TraceOptions::ShadowOffset::None ? "none" : fixedOffsetKey(options_.offsetEpsilon));
+        any = true;
+    }
+    const EffectSet fx = renderer_->effects();
+    if (fx.softShadows) {
+        traded("", "light-samples", std::to_string(renderer_->lightSamples()));  // the line names the knob
+        any = true;
+    }
+    if (fx.multiSample) {
+        traded("", "spp", std::to_string(std::max(1u, options_.spp)));
+        any = true;
+    }
+    if (!any) ImGui::TextDisabled("exact settings: the watertight test, the robust shadow-ray offset (accuracy below)");
 }
 
 // Grids: which one, their numbers, their parameters and rebuilds.
@@ -210,7 +234,7 @@ void Viewer::panelAccuracy() {
                         figures_.device() == ctx_.deviceName() ? "" : " (another device)");
     auto show = [&](const char* what, const char* knob, const std::string& key, const std::string& against = "") {
         const std::optional<std::string> l = figures_.line(knob, key, against);
-        ImGui::TextWrapped("- %s, %s", what, l ? l->c_str() : (key + ": not in the report").c_str());
+        ImGui::TextWrapped("- %s%s%s", what, *what ? ", " : "", l ? l->c_str() : (key + ": not in the report").c_str());
     };
     // Shadow-ray origin: a pipeline variant each, switched live.
     static const char* const kOffsets[] = {"robust", "fixed:1e-2", "fixed:1e-3", "fixed:1e-4", "fixed:1e-5", "fixed:1e-6", "none"};
@@ -241,15 +265,15 @@ void Viewer::panelAccuracy() {
     if (fx.softShadows) {
         int ls = int(renderer_->lightSamples());
         if (ImGui::SliderInt("light samples", &ls, 1, 256, "%d", ImGuiSliderFlags_Logarithmic)) options_.lightSamples = uint32_t(ls);
-        show("light samples", "light-samples", std::to_string(renderer_->lightSamples()));
+        show("", "light-samples", std::to_string(renderer_->lightSamples()));  // the line names the knob
     }
     int spp = int(std::max(1u, options_.spp));
     if (ImGui::SliderInt("samples per pixel", &spp, 1, 64, "%d", ImGuiSliderFlags_Logarithmic)) options_.spp = uint32_t(spp);
-    show("samples per pixel", "spp", std::to_string(std::max(1u, options_.spp)));
+    show("", "spp", std::to_string(std::max(1u, options_.spp)));
     if (fx.reflection || fx.refraction) {
         int depth = int(fx.maxDepth);
         if (ImGui::SliderInt("bounces", &depth, 0, 16)) options_.maxDepth = depth;
-        show("bounces", "max-depth", std::to_string(fx.maxDepth));
+        show("", "max-depth", std::to_string(fx.maxDepth));  // "depth N: ..."
     }
     // The enlargement at insertion of the grid shown, as built.
     if (shown_ == GridKind::Uniform) {
