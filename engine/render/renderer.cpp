@@ -146,6 +146,9 @@ void Renderer::apply() {
     scheduleFor({opt_.width, opt_.height}, groupsX_, groupsY_);
     ensureOutputs();
     selectPipeline();
+    // What a failed headless frame names (out of memory, device lost, a hang).
+    dispatchWhat_ = "trace dispatch (" + std::to_string(opt_.width) + "x" + std::to_string(opt_.height) + " pixels, grid " +
+                    std::to_string(grid_->bytes() >> 20) + " MiB)";
     prepared_ = true;
 }
 
@@ -447,10 +450,8 @@ double Renderer::submitHeadless(const Camera& camera, uint32_t accumulated, Fram
     VkSubmitInfo si{VK_STRUCTURE_TYPE_SUBMIT_INFO};
     si.commandBufferCount = 1;
     si.pCommandBuffers = &cmd_;
-    const std::string what = "trace dispatch (" + std::to_string(opt_.width) + "x" + std::to_string(opt_.height) +
-                             " pixels, grid " + std::to_string(grid_->bytes() >> 20) + " MiB)";
-    ctx_.submit(si, fence_.get(), what.c_str());
-    ctx_.waitFence(fence_.get(), what.c_str());
+    ctx_.submit(si, fence_.get(), dispatchWhat_.c_str());
+    ctx_.waitFence(fence_.get(), dispatchWhat_.c_str());
     result = collect(kHeadlessSlot);
     return result.gpuMs;
 }

@@ -241,6 +241,7 @@ private:
     std::map<std::vector<uint32_t>, vk::UniquePipeline> pipelines_;  // by module and specialization
     VkPipeline pipeline_ = VK_NULL_HANDLE;
     vk::GpuTimer timer_;
+    std::string dispatchWhat_;  // the headless frame's description in error messages (apply())
     // render(): its own command buffer and fence.
     vk::UniqueCommandPool cmdPool_;
     VkCommandBuffer cmd_ = VK_NULL_HANDLE;
