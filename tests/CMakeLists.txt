@@ -19,7 +19,7 @@ endfunction()
 gt_test_exe(scene_tests gt_scene ${CMAKE_CURRENT_SOURCE_DIR}/scene/*_test.cpp)
 gt_test_exe(accel_tests gt_accel ${CMAKE_CURRENT_SOURCE_DIR}/accel/*_test.cpp)
 gt_test_exe(render_tests gt_render ${CMAKE_CURRENT_SOURCE_DIR}/render/*_test.cpp ${CMAKE_CURRENT_SOURCE_DIR}/render/gpu_fixture.cpp)
-# Numerical stability suite (README "Numerical stability"): CPU traversal of both grids and the
+# Numerical stability suite (docs/stability.md): CPU traversal of both grids and the
 # GPU against the double-precision brute force on hard cases.
 gt_test_exe(stability_tests gt_accuracy ${CMAKE_CURRENT_SOURCE_DIR}/stability/*_test.cpp ${CMAKE_CURRENT_SOURCE_DIR}/render/gpu_fixture.cpp)
 

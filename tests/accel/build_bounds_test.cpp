@@ -1,4 +1,4 @@
-// Bounded builds (README "Large coordinates and bounded builds"): the absolute byte limit of
+// Bounded builds (docs/stability.md): the absolute byte limit of
 // both builds and its message, the adaptive build's budgets, degenerate triangles that must
 // not drive either grid, and a real mesh placed far from the origin.
 #include <gtest/gtest.h>

@@ -15,7 +15,7 @@
 namespace gt::test {
 namespace {
 
-// Tolerances (README "Tolerances"): t agrees to 1e-4 relative (plus 1e-6 of the scene diagonal
+// Tolerances (docs/testing.md): t agrees to 1e-4 relative (plus 1e-6 of the scene diagonal
 // absolute, for hits near the eye); a disagreement is a near-tie when both hit at t equal to
 // 1e-4 relative (coplanar / shared-edge triangles), or when nudging the ray by 1e-4 of a pixel
 // makes the reference see the GPU's answer (a graze along an edge or silhouette).

@@ -1,4 +1,4 @@
-// Real-size features far from the origin (README "Large coordinates"): meshes whose triangles
+// Real-size features far from the origin (docs/stability.md): meshes whose triangles
 // are a few float ulps wide at 10^5 and 10^6, as georeferenced CAD, GIS and scan data are.
 // Their vertices are world floats there (what a float file holds); the scene keeps them in its
 // local frame (scene.h), and both grids, both CPU walks and the GPU must agree with the double

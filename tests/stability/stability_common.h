@@ -1,5 +1,5 @@
 #pragma once
-// Shared machinery of the numerical-stability suite (README "Numerical stability"): scene
+// Shared machinery of the numerical-stability suite (docs/stability.md): scene
 // builders, both grids for a scene, the per-ray agreement rule against the double-precision
 // brute force, exact (double) enumeration of the cells a segment crosses, step-bound checks and
 // a GPU-vs-reference comparison for camera rays.
@@ -72,7 +72,7 @@ inline Grids buildGrids(const Scene& s, GridBuildOptions uo = {}, AdaptiveBuildO
 }
 
 // ---------------------------------------------------------------------------------------------
-// Agreement of one float traversal answer with the double brute force (the README rule):
+// Agreement of one float traversal answer with the double brute force (docs/stability.md):
 //   same  : same triangle (or both miss), t within kRelT relative + absolute slack;
 //   tie   : different triangles, both hit at t equal to float precision (kFloatTie relative +
 //           the absolute slack: coplanar / shared edge / duplicate triangles, which no float

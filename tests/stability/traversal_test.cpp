@@ -130,7 +130,7 @@ TEST(Stability, LatticePointsEdgesCorners) {
 }
 
 // The tie rule, explicitly: a ray through a cell corner visits, in order, the cells that meet
-// there in the order z, then y, then x steps (README "Traversal rules").
+// there in the order z, then y, then x steps (docs/traversal.md).
 TEST(Stability, TieRuleOrderAtCorner) {
     Scene s = emptyScene();
     // 8 triangles at the corners of [0,8]^3 so the box is about [0,8]^3; lambda picks 8^3 cells.
