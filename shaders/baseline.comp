@@ -58,9 +58,9 @@ void main() {
                     v2 = refTris[3u * k + 2u].xyz;
                 } else {
                     tri = gridRef(k);
-                    v0 = triVerts[3u * tri].xyz;
-                    v1 = triVerts[3u * tri + 1u].xyz;
-                    v2 = triVerts[3u * tri + 2u].xyz;
+                    v0 = triVert(3u * tri).xyz;
+                    v1 = triVert(3u * tri + 1u).xyz;
+                    v2 = triVert(3u * tri + 2u).xyz;
                 }
                 if (BASELINE_WOOP) {
                     float t;

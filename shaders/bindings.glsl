@@ -26,6 +26,7 @@ layout(constant_id = kSpecOffsetMode) const uint OFFSET_MODE = kOffsetRobust;
 layout(constant_id = kSpecEffects) const uint EFFECTS = 0u;
 layout(constant_id = kSpecMaxDepth) const uint MAX_DEPTH = 0u;
 layout(constant_id = kSpecRefChunkShift) const uint REF_CHUNK_SHIFT = 0u;
+layout(constant_id = kSpecTriChunkShift) const uint TRI_CHUNK_SHIFT = 0u;
 const bool REFLECTION = (EFFECTS & kFxReflection) != 0u;
 const bool REFRACTION = (EFFECTS & kFxRefraction) != 0u;
 const bool SPECULAR = (EFFECTS & kFxSpecular) != 0u;
@@ -50,6 +51,7 @@ uint gLoopTicks = 0u;
 // Set kSetFrame: the frame, the scene, the outputs.
 layout(std140, set = kSetFrame, binding = kBindingFrame) uniform FrameBlock { FrameParams frame; };
 layout(std430, set = kSetFrame, binding = kBindingTriangles) restrict readonly buffer TriangleBlock { vec4 triVerts[]; };
+layout(std430, set = kSetFrame, binding = kBindingTriChunks) restrict readonly buffer TriChunkBlock { vec4 v[]; } triChunks[kTriChunkSlots];
 layout(std430, set = kSetFrame, binding = kBindingMaterials) restrict readonly buffer MaterialBlock { Material materials[]; };
 layout(set = kSetFrame, binding = kBindingColor, r32ui) uniform restrict writeonly uimage2D outColor;
 layout(std430, set = kSetFrame, binding = kBindingHitT) writeonly buffer HitTBlock { float outHitT[]; };
@@ -72,6 +74,20 @@ layout(std430, set = kSetGrid, binding = kBindingRefTris) restrict readonly buff
 layout(std430, set = kSetGrid, binding = kBindingBrickTable) restrict readonly buffer BrickTableBlock { uint brickTable[]; };
 layout(std430, set = kSetGrid, binding = kBindingBricks) restrict readonly buffer BrickBlock { uint bricks[]; };
 layout(std430, set = kSetGrid, binding = kBindingRefChunks) restrict readonly buffer RefChunkBlock { uint d[]; } refChunks[kRefChunkSlots];
+
+// Vertex i of the scene's triangles (3·triangle + corner; the one reader of kBindingTriangles):
+// one array, or chunks of 2^TRI_CHUNK_SHIFT vec4s where the scene passes the device's
+// per-descriptor range (layout.h), each named by a constant index.
+vec4 triVert(uint i) {
+    if (TRI_CHUNK_SHIFT == 0u) return triVerts[i];
+    uint j = i & ((1u << TRI_CHUNK_SHIFT) - 1u);
+    switch (i >> TRI_CHUNK_SHIFT) {
+        case 0u: return triVerts[j];
+        case 1u: return triChunks[0].v[j];
+        case 2u: return triChunks[1].v[j];
+        default: return triChunks[2].v[j];
+    }
+}
 
 // Reference k of the grid (the one reader of kBindingRefs): one array, or chunks of
 // 2^REF_CHUNK_SHIFT where the array passes the device's per-descriptor range (layout.h). Each

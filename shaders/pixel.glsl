@@ -16,12 +16,12 @@ vec3 primaryDirection(uvec2 px) { return primaryDirectionAt(px, vec2(0.5)); }
 // Triangle prim's unit normal facing the ray direction d (-d for a degenerate triangle) and
 // its material's albedo.
 void hitSurface(uint prim, vec3 d, out vec3 n, out vec3 albedo) {
-    vec3 v0 = triVerts[3u * prim].xyz;
-    n = cross(triVerts[3u * prim + 1u].xyz - v0, triVerts[3u * prim + 2u].xyz - v0);
+    vec3 v0 = triVert(3u * prim).xyz;
+    n = cross(triVert(3u * prim + 1u).xyz - v0, triVert(3u * prim + 2u).xyz - v0);
     float len = length(n);
     n = (len > 0.0) ? n / len : -d;
     if (dot(n, d) > 0.0) n = -n;
-    albedo = materials[floatBitsToUint(triVerts[3u * prim].w)].albedo.rgb;
+    albedo = materials[floatBitsToUint(triVert(3u * prim).w)].albedo.rgb;
 }
 
 // Lambert from the point light: the ambient term plus the lit part, n·l clamped, times the

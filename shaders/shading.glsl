@@ -147,7 +147,7 @@ bool sampleLight(uint li, uint s, vec3 p, uint hp, uvec3 key, out vec3 q, out bo
     LightTri lt = lightTris[pickLightTri(min(uint(fx), 16777215u))];
     float ux = clamp((fx - float(lt.cdfLo)) / float(lt.cdfHi - lt.cdfLo), 0.0, 1.0);
     uint base = 3u * lt.prim;
-    vec3 v0 = triVerts[base].xyz, v1 = triVerts[base + 1u].xyz, v2 = triVerts[base + 2u].xyz;
+    vec3 v0 = triVert(base).xyz, v1 = triVert(base + 1u).xyz, v2 = triVert(base + 2u).xyz;
     float su = sqrt(ux);
     q = (1.0 - su) * v0 + (su * (1.0 - u.y)) * v1 + (su * u.y) * v2;
     far = true;
@@ -159,7 +159,7 @@ bool sampleLight(uint li, uint s, vec3 p, uint hp, uvec3 key, out vec3 q, out bo
     if (lt.prim == hp || !(r2len > 0.0) || !(ngl > 0.0)) return false;
     float cosL = abs(dot(ng / ngl, toQ)) / sqrt(r2len);
     intensity = cosL * lt.areaOverP / (3.14159265358979324 * r2len * float(n));
-    tint = materials[floatBitsToUint(triVerts[base].w)].emission.rgb;
+    tint = materials[floatBitsToUint(triVert(base).w)].emission.rgb;
     return true;
 }
 
@@ -282,12 +282,12 @@ vec3 tracePath(uvec2 px, vec3 dir, uint cs, inout TraceStats st, inout uint rays
         bool inside = ((info >> 16) & 1u) != 0u;
         // Surface point from barycentrics (more accurate than o + t·d), the facing normal,
         // the light, and the shadow ray toward it.
-        vec3 v0 = triVerts[3u * hp].xyz, v1 = triVerts[3u * hp + 1u].xyz, v2 = triVerts[3u * hp + 2u].xyz;
+        vec3 v0 = triVert(3u * hp).xyz, v1 = triVert(3u * hp + 1u).xyz, v2 = triVert(3u * hp + 2u).xyz;
         vec3 p = v0 + hb.x * (v1 - v0) + hb.y * (v2 - v0);
         vec3 n, albedo;
         hitSurface(hp, d, n, albedo);
         if (kind == kRayPrimary && cs == 0u) n0 = n;
-        Material mat = materials[floatBitsToUint(triVerts[3u * hp].w)];
+        Material mat = materials[floatBitsToUint(triVert(3u * hp).w)];
         if (TEXTURES) albedo = textureAlbedo(mat, hp, hb, albedo);
         // Beer: what the medium absorbed on the way here.
         if (REFRACTION && inside) w *= pow(mat.absorb.rgb, vec3(ht));

@@ -50,9 +50,9 @@ void testRef(uint k, RayShear sh, float tMin, float tMax, uint skipPrim, inout f
     } else {
         tri = gridRef(k);
         if (tri == skipPrim) return;
-        v0 = triVerts[3u * tri].xyz;
-        v1 = triVerts[3u * tri + 1u].xyz;
-        v2 = triVerts[3u * tri + 2u].xyz;
+        v0 = triVert(3u * tri).xyz;
+        v1 = triVert(3u * tri + 1u).xyz;
+        v2 = triVert(3u * tri + 2u).xyz;
     }
     if (COUNT_PIXEL) st.tris++;
     float t;

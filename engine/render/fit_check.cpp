@@ -23,19 +23,19 @@ std::string mib(uint64_t bytes) {
 // The scene's own buffers (the same for either grid).
 void sceneBuffers(const Scene& scene, std::vector<BufferNeed>& out) {
     const uint64_t n = scene.triangleCount();
-    out.push_back({"triangles", n * kTriangleBytes, 3 * n, false, false, false});
+    out.push_back({"triangles", n * kTriangleBytes, 3 * n, false, true, false, gpu::kTriChunkSlots});
     if (sceneEffects(scene).smoothNormals) out.push_back({"corner normals", n * kTriangleBytes, 3 * n, false, false, false});
 }
 
 // Why `need` does not fit, or "" when it does.
 std::string misfit(const vk::Context& ctx, const BufferNeed& need) {
     const vk::Context::BufferLimits& lim = ctx.bufferLimits();
-    const uint64_t range = need.chunked ? chunkedRefCapacity(lim.storageRange) : lim.storageRange;
+    const uint64_t range = need.chunked ? chunkedRefCapacity(lim.storageRange, need.slots) : lim.storageRange;
     if (need.elements > kMax32)
         return std::to_string(need.elements) + " entries, past the 32-bit offsets the shaders use (" +
                std::to_string(kMax32) + ")";
     if (need.bytes > range)
-        return need.chunked ? "more than " + std::to_string(1 + gpu::kRefChunkSlots) + " chunks of maxStorageBufferRange (" +
+        return need.chunked ? "more than " + std::to_string(1 + need.slots) + " chunks of maxStorageBufferRange (" +
                                   mib(range) + " in all)"
                             : "more than maxStorageBufferRange (" + mib(range) + ")";
     if (need.bytes > lim.allocation) return "more than maxMemoryAllocationSize (" + mib(lim.allocation) + ")";
@@ -60,10 +60,10 @@ std::string firstMisfit(const vk::Context& ctx, const std::vector<BufferNeed>& n
 
 }  // namespace
 
-uint64_t chunkedRefCapacity(uint64_t maxRangeBytes) {
+uint64_t chunkedRefCapacity(uint64_t maxRangeBytes, uint32_t slots) {
     uint64_t chunk = 4;
     while (chunk * 2 <= maxRangeBytes) chunk *= 2;
-    return chunk * (1 + gpu::kRefChunkSlots);
+    return chunk * (1 + slots);
 }
 
 std::vector<BufferNeed> predictBuffers(const Scene& scene, GridKind grid, const GridBuildOptions& uniform,

@@ -5,8 +5,8 @@
 // budget and the uniform estimate on its lattice), so that a scene the device cannot hold is
 // refused in seconds rather than after a build of minutes; and after the build, with the exact
 // sizes (an estimate can be wrong). Each buffer is held to the limits that bind it: one
-// descriptor's range (maxStorageBufferRange; the references are bound in chunks, so up to
-// 1 + kRefChunkSlots ranges), one allocation (maxMemoryAllocationSize), 32-bit offsets, and all
+// descriptor's range (maxStorageBufferRange; the references and the triangles are bound in
+// chunks, so up to 1 + kRefChunkSlots and 1 + kTriChunkSlots ranges), one allocation (maxMemoryAllocationSize), 32-bit offsets, and all
 // of them together to the largest device-local heap. The inline triangle copies are never
 // refused: where they do not fit, the renderer leaves them out (GpuGrid::inlineTrianglesAvailable).
 #include <cstdint>
@@ -16,6 +16,7 @@
 #include "accel/adaptive_grid.h"
 #include "accel/uniform_grid.h"
 #include "render/gpu_grid.h"
+#include "shared/layout.h"
 #include "scene/scene.h"
 #include "vk/context.h"
 
@@ -26,8 +27,9 @@ struct BufferNeed {
     uint64_t bytes = 0;
     uint64_t elements = 0;  // entries a 32-bit index reaches (0: not indexed past 2^32)
     bool estimated = false; // a prediction (the build decides), not the exact size
-    bool chunked = false;   // bound in chunks (the references), else one descriptor
+    bool chunked = false;   // bound in chunks (the references, the triangles), else one descriptor
     bool bound = false;     // an upper bound the build keeps to (checked before it only as part of the total)
+    uint32_t slots = gpu::kRefChunkSlots;  // chunked: chunks past the first the shaders bind
 };
 
 // The buffers a build would need, before building (GridKind chooses which options apply).
@@ -48,7 +50,8 @@ void checkBuffersFit(const vk::Context& ctx, const std::string& sceneName, const
 void checkSceneFits(const vk::Context& ctx, const Scene& scene, GridKind grid, const GridBuildOptions& uniform,
                     const AdaptiveBuildOptions& adaptive);
 
-// Bytes of references the chunked bindings hold at most on a device of this range.
-uint64_t chunkedRefCapacity(uint64_t maxRangeBytes);
+// Bytes of references the chunked bindings hold at most on a device of this range (chunks past
+// the first: `slots`).
+uint64_t chunkedRefCapacity(uint64_t maxRangeBytes, uint32_t slots = gpu::kRefChunkSlots);
 
 }  // namespace gt

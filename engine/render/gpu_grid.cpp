@@ -277,27 +277,35 @@ void GpuGrid::writeSet(const Lookup& l) const {
 }
 
 // Bytes chunk c of the references binds (the whole buffer when unsplit).
-VkDeviceSize GpuGrid::refChunkRange(uint32_t c) const {
-    if (refChunkShift_ == 0) return VK_WHOLE_SIZE;
-    const uint64_t chunk = uint64_t(1) << (refChunkShift_ + 2), offset = uint64_t(c) * chunk;
-    return std::min<uint64_t>(chunk, refs_.size - offset);
-}
+VkDeviceSize GpuGrid::refChunkRange(uint32_t c) const { return chunkRange(refs_.size, 4, refChunkShift_, c); }
 
 uint32_t refChunkShift(uint64_t refs, uint64_t maxRangeBytes, uint64_t offsetAlignment) {
-    if (refs * 4 <= maxRangeBytes) return 0;
+    return chunkShift(refs, 4, gpu::kRefChunkSlots, maxRangeBytes, offsetAlignment, "grid references",
+                      "use the uniform grid, a smaller --lambda or a smaller scene");
+}
+
+uint32_t chunkShift(uint64_t elements, uint64_t elementBytes, uint32_t slots, uint64_t maxRangeBytes,
+                    uint64_t offsetAlignment, const std::string& what, const std::string& hint) {
+    if (elements * elementBytes <= maxRangeBytes) return 0;
     uint32_t shift = 0;
-    while ((uint64_t(4) << (shift + 1)) <= maxRangeBytes) ++shift;
-    const uint64_t chunkBytes = uint64_t(4) << shift;
-    const uint64_t chunks = (refs + (uint64_t(1) << shift) - 1) >> shift;
+    while ((elementBytes << (shift + 1)) <= maxRangeBytes) ++shift;
+    const uint64_t chunkBytes = elementBytes << shift;
+    const uint64_t chunks = (elements + (uint64_t(1) << shift) - 1) >> shift;
     if (chunkBytes % std::max<uint64_t>(offsetAlignment, 1) != 0)
-        throw Error("grid references: chunks of " + std::to_string(chunkBytes) +
+        throw Error(what + ": chunks of " + std::to_string(chunkBytes) +
                     " bytes do not meet the device's minStorageBufferOffsetAlignment (" + std::to_string(offsetAlignment) + ")");
-    if (chunks > 1 + gpu::kRefChunkSlots)
-        throw Error("grid references: " + std::to_string(refs) + " references (" + std::to_string(refs * 4) +
+    if (chunks > 1 + slots)
+        throw Error(what + ": " + std::to_string(elements) + " entries (" + std::to_string(elements * elementBytes) +
                     " bytes) need " + std::to_string(chunks) + " chunks of maxStorageBufferRange (" +
-                    std::to_string(maxRangeBytes) + " bytes), more than the " + std::to_string(1 + gpu::kRefChunkSlots) +
-                    " the shaders bind; use the uniform grid, a smaller --lambda or a smaller scene");
+                    std::to_string(maxRangeBytes) + " bytes), more than the " + std::to_string(1 + slots) +
+                    " the shaders bind; " + hint);
     return shift;
+}
+
+VkDeviceSize chunkRange(uint64_t bytes, uint64_t elementBytes, uint32_t shift, uint32_t c) {
+    if (shift == 0) return VK_WHOLE_SIZE;
+    const uint64_t chunk = elementBytes << shift, offset = uint64_t(c) * chunk;
+    return std::min<uint64_t>(chunk, bytes - offset);
 }
 
 }  // namespace gt

@@ -2,6 +2,7 @@
 
 #include <cstring>
 
+#include "render/gpu_grid.h"
 #include "scene/texture.h"
 #include "scene/emissive.h"
 #include "shared/layout.h"
@@ -34,7 +35,11 @@ GpuScene::GpuScene(const vk::Context& ctx, const Scene& scene) {
         packed_[3 * i + 1] = glm::vec4(scene.vertices[t.y], 0.0f);
         packed_[3 * i + 2] = glm::vec4(scene.vertices[t.z], 0.0f);
     }
-    triangles_ = vk::createStorageBuffer(ctx, packed_.data(), packed_.size() * sizeof(glm::vec4), "triangles");
+    // Bound whole where one descriptor holds it, else in chunks (kBindingTriChunks, layout.h).
+    triChunkShift_ = chunkShift(packed_.size(), sizeof(glm::vec4), gpu::kTriChunkSlots, ctx.limits().maxStorageBufferRange,
+                                ctx.limits().minStorageBufferOffsetAlignment, scene.name + ": triangles", "use a smaller scene");
+    triangles_ = vk::createStorageBuffer(ctx, packed_.data(), packed_.size() * sizeof(glm::vec4), "triangles",
+                                         triChunkShift_ != 0);
 
     effects_ = sceneEffects(scene);
     // Textures (kFxTextures only): every texture's texels one after another, each material's

@@ -32,6 +32,8 @@ public:
     glm::dvec3 origin() const { return origin_; }
     const Bounds& bounds() const { return bounds_; }  // world
     const vk::Buffer& triangles() const { return triangles_; }
+    // vec4s per chunk of the triangles = 2^triChunkShift() (kSpecTriChunkShift; 0 = bound whole).
+    uint32_t triChunkShift() const { return triChunkShift_; }
     const vk::Buffer& materials() const { return materials_; }
     const vk::Buffer& cornerNormals() const { return normals_; }  // kBindingNormals (one dummy vec4 without)
     const vk::Buffer& texCoords() const { return texCoords_; }     // kBindingTexCoords (one dummy vec2 without)
@@ -50,7 +52,7 @@ public:
     }
 
 private:
-    uint32_t numTriangles_ = 0, numLightTris_ = 0;
+    uint32_t numTriangles_ = 0, numLightTris_ = 0, triChunkShift_ = 0;
     glm::dvec3 light_{0}, origin_{0};
     std::vector<Light> lights_;
     bool followsCamera_ = false;

@@ -231,16 +231,39 @@ void Renderer::writeFrameSet() {
         if (b.type == gpu::BindingType::StorageImage) {
             w.pImageInfo = &image;
         } else {
-            // Dynamic bindings see one slot's part; the offset picks the slot.
-            const VkDeviceSize range = b.binding == gpu::kBindingFrame      ? sizeof(gpu::FrameParams)
-                                       : b.binding == gpu::kBindingCounters ? sizeof(gpu::TraceCounters)
-                                                                            : VK_WHOLE_SIZE;
+            // Dynamic bindings see one slot's part; the offset picks the slot. The triangles'
+            // first chunk where they are bound in chunks.
+            const VkDeviceSize range = b.binding == gpu::kBindingFrame       ? sizeof(gpu::FrameParams)
+                                       : b.binding == gpu::kBindingCounters  ? sizeof(gpu::TraceCounters)
+                                       : b.binding == gpu::kBindingTriangles ? triangleChunkRange(0)
+                                                                             : VK_WHOLE_SIZE;
             infos[n] = {bufs[b.binding]->get(), 0, range};
             w.pBufferInfo = &infos[n];
         }
         ++n;
     }
     vkUpdateDescriptorSets(ctx_.device(), n, writes, 0, nullptr);
+
+    // Triangle chunks 1..kTriChunkSlots; slots past the last chunk bind chunk 0 again.
+    const vk::Buffer& tris = scene_->triangles();
+    const uint32_t shift = scene_->triChunkShift();
+    VkDescriptorBufferInfo chunks[gpu::kTriChunkSlots];
+    for (uint32_t i = 0; i < gpu::kTriChunkSlots; ++i) {
+        const uint64_t offset = shift ? (uint64_t(i) + 1) * (uint64_t(sizeof(glm::vec4)) << shift) : tris.size;
+        chunks[i] = offset < tris.size ? VkDescriptorBufferInfo{tris.get(), offset, triangleChunkRange(i + 1)}
+                                       : VkDescriptorBufferInfo{tris.get(), 0, triangleChunkRange(0)};
+    }
+    VkWriteDescriptorSet cw{VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET};
+    cw.dstSet = frameSet_;
+    cw.dstBinding = gpu::kBindingTriChunks;
+    cw.descriptorCount = gpu::kTriChunkSlots;
+    cw.descriptorType = VK_DESCRIPTOR_TYPE_STORAGE_BUFFER;
+    cw.pBufferInfo = chunks;
+    vkUpdateDescriptorSets(ctx_.device(), 1, &cw, 0, nullptr);
+}
+
+VkDeviceSize Renderer::triangleChunkRange(uint32_t c) const {
+    return chunkRange(scene_->triangles().size, sizeof(glm::vec4), scene_->triChunkShift(), c);
 }
 
 // The pipeline variant for the options in force (specialization constants, shared/layout.h),
@@ -260,6 +283,7 @@ void Renderer::selectPipeline() {
     spec.set(gpu::kSpecTraceOnly, opt_.traceOnly && !opt_.baseline);
     spec.set(gpu::kSpecInlineTris, opt_.inlineTriangles && grid_->inlineTrianglesAvailable());
     spec.set(gpu::kSpecRefChunkShift, grid_->refChunkShift());
+    spec.set(gpu::kSpecTriChunkShift, scene_->triChunkShift());
     spec.set(gpu::kSpecEmptyRadii, !lookup_->occ.radii.empty());
     spec.set(gpu::kSpecBaselineWoop, opt_.baselineWoop);
     spec.set(gpu::kSpecTileOwners, opt_.tileOwners);

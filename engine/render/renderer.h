@@ -198,6 +198,7 @@ private:
     void apply();
     void ensureOutputs();
     void writeFrameSet();
+    VkDeviceSize triangleChunkRange(uint32_t c) const;  // bytes chunk c of the triangles binds
     void selectPipeline();
     void scheduleFor(VkExtent2D extent, uint32_t& gx, uint32_t& gy) const;
     // The one place a frame's parameters are filled (camera, grid, light, image, schedule).

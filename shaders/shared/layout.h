@@ -87,6 +87,12 @@ GT_CONST kBindingCount = 23;     // one more than the highest binding number
 // descriptors, one per binding number); kChunkBindings below lists it.
 GT_CONST kBindingRefChunks = 21;  // [grid] uint[] x kRefChunkSlots: reference chunks 1..kRefChunkSlots
 GT_CONST kRefChunkSlots = 7;      // so at most 8 chunks: 1 GiB of references on llvmpipe
+// The scene's triangles (kBindingTriangles) likewise: chunk 0 at kBindingTriangles, chunk c >= 1
+// at element c - 1 of kBindingTriChunks, 2^kSpecTriChunkShift vec4s each; triVert() in
+// bindings.glsl is the one reader. Three slots: llvmpipe binds at most 32 storage buffers a
+// stage, and four chunks of its 128 MiB range hold 11 M triangles.
+GT_CONST kBindingTriChunks = 23;  // [frame] vec4[] x kTriChunkSlots: triangle chunks 1..kTriChunkSlots
+GT_CONST kTriChunkSlots = 3;
 
 // ---- specialization constant ids -------------------------------------------------------------
 GT_CONST kSpecShadows = 0;      // bool: trace one shadow ray per primary hit
@@ -162,6 +168,8 @@ GT_CONST kSpecAccumulate = 23;  // bool: progressive refinement (the window at r
 // Frames the running mean of kSpecAccumulate averages evenly; past them it becomes a moving
 // average over about this many frames (the window keeps refining without a float sum growing).
 GT_CONST kAccumulateFrames = 1024;
+GT_CONST kSpecTriChunkShift = 24; // uint: vec4s per chunk of kBindingTriangles/kBindingTriChunks = 2^shift;
+                                  // 0 = one chunk (triVert reads kBindingTriangles directly)
 
 // kSpecEffects bits. Shadows stay kSpecShadows (their own switch since the first kernel).
 GT_CONST kFxReflection = 1u;     // mirror rays (mirror materials, and glass's Fresnel reflection)
@@ -432,6 +440,7 @@ struct ChunkBindingDecl {
 };
 inline constexpr ChunkBindingDecl kChunkBindings[] = {
     {kBindingRefChunks, kSetGrid, kRefChunkSlots},
+    {kBindingTriChunks, kSetFrame, kTriChunkSlots},
 };
 constexpr bool bindingTableInOrder() {
     uint next = 0;
@@ -444,6 +453,7 @@ constexpr bool bindingTableInOrder() {
 static_assert(bindingTableInOrder(), "kBindings lists each binding once, in ascending order, in set 0 or 1");
 static_assert(kViewCount == 5 && kSpecDebugView == 14);
 static_assert(kRefChunkSlots == 7, "gridRef() in bindings.glsl names each slot in a case of its own");
+static_assert(kTriChunkSlots == 3, "triVert() in bindings.glsl names each slot in a case of its own");
 }  // namespace gt::gpu
 #endif
 #undef GT_CONST

@@ -119,12 +119,67 @@ TEST(LargeScene, ChunkedReferencesMatchWholeAdaptive) {
     expectChunkedMatchesWhole(scene, grid, other);
 }
 
+// The triangles bound in chunks (kBindingTriChunks) where they pass one descriptor's range: the
+// same image, hits and distances as bound whole, through the real kernel (shadows on, both
+// inline settings) and the baseline kernel.
+TEST(LargeScene, ChunkedTrianglesMatchWhole) {
+    const Scene scene = makeProceduralScene("random:3000:5");
+    GridBuildOptions o;
+    o.lambda = 1;  // few cells: the triangles outweigh every other buffer
+    const UniformGrid grid = buildUniformGrid(scene, o);
+    const uint64_t triBytes = scene.triangleCount() * 48ull;
+    uint64_t range = 4096;
+    while (range < grid.cellStart.size() * 4ull || range * (1 + gpu::kTriChunkSlots) < triBytes) range *= 2;
+    ASSERT_GE(triBytes, 2 * range) << "the triangles must span at least three chunks";
+    std::unique_ptr<vk::Context> small = contextWithRange(range);
+    const Camera cam = Camera::defaultFor(scene.bounds(), kW, kH);
+    for (int kernel = 0; kernel < 3; ++kernel) {
+        auto frame = [&](vk::Context& ctx, uint32_t& shift) {
+            Renderer r(ctx, scene, grid);
+            TraceOptions t;
+            t.width = kW;
+            t.height = kH;
+            t.dumpHits = true;
+            t.inlineTriangles = kernel == 1;
+            t.baseline = kernel == 2;
+            r.setOptions(t);
+            r.render(cam);
+            shift = r.scene().triChunkShift();
+            return Frame{r.readColor(), r.readHitPrim(), r.readHitT(), 0};
+        };
+        uint32_t wholeShift = 0, chunkedShift = 0;
+        const Frame whole = frame(test::gpu(), wholeShift), chunked = frame(*small, chunkedShift);
+        EXPECT_EQ(wholeShift, 0u);
+        EXPECT_NE(chunkedShift, 0u) << "range " << range << " for " << triBytes << " bytes of triangles";
+        EXPECT_EQ(chunked.color, whole.color) << "kernel " << kernel;
+        EXPECT_EQ(chunked.prim, whole.prim) << "kernel " << kernel;
+        EXPECT_EQ(chunked.t, whole.t) << "kernel " << kernel;
+        uint64_t hits = 0;
+        for (uint32_t p : whole.prim) hits += p != 0xFFFFFFFFu;
+        EXPECT_GT(hits, uint64_t(kW) * kH / 8) << "the frame must hit the scene";
+    }
+    EXPECT_EQ(small->validationErrors(), 0u);
+    // Past 1 + kTriChunkSlots chunks: refused before anything is uploaded, naming the buffer.
+    std::unique_ptr<vk::Context> tiny = contextWithRange(range / 4);
+    try {
+        checkBuffersFit(*tiny, scene.name, gridBuffers(scene, grid), "");
+        FAIL() << "expected a refusal";
+    } catch (const Error& e) {
+        EXPECT_NE(std::string(e.what()).find("the triangles buffer needs"), std::string::npos) << e.what();
+        EXPECT_NE(std::string(e.what()).find("4 chunks of maxStorageBufferRange"), std::string::npos) << e.what();
+    }
+    test::expectNoNewValidationErrors();
+}
+
 TEST(LargeScene, ChunkShiftSplitsOnlyPastTheRange) {
     EXPECT_EQ(refChunkShift(1000, 4000, 16), 0u);
     EXPECT_EQ(refChunkShift(1025, 4096, 16), 10u);  // 1024 references (4096 bytes) a chunk
     EXPECT_EQ(refChunkShift(8 * 1024, 4096, 16), 10u);
     EXPECT_THROW(refChunkShift(8 * 1024 + 1, 4096, 16), Error);  // a ninth chunk
     EXPECT_EQ(chunkedRefCapacity(5000), 8u * 4096);
+    EXPECT_EQ(chunkShift(256, 16, 3, 4096, 16, "t", ""), 0u);
+    EXPECT_EQ(chunkShift(257, 16, 3, 4096, 16, "t", ""), 8u);  // 256 vec4s (4096 bytes) a chunk
+    EXPECT_THROW(chunkShift(4 * 256 + 1, 16, 3, 4096, 16, "t", ""), Error);  // a fifth chunk
 }
 
 // The estimate before the build is within a factor of the exact count (random triangles are
