@@ -376,6 +376,13 @@ TEST_F(CliGpu, SceneTooLargeForTheDeviceIsRefusedBeforeTheBuild) {
     EXPECT_EQ(r.exitCode, 0) << r.output;
     EXPECT_EQ(r.output.find(" ref_chunks=1 "), std::string::npos) << r.output;
     EXPECT_CONTAINS(r.output, " inline_tris=off(fallback) ");
+    EXPECT_CONTAINS(r.output, " tri_chunks=1 ");
+    // 3000 triangles (144,000 bytes) in descriptors of 64 KiB: the triangles take three chunks.
+    r = runWithEnv("GT_DEVICE_LIMITS", "storage_range=65536",
+                   {"render", "--scene", "random:3000", "--grid", "uniform", "--res", "16x16", "--frames", "1", "--out", ""},
+                   dir_);
+    EXPECT_EQ(r.exitCode, 0) << r.output;
+    EXPECT_CONTAINS(r.output, " tri_chunks=3 ");
 }
 
 // An allocation that fails (out of device memory, injected) ends the run with a message naming
