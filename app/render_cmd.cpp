@@ -8,6 +8,7 @@
 
 #include "cli_util.h"
 #include "render/fit_check.h"
+#include "render/trace_layout.h"
 #include "timing.h"
 #include "util/error.h"
 #include "util/io.h"
@@ -169,12 +170,9 @@ int runRender(const RenderArgs& a) {
     // the descriptors the references take (1: bound whole).
     const char* inlineTris = renderer.inlineTrianglesFellBack() ? "off(fallback)"
                              : used.inlineTriangles ? "on" : "off";
-    const uint32_t shift = renderer.grid().refChunkShift();
     const uint64_t refCount = g.uniform ? g.uniform->refs.size() : g.adaptive->refs.size();
-    const uint32_t refChunks = shift ? uint32_t((refCount + (uint64_t(1) << shift) - 1) >> shift) : 1u;
-    const uint32_t triShift = renderer.scene().triChunkShift();
-    const uint64_t triVerts = 3ull * scene.triangles.size();
-    const uint32_t triChunks = triShift ? uint32_t((triVerts + (uint64_t(1) << triShift) - 1) >> triShift) : 1u;
+    const uint32_t refChunks = chunkCount(refCount, renderer.grid().refChunkShift());
+    const uint32_t triChunks = chunkCount(3ull * scene.triangles.size(), renderer.scene().triChunkShift());
     std::printf("device=%s scene=%s tris=%zu res=%ux%u grid=%s build_ms=%.3f frame_ms=%.4f p95_ms=%.4f mrays=%.3f "
                 "shadows=%d effects=%s max_depth=%u light_samples=%u spp=%u shared=%d schedule=%s inline_tris=%s ref_chunks=%u "
                 "tri_chunks=%u groups=%ux%u driver=%s%s\n",

@@ -260,20 +260,7 @@ void GpuGrid::writeSet(const Lookup& l) const {
     }
     vkUpdateDescriptorSets(ctx_.device(), n, writes, 0, nullptr);
 
-    // Reference chunks 1..kRefChunkSlots; slots past the last chunk bind chunk 0 again.
-    VkDescriptorBufferInfo chunks[gpu::kRefChunkSlots];
-    for (uint32_t i = 0; i < gpu::kRefChunkSlots; ++i) {
-        const uint64_t offset = refChunkShift_ ? (uint64_t(i) + 1) << (refChunkShift_ + 2) : refs_.size;
-        chunks[i] = offset < refs_.size ? VkDescriptorBufferInfo{refs_.get(), offset, refChunkRange(i + 1)}
-                                        : VkDescriptorBufferInfo{refs_.get(), 0, refChunkRange(0)};
-    }
-    VkWriteDescriptorSet w{VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET};
-    w.dstSet = l.set;
-    w.dstBinding = gpu::kBindingRefChunks;
-    w.descriptorCount = gpu::kRefChunkSlots;
-    w.descriptorType = VK_DESCRIPTOR_TYPE_STORAGE_BUFFER;
-    w.pBufferInfo = chunks;
-    vkUpdateDescriptorSets(ctx_.device(), 1, &w, 0, nullptr);
+    writeChunkSlots(ctx_, l.set, gpu::kBindingRefChunks, gpu::kRefChunkSlots, refs_, 4, refChunkShift_);
 }
 
 // Bytes chunk c of the references binds (the whole buffer when unsplit).
@@ -282,30 +269,6 @@ VkDeviceSize GpuGrid::refChunkRange(uint32_t c) const { return chunkRange(refs_.
 uint32_t refChunkShift(uint64_t refs, uint64_t maxRangeBytes, uint64_t offsetAlignment) {
     return chunkShift(refs, 4, gpu::kRefChunkSlots, maxRangeBytes, offsetAlignment, "grid references",
                       "use the uniform grid, a smaller --lambda or a smaller scene");
-}
-
-uint32_t chunkShift(uint64_t elements, uint64_t elementBytes, uint32_t slots, uint64_t maxRangeBytes,
-                    uint64_t offsetAlignment, const std::string& what, const std::string& hint) {
-    if (elements * elementBytes <= maxRangeBytes) return 0;
-    uint32_t shift = 0;
-    while ((elementBytes << (shift + 1)) <= maxRangeBytes) ++shift;
-    const uint64_t chunkBytes = elementBytes << shift;
-    const uint64_t chunks = (elements + (uint64_t(1) << shift) - 1) >> shift;
-    if (chunkBytes % std::max<uint64_t>(offsetAlignment, 1) != 0)
-        throw Error(what + ": chunks of " + std::to_string(chunkBytes) +
-                    " bytes do not meet the device's minStorageBufferOffsetAlignment (" + std::to_string(offsetAlignment) + ")");
-    if (chunks > 1 + slots)
-        throw Error(what + ": " + std::to_string(elements) + " entries (" + std::to_string(elements * elementBytes) +
-                    " bytes) need " + std::to_string(chunks) + " chunks of maxStorageBufferRange (" +
-                    std::to_string(maxRangeBytes) + " bytes), more than the " + std::to_string(1 + slots) +
-                    " the shaders bind; " + hint);
-    return shift;
-}
-
-VkDeviceSize chunkRange(uint64_t bytes, uint64_t elementBytes, uint32_t shift, uint32_t c) {
-    if (shift == 0) return VK_WHOLE_SIZE;
-    const uint64_t chunk = elementBytes << shift, offset = uint64_t(c) * chunk;
-    return std::min<uint64_t>(chunk, bytes - offset);
 }
 
 }  // namespace gt

@@ -28,14 +28,7 @@ const char* gridKindName(GridKind g);
 // maxRangeBytes, else log2 of the references per chunk (the largest power of two within the
 // range). Throws gt::Error when it needs more chunks than the shaders bind (1 + kRefChunkSlots).
 uint32_t refChunkShift(uint64_t refs, uint64_t maxRangeBytes, uint64_t offsetAlignment);
-// The same for any array bound in up to 1 + slots chunks: `elements` entries of `elementBytes`
-// (a power of two); 0 when one descriptor holds it, else log2 of the entries per chunk. Throws
-// gt::Error naming `what` (and `hint`, what to do instead) when more chunks are needed.
-uint32_t chunkShift(uint64_t elements, uint64_t elementBytes, uint32_t slots, uint64_t maxRangeBytes,
-                    uint64_t offsetAlignment, const std::string& what, const std::string& hint);
-// Bytes of chunk c of an array of `bytes` bound in chunks of 2^shift entries of `elementBytes`
-// (VK_WHOLE_SIZE when shift is 0).
-VkDeviceSize chunkRange(uint64_t bytes, uint64_t elementBytes, uint32_t shift, uint32_t c);
+
 
 class GpuGrid {
 public:

@@ -2,7 +2,7 @@
 
 #include <cstring>
 
-#include "render/gpu_grid.h"
+#include "render/trace_layout.h"
 #include "scene/texture.h"
 #include "scene/emissive.h"
 #include "shared/layout.h"

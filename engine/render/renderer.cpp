@@ -244,22 +244,8 @@ void Renderer::writeFrameSet() {
     }
     vkUpdateDescriptorSets(ctx_.device(), n, writes, 0, nullptr);
 
-    // Triangle chunks 1..kTriChunkSlots; slots past the last chunk bind chunk 0 again.
-    const vk::Buffer& tris = scene_->triangles();
-    const uint32_t shift = scene_->triChunkShift();
-    VkDescriptorBufferInfo chunks[gpu::kTriChunkSlots];
-    for (uint32_t i = 0; i < gpu::kTriChunkSlots; ++i) {
-        const uint64_t offset = shift ? (uint64_t(i) + 1) * (uint64_t(sizeof(glm::vec4)) << shift) : tris.size;
-        chunks[i] = offset < tris.size ? VkDescriptorBufferInfo{tris.get(), offset, triangleChunkRange(i + 1)}
-                                       : VkDescriptorBufferInfo{tris.get(), 0, triangleChunkRange(0)};
-    }
-    VkWriteDescriptorSet cw{VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET};
-    cw.dstSet = frameSet_;
-    cw.dstBinding = gpu::kBindingTriChunks;
-    cw.descriptorCount = gpu::kTriChunkSlots;
-    cw.descriptorType = VK_DESCRIPTOR_TYPE_STORAGE_BUFFER;
-    cw.pBufferInfo = chunks;
-    vkUpdateDescriptorSets(ctx_.device(), 1, &cw, 0, nullptr);
+    writeChunkSlots(ctx_, frameSet_, gpu::kBindingTriChunks, gpu::kTriChunkSlots, scene_->triangles(),
+                    sizeof(glm::vec4), scene_->triChunkShift());
 }
 
 VkDeviceSize Renderer::triangleChunkRange(uint32_t c) const {

@@ -1,8 +1,10 @@
 #include "render/trace_layout.h"
 
+#include <algorithm>
 #include <map>
 #include <vector>
 
+#include "util/error.h"
 #include "vk/check.h"
 
 namespace gt {
@@ -47,6 +49,52 @@ vk::UniqueDescriptorPool createTracePool(const vk::Context& ctx, uint32_t set, u
     VkDescriptorPool pool;
     VK_CHECK(vkCreateDescriptorPool(ctx.device(), &ci, nullptr, &pool));
     return vk::UniqueDescriptorPool(ctx.device(), pool);
+}
+
+uint32_t chunkShift(uint64_t elements, uint64_t elementBytes, uint32_t slots, uint64_t maxRangeBytes,
+                    uint64_t offsetAlignment, const std::string& what, const std::string& hint) {
+    if (elements * elementBytes <= maxRangeBytes) return 0;
+    uint32_t shift = 0;
+    while ((elementBytes << (shift + 1)) <= maxRangeBytes) ++shift;
+    const uint64_t chunkBytes = elementBytes << shift;
+    const uint64_t chunks = (elements + (uint64_t(1) << shift) - 1) >> shift;
+    if (chunkBytes % std::max<uint64_t>(offsetAlignment, 1) != 0)
+        throw Error(what + ": chunks of " + std::to_string(chunkBytes) +
+                    " bytes do not meet the device's minStorageBufferOffsetAlignment (" + std::to_string(offsetAlignment) + ")");
+    if (chunks > 1 + slots)
+        throw Error(what + ": " + std::to_string(elements) + " entries (" + std::to_string(elements * elementBytes) +
+                    " bytes) need " + std::to_string(chunks) + " chunks of maxStorageBufferRange (" +
+                    std::to_string(maxRangeBytes) + " bytes), more than the " + std::to_string(1 + slots) +
+                    " the shaders bind; " + hint);
+    return shift;
+}
+
+VkDeviceSize chunkRange(uint64_t bytes, uint64_t elementBytes, uint32_t shift, uint32_t c) {
+    if (shift == 0) return VK_WHOLE_SIZE;
+    const uint64_t chunk = elementBytes << shift, offset = uint64_t(c) * chunk;
+    return std::min<uint64_t>(chunk, bytes - offset);
+}
+
+uint32_t chunkCount(uint64_t elements, uint32_t shift) {
+    return shift ? uint32_t((elements + (uint64_t(1) << shift) - 1) >> shift) : 1u;
+}
+
+void writeChunkSlots(const vk::Context& ctx, VkDescriptorSet set, uint32_t binding, uint32_t slots,
+                     const vk::Buffer& buffer, uint64_t elementBytes, uint32_t shift) {
+    std::vector<VkDescriptorBufferInfo> chunks(slots);
+    for (uint32_t i = 0; i < slots; ++i) {
+        const uint64_t offset = shift ? (uint64_t(i) + 1) * (elementBytes << shift) : buffer.size;
+        chunks[i] = offset < buffer.size
+                        ? VkDescriptorBufferInfo{buffer.get(), offset, chunkRange(buffer.size, elementBytes, shift, i + 1)}
+                        : VkDescriptorBufferInfo{buffer.get(), 0, chunkRange(buffer.size, elementBytes, shift, 0)};
+    }
+    VkWriteDescriptorSet w{VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET};
+    w.dstSet = set;
+    w.dstBinding = binding;
+    w.descriptorCount = slots;
+    w.descriptorType = VK_DESCRIPTOR_TYPE_STORAGE_BUFFER;
+    w.pBufferInfo = chunks.data();
+    vkUpdateDescriptorSets(ctx.device(), 1, &w, 0, nullptr);
 }
 
 }  // namespace gt

@@ -9,11 +9,7 @@ std::vector<gpu::LightTri> emissiveTriangles(const Scene& scene) {
     std::vector<double> areas;
     double total = 0.0;
     for (size_t i = 0; i < scene.triangles.size(); ++i) {
-        const uint32_t m = i < scene.materialIds.size() ? scene.materialIds[i] : 0;
-        if (m >= scene.materials.size() || !scene.materials[m].emits()) continue;
-        const glm::uvec3 t = scene.triangles[i];
-        const glm::dvec3 a(scene.vertices[t.x]), b(scene.vertices[t.y]), c(scene.vertices[t.z]);
-        const double area = 0.5 * glm::length(glm::cross(b - a, c - a));
+        const double area = scene.emissiveArea(i);
         if (!(area > 0.0)) continue;
         prims.push_back(uint32_t(i));
         areas.push_back(area);

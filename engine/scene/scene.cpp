@@ -73,14 +73,17 @@ std::vector<Light> Scene::frameLights(const Camera& cam) const {
     return {l};
 }
 
+double Scene::emissiveArea(size_t i) const {
+    const uint32_t m = i < materialIds.size() ? materialIds[i] : 0;
+    if (m >= materials.size() || !materials[m].emits()) return 0.0;
+    const glm::uvec3 t = triangles[i];
+    const glm::dvec3 a(vertices[t.x]), b(vertices[t.y]), c(vertices[t.z]);
+    return 0.5 * glm::length(glm::cross(b - a, c - a));
+}
+
 bool Scene::emitsLight() const {
-    for (size_t i = 0; i < triangles.size(); ++i) {
-        const uint32_t m = i < materialIds.size() ? materialIds[i] : 0;
-        if (m >= materials.size() || !materials[m].emits()) continue;
-        const glm::uvec3 t = triangles[i];
-        const glm::dvec3 a(vertices[t.x]), b(vertices[t.y]), c(vertices[t.z]);
-        if (glm::length(glm::cross(b - a, c - a)) > 0.0) return true;
-    }
+    for (size_t i = 0; i < triangles.size(); ++i)
+        if (emissiveArea(i) > 0.0) return true;
     return false;
 }
 

@@ -115,8 +115,10 @@ struct Scene {
     // emissive triangles (it is lit by them alone: an OBJ's lamp, a scene file's emissive
     // mesh); else one point light at lightPosition().
     std::vector<Light> effectiveLights() const;
-    // Some triangle of positive area has a material that emits (Ke, "emission"): the scene
-    // brings its own light.
+    // Triangle i's area where its material emits (Ke, "emission"), else 0: what makes it one of
+    // the emissive triangles sampled as lights (scene/emissive.h).
+    double emissiveArea(size_t i) const;
+    // Some triangle has positive emissiveArea: the scene brings its own light.
     bool emitsLight() const;
     // Set by the OBJ loader and by scene files that give no light (of their own or of their
     // procedural scene) and have no emissive triangles: the renderer and the oracle then light

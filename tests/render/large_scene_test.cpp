@@ -12,6 +12,7 @@
 #include "render/gpu_fixture.h"
 #include "render/gpu_grid.h"
 #include "render/renderer.h"
+#include "render/trace_layout.h"
 #include "scene/camera.h"
 #include "scene/procedural.h"
 #include "util/error.h"
