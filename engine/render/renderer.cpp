@@ -197,7 +197,7 @@ void Renderer::ensureOutputs() {
     hitT_ = vk::createStorageBuffer(ctx_, nullptr, opt_.dumpHits ? pixels * 4 : 16, "hit distances");
     hitPrim_ = vk::createStorageBuffer(ctx_, nullptr, opt_.dumpHits ? pixels * 4 : 16, "hit triangles");
     tileOwners_ = vk::createStorageBuffer(ctx_, nullptr, opt_.tileOwners ? tiles * 4 : 16, "tile owners");
-    accum_ = vk::createStorageBuffer(ctx_, nullptr, opt_.accumulate ? pixels * 16 : 16, "accumulated colour");
+    accum_ = vk::createStorageBuffer(ctx_, nullptr, opt_.accumulate ? pixels * sizeof(glm::vec4) : 16, "accumulated colour");
     outputKey_ = key;
     writeFrameSet();
 }
