@@ -25,7 +25,7 @@ test: build
 
 # Re-render the golden images (an explicit step: never done by the tests themselves).
 golden: build
-	GT_BLESS=1 ./$(BUILD)/tests/render_tests --gtest_filter='*Golden*uniform*'
+	GT_BLESS=1 ./$(BUILD)/tests/render_tests --gtest_filter='*Golden*uniform*:*EffectGolden*'
 
 clean:
 	rm -rf $(BUILD)

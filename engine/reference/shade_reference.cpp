@@ -124,9 +124,12 @@ bool drawLight(const Scene& scene, const RefShadeOptions& opt, const std::vector
     const glm::dvec3 toQ = out.q - p, ng = glm::cross(v1 - v0, v2 - v0);
     const double r2len = glm::dot(toQ, toQ), ngl = glm::length(ng);
     if (lt.prim == hp || !(r2len > 0.0) || !(ngl > 0.0)) return false;
-    const double cosL = std::abs(glm::dot(ng / ngl, toQ)) / std::sqrt(r2len);
+    const Material& lm = scene.materials[scene.materialIds[lt.prim]];
+    const double facing = glm::dot(ng / ngl, toQ);
+    if (lm.emitsFrontOnly && facing >= 0.0) return false;  // behind a front-only emitter
+    const double cosL = std::abs(facing) / std::sqrt(r2len);
     out.intensity = cosL * double(lt.areaOverP) / (M_PI * r2len * double(n));
-    out.tint = glm::dvec3(scene.materials[scene.materialIds[lt.prim]].emission);
+    out.tint = glm::dvec3(lm.emission);
     return true;
 }
 
@@ -223,7 +226,9 @@ glm::dvec3 shadeRayReference(const Scene& scene, const RefShadeOptions& opt, con
         const Material& mat = scene.materials[scene.materialIds[hp]];
         const glm::dvec3 albedo = surfaceAlbedo(scene, fx, mat, hp, b);
         if (fx.refraction && ray.inside) w *= glm::pow(glm::dvec3(mat.filter), glm::dvec3(hit.t));
-        if (fx.emission) color += w * glm::dvec3(mat.emission);
+        // Emission, seen from the front of a front-only emitter or from either side.
+        if (fx.emission && (!mat.emitsFrontOnly || glm::dot(glm::cross(e1, e2), d) < 0.0))
+            color += w * glm::dvec3(mat.emission);
         glm::dvec3 ns = n;
         if (fx.smoothNormals && !scene.cornerNormals.empty()) {
             const glm::dvec3 s = (1.0 - b.x - b.y) * glm::dvec3(scene.cornerNormals[3 * hp]) +

@@ -112,9 +112,16 @@ uint64_t param(const SceneName& n, size_t i, const char* what, uint64_t def, uin
 //   - everything is turned 180 degrees about the box's vertical centre line
 //     (x -> 556 - x, z -> 559.2 - z), so that the open side faces +Z, where the default camera
 //     is. The red wall then sits at small x, on the viewer's left.
-// It is lit by its ceiling lamp: a rectangular area light 0.5 mm below the lamp quad, shining
-// down (soft shadows). "cornell:point" puts one point light 10 mm below the lamp's centre
-// instead: the hard-shadow box the shadow-ray tests and the golden image cornell.png use.
+// It is lit by its ceiling lamp: the lamp quad emits (kCornellLamp, to its front only, down
+// into the box: the ceiling 0.8 mm above it gets none), so it is sampled as an area light (soft
+// shadows) and seen bright where a ray meets it. "cornell:point" puts one point light 10 mm
+// below the lamp's centre instead and the lamp does not glow: the hard-shadow box the
+// shadow-ray tests and the golden image cornell.png use.
+
+// The lamp's radiance: a warm white bright enough that the floor under it is lit about as a
+// point light of intensity 1 lights it (irradiance falls off from there as the lamp's solid
+// angle shrinks).
+constexpr glm::vec3 kCornellLamp{75.0f, 68.0f, 56.0f};
 
 Scene makeCornell(const SceneName& n) {
     checkParamCount(n, 1, "cornell[:point]");
@@ -127,6 +134,10 @@ Scene makeCornell(const SceneName& n) {
     const uint32_t red = mb.material("red", {0.63f, 0.065f, 0.05f});
     const uint32_t green = mb.material("green", {0.14f, 0.45f, 0.091f});
     const uint32_t light = mb.material("light", {1.0f, 1.0f, 1.0f});
+    if (!pointLight) {
+        scene.materials[light].emission = kCornellLamp;
+        scene.materials[light].emitsFrontOnly = true;
+    }
 
     auto turn = [](glm::dvec3 p) {
         return glm::vec3(float(556.0 - p.x), float(p.y), float(559.2 - p.z));
@@ -160,21 +171,10 @@ Scene makeCornell(const SceneName& n) {
     quad({314.0, 0.0, 456.0}, {314.0, 330.0, 456.0}, {265.0, 330.0, 296.0}, {265.0, 0.0, 296.0}, white);
     quad({265.0, 0.0, 296.0}, {265.0, 330.0, 296.0}, {423.0, 330.0, 247.0}, {423.0, 0.0, 247.0}, white);
 
-    scene.hasLight = true;
-    if (pointLight) {
-        // Point light 10 mm below the centre of the light quad.
-        scene.light = turn({(343.0 + 213.0) / 2, lightY - 10.0, (227.0 + 332.0) / 2});
-        return scene;
-    }
-    // The lamp as an area light: corner and edges of the light quad, turned, edges ordered so
-    // that cross(edgeU, edgeV) points down into the box.
-    Light lamp;
-    lamp.area = AreaShape::Rect;
-    lamp.position = {556.0 - 343.0, lightY - 0.5, 559.2 - 332.0};
-    lamp.edgeU = {130.0, 0.0, 0.0};
-    lamp.edgeV = {0.0, 0.0, 105.0};
-    scene.lights = {lamp};
-    scene.light = lamp.centre();
+    // Point light 10 mm below the centre of the light quad; the lamp-lit box has no light but
+    // its emitting triangles (Scene::effectiveLights).
+    scene.hasLight = pointLight;
+    if (pointLight) scene.light = turn({(343.0 + 213.0) / 2, lightY - 10.0, (227.0 + 332.0) / 2});
     return scene;
 }
 

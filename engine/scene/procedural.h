@@ -8,7 +8,7 @@ namespace gt {
 
 // Scenes the project generates itself, selectable by name:
 //   cornell        Cornell box from its published measurements (mm), opening toward +Z, lit
-//                  by its ceiling lamp (an area light); cornell:point lights it with one point
+//                  by its ceiling lamp (the lamp quad emits, downward); cornell:point lights it with one point
 //                  light under the lamp (hard shadows)
 //   sphereflake    recursive spheres (tessellated), Haines' SPD style; sphereflake:depth:detail,
 //                  detail = the root sphere's icosphere level (default 4)

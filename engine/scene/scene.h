@@ -44,6 +44,10 @@ struct Material {
     float ior = 1.5f;             // index of refraction (Ni), used where transmission > 0
     glm::vec3 filter{1.0f};       // Tf: transmittance per unit distance inside (Beer), 1 = clear
     glm::vec3 emission{0.0f};     // Ke: emitted radiance, added where a ray hits the surface
+    // Emission to both sides of a triangle (MTL has no sidedness; Ke lamps are modelled either
+    // way round), or only to its front, the side cross(b - a, c - a) points to (a ceiling lamp
+    // just under the ceiling: no light, and no noise, above it).
+    bool emitsFrontOnly = false;
     // Diffuse texture (MTL map_Kd, scene-file "texture"): index into Scene::textures, -1 for none.
     // Where set (and the scene has texture coordinates) its bilinear sample replaces albedo.
     int32_t texture = -1;

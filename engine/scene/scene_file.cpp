@@ -287,6 +287,10 @@ public:
     Node child(const std::string& key) const { return Node(j_.at(key), joinPath(path_, key), file_); }
     Node element(size_t i) const { return Node(j_.at(i), path_ + "[" + std::to_string(i) + "]", file_); }
 
+    bool flag() const {
+        if (!j_.is_boolean()) fail("expected true or false, got " + typeName(j_));
+        return j_.get<bool>();
+    }
     double number(const Range& r) const {
         if (!j_.is_number()) fail("expected a number in " + r.str() + ", got " + typeName(j_));
         const double v = j_.get<double>();
@@ -447,6 +451,7 @@ void readMaterialEffects(const Node& m, Material& mat) {
     if (auto v = m.optional("ior")) mat.ior = float(v->number(kIorRange));
     if (auto v = m.optional("filter")) mat.filter = colorOrNumber(*v, kAlbedoRange);
     if (auto v = m.optional("emission")) mat.emission = colorOrNumber(*v, kEmissionRange);
+    if (auto v = m.optional("emission_front_only")) mat.emitsFrontOnly = v->flag();
 }
 
 class SceneFileReader {
@@ -623,7 +628,7 @@ private:
     // (Material::texture indexes scene.textures); "uv_scale" multiplies the mesh's texture coordinates.
     Material readMaterial(const Node& m, const std::string& fileName, Scene& scene, glm::dvec2& uvScale) {
         m.expectObject({"name", "albedo", "specular", "shininess", "mirror", "transmission", "ior", "filter",
-                        "emission", "texture", "uv_scale"});
+                        "emission", "emission_front_only", "texture", "uv_scale"});
         Material mat;
         mat.name = fs::path(fileName).stem().string();
         if (auto n = m.optional("name")) mat.name = n->text();

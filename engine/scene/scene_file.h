@@ -10,7 +10,8 @@
 //                                                    the mesh's own (MTL) materials; more keys:
 //                                                    "specular" and "shininess" (Blinn-Phong),
 //                                                    "mirror", "transmission", "ior", "filter"
-//                                                    (glass, Beer), "emission", "texture" (an
+//                                                    (glass, Beer), "emission" and
+//                                                    "emission_front_only", "texture" (an
 //                                                    image relative to the JSON file; the mesh
 //                                                    needs vt) and "uv_scale" (docs/cli.md)
 //         "transform": { "scale": 2.0 or [sx, sy, sz], "translate": [x, y, z] } }  optional;

@@ -355,7 +355,8 @@ struct Material {
     vec4 specular;  // rgb: Blinn-Phong colour (Ks), a: exponent (Ns)
     vec4 mirror;    // rgb: mirror reflectance, a: transmission (fraction refracted)
     vec4 absorb;    // rgb: transmittance per unit distance inside (Tf, Beer), a: index of refraction
-    vec4 emission;  // rgb: emitted radiance (Ke), a: unused
+    vec4 emission;  // rgb: emitted radiance (Ke), a: 1 where it emits to the front side only
+                    // (the side of cross(v1 - v0, v2 - v0)), 0 to both
     uvec4 texInfo;  // kFxTextures: x: first texel's index in kBindingTexels (kNoTexture: untextured, the
                     // albedo shades), y: width, z: height (texels), w: unused
 };

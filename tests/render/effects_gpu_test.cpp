@@ -120,8 +120,9 @@ TEST(EffectsGpu, GlassCastsRefractionRays) {
 
 // Golden images of the effect scenes (assets/scenes), 160x120 with their own cameras, on the
 // uniform grid (cornell: the box lit by an area light at its ceiling lamp, soft shadows of 16
-// samples per hit at seed 0; the hard-shadow point-light box is tests/golden/cornell.png): the same tolerance as tests/render/golden_test.cpp (a channel off by more than
-// 8/255 in at most 0.1 % of the pixels). GT_BLESS=1 writes them (make golden); a test never does.
+// samples per hit at seed 0; cornell-lamp: the default box, lit by its glowing lamp; the
+// hard-shadow point-light box is tests/golden/cornell.png), checked by expectMatchesGolden (a
+// channel off by more than 8/255 in at most 0.1 % of the pixels; a failure writes the diff).
 class EffectGolden : public ::testing::TestWithParam<const char*> {};
 
 TEST_P(EffectGolden, MatchesReferenceImage) {
@@ -134,27 +135,10 @@ TEST_P(EffectGolden, MatchesReferenceImage) {
     opt.width = w;
     opt.height = h;
     const GpuFrame f = renderOnGpu(file.scene, buildUniformGrid(file.scene, GridBuildOptions{}), cam, opt);
-    const std::string golden = std::string(GT_SOURCE_DIR) + "/tests/golden/effects_" + name + ".png";
-    if (const char* bless = std::getenv("GT_BLESS"); bless && std::string(bless) == "1") {
-        writePng(golden, f.color.data(), w, h);
-        return;
-    }
-    ASSERT_TRUE(std::filesystem::exists(golden)) << golden << " is missing; run `make golden` once and commit it";
-    uint32_t gw = 0, gh = 0;
-    const std::vector<uint32_t> expected = readPng(golden, gw, gh);
-    ASSERT_EQ(gw, w);
-    ASSERT_EQ(gh, h);
-    size_t bad = 0;
-    for (size_t i = 0; i < expected.size(); ++i)
-        for (int c = 0; c < 3; ++c)
-            if (std::abs(int((f.color[i] >> (8 * c)) & 255) - int((expected[i] >> (8 * c)) & 255)) > 8) {
-                ++bad;
-                break;
-            }
-    EXPECT_LE(double(bad) / expected.size(), 0.001) << name << ": " << bad << " pixels differ";
+    expectMatchesGolden("effects_" + name, f.color, w, h);
 }
 
-INSTANTIATE_TEST_SUITE_P(Scenes, EffectGolden, ::testing::Values("cornell-mirror-glass", "spheres", "textured-spheres", "cornell"),
+INSTANTIATE_TEST_SUITE_P(Scenes, EffectGolden, ::testing::Values("cornell-mirror-glass", "spheres", "textured-spheres", "cornell", "cornell-lamp"),
                          [](const auto& info) {
                              std::string n = info.param;
                              for (char& ch : n)

@@ -4,11 +4,9 @@
 // the same hits, so the same image. The teapot in a stadium has a second camera close to the
 // teapot (the default view of the stadium shows none of it).
 //
-// Tolerance: a pixel differs when any channel is off by more than 8/255; the test fails when
-// more than 0.1 % of the pixels differ (shadow terminators and shared-edge ties may flip a few
-// pixels between drivers). On failure it writes NAME.actual.png, NAME.expected.png and
-// NAME.diff.png to $GT_TEST_OUT (default build/test-out) and names the worst pixels.
-// Regenerating is an explicit, separate step: `make golden` (GT_BLESS=1); a test never blesses.
+// Tolerance and what a failure writes: expectMatchesGolden (render/gpu_fixture.h). Regenerating
+// is an explicit, separate step: `make golden` (GT_BLESS=1) blesses the uniform grid's image; a
+// test never blesses.
 #include <algorithm>
 #include <cstdlib>
 #include <filesystem>
@@ -24,15 +22,6 @@ namespace gt::test {
 namespace {
 
 constexpr uint32_t kW = 160, kH = 120;
-constexpr int kChannelTolerance = 8;
-constexpr double kMaxDifferingFraction = 0.001;
-
-std::string outDir() {
-    const char* env = std::getenv("GT_TEST_OUT");
-    std::string d = env ? env : std::string(GT_BINARY_DIR) + "/test-out";
-    std::filesystem::create_directories(d);
-    return d;
-}
 
 enum class Config { Uniform, Adaptive, DeviceDefaults };
 
@@ -72,45 +61,7 @@ TEST_P(Golden, MatchesReferenceImage) {
     for (uint32_t p : f.prim) hits += p != 0xFFFFFFFFu;
     EXPECT_GT(hits, f.prim.size() / 20) << "the camera sees too little of the scene to guard it";
 
-    const std::string file = gc.golden;
-    const std::string golden = std::string(GT_SOURCE_DIR) + "/tests/golden/" + file + ".png";
-    if (const char* bless = std::getenv("GT_BLESS"); bless && std::string(bless) == "1" && gc.config == Config::Uniform) {
-        writePng(golden, f.color.data(), kW, kH);
-        std::printf("blessed %s\n", golden.c_str());
-        return;
-    }
-    ASSERT_TRUE(std::filesystem::exists(golden)) << golden << " is missing; run `make golden` once and commit it";
-    uint32_t gw = 0, gh = 0;
-    const std::vector<uint32_t> expected = readPng(golden, gw, gh);
-    ASSERT_EQ(gw, kW);
-    ASSERT_EQ(gh, kH);
-
-    // Per-pixel comparison; collect the worst offenders.
-    std::vector<uint32_t> diff(expected.size());
-    std::vector<std::pair<int, size_t>> bad;
-    for (size_t i = 0; i < expected.size(); ++i) {
-        int worst = 0;
-        for (int c = 0; c < 3; ++c)
-            worst = std::max(worst, std::abs(int((f.color[i] >> (8 * c)) & 255) - int((expected[i] >> (8 * c)) & 255)));
-        const uint32_t v = uint32_t(std::min(255, worst * 8));
-        diff[i] = v | (v << 8) | (v << 16) | 0xFF000000u;
-        if (worst > kChannelTolerance) bad.push_back({worst, i});
-    }
-    const double fraction = double(bad.size()) / expected.size();
-    if (fraction > kMaxDifferingFraction) {
-        const std::string base = outDir() + "/" + file;
-        writePng(base + ".actual.png", f.color.data(), kW, kH);
-        writePng(base + ".expected.png", expected.data(), kW, kH);
-        writePng(base + ".diff.png", diff.data(), kW, kH);
-        std::sort(bad.rbegin(), bad.rend());
-        std::string worst;
-        for (size_t k = 0; k < std::min<size_t>(bad.size(), 5); ++k)
-            worst += " (" + std::to_string(bad[k].second % kW) + "," + std::to_string(bad[k].second / kW) +
-                     "): off by " + std::to_string(bad[k].first) + ";";
-        ADD_FAILURE() << name << ": " << bad.size() << " pixels (" << 100.0 * fraction
-                      << " %) differ by more than " << kChannelTolerance << "/255; worst:" << worst
-                      << " images in " << base << ".{actual,expected,diff}.png";
-    }
+    expectMatchesGolden(gc.golden, f.color, kW, kH, gc.config == Config::Uniform);
 }
 
 std::vector<GoldenCase> goldenCases() {

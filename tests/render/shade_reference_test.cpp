@@ -375,6 +375,36 @@ TEST(SoftShadows, SceneLitByItsEmissiveMeshAlone) {
     EXPECT_GT(c.ref.rays.shadow, c.ref.rays.primary);
 }
 
+// The procedural box's lamp emits to its front only (down): the GPU agrees with the oracle
+// hit for hit; the ceiling above it, behind the emitter, casts no shadow ray at it (the same
+// lamp emitting to both sides does); and where the camera sees the lamp it is at full white.
+TEST(SoftShadows, FrontOnlyEmitterLightsOneSide) {
+    Scene s = makeProceduralScene("cornell");
+    const Camera cam = Camera::defaultFor(s.bounds(), kW, kH);
+    TraceOptions opt;
+    opt.lightSamples = 4;
+    const Compared front = compare(s, cam, "cornell, front-only lamp, 4 samples", opt);
+    expectSameRays(front, "front-only lamp");
+    // Pixels whose ray meets the lamp's plane (y = 548) well inside the lamp's rectangle.
+    const Camera::Basis basis = cam.basis(kW, kH);
+    size_t lampPixels = 0;
+    for (uint32_t y = 0; y < kH; ++y)
+        for (uint32_t x = 0; x < kW; ++x) {
+            const glm::dvec3 d = cam.direction(basis, x, y, kW, kH);
+            if (!(d.y > 0.0)) continue;
+            const glm::dvec3 q = cam.eye + (548.0 - cam.eye.y) / d.y * d;
+            if (q.x < 218.0 || q.x > 338.0 || q.z < 232.0 || q.z > 327.0) continue;
+            ++lampPixels;
+            EXPECT_EQ(front.gpu[y * kW + x] & 0xFFFFFFu, 0xFFFFFFu) << "lamp pixel " << x << "," << y;
+        }
+    EXPECT_GT(lampPixels, 0u);
+
+    for (Material& m : s.materials) m.emitsFrontOnly = false;
+    const Compared both = compare(s, cam, "cornell, two-sided lamp, 4 samples", opt);
+    expectSameRays(both, "two-sided lamp");
+    EXPECT_GT(both.ref.rays.shadow, front.ref.rays.shadow);
+}
+
 TEST(SoftShadows, MultiSampleMatchesReference) {
     const Scene s = makeProceduralScene("cornell:point");
     TraceOptions opt;

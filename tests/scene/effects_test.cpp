@@ -100,12 +100,14 @@ TEST(Effects, SceneFileMaterialKeys) {
     const SceneFile f = parseSceneFile(R"({"meshes": [
         {"file": "quad.obj", "material": {"mirror": 0.8}},
         {"file": "quad.obj", "material": {"transmission": 1, "ior": 1.45, "filter": [0.9, 0.95, 1]}},
-        {"file": "quad.obj", "material": {"specular": [0.5, 0.5, 0.5], "shininess": 40, "emission": 2}}]})",
+        {"file": "quad.obj", "material": {"specular": [0.5, 0.5, 0.5], "shininess": 40, "emission": 2, "emission_front_only": true}}]})",
                                        dir + "/scene.json");
     ASSERT_EQ(f.scene.materials.size(), 3u);
     EXPECT_EQ(f.scene.materials[0].mirror, glm::vec3(0.8f));
     EXPECT_FLOAT_EQ(f.scene.materials[1].ior, 1.45f);
     EXPECT_FLOAT_EQ(f.scene.materials[2].shininess, 40.0f);
+    EXPECT_TRUE(f.scene.materials[2].emitsFrontOnly);
+    EXPECT_FALSE(f.scene.materials[1].emitsFrontOnly);
     const EffectSet e = sceneEffects(f.scene);
     EXPECT_TRUE(e.reflection && e.refraction && e.specular && e.emission);
     try {

@@ -237,22 +237,28 @@ TEST(Cornell, PublishedDimensionsTurnedToFacePlusZ) {
 
 }
 
-// The box is lit by its ceiling lamp: a rectangle just under the lamp quad, as large as it,
-// shining down, so the scene calls for soft shadows. cornell:point is the same box with one
-// point light 10 mm under the lamp's centre.
+// The box is lit by its ceiling lamp: the lamp quad's material emits, to its front (down into
+// the box) only, and there is no other light, so the scene calls for soft shadows and emission.
+// cornell:point is the same box with one point light 10 mm under the lamp's centre and a lamp
+// that does not glow.
 TEST(Cornell, LitByItsCeilingLampOrAPointUnderIt) {
     const Scene s = makeProceduralScene("cornell");
-    ASSERT_EQ(s.lights.size(), 1u);
-    const Light& lamp = s.lights[0];
-    EXPECT_EQ(lamp.area, AreaShape::Rect);
-    EXPECT_FALSE(lamp.directional);
-    EXPECT_NEAR(lamp.position.y, 547.5, 1e-9);
-    EXPECT_NEAR(glm::length(lamp.edgeU) * glm::length(lamp.edgeV), 130.0 * 105.0, 1e-9);
-    EXPECT_LT(glm::cross(lamp.edgeU, lamp.edgeV).y, 0.0);  // shines down into the box
-    EXPECT_NEAR(lamp.centre().x, 278.0, 1e-9);
-    EXPECT_NEAR(lamp.centre().z, 279.7, 1e-9);
+    EXPECT_TRUE(s.lights.empty());
+    EXPECT_FALSE(s.hasLight);
+    EXPECT_FALSE(s.lightFollowsCamera);
+    EXPECT_TRUE(s.effectiveLights().empty());
+    double lampArea = 0.0;
+    for (size_t i = 0; i < s.triangles.size(); ++i) {
+        const Material& m = s.materials[s.materialIds[i]];
+        if (m.name != "light") continue;
+        EXPECT_TRUE(m.emits());
+        EXPECT_TRUE(m.emitsFrontOnly);
+        lampArea += s.emissiveArea(i);
+    }
+    EXPECT_NEAR(lampArea, 130.0 * 105.0, 1e-2);
+    EXPECT_TRUE(s.emitsLight());
     EXPECT_TRUE(sceneEffects(s).softShadows);
-    EXPECT_EQ(s.effectiveLights(), s.lights);
+    EXPECT_TRUE(sceneEffects(s).emission);
 
     const Scene p = makeProceduralScene("cornell:point");
     EXPECT_TRUE(p.lights.empty());
@@ -261,6 +267,7 @@ TEST(Cornell, LitByItsCeilingLampOrAPointUnderIt) {
     EXPECT_NEAR(p.light.y, 538.0f, 1e-3f);
     EXPECT_NEAR(p.light.z, 279.7f, 1e-3f);
     EXPECT_FALSE(sceneEffects(p).softShadows);
+    EXPECT_FALSE(p.emitsLight());
     EXPECT_EQ(p.triangles, s.triangles);
     EXPECT_EQ(p.vertices, s.vertices);
 
