@@ -7,17 +7,33 @@ namespace gt {
 
 namespace {
 
-Camera lookAtFromPlusZ(const glm::dvec3& c, double radius, uint32_t width, uint32_t height, double fovDeg) {
+// The axis to look along: +Z, unless the box is flat across another axis (its extent there at
+// most kFlatFraction of its largest: a plane, a sheet, a wall seen edge-on from +Z shows
+// nothing), then along that one.
+constexpr double kFlatFraction = 1e-3;
+
+int viewAxis(const glm::dvec3& extent) {
+    const double largest = std::max({extent.x, extent.y, extent.z});
+    if (extent.z <= kFlatFraction * largest) return 2;
+    if (extent.x <= kFlatFraction * largest) return 0;
+    if (extent.y <= kFlatFraction * largest) return 1;
+    return 2;
+}
+
+Camera lookAt(const glm::dvec3& c, const glm::dvec3& extent, uint32_t width, uint32_t height, double fovDeg) {
     Camera cam;
     cam.fovDeg = fovDeg;
-    radius = std::max(radius, 1e-30);
+    const double radius = std::max(0.5 * glm::length(extent), 1e-30);
     const double halfV = 0.5 * fovDeg * M_PI / 180.0;
     const double aspect = double(width) / double(height);
     const double halfH = std::atan(std::tan(halfV) * aspect);
     const double half = std::min(halfV, halfH);
+    const int axis = viewAxis(extent);
+    glm::dvec3 along(0.0);
+    along[axis] = 1.0;
     cam.target = c;
-    cam.eye = c + glm::dvec3(0.0, 0.0, radius / std::sin(half));
-    cam.up = {0.0, 1.0, 0.0};
+    cam.eye = c + along * (radius / std::sin(half));
+    cam.up = axis == 1 ? glm::dvec3(0.0, 0.0, -1.0) : glm::dvec3(0.0, 1.0, 0.0);
     return cam;
 }
 
@@ -32,12 +48,12 @@ Camera emptyBoxCamera(double fovDeg) {
 // Centre and extent in the box's own precision (a float box as it always was: the same camera).
 Camera Camera::defaultFor(const Bounds& box, uint32_t width, uint32_t height, double fovDeg) {
     if (box.empty()) return emptyBoxCamera(fovDeg);
-    return lookAtFromPlusZ(glm::dvec3(box.center()), 0.5 * glm::length(glm::dvec3(box.extent())), width, height, fovDeg);
+    return lookAt(glm::dvec3(box.center()), glm::dvec3(box.extent()), width, height, fovDeg);
 }
 
 Camera Camera::defaultFor(const Boundsd& box, uint32_t width, uint32_t height, double fovDeg) {
     if (box.empty()) return emptyBoxCamera(fovDeg);
-    return lookAtFromPlusZ(box.center(), 0.5 * glm::length(box.extent()), width, height, fovDeg);
+    return lookAt(box.center(), box.extent(), width, height, fovDeg);
 }
 
 Camera::Basis Camera::basis(uint32_t width, uint32_t height) const {
