@@ -58,7 +58,7 @@ layout(std430, set = kSetFrame, binding = kBindingHitT) writeonly buffer HitTBlo
 layout(std430, set = kSetFrame, binding = kBindingHitPrim) writeonly buffer HitPrimBlock { uint outHitPrim[]; };
 layout(std430, set = kSetFrame, binding = kBindingCounters) buffer CounterBlock { TraceCounters counters; };
 layout(std430, set = kSetFrame, binding = kBindingTileOwners) writeonly buffer TileOwnerBlock { uint tileOwners[]; };
-layout(std430, set = kSetFrame, binding = kBindingNormals) restrict readonly buffer NormalBlock { vec4 cornerNormals[]; };
+layout(std430, set = kSetFrame, binding = kBindingNormals) restrict readonly buffer NormalBlock { uint cornerNormals[]; };
 layout(std430, set = kSetFrame, binding = kBindingTexCoords) restrict readonly buffer TexCoordBlock { vec2 cornerUVs[]; };
 layout(std430, set = kSetFrame, binding = kBindingTexels) restrict readonly buffer TexelBlock { uint texels[]; };
 layout(std430, set = kSetFrame, binding = kBindingLightTris) restrict readonly buffer LightTriBlock { LightTri lightTris[]; };

@@ -36,12 +36,15 @@ vec3 debugColor(uvec2 px, uint prim, float t, vec3 n, TraceStats st) {
     return pow(shown, vec3(2.2));
 }
 
+// A corner's shading normal, unit length (0 where it has none), from its packed word.
+vec3 cornerNormal(uint w) { return w == kZeroNormal ? vec3(0.0) : normalize(unpackOctNormal(w)); }
+
 // The shading normal at barycentrics b (SMOOTH_NORMALS: the corners' normals interpolated), turned
 // to the side of the facing geometric normal n; n itself otherwise.
 vec3 shadingNormal(uint prim, vec2 b, vec3 n) {
     if (!SMOOTH_NORMALS) return n;
-    vec3 s = (1.0 - b.x - b.y) * cornerNormals[3u * prim].xyz + b.x * cornerNormals[3u * prim + 1u].xyz +
-             b.y * cornerNormals[3u * prim + 2u].xyz;
+    vec3 s = (1.0 - b.x - b.y) * cornerNormal(cornerNormals[3u * prim]) + b.x * cornerNormal(cornerNormals[3u * prim + 1u]) +
+             b.y * cornerNormal(cornerNormals[3u * prim + 2u]);
     float len = length(s);
     if (!(len > 0.0)) return n;
     s /= len;

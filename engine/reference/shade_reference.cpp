@@ -7,6 +7,7 @@
 #include "reference/brute_force.h"
 #include "scene/texture.h"
 #include "scene/emissive.h"
+#include "scene/normals.h"
 #include "shared/layout.h"
 
 namespace gt {
@@ -231,9 +232,9 @@ glm::dvec3 shadeRayReference(const Scene& scene, const RefShadeOptions& opt, con
             color += w * glm::dvec3(mat.emission);
         glm::dvec3 ns = n;
         if (fx.smoothNormals && !scene.cornerNormals.empty()) {
-            const glm::dvec3 s = (1.0 - b.x - b.y) * glm::dvec3(scene.cornerNormals[3 * hp]) +
-                                 b.x * glm::dvec3(scene.cornerNormals[3 * hp + 1]) +
-                                 b.y * glm::dvec3(scene.cornerNormals[3 * hp + 2]);
+            // The normals as the GPU holds them (packed, shared/layout.h unpackOctNormal).
+            auto corner = [&](size_t c) { return glm::dvec3(shadingNormalAsStored(scene.cornerNormals[3 * hp + c])); };
+            const glm::dvec3 s = (1.0 - b.x - b.y) * corner(0) + b.x * corner(1) + b.y * corner(2);
             const double sl = glm::length(s);
             if (sl > 0.0) ns = glm::dot(s / sl, n) < 0.0 ? -s / sl : s / sl;
         }

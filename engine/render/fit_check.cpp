@@ -11,7 +11,8 @@ namespace gt {
 
 namespace {
 
-constexpr uint64_t kTriangleBytes = 3 * 16;  // three vec4 a triangle (and a corner normal each)
+constexpr uint64_t kTriangleBytes = 3 * 16;  // three vec4 a triangle
+constexpr uint64_t kNormalBytes = 3 * 4;     // three packed corner normals a triangle
 constexpr uint64_t kMax32 = 0xFFFFFFFFull;   // offsets and indices the shaders hold in 32 bits
 
 std::string mib(uint64_t bytes) {
@@ -24,7 +25,7 @@ std::string mib(uint64_t bytes) {
 void sceneBuffers(const Scene& scene, std::vector<BufferNeed>& out) {
     const uint64_t n = scene.triangleCount();
     out.push_back({"triangles", n * kTriangleBytes, 3 * n, false, true, false, gpu::kTriChunkSlots});
-    if (sceneEffects(scene).smoothNormals) out.push_back({"corner normals", n * kTriangleBytes, 3 * n, false, false, false});
+    if (sceneEffects(scene).smoothNormals) out.push_back({"corner normals", n * kNormalBytes, 3 * n, false, false, false});
 }
 
 // Why `need` does not fit, or "" when it does.

@@ -5,6 +5,7 @@
 #include "render/trace_layout.h"
 #include "scene/texture.h"
 #include "scene/emissive.h"
+#include "scene/normals.h"
 #include "shared/layout.h"
 #include "util/error.h"
 
@@ -82,12 +83,12 @@ GpuScene::GpuScene(const vk::Context& ctx, const Scene& scene) {
     materials_ = vk::createStorageBuffer(ctx, mats.data(), mats.size() * sizeof(gpu::Material), "materials");
 
     // Shading normals per corner, where the scene has them (its effect set then has smooth normals).
-    std::vector<glm::vec4> normals(1, glm::vec4(0.0f));
+    std::vector<uint32_t> normals(1, gpu::kZeroNormal);
     if (effects_.smoothNormals) {
         normals.resize(3 * size_t(numTriangles_));
-        for (size_t i = 0; i < normals.size(); ++i) normals[i] = glm::vec4(scene.cornerNormals[i], 0.0f);
+        for (size_t i = 0; i < normals.size(); ++i) normals[i] = packOctNormal(scene.cornerNormals[i]);
     }
-    normals_ = vk::createStorageBuffer(ctx, normals.data(), normals.size() * sizeof(glm::vec4), "corner normals");
+    normals_ = vk::createStorageBuffer(ctx, normals.data(), normals.size() * sizeof(uint32_t), "corner normals");
     // Texture coordinates per corner, where a material is textured.
     std::vector<glm::vec2> uvs(1, glm::vec2(0.0f));
     if (effects_.textures) uvs = scene.cornerUVs;

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "shared/layout.h"
+
 namespace gt {
 
 namespace {
@@ -73,4 +75,28 @@ bool computeCornerNormals(Scene& scene, double creaseDeg) {
     return smooth;
 }
 
+uint32_t packOctNormal(const glm::vec3& n) {
+    const double x = n.x, y = n.y, z = n.z;
+    const double l1 = std::abs(x) + std::abs(y) + std::abs(z);
+    if (!(l1 > 0.0) || !std::isfinite(l1)) return gpu::kZeroNormal;
+    double u = x / l1, v = y / l1;
+    if (z < 0.0) {  // the lower half folded over the upper (sign of 0 taken as +, as the decoder)
+        const double fu = (1.0 - std::abs(v)) * (u >= 0.0 ? 1.0 : -1.0);
+        const double fv = (1.0 - std::abs(u)) * (v >= 0.0 ? 1.0 : -1.0);
+        u = fu;
+        v = fv;
+    }
+    const double limit = gpu::kOctNormalScale - 1.0;
+    auto code = [&](double c) {
+        return uint32_t(uint16_t(int16_t(std::lround(std::clamp(c * gpu::kOctNormalScale, -limit, limit)))));
+    };
+    return code(u) | (code(v) << 16);
+}
+
+glm::vec3 shadingNormalAsStored(const glm::vec3& n) {
+    const uint32_t w = packOctNormal(n);
+    return w == gpu::kZeroNormal ? glm::vec3(0.0f) : glm::normalize(gpu::unpackOctNormal(w));
+}
+
 }  // namespace gt
+

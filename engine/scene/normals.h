@@ -4,8 +4,9 @@
 // vertex whose normal lies within the crease angle of the corner's own triangle. A tessellated
 // sphere then shades smooth while a cube's edges (90 degrees) stay sharp. Triangles count as
 // neighbours where they share a vertex index (the OBJ's, the generator's), not merely a position.
-// The normals are computed once on the host, in double from the local float vertices, and the
-// GPU (kBindingNormals) and the oracle read the same floats.
+// The normals are computed once on the host, in double from the local float vertices; the GPU
+// holds them packed in a word each (packOctNormal) and the oracle shades with the same packed
+// values (shadingNormalAsStored).
 #include "scene/scene.h"
 
 namespace gt {
@@ -21,5 +22,12 @@ inline constexpr uint32_t kMaxSmoothValence = 256;
 // Degenerate triangles get a zero normal, which the shading replaces by the geometric one.
 // Returns whether it set them.
 bool computeCornerNormals(Scene& scene, double creaseDeg = kCreaseAngleDeg);
+
+// A shading normal packed for the GPU (shared/layout.h unpackOctNormal): the nearest of the
+// octahedral fixed-point codes; gpu::kZeroNormal for a zero or non-finite vector.
+uint32_t packOctNormal(const glm::vec3& n);
+// n as the shader decodes it (shading.glsl cornerNormal): unpackOctNormal(packOctNormal(n)),
+// normalized; 0 for kZeroNormal.
+glm::vec3 shadingNormalAsStored(const glm::vec3& n);
 
 }  // namespace gt

@@ -11,6 +11,7 @@
 #include <glm/glm.hpp>
 namespace gt::gpu {
 using uint = std::uint32_t;
+using vec3 = glm::vec3;
 using vec4 = glm::vec4;
 using uvec4 = glm::uvec4;
 #define GT_CONST inline constexpr uint
@@ -59,8 +60,9 @@ GT_CONST kBindingRefTris = 13;   // [grid] vec4[3 * refs]: each reference's tria
 GT_CONST kBindingTileOwners = 14; // [frame] uint[tilesX * tilesY] (kSpecTileOwners): the workgroup that shaded
                                  // each tile, packTileOwner(gl_WorkGroupID.xy); a debug output that
                                  // lets tests check the interleaved deal
-GT_CONST kBindingNormals = 15;   // [frame] vec4[3 * numTriangles] (kFxSmoothNormals): per-corner shading normal
-                                 // (xyz), corners in triangle order; one dummy vec4 otherwise
+GT_CONST kBindingNormals = 15;   // [frame] uint[3 * numTriangles] (kFxSmoothNormals): per-corner shading normal
+                                 // (packOctNormal, unpackOctNormal), corners in triangle order; one
+                                 // dummy word otherwise
 GT_CONST kBindingTexCoords = 16; // [frame] vec2[3 * numTriangles] (kFxTextures): per-corner texture coordinates
                                  // (OBJ vt: u right, v up), corners in triangle order; one dummy otherwise
 GT_CONST kBindingTexels = 17;    // [frame] uint[] (kFxTextures): every texture's texels, RGBA8 (R in the low
@@ -348,6 +350,25 @@ GT_FN vec4 heatRamp(float x) {
     float g = s < 1.0f ? s : (s < 3.0f ? 1.0f : 4.0f - s);
     float b = s < 1.0f ? 0.35f + 0.65f * s : (s < 2.0f ? 2.0f - s : 0.0f);
     return vec4(r, g, b, 1.0f);
+}
+
+// A shading normal in one word (kBindingNormals): its octahedral coordinates (the unit
+// normal divided by |x| + |y| + |z|, the lower half folded over the upper) as two signed
+// fixed-point numbers of 15 fraction bits, x in the low half; kZeroNormal for a corner without
+// one (degenerate triangles: the shading keeps the geometric normal). Directions within 1e-4
+// rad; 12 bytes a triangle where float vectors took 48. The shader and the oracle decode
+// alike (power-of-two scale and exact operations), so both shade with the same normals.
+GT_CONST kZeroNormal = 0x80008000u;
+GT_CONSTF kOctNormalScale = 32768.0f;
+GT_FN vec3 unpackOctNormal(uint w) {
+    if (w == kZeroNormal) return vec3(0.0f);
+    float x = float(int(w << 16u) >> 16) * (1.0f / kOctNormalScale);
+    float y = float(int(w) >> 16) * (1.0f / kOctNormalScale);
+    float z = 1.0f - (x < 0.0f ? -x : x) - (y < 0.0f ? -y : y);
+    float t = z < 0.0f ? -z : 0.0f;
+    x += x >= 0.0f ? -t : t;
+    y += y >= 0.0f ? -t : t;
+    return vec3(x, y, z);  // not unit length: normalized before interpolating
 }
 
 struct Material {
