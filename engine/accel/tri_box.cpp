@@ -23,6 +23,19 @@ bool separatedOn(const glm::dvec3& axis, const glm::dvec3& half, const glm::dvec
     return lo > r || hi < -r;
 }
 
+// separatedOn for an axis (a, b) in two coordinates (the third component zero), with the box's
+// half-widths ha, hb and the vertices' coordinates on those two axes.
+inline bool separatedOn2(double a, double b, double ha, double hb, double x0, double y0, double x1, double y1,
+                         double x2, double y2) {
+    const double p0 = a * x0 + b * y0;
+    const double p1 = a * x1 + b * y1;
+    const double p2 = a * x2 + b * y2;
+    const double r = ha * std::abs(a) + hb * std::abs(b);
+    const double lo = std::min({p0, p1, p2});
+    const double hi = std::max({p0, p1, p2});
+    return lo > r || hi < -r;
+}
+
 }  // namespace
 
 bool triangleOverlapsBox(const glm::dvec3& boxCenter, const glm::dvec3& boxHalf,
@@ -46,12 +59,13 @@ bool triangleOverlapsBox(const glm::dvec3& boxCenter, const glm::dvec3& boxHalf,
     const glm::dvec3 n = glm::cross(edges[0], edges[1]);
     if (separatedOn(n, boxHalf, v0, v1, v2)) return false;
 
-    // 3. The nine cross products of the box axes with the triangle edges.
+    // 3. The nine cross products of the box axes with the triangle edges: unit_x × e = (0, -e.z,
+    //    e.y) and so on, each with its zero component left out of the sums (adding the ±0 it
+    //    contributes changes no value, so the answer is the three-component test's).
     for (const glm::dvec3& e : edges) {
-        // unit_x × e, unit_y × e, unit_z × e, written out.
-        if (separatedOn({0.0, -e.z, e.y}, boxHalf, v0, v1, v2)) return false;
-        if (separatedOn({e.z, 0.0, -e.x}, boxHalf, v0, v1, v2)) return false;
-        if (separatedOn({-e.y, e.x, 0.0}, boxHalf, v0, v1, v2)) return false;
+        if (separatedOn2(-e.z, e.y, boxHalf.y, boxHalf.z, v0.y, v0.z, v1.y, v1.z, v2.y, v2.z)) return false;
+        if (separatedOn2(e.z, -e.x, boxHalf.x, boxHalf.z, v0.x, v0.z, v1.x, v1.z, v2.x, v2.z)) return false;
+        if (separatedOn2(-e.y, e.x, boxHalf.x, boxHalf.y, v0.x, v0.y, v1.x, v1.y, v2.x, v2.y)) return false;
     }
     return true;
 }
