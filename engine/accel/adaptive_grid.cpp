@@ -1274,19 +1274,8 @@ CpuHit traceAdaptiveCpu(const Scene& scene, const AdaptiveGrid& grid, const glm:
     const RayShear sh = makeShear(d);
     hit.cellsVisited = walkAdaptiveGrid(grid, o, d, tMin, tMax, [&](uint32_t vi, float tExit) {
         const AdaptiveVoxel& v = grid.voxels[vi];
-        for (uint32_t k = v.refStart; k < v.refStart + v.refCount; ++k) {
-            const uint32_t tri = grid.refs[k];
-            if (tri == skipPrim) continue;
-            ++hit.trisTested;
-            const glm::uvec3 t = scene.triangles[tri];
-            float th;
-            if (intersectTriangle(sh, o, scene.vertices[t.x], scene.vertices[t.y], scene.vertices[t.z], tMin,
-                                   std::min(hit.t, tMax), th)) {
-                hit.t = th;
-                hit.prim = tri;
-                if (anyHit) return true;
-            }
-        }
+        if (testRefs(scene, grid.refs, v.refStart, v.refStart + v.refCount, sh, o, tMin, tMax, anyHit, skipPrim, hit))
+            return true;
         return hit.hit() && hit.t <= tExit;
     });
     return hit;

@@ -95,22 +95,29 @@ CpuHit traceUniformCpu(const Scene& scene, const UniformGrid& grid, const Occupa
     const RayShear sh = makeShear(d);
     hit.cellsVisited = walkUniformGrid(grid, occ, o, d, tMin, tMax, [&](const glm::ivec3& c, float tExit) {
         const uint32_t ci = grid.cellIndex(glm::uvec3(c));
-        for (uint32_t k = grid.cellStart[ci]; k < grid.cellStart[ci + 1]; ++k) {
-            const uint32_t tri = grid.refs[k];
-            if (tri == skipPrim) continue;
-            ++hit.trisTested;
-            const glm::uvec3 t = scene.triangles[tri];
-            float th;
-            if (intersectTriangle(sh, o, scene.vertices[t.x], scene.vertices[t.y], scene.vertices[t.z], tMin,
-                                 std::min(hit.t, tMax), th)) {
-                hit.t = th;
-                hit.prim = tri;
-                if (anyHit) return true;
-            }
-        }
+        if (testRefs(scene, grid.refs, grid.cellStart[ci], grid.cellStart[ci + 1], sh, o, tMin, tMax, anyHit, skipPrim, hit))
+            return true;
         return hit.hit() && hit.t <= tExit;
     });
     return hit;
+}
+
+bool testRefs(const Scene& scene, const std::vector<uint32_t>& refs, uint32_t begin, uint32_t end, const RayShear& sh,
+              const glm::vec3& o, float tMin, float tMax, bool anyHit, uint32_t skipPrim, CpuHit& hit) {
+    for (uint32_t k = begin; k < end; ++k) {
+        const uint32_t tri = refs[k];
+        if (tri == skipPrim) continue;
+        ++hit.trisTested;
+        const glm::uvec3 t = scene.triangles[tri];
+        float th;
+        if (intersectTriangle(sh, o, scene.vertices[t.x], scene.vertices[t.y], scene.vertices[t.z], tMin,
+                              std::min(hit.t, tMax), th)) {
+            hit.t = th;
+            hit.prim = tri;
+            if (anyHit) return true;
+        }
+    }
+    return false;
 }
 
 }  // namespace gt
