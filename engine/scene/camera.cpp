@@ -9,7 +9,8 @@ namespace {
 
 // The axis to look along: +Z, unless the box is flat across another axis (its extent there at
 // most kFlatFraction of its largest: a plane, a sheet, a wall seen edge-on from +Z shows
-// nothing), then along that one.
+// nothing), then that one: from +X, or for a sheet across y (a floor, a terrain) from above at
+// 45 degrees, so that the camera's up stays +Y (the window flies about it).
 constexpr double kFlatFraction = 1e-3;
 
 int viewAxis(const glm::dvec3& extent) {
@@ -31,9 +32,10 @@ Camera lookAt(const glm::dvec3& c, const glm::dvec3& extent, uint32_t width, uin
     const int axis = viewAxis(extent);
     glm::dvec3 along(0.0);
     along[axis] = 1.0;
+    if (axis == 1) along = glm::normalize(glm::dvec3(0.0, 1.0, 1.0));
     cam.target = c;
     cam.eye = c + along * (radius / std::sin(half));
-    cam.up = axis == 1 ? glm::dvec3(0.0, 0.0, -1.0) : glm::dvec3(0.0, 1.0, 0.0);
+    cam.up = {0.0, 1.0, 0.0};
     return cam;
 }
 

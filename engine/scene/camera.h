@@ -17,8 +17,9 @@ struct Camera {
     bool operator==(const Camera&) const = default;
 
     // Look at the box centre from +Z at the distance where the bounding sphere fits the smaller
-    // field of view (vertical when W >= H, horizontal otherwise); a box flat across x or y (at
-    // most 1/1000 of its largest extent there) is looked at along that axis instead, face on. The camera is in the frame of
+    // field of view (vertical when W >= H, horizontal otherwise); a box flat across x (at
+    // most 1/1000 of its largest extent there) is looked at from +X, face on; one flat across y
+    // from above at 45 degrees (up stays +Y). The camera is in the frame of
     // the box: give it a scene's bounds() or worldBounds() for a world camera (scene.h).
     static Camera defaultFor(const Boundsd& box, uint32_t width, uint32_t height, double fovDeg = 45.0);
     static Camera defaultFor(const Bounds& box, uint32_t width, uint32_t height, double fovDeg = 45.0);

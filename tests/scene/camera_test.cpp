@@ -1,4 +1,6 @@
 // The default camera: from +Z for a solid box, face on for a flat one.
+#include <cmath>
+
 #include <gtest/gtest.h>
 
 #include "scene/camera.h"
@@ -25,8 +27,8 @@ TEST(DefaultCamera, SolidBoxFromPlusZ) {
 }
 
 // A sheet in a plane x = const (an OBJ of one flat polygon) seen edge-on from +Z shows nothing:
-// the camera looks at it along x; one in y = const along y, with z as the picture's up. A sheet
-// in z = const stays seen from +Z.
+// the camera looks at it along x; one in y = const (a floor) from above at 45 degrees, up +Y. A
+// sheet in z = const stays seen from +Z.
 TEST(DefaultCamera, FlatBoxFaceOn) {
     auto camFor = [](glm::dvec3 lo, glm::dvec3 hi) {
         Boundsd box;
@@ -38,8 +40,11 @@ TEST(DefaultCamera, FlatBoxFaceOn) {
     EXPECT_EQ(viewFrom(x), glm::dvec3(1, 0, 0));
     EXPECT_EQ(x.up, glm::dvec3(0, 1, 0));
     const Camera y = camFor({0, 5, 0}, {10, 5.001, 10});
-    EXPECT_EQ(viewFrom(y), glm::dvec3(0, 1, 0));
-    EXPECT_EQ(y.up, glm::dvec3(0, 0, -1));
+    const glm::dvec3 fromY = glm::normalize(y.eye - y.target);
+    EXPECT_NEAR(fromY.x, 0.0, 1e-12);
+    EXPECT_NEAR(fromY.y, std::sqrt(0.5), 1e-12);
+    EXPECT_NEAR(fromY.z, std::sqrt(0.5), 1e-12);
+    EXPECT_EQ(y.up, glm::dvec3(0, 1, 0));
     EXPECT_EQ(viewFrom(camFor({0, 0, 2}, {4, 4, 2})), glm::dvec3(0, 0, 1));
     // Thin but not flat (1 % of the largest extent): still from +Z.
     EXPECT_EQ(viewFrom(camFor({0, 0, 0}, {0.01, 1, 1})), glm::dvec3(0, 0, 1));
