@@ -74,7 +74,7 @@ void checkCameraFlags(const CameraFlags& f) {
 
 Camera resolveCamera(const CameraFlags& f, const Scene& scene, const std::optional<Camera>& fileCamera, uint32_t width,
                      uint32_t height) {
-    Camera cam = Camera::defaultFor(scene.worldBounds(), width, height, f.fov);
+    Camera cam = scene.defaultCamera(width, height, f.fov);
     const bool useFileCamera = fileCamera && f.eye.empty() && f.target.empty();
     if (useFileCamera) {
         cam = *fileCamera;

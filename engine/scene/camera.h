@@ -23,6 +23,10 @@ struct Camera {
     // the box: give it a scene's bounds() or worldBounds() for a world camera (scene.h).
     static Camera defaultFor(const Boundsd& box, uint32_t width, uint32_t height, double fovDeg = 45.0);
     static Camera defaultFor(const Bounds& box, uint32_t width, uint32_t height, double fovDeg = 45.0);
+    // The same, from the side `from` of a solid box instead of +Z: one of the unit vectors
+    // ±X, ±Z (up +Y); a flat box is looked at as above whatever `from` says.
+    static Camera defaultFrom(const Boundsd& box, const glm::dvec3& from, uint32_t width, uint32_t height,
+                              double fovDeg = 45.0);
 
     struct Basis {
         glm::dvec3 f, r, u;  // r and u already scaled by tan(fov/2)·W/H and tan(fov/2)

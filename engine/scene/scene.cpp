@@ -66,6 +66,27 @@ glm::dvec3 cameraLight(const Camera& cam) {
     return cam.eye + 0.6 * dist * u + 0.3 * dist * r - 0.25 * dist * f;
 }
 
+glm::dvec3 Scene::openSide() const {
+    glm::dvec3 area(0.0);
+    double total = 0.0;
+    for (const glm::uvec3& t : triangles) {
+        const glm::dvec3 a(vertices[t.x]), b(vertices[t.y]), c(vertices[t.z]);
+        const glm::dvec3 n = 0.5 * glm::cross(b - a, c - a);
+        area += n;
+        total += glm::length(n);
+    }
+    const glm::dvec3 sides[4] = {{0, 0, 1}, {0, 0, -1}, {1, 0, 0}, {-1, 0, 0}};
+    if (!(std::hypot(area.x, area.z) > kOpenSideFraction * total)) return sides[0];
+    glm::dvec3 best = sides[0];
+    for (const glm::dvec3& s : sides)
+        if (glm::dot(area, s) > glm::dot(area, best)) best = s;
+    return best;
+}
+
+Camera Scene::defaultCamera(uint32_t width, uint32_t height, double fovDeg) const {
+    return Camera::defaultFrom(worldBounds(), openSide(), width, height, fovDeg);
+}
+
 std::vector<Light> Scene::frameLights(const Camera& cam) const {
     if (!lightFollowsCamera) return effectiveLights();
     Light l;

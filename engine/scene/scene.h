@@ -99,6 +99,14 @@ struct Light {
 // orthogonalised), so that what the camera sees is lit and shadows fall visibly to one side
 // (a light at the eye would hide each shadow behind its caster). World.
 glm::dvec3 cameraLight(const Camera& cam);
+
+// Of a room open on one side whose walls face inward (the Cornell box's published data: open
+// toward -Z), the default camera sees the back of a wall. The triangles' area vector (the sum
+// of area x winding normal: zero for a closed mesh, pointing out of the opening for an open
+// box seen from inside) tells that side: where its component across y is more than
+// kOpenSideFraction of the triangles' total area, the side among +Z, -Z, +X, -X it points to
+// most. Else +Z, the default camera's side.
+inline constexpr double kOpenSideFraction = 0.1;
 // With it, a hemispheric sky term: albedo · kDefaultSky · (1 + n_y)/2 added to the ambient term
 // (unshadowed), so that faces turned from the light still show their shape.
 inline constexpr double kDefaultSky = 0.15;
@@ -137,6 +145,10 @@ struct Scene {
     size_t triangleCount() const { return triangles.size(); }
     Bounds localBounds() const;          // over the vertices that triangles use, local
     Boundsd worldBounds() const;         // localBounds() + origin, in double
+    // The side the default camera looks from (kOpenSideFraction above), and that camera: the
+    // world one `render` and `view` use without a camera of their own (Camera::defaultFrom).
+    glm::dvec3 openSide() const;
+    Camera defaultCamera(uint32_t width, uint32_t height, double fovDeg = 45.0) const;
     Bounds bounds() const;               // worldBounds() rounded outward to float (for cameras)
     glm::dvec3 lightPosition() const;    // light if hasLight, else defaultLight(); world
     // Above and in front of the box: centre + (0, ext.y/2 + s/2, ext.z/2 + s/2), s = largest

@@ -1,9 +1,15 @@
 // The default camera: from +Z for a solid box, face on for a flat one.
 #include <cmath>
+#include <filesystem>
+#include <string>
+#include <vector>
 
 #include <gtest/gtest.h>
 
 #include "scene/camera.h"
+#include "scene/obj_loader.h"
+#include "scene/procedural.h"
+#include "scene/scene.h"
 
 namespace gt::test {
 namespace {
@@ -48,6 +54,38 @@ TEST(DefaultCamera, FlatBoxFaceOn) {
     EXPECT_EQ(viewFrom(camFor({0, 0, 2}, {4, 4, 2})), glm::dvec3(0, 0, 1));
     // Thin but not flat (1 % of the largest extent): still from +Z.
     EXPECT_EQ(viewFrom(camFor({0, 0, 0}, {0.01, 1, 1})), glm::dvec3(0, 0, 1));
+}
+
+// A room open on one side with its walls facing inward is looked into through the opening: the
+// procedural Cornell box is open toward +Z (the default side); the same box mirrored in z (its
+// winding turned back, so the walls still face inward) toward -Z, and is seen from there; a
+// closed scene stays seen from +Z.
+TEST(DefaultCamera, OpenRoomSeenThroughItsOpening) {
+    const Scene box = makeProceduralScene("cornell:point");
+    EXPECT_EQ(box.openSide(), glm::dvec3(0, 0, 1));
+    EXPECT_EQ(box.defaultCamera(64, 64), Camera::defaultFor(box.worldBounds(), 64, 64));
+
+    Scene mirrored = box;
+    std::vector<glm::dvec3> world;
+    for (const glm::vec3& v : box.vertices) world.push_back(glm::dvec3(v.x, v.y, -v.z));
+    for (glm::uvec3& t : mirrored.triangles) std::swap(t.y, t.z);
+    mirrored.setWorldVertices(world);
+    EXPECT_EQ(mirrored.openSide(), glm::dvec3(0, 0, -1));
+    const Camera c = mirrored.defaultCamera(64, 64);
+    EXPECT_LT(c.eye.z, c.target.z);
+    EXPECT_EQ(c.eye.x, c.target.x);
+    EXPECT_EQ(c.up, glm::dvec3(0, 1, 0));
+
+    EXPECT_EQ(makeProceduralScene("sphereflake:1").openSide(), glm::dvec3(0, 0, 1));
+    EXPECT_EQ(makeProceduralScene("random:500").openSide(), glm::dvec3(0, 0, 1));
+}
+
+// The Cornell box OBJ of ../shared/assets keeps the published orientation (open toward -Z).
+TEST(DefaultCamera, CornellBoxObjSeenFromItsOpenSide) {
+    const std::string path = std::string(GT_SHARED_ASSETS) + "/cornell_box.obj";
+    if (!std::filesystem::exists(path)) GTEST_SKIP() << "needs " << path;
+    const Scene s = loadObj(path);
+    EXPECT_EQ(s.openSide(), glm::dvec3(0, 0, -1));
 }
 
 }  // namespace
