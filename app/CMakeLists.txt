@@ -54,3 +54,12 @@ set_target_properties(gridtrace PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINA
 add_executable(build_time build_time.cpp)
 target_link_libraries(build_time PRIVATE gt_accel)
 set_target_properties(build_time PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
+
+# embree_peer: Embree's single-ray rate on the benchmark's cameras, measured beside gridtrace in
+# one sitting (docs/benchmarks.md). Only where libembree-dev is installed; nothing needs it.
+find_package(embree 3 QUIET)
+if(embree_FOUND)
+  add_executable(embree_peer embree_peer.cpp)
+  target_link_libraries(embree_peer PRIVATE gt_scene embree)
+  set_target_properties(embree_peer PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
+endif()
