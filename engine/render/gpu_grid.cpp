@@ -166,10 +166,14 @@ const GpuGrid::Lookup& GpuGrid::lookup(bool sharedCache, bool emptyRadii, bool t
     want.brickedMap = adaptive_ && !want.treeLookup && brickedMap;
     want.sharedCache = sharedCache && (uniform_ || want.treeLookup);
     want.emptyRadii = uniform_ && emptyRadii && !want.sharedCache;
+    want.radiiAsked = want.emptyRadii;
     for (const std::unique_ptr<Lookup>& l : lookups_)
-        if (l->sharedCache == want.sharedCache && l->emptyRadii == want.emptyRadii && l->treeLookup == want.treeLookup &&
+        if (l->sharedCache == want.sharedCache && l->radiiAsked == want.radiiAsked && l->treeLookup == want.treeLookup &&
             l->brickedMap == want.brickedMap)
             return *l;
+    // The pool holds one set per variant a grid can have; asking again for one returns it.
+    if (lookups_.size() >= kMaxLookups)
+        throw Error("grid lookup variants: more than " + std::to_string(kMaxLookups) + " asked for one grid");
     if (adaptive_ && !want.treeLookup) ensureMap(want.brickedMap);
 
     auto l = std::make_unique<Lookup>(std::move(want));

@@ -60,6 +60,8 @@ public:
     struct Lookup {
         bool sharedCache = false, emptyRadii = false, treeLookup = false;  // the variant, as in force
         bool brickedMap = false;     // adaptive map lookup: the bricked map, else the flat one
+        bool radiiAsked = false;     // emptyRadii as asked (before a grid without empty blocks
+                                     // turns it off): with the other flags, the cache's key
         Occupancy occ;               // uniform: occupancy bits (+ radii); adaptive tree lookup: start
                                      // nodes in occ.words; map lookup: one unused word
         uint32_t sharedWords = 1;    // 32-bit words the shared-memory cache holds (1 when off)
