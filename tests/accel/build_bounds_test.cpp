@@ -113,8 +113,11 @@ TEST(BuildLimit, DefaultFromTheMachine) {
     EXPECT_EQ(parseMemAvailable("MemTotal: 1 kB\n"), 0u);
     EXPECT_EQ(parseMemAvailable(""), 0u);
     if (std::filesystem::exists("/proc/meminfo")) {
-        EXPECT_GT(availableMemoryBytes(), uint64_t(64) << 20);
-        EXPECT_EQ(defaultBuildByteLimit(), availableMemoryBytes() / 2);
+        // Half of what is available, read a moment apart from this test's own read: other
+        // processes (the tests running beside it) move MemAvailable in between, so within 10 %.
+        const double available = double(availableMemoryBytes());
+        EXPECT_GT(available, double(uint64_t(64) << 20));
+        EXPECT_NEAR(double(defaultBuildByteLimit()), available / 2, 0.1 * available / 2);
     }
 }
 
