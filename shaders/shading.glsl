@@ -162,7 +162,7 @@ bool sampleLight(uint li, uint s, vec3 p, uint hp, uvec3 key, out vec3 q, out bo
     if (lt.prim == hp || !(r2len > 0.0) || !(ngl > 0.0)) return false;
     vec4 emission = materials[floatBitsToUint(triVert(base).w)].emission;
     float facing = dot(ng / ngl, toQ);
-    if (emission.a != 0.0 && facing >= 0.0) return false;  // behind a front-only emitter
+    if (emission.a == kEmitFrontOnly && facing >= 0.0) return false;  // behind a front-only emitter
     float cosL = abs(facing) / sqrt(r2len);
     intensity = cosL * lt.areaOverP / (3.14159265358979324 * r2len * float(n));
     tint = emission.rgb;
@@ -298,7 +298,7 @@ vec3 tracePath(uvec2 px, vec3 dir, uint cs, inout TraceStats st, inout uint rays
         // Beer: what the medium absorbed on the way here.
         if (REFRACTION && inside) w *= pow(mat.absorb.rgb, vec3(ht));
         // Emission, seen from the front of a front-only emitter or from either side.
-        if (EMISSION && (mat.emission.a == 0.0 || dot(cross(v1 - v0, v2 - v0), d) < 0.0))
+        if (EMISSION && (mat.emission.a != kEmitFrontOnly || dot(cross(v1 - v0, v2 - v0), d) < 0.0))
             color += w * mat.emission.rgb;
         vec3 ns = shadingNormal(hp, hb, n);
 

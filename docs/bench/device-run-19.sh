@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
-# Device-machine run 19 (2026-12-17): as run 18 (docs/bench/device-run-18.sh), with the packed
-# shading normals and the front-only lamp of the procedural Cornell box, each result written to
-# $OUT as soon as it exists so that a run cut short still returns what it measured. (1) `render`
+# Device-machine run 19 (2026-12-17; it replaces run 18's script, which never ran: every start
+# was refused), on the build with the packed shading normals and the front-only lamp of the
+# procedural Cornell box, each result written to $OUT as soon as it exists so that a run cut
+# short still returns what it measured. (1) `render`
 # with no tuning flags at hagrid's Sponza camera (1920x1080, primary), shaded twice and
 # trace-only once; (2) the GPU suite's variants (device defaults, both grids, the paper's
 # configuration, the floor tracer at lambda 4/8/16 and watertight, flat and bricked maps,

@@ -29,7 +29,6 @@ const char* gridKindName(GridKind g);
 // range). Throws gt::Error when it needs more chunks than the shaders bind (1 + kRefChunkSlots).
 uint32_t refChunkShift(uint64_t refs, uint64_t maxRangeBytes, uint64_t offsetAlignment);
 
-
 class GpuGrid {
 public:
     GpuGrid(const vk::Context& ctx, const GpuScene& scene, const UniformGrid& grid);

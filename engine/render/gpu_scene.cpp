@@ -65,7 +65,7 @@ GpuScene::GpuScene(const vk::Context& ctx, const Scene& scene) {
         g.specular = glm::vec4(m.specular, m.shininess);
         g.mirror = glm::vec4(m.mirror, m.transmission);
         g.absorb = glm::vec4(m.filter, m.ior);
-        g.emission = glm::vec4(m.emission, m.emitsFrontOnly ? 1.0f : 0.0f);
+        g.emission = glm::vec4(m.emission, m.emitsFrontOnly ? gpu::kEmitFrontOnly : gpu::kEmitBothSides);
         g.texInfo = glm::uvec4(gpu::kNoTexture, 0u, 0u, 0u);
         if (effects_.textures && m.textured() && size_t(m.texture) < scene.textures.size()) {
             const Texture& t = scene.textures[size_t(m.texture)];

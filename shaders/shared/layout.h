@@ -376,11 +376,14 @@ struct Material {
     vec4 specular;  // rgb: Blinn-Phong colour (Ks), a: exponent (Ns)
     vec4 mirror;    // rgb: mirror reflectance, a: transmission (fraction refracted)
     vec4 absorb;    // rgb: transmittance per unit distance inside (Tf, Beer), a: index of refraction
-    vec4 emission;  // rgb: emitted radiance (Ke), a: 1 where it emits to the front side only
-                    // (the side of cross(v1 - v0, v2 - v0)), 0 to both
+    vec4 emission;  // rgb: emitted radiance (Ke), a: kEmitFrontOnly where it emits to the front
+                    // side only (the side of cross(v1 - v0, v2 - v0)), kEmitBothSides otherwise
     uvec4 texInfo;  // kFxTextures: x: first texel's index in kBindingTexels (kNoTexture: untextured, the
                     // albedo shades), y: width, z: height (texels), w: unused
 };
+// Material::emission.a: which sides of its triangles a material emits to.
+GT_CONSTF kEmitBothSides = 0.0f;
+GT_CONSTF kEmitFrontOnly = 1.0f;
 // Material::texInfo.x of an untextured material.
 GT_CONST kNoTexture = 0xFFFFFFFFu;
 
