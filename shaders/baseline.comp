@@ -44,8 +44,8 @@ void main() {
             LOOP_TICK();
             if (COUNT_STATS) cells++;
             uint ci = uint(cell.x + res.x * (cell.y + res.y * cell.z));
-            uint e = cellStart[ci + 1u];
-            for (uint k = cellStart[ci]; k < e; ++k) {
+            uint e = gridCellStart(ci + 1u);
+            for (uint k = gridCellStart(ci); k < e; ++k) {
                 LOOP_TICK();
                 if (COUNT_STATS) tris++;
                 uint tri;

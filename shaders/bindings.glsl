@@ -27,6 +27,7 @@ layout(constant_id = kSpecEffects) const uint EFFECTS = 0u;
 layout(constant_id = kSpecMaxDepth) const uint MAX_DEPTH = 0u;
 layout(constant_id = kSpecRefChunkShift) const uint REF_CHUNK_SHIFT = 0u;
 layout(constant_id = kSpecTriChunkShift) const uint TRI_CHUNK_SHIFT = 0u;
+layout(constant_id = kSpecCellChunkShift) const uint CELL_CHUNK_SHIFT = 0u;
 const bool REFLECTION = (EFFECTS & kFxReflection) != 0u;
 const bool REFRACTION = (EFFECTS & kFxRefraction) != 0u;
 const bool SPECULAR = (EFFECTS & kFxSpecular) != 0u;
@@ -74,6 +75,7 @@ layout(std430, set = kSetGrid, binding = kBindingRefTris) restrict readonly buff
 layout(std430, set = kSetGrid, binding = kBindingBrickTable) restrict readonly buffer BrickTableBlock { uint brickTable[]; };
 layout(std430, set = kSetGrid, binding = kBindingBricks) restrict readonly buffer BrickBlock { uint bricks[]; };
 layout(std430, set = kSetGrid, binding = kBindingRefChunks) restrict readonly buffer RefChunkBlock { uint d[]; } refChunks[kRefChunkSlots];
+layout(std430, set = kSetGrid, binding = kBindingCellChunks) restrict readonly buffer CellChunkBlock { uint d[]; } cellChunks[kCellChunkSlots];
 
 // Vertex i of the scene's triangles (3·triangle + corner; the one reader of kBindingTriangles):
 // one array, or chunks of 2^TRI_CHUNK_SHIFT vec4s where the scene passes the device's
@@ -104,6 +106,19 @@ uint gridRef(uint k) {
         case 5u: return refChunks[4].d[j];
         case 6u: return refChunks[5].d[j];
         default: return refChunks[6].d[j];
+    }
+}
+
+// Entry i of the uniform grid's cell starts (the one reader of kBindingCellStart; cell c lists
+// references [gridCellStart(c), gridCellStart(c + 1))): one array, or chunks of
+// 2^CELL_CHUNK_SHIFT where it passes the device's per-descriptor range (layout.h).
+uint gridCellStart(uint i) {
+    if (CELL_CHUNK_SHIFT == 0u) return cellStart[i];
+    uint j = i & ((1u << CELL_CHUNK_SHIFT) - 1u);
+    switch (i >> CELL_CHUNK_SHIFT) {
+        case 0u: return cellStart[j];
+        case 1u: return cellChunks[0].d[j];
+        default: return cellChunks[1].d[j];
     }
 }
 

@@ -107,7 +107,7 @@ bool traceUniform(vec3 o, vec3 d, float tMin, float tMax, bool anyHit, uint skip
         LOOP_TICK();
         if (COUNT_PIXEL) st.cells++;
         uint ci = uint(w.cell.x) + uint(w.res.x) * (uint(w.cell.y) + uint(w.res.y) * uint(w.cell.z));
-        uint b = cellStart[ci], e = cellStart[ci + 1u];
+        uint b = gridCellStart(ci), e = gridCellStart(ci + 1u);
         if (SKIP_EMPTY && b == e) {
             // An empty cell: if its block is empty, cross the empty space around it.
             uvec3 block = uvec3(w.cell) >> frame.occupancy.w;

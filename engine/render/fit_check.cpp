@@ -74,7 +74,7 @@ std::vector<BufferNeed> predictBuffers(const Scene& scene, GridKind grid, const 
     const uint64_t n = scene.triangleCount();
     if (grid == GridKind::Uniform) {
         const UniformGridEstimate e = estimateUniformGrid(scene, uniform);
-        out.push_back({"grid cells", (e.cells + 1) * 4, e.cells + 1, false, false, false});
+        out.push_back({"grid cells", (e.cells + 1) * 4, e.cells + 1, false, true, false, gpu::kCellChunkSlots});
         out.push_back({"grid references", e.refs * 4, e.refs, true, true, false});
         return out;
     }
@@ -95,7 +95,7 @@ std::vector<BufferNeed> predictBuffers(const Scene& scene, GridKind grid, const 
 std::vector<BufferNeed> gridBuffers(const Scene& scene, const UniformGrid& grid) {
     std::vector<BufferNeed> out;
     sceneBuffers(scene, out);
-    out.push_back({"grid cells", grid.cellStart.size() * 4ull, grid.cellStart.size(), false, false, false});
+    out.push_back({"grid cells", grid.cellStart.size() * 4ull, grid.cellStart.size(), false, true, false, gpu::kCellChunkSlots});
     out.push_back({"grid references", grid.refs.size() * 4ull, grid.refs.size(), false, true, false});
     return out;
 }

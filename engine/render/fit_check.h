@@ -5,9 +5,10 @@
 // budget and the uniform estimate on its lattice), so that a scene the device cannot hold is
 // refused in seconds rather than after a build of minutes; and after the build, with the exact
 // sizes (an estimate can be wrong). Each buffer is held to the limits that bind it: one
-// descriptor's range (maxStorageBufferRange; the references and the triangles are bound in
-// chunks, so up to 1 + kRefChunkSlots and 1 + kTriChunkSlots ranges), one allocation (maxMemoryAllocationSize), 32-bit offsets, and all
-// of them together to the largest device-local heap. The inline triangle copies are never
+// descriptor's range (maxStorageBufferRange; the references, the triangles and the cell starts
+// are bound in chunks, so up to 1 + kRefChunkSlots, 1 + kTriChunkSlots and 1 + kCellChunkSlots
+// ranges), one allocation (maxMemoryAllocationSize), 32-bit offsets, and all of them together
+// to the largest device-local heap. The inline triangle copies are never
 // refused: where they do not fit, the renderer leaves them out (GpuGrid::inlineTrianglesAvailable).
 #include <cstdint>
 #include <string>
@@ -27,7 +28,7 @@ struct BufferNeed {
     uint64_t bytes = 0;
     uint64_t elements = 0;  // entries a 32-bit index reaches (0: not indexed past 2^32)
     bool estimated = false; // a prediction (the build decides), not the exact size
-    bool chunked = false;   // bound in chunks (the references, the triangles), else one descriptor
+    bool chunked = false;   // bound in chunks (the references, the triangles, the cell starts), else one descriptor
     bool bound = false;     // an upper bound the build keeps to (checked before it only as part of the total)
     uint32_t slots = gpu::kRefChunkSlots;  // chunked: chunks past the first the shaders bind
 };

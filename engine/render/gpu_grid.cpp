@@ -51,7 +51,12 @@ GpuGrid::GpuGrid(const vk::Context& ctx, const GpuScene& scene, const UniformGri
 
 // The uniform grid's arrays; the adaptive grid's bindings get 16-byte placeholders.
 void GpuGrid::uploadUniform() {
-    cellStart_ = vk::createStorageBuffer(ctx_, uniform_->cellStart.data(), uniform_->cellStart.size() * 4, "grid cells");
+    // Bound whole where one descriptor holds it, else in chunks (kBindingCellChunks, layout.h).
+    cellChunkShift_ = chunkShift(uniform_->cellStart.size(), 4, gpu::kCellChunkSlots, ctx_.limits().maxStorageBufferRange,
+                                 ctx_.limits().minStorageBufferOffsetAlignment, "grid cells",
+                                 "use a smaller --lambda, the adaptive grid or a smaller scene");
+    cellStart_ = vk::createStorageBuffer(ctx_, uniform_->cellStart.data(), uniform_->cellStart.size() * 4, "grid cells",
+                                         cellChunkShift_ != 0);
     uploadRefs(uniform_->refs, "grid references");
     voxels_ = vk::createStorageBuffer(ctx_, nullptr, 16, "voxels (unused)");
     tree_ = vk::createStorageBuffer(ctx_, nullptr, 16, "tree (unused)");
@@ -253,7 +258,10 @@ void GpuGrid::writeSet(const Lookup& l) const {
     uint32_t n = 0;
     for (const gpu::BindingDecl& b : gpu::kBindings) {
         if (b.set != gpu::kSetGrid) continue;
-        infos[n] = {bufs[b.binding]->get(), 0, b.binding == gpu::kBindingRefs ? refChunkRange(0) : VK_WHOLE_SIZE};
+        const VkDeviceSize range = b.binding == gpu::kBindingRefs        ? refChunkRange(0)
+                                   : b.binding == gpu::kBindingCellStart ? chunkRange(cellStart_.size, 4, cellChunkShift_, 0)
+                                                                         : VK_WHOLE_SIZE;
+        infos[n] = {bufs[b.binding]->get(), 0, range};
         writes[n] = {VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET};
         writes[n].dstSet = l.set;
         writes[n].dstBinding = b.binding;
@@ -265,6 +273,7 @@ void GpuGrid::writeSet(const Lookup& l) const {
     vkUpdateDescriptorSets(ctx_.device(), n, writes, 0, nullptr);
 
     writeChunkSlots(ctx_, l.set, gpu::kBindingRefChunks, gpu::kRefChunkSlots, refs_, 4, refChunkShift_);
+    writeChunkSlots(ctx_, l.set, gpu::kBindingCellChunks, gpu::kCellChunkSlots, cellStart_, 4, cellChunkShift_);
 }
 
 // Bytes chunk c of the references binds (the whole buffer when unsplit).

@@ -51,6 +51,8 @@ public:
     bool usesTreeLookup(bool requested) const { return adaptive_ && (requested || !adaptive_->hasMap()); }
     // References per chunk = 2^refChunkShift() (kSpecRefChunkShift; 0 = bound whole).
     uint32_t refChunkShift() const { return refChunkShift_; }
+    // Uniform grid: cell starts per chunk = 2^cellChunkShift() (kSpecCellChunkShift; 0 = bound whole).
+    uint32_t cellChunkShift() const { return cellChunkShift_; }
     // Bytes uploaded for this grid so far (lookup variants' data and maps built on first use
     // included).
     uint64_t bytes() const;
@@ -94,7 +96,7 @@ private:
     const UniformGrid* uniform_ = nullptr;  // exactly one of the two is set
     const AdaptiveGrid* adaptive_ = nullptr;
     bool refTrisAvailable_ = false;
-    uint32_t refChunkShift_ = 0;
+    uint32_t refChunkShift_ = 0, cellChunkShift_ = 0;
     // The maps are uploaded on first use (a lookup that reads them); until then, and for the
     // uniform grid, their bindings take the placeholder.
     vk::Buffer cellStart_, refs_, voxels_, tree_, voxelMap_, refTris_, brickTable_, bricks_, placeholder_;

@@ -270,6 +270,7 @@ void Renderer::selectPipeline() {
     spec.set(gpu::kSpecInlineTris, opt_.inlineTriangles && grid_->inlineTrianglesAvailable());
     spec.set(gpu::kSpecRefChunkShift, grid_->refChunkShift());
     spec.set(gpu::kSpecTriChunkShift, scene_->triChunkShift());
+    spec.set(gpu::kSpecCellChunkShift, grid_->cellChunkShift());
     spec.set(gpu::kSpecEmptyRadii, !lookup_->occ.radii.empty());
     spec.set(gpu::kSpecBaselineWoop, opt_.baselineWoop);
     spec.set(gpu::kSpecTileOwners, opt_.tileOwners);

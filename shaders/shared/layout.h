@@ -95,6 +95,12 @@ GT_CONST kRefChunkSlots = 7;      // so at most 8 chunks: 1 GiB of references on
 // stage, and four chunks of its 128 MiB range hold 11 M triangles.
 GT_CONST kBindingTriChunks = 23;  // [frame] vec4[] x kTriChunkSlots: triangle chunks 1..kTriChunkSlots
 GT_CONST kTriChunkSlots = 3;
+// The uniform grid's cell starts (kBindingCellStart) likewise: chunk 0 at kBindingCellStart,
+// chunk c >= 1 at element c - 1 of kBindingCellChunks, 2^kSpecCellChunkShift entries each;
+// gridCellStart() in bindings.glsl is the one reader. Two slots, the last two of llvmpipe's 32
+// storage buffers a stage: three chunks of 128 MiB hold 100 M cells (lambda 4 at 25 M triangles).
+GT_CONST kBindingCellChunks = 24; // [grid] uint[] x kCellChunkSlots: cell-start chunks 1..kCellChunkSlots
+GT_CONST kCellChunkSlots = 2;
 
 // ---- specialization constant ids -------------------------------------------------------------
 GT_CONST kSpecShadows = 0;      // bool: trace one shadow ray per primary hit
@@ -172,6 +178,8 @@ GT_CONST kSpecAccumulate = 23;  // bool: progressive refinement (the window at r
 GT_CONST kAccumulateFrames = 1024;
 GT_CONST kSpecTriChunkShift = 24; // uint: vec4s per chunk of kBindingTriangles/kBindingTriChunks = 2^shift;
                                   // 0 = one chunk (triVert reads kBindingTriangles directly)
+GT_CONST kSpecCellChunkShift = 25; // uint: entries per chunk of kBindingCellStart/kBindingCellChunks = 2^shift;
+                                   // 0 = one chunk (gridCellStart reads kBindingCellStart directly)
 
 // kSpecEffects bits. Shadows stay kSpecShadows (their own switch since the first kernel).
 GT_CONST kFxReflection = 1u;     // mirror rays (mirror materials, and glass's Fresnel reflection)
@@ -466,6 +474,7 @@ struct ChunkBindingDecl {
 inline constexpr ChunkBindingDecl kChunkBindings[] = {
     {kBindingRefChunks, kSetGrid, kRefChunkSlots},
     {kBindingTriChunks, kSetFrame, kTriChunkSlots},
+    {kBindingCellChunks, kSetGrid, kCellChunkSlots},
 };
 constexpr bool bindingTableInOrder() {
     uint next = 0;
@@ -479,6 +488,7 @@ static_assert(bindingTableInOrder(), "kBindings lists each binding once, in asce
 static_assert(kViewCount == 5 && kSpecDebugView == 14);
 static_assert(kRefChunkSlots == 7, "gridRef() in bindings.glsl names each slot in a case of its own");
 static_assert(kTriChunkSlots == 3, "triVert() in bindings.glsl names each slot in a case of its own");
+static_assert(kCellChunkSlots == 2, "gridCellStart() in bindings.glsl names each slot in a case of its own");
 }  // namespace gt::gpu
 #endif
 #undef GT_CONST

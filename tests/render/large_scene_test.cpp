@@ -1,7 +1,8 @@
-// Large scenes: the references bound in chunks (kBindingRefChunks) render bit-identical to the
-// same references bound whole, and the fit check's predictions and messages. The chunked path
-// is reached on a small scene by lowering the device's maxStorageBufferRange for one context
-// (GT_DEVICE_LIMITS, vk/context.h), so no large scene is needed.
+// Large scenes: the references, triangles and cell starts bound in chunks (kBindingRefChunks,
+// kBindingTriChunks, kBindingCellChunks) render bit-identical to the same arrays bound whole,
+// and the fit check's predictions and messages. The chunked paths are reached on small scenes by
+// lowering the device's maxStorageBufferRange for one context (GT_DEVICE_LIMITS, vk/context.h),
+// so no large scene is needed.
 #include <cstdlib>
 
 #include <gtest/gtest.h>
@@ -168,6 +169,63 @@ TEST(LargeScene, ChunkedTrianglesMatchWhole) {
     } catch (const Error& e) {
         EXPECT_NE(std::string(e.what()).find("the triangles buffer needs"), std::string::npos) << e.what();
         EXPECT_NE(std::string(e.what()).find("4 chunks of maxStorageBufferRange"), std::string::npos) << e.what();
+    }
+    test::expectNoNewValidationErrors();
+}
+
+// The uniform grid's cell starts bound in chunks (kBindingCellChunks) where they pass one
+// descriptor's range: the same image, hits and distances as bound whole, through the real kernel
+// (shadows on, both inline settings) and the baseline kernel; past 1 + kCellChunkSlots chunks,
+// refused before the build with a lambda that fits.
+TEST(LargeScene, ChunkedCellsMatchWhole) {
+    const Scene scene = makeProceduralScene("random:2000:3");
+    GridBuildOptions o;
+    o.lambda = 384;  // many cells for few triangles: the cell starts outweigh every other buffer
+    const UniformGrid grid = buildUniformGrid(scene, o);
+    const uint64_t cellBytes = grid.cellStart.size() * 4ull;
+    uint64_t range = 4096;
+    while (range < std::max<uint64_t>(scene.triangleCount() * 48ull, uint64_t(kW) * kH * 16) ||
+           range * (1 + gpu::kCellChunkSlots) < cellBytes)
+        range *= 2;
+    ASSERT_GT(cellBytes, 2 * range) << "the cell starts must span three chunks";
+    std::unique_ptr<vk::Context> small = contextWithRange(range);
+    const Camera cam = Camera::defaultFor(scene.bounds(), kW, kH);
+    for (int kernel = 0; kernel < 3; ++kernel) {
+        auto frame = [&](vk::Context& ctx, uint32_t& shift) {
+            Renderer r(ctx, scene, grid);
+            TraceOptions t;
+            t.width = kW;
+            t.height = kH;
+            t.dumpHits = true;
+            t.inlineTriangles = kernel == 1;
+            t.baseline = kernel == 2;
+            r.setOptions(t);
+            r.render(cam);
+            shift = r.grid().cellChunkShift();
+            return Frame{r.readColor(), r.readHitPrim(), r.readHitT(), 0};
+        };
+        uint32_t wholeShift = 0, chunkedShift = 0;
+        const Frame whole = frame(test::gpu(), wholeShift), chunked = frame(*small, chunkedShift);
+        EXPECT_EQ(wholeShift, 0u);
+        ASSERT_NE(chunkedShift, 0u) << "range " << range << " for " << cellBytes << " bytes of cell starts";
+        EXPECT_EQ(chunkCount(grid.cellStart.size(), chunkedShift), 1u + gpu::kCellChunkSlots);
+        EXPECT_EQ(chunked.color, whole.color) << "kernel " << kernel;
+        EXPECT_EQ(chunked.prim, whole.prim) << "kernel " << kernel;
+        EXPECT_EQ(chunked.t, whole.t) << "kernel " << kernel;
+        uint64_t hits = 0;
+        for (uint32_t p : whole.prim) hits += p != 0xFFFFFFFFu;
+        EXPECT_GT(hits, uint64_t(kW) * kH / 8) << "the frame must hit the scene";
+    }
+    EXPECT_EQ(small->validationErrors(), 0u);
+    // Past 1 + kCellChunkSlots chunks: refused before the build, naming the buffer and a lambda.
+    std::unique_ptr<vk::Context> tiny = contextWithRange(range / 2);
+    try {
+        checkSceneFits(*tiny, scene, GridKind::Uniform, o, {});
+        FAIL() << "expected a refusal";
+    } catch (const Error& e) {
+        EXPECT_NE(std::string(e.what()).find("the grid cells buffer needs"), std::string::npos) << e.what();
+        EXPECT_NE(std::string(e.what()).find("3 chunks of maxStorageBufferRange"), std::string::npos) << e.what();
+        EXPECT_NE(std::string(e.what()).find("--lambda"), std::string::npos) << e.what();
     }
     test::expectNoNewValidationErrors();
 }

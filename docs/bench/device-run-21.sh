@@ -1,0 +1,54 @@
+#!/usr/bin/env bash
+# Device-machine run 21 (2026-12-17), the first on an H100 since the packed shading normals, the
+# front-only lamp and the grid-lookup cache fix. Each result is written to $OUT as soon as it
+# exists so that a run cut short still returns what it measured:
+# (1) `render` with no tuning flags at hagrid's Sponza camera (1920x1080, primary), shaded twice
+#     and trace-only once;
+# (2) the effects added one at a time (bench --suite effects), and the accuracy sweep, quick suite;
+# (3) the GPU suite's core variants (device defaults, both grids, the paper's configuration, the
+#     floor tracer at lambda 4/8/16 and watertight, flat and bricked maps, trace-only);
+# (4) the accuracy sweep, full suite (after the tests);
+# (5) the GPU correctness tests with validation (docs/bench/device-gpu-tests.sh);
+# (6) the remaining tuning variants (schedule, shared cache, inline triangles, empty radii, tree
+#     lookup, refinement, uniform lambda 4/8/16), for the device defaults.
+# Bundles as in device-run-3.sh (.bundle/gt, .bundle/gtt).
+B=.bundle/gt; A=$B/assets; R=$OUT; date | tee $R/times.log
+H="--scene $A/sponza_dabrovic.obj --eye -15,3,0 --target 10,5,0 --fov 60 --res 1920x1080 --no-shadows --frames 20 --out ''"
+for i in 1 2; do eval bash $B/run.sh render $H 2>&1 | tail -1 | tee -a $R/render.log; done
+eval bash $B/run.sh render $H --trace-only 2>&1 | tail -1 | tee -a $R/render.log
+timeout 60 bash $B/run.sh bench --suite effects --frames 10 > $R/effects.log 2>&1
+echo "effects rc=$?" | tee -a $R/times.log; date | tee -a $R/times.log
+timeout 100 bash $B/run.sh accuracy --suite quick --out $R/accuracy-quick --no-plots > $R/accuracy-quick.log 2>&1
+echo "accuracy quick rc=$?" | tee -a $R/times.log; date | tee -a $R/times.log
+summary() {
+  awk '/"mrays_pixels":/{m=$2} /"mrays_total":/{t=$2} /"scene":/{sc=$2} /"view":/{vw=$2} /"width":/{w=$2} /"variant":/{v=$2} /"grid":/{g=$2} /"build_ms":/{b=$2} /"frame_ms_median":/{f=$2} /"bound_bytes":/{bb=$2} /^ *}/{if (m!="") print sc, vw, w, v, g, m, t, f, b, bb; m=""}' $1 | tr -d '",'
+}
+V=default,primary-default,uniform,primary-uniform,adaptive,primary-adaptive,method-uniform,primary-method-uniform
+V=$V,method-adaptive,primary-method-adaptive,primary-baseline,primary-baseline-woop
+V=$V,primary-baseline-lambda4,primary-baseline-lambda8,primary-baseline-lambda16
+V=$V,adaptive-flat-map,adaptive-bricked-map,primary-trace-only,primary-adaptive-trace-only
+timeout 200 bash $B/run.sh bench --suite gpu --assets $A --frames 10 --variants $V --json $R/suite.json > $R/suite.log 2>&1
+echo "suite rc=$?" | tee -a $R/times.log; date | tee -a $R/times.log
+summary $R/suite.json > $R/summary.log
+bash docs/bench/device-gpu-tests.sh $R/tests.log
+date | tee -a $R/times.log
+timeout 150 bash $B/run.sh accuracy --suite full --out $R/accuracy-full --no-plots > $R/accuracy-full.log 2>&1
+echo "accuracy full rc=$?" | tee -a $R/times.log; date | tee -a $R/times.log
+W=schedule-flip,primary-schedule-flip,shared-flip,primary-shared-flip,no-inline,primary-no-inline
+W=$W,uniform-radii-flip,primary-uniform-radii-flip,adaptive-tree,primary-adaptive-tree
+W=$W,adaptive-refine-flip,primary-adaptive-refine-flip,primary-uniform-lambda4,primary-uniform-lambda8,primary-uniform-lambda16
+timeout 150 bash $B/run.sh bench --suite gpu --assets $A --frames 10 --variants $W --json $R/tuning.json > $R/tuning.log 2>&1
+echo "tuning rc=$?" | tee -a $R/times.log; date | tee -a $R/times.log
+summary $R/tuning.json > $R/tuning-summary.log
+cat $R/render.log; grep -E "hagrid 1920" $R/summary.log; tail -3 $R/effects.log
+# (7) large scenes on the GPU: a million random triangles on both grids, and 145 instances of
+#     the bunny (10.07 M triangles) on a 12 x 12 x 2 lattice 0.25 apart, as docs/large-scenes.md
+#     renders them on llvmpipe.
+# (the scene file, .bundle/gt/assets/bunnies.json, is written beside bunny.obj by the bundling
+# step: python3 docs/bench/bunnies.py > .bundle/gt/assets/bunnies.json)
+for g in uniform adaptive; do
+  timeout 100 bash $B/run.sh render --scene random:1000000 --grid $g --res 1920x1080 --frames 5 --out '' --stats > $R/large-random-$g.log 2>&1
+  echo "random:1000000 $g rc=$?" | tee -a $R/times.log; tail -1 $R/large-random-$g.log
+done
+timeout 100 bash $B/run.sh render --scene $A/bunnies.json --res 1920x1080 --frames 5 --out '' --stats > $R/large-bunnies.log 2>&1
+echo "bunnies rc=$?" | tee -a $R/times.log; tail -1 $R/large-bunnies.log; date | tee -a $R/times.log
