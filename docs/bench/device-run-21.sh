@@ -7,7 +7,7 @@
 # (2) the effects added one at a time (bench --suite effects), and the accuracy sweep, quick suite;
 # (3) the GPU suite's core variants (device defaults, both grids, the paper's configuration, the
 #     floor tracer at lambda 4/8/16 and watertight, flat and bricked maps, trace-only);
-# (4) the accuracy sweep, full suite (after the tests);
+# (4) the accuracy sweep, full suite, a knob at a time (after the tests);
 # (5) the GPU correctness tests with validation (docs/bench/device-gpu-tests.sh);
 # (6) the remaining tuning variants (schedule, shared cache, inline triangles, empty radii, tree
 #     lookup, refinement, uniform lambda 4/8/16), for the device defaults.
@@ -32,8 +32,14 @@ echo "suite rc=$?" | tee -a $R/times.log; date | tee -a $R/times.log
 summary $R/suite.json > $R/summary.log
 bash docs/bench/device-gpu-tests.sh $R/tests.log
 date | tee -a $R/times.log
-timeout 150 bash $B/run.sh accuracy --suite full --out $R/accuracy-full --no-plots > $R/accuracy-full.log 2>&1
-echo "accuracy full rc=$?" | tee -a $R/times.log; date | tee -a $R/times.log
+# The full suite one knob at a time, each into its own folder, so that a run cut short keeps the
+# knobs it finished (docs/bench/merge-accuracy.py joins them into one accuracy.json).
+for k in triangle-test enlargement-uniform enlargement-adaptive shadow-offset lambda max-per-voxel expand \
+         lattice-lambda schedule shared-cache sphereflake-detail spp light-samples max-depth; do
+  timeout 60 bash $B/run.sh accuracy --suite full --knobs $k --out $R/accuracy-full/$k --no-plots > $R/accuracy-full-$k.log 2>&1
+  echo "accuracy full $k rc=$?" | tee -a $R/times.log
+done
+date | tee -a $R/times.log
 W=schedule-flip,primary-schedule-flip,shared-flip,primary-shared-flip,no-inline,primary-no-inline
 W=$W,uniform-radii-flip,primary-uniform-radii-flip,adaptive-tree,primary-adaptive-tree
 W=$W,adaptive-refine-flip,primary-adaptive-refine-flip,primary-uniform-lambda4,primary-uniform-lambda8,primary-uniform-lambda16
