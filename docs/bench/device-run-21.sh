@@ -7,6 +7,7 @@
 # (2) the effects added one at a time (bench --suite effects), and the accuracy sweep, quick suite;
 # (3) the GPU suite's core variants (device defaults, both grids, the paper's configuration, the
 #     floor tracer at lambda 4/8/16 and watertight, flat and bricked maps, trace-only);
+# (3b) an A/B of the ray stack kept out of memory where nothing bounces (below);
 # (4) the accuracy sweep, full suite, a knob at a time (after the tests);
 # (5) the GPU correctness tests with validation (docs/bench/device-gpu-tests.sh);
 # (6) the remaining tuning variants (schedule, shared cache, inline triangles, empty radii, tree
@@ -30,6 +31,16 @@ V=$V,adaptive-flat-map,adaptive-bricked-map,primary-trace-only,primary-adaptive-
 timeout 200 bash $B/run.sh bench --suite gpu --assets $A --frames 10 --variants $V --json $R/suite.json > $R/suite.log 2>&1
 echo "suite rc=$?" | tee -a $R/times.log; date | tee -a $R/times.log
 summary $R/suite.json > $R/summary.log
+# (3b) A/B: the build above against the same code with the camera ray kept out of the ray-stack
+#      arrays where no bounce is compiled in (.bundle/gt/run-stackless.sh), the defaults on every
+#      GPU-suite case, alternating, two rounds; registers and local memory in pipeline_stats.
+for i in 1 2; do
+  for b in run run-stackless; do
+    timeout 60 bash $B/$b.sh bench --suite gpu --assets $A --frames 10 --no-variants --json $R/ab-$b-$i.json > $R/ab-$b-$i.log 2>&1
+    echo "ab $b $i rc=$?" | tee -a $R/times.log
+  done
+done
+date | tee -a $R/times.log
 bash docs/bench/device-gpu-tests.sh $R/tests.log
 date | tee -a $R/times.log
 # The full suite one knob at a time, each into its own folder, so that a run cut short keeps the
