@@ -1,0 +1,36 @@
+#!/usr/bin/env python3
+"""The device's defaults against the floor tracer, per case of a `gridtrace bench` JSON: the
+default's primary frame (shaded, and trace-only where measured) against the floor tracer at its
+best lambda (primary-baseline, -lambda4/8/16), as a Markdown table. Ratios are floor time /
+default time: above 1 where the default is faster.
+
+    python3 docs/bench/floor-table.py SUITE.json
+"""
+import json
+import sys
+
+rows = json.load(open(sys.argv[1]))
+cases = {}
+for r in rows:
+    key = (r["scene"], r["view"], "%dx%d" % (r["width"], r["height"]))
+    if "frame_ms_median" in r:  # rows of failed runs carry "error" instead
+        cases.setdefault(key, {})[r["variant"]] = r
+
+
+def ms(c, v):
+    return c[v]["frame_ms_median"] if v in c else None
+
+
+print("| case | default grid | default primary ms | trace-only ms | best floor ms (variant) | floor / default | floor / trace-only |")
+print("|---|---|---:|---:|---:|---:|---:|")
+for key, c in cases.items():
+    floors = [(ms(c, v), v) for v in ("primary-baseline", "primary-baseline-lambda4", "primary-baseline-lambda8",
+                                       "primary-baseline-lambda16") if v in c]
+    if "primary-default" not in c or not floors:
+        continue
+    f, fv = min(floors)
+    d = ms(c, "primary-default")
+    t = ms(c, "primary-trace-only")
+    print("| %s %s %s | %s | %.4f | %s | %.4f (%s) | %.2f | %s |" % (
+        key[0], key[1], key[2], c["primary-default"]["grid"], d, "%.4f" % t if t else "", f,
+        fv.replace("primary-", ""), f / d, "%.2f" % (f / t) if t else ""))
