@@ -5,12 +5,11 @@
 # (1) `render` with no tuning flags at hagrid's Sponza camera (1920x1080, primary), shaded twice
 #     and trace-only once;
 # (2) the effects added one at a time (bench --suite effects), and the accuracy sweep, quick suite;
-# (3) the GPU suite's core variants (device defaults, both grids, the paper's configuration, the
-#     floor tracer at lambda 4/8/16 and watertight, flat and bricked maps, trace-only);
-# (3b) an A/B of the ray stack kept out of memory where nothing bounces (below);
-# (4) the accuracy sweep, full suite, a knob at a time (after the tests);
-# (5) the GPU correctness tests with validation (docs/bench/device-gpu-tests.sh);
-# (6) the remaining tuning variants (schedule, shared cache, inline triangles, empty radii, tree
+# (3) an A/B of the ray stack kept out of memory where nothing bounces (below);
+# (4) the GPU correctness tests with validation (docs/bench/device-gpu-tests.sh);
+# (5) the accuracy sweep, full suite, a knob at a time;
+# (6) the GPU suite's core variants (device defaults, both grids, the paper's configuration, the
+#     floor tracer at lambda 4/8/16 and watertight, flat and bricked maps, trace-only), then the remaining tuning variants (schedule, shared cache, inline triangles, empty radii, tree
 #     lookup, refinement, uniform lambda 4/8/16), for the device defaults.
 # Bundles as in device-run-3.sh (.bundle/gt, .bundle/gtt).
 B=.bundle/gt; A=$B/assets; R=$OUT; date | tee $R/times.log
@@ -24,14 +23,7 @@ echo "accuracy quick rc=$?" | tee -a $R/times.log; date | tee -a $R/times.log
 summary() {
   awk '/"mrays_pixels":/{m=$2} /"mrays_total":/{t=$2} /"scene":/{sc=$2} /"view":/{vw=$2} /"width":/{w=$2} /"variant":/{v=$2} /"grid":/{g=$2} /"build_ms":/{b=$2} /"frame_ms_median":/{f=$2} /"bound_bytes":/{bb=$2} /^ *}/{if (m!="") print sc, vw, w, v, g, m, t, f, b, bb; m=""}' $1 | tr -d '",'
 }
-V=default,primary-default,uniform,primary-uniform,adaptive,primary-adaptive,method-uniform,primary-method-uniform
-V=$V,method-adaptive,primary-method-adaptive,primary-baseline,primary-baseline-woop
-V=$V,primary-baseline-lambda4,primary-baseline-lambda8,primary-baseline-lambda16
-V=$V,adaptive-flat-map,adaptive-bricked-map,primary-trace-only,primary-adaptive-trace-only
-timeout 200 bash $B/run.sh bench --suite gpu --assets $A --frames 10 --variants $V --json $R/suite.json > $R/suite.log 2>&1
-echo "suite rc=$?" | tee -a $R/times.log; date | tee -a $R/times.log
-summary $R/suite.json > $R/summary.log
-# (3b) A/B: the build above against the same code with the camera ray kept out of the ray-stack
+# (3) A/B: the build above against the same code with the camera ray kept out of the ray-stack
 #      arrays where no bounce is compiled in (.bundle/gt/run-stackless.sh), the defaults on every
 #      GPU-suite case, alternating, two rounds; registers and local memory in pipeline_stats.
 for i in 1 2; do
@@ -51,6 +43,13 @@ for k in triangle-test enlargement-uniform enlargement-adaptive shadow-offset la
   echo "accuracy full $k rc=$?" | tee -a $R/times.log
 done
 date | tee -a $R/times.log
+V=default,primary-default,uniform,primary-uniform,adaptive,primary-adaptive,method-uniform,primary-method-uniform
+V=$V,method-adaptive,primary-method-adaptive,primary-baseline,primary-baseline-woop
+V=$V,primary-baseline-lambda4,primary-baseline-lambda8,primary-baseline-lambda16
+V=$V,adaptive-flat-map,adaptive-bricked-map,primary-trace-only,primary-adaptive-trace-only
+timeout 200 bash $B/run.sh bench --suite gpu --assets $A --frames 10 --variants $V --json $R/suite.json > $R/suite.log 2>&1
+echo "suite rc=$?" | tee -a $R/times.log; date | tee -a $R/times.log
+summary $R/suite.json > $R/summary.log
 W=schedule-flip,primary-schedule-flip,shared-flip,primary-shared-flip,no-inline,primary-no-inline
 W=$W,uniform-radii-flip,primary-uniform-radii-flip,adaptive-tree,primary-adaptive-tree
 W=$W,adaptive-refine-flip,primary-adaptive-refine-flip,primary-uniform-lambda4,primary-uniform-lambda8,primary-uniform-lambda16
