@@ -9,8 +9,9 @@
 # (4) the GPU correctness tests with validation (docs/bench/device-gpu-tests.sh);
 # (5) the accuracy sweep, full suite, a knob at a time;
 # (6) the GPU suite's core variants (device defaults, both grids, the paper's configuration, the
-#     floor tracer at lambda 4/8/16 and watertight, flat and bricked maps, trace-only), then the remaining tuning variants (schedule, shared cache, inline triangles, empty radii, tree
-#     lookup, refinement, uniform lambda 4/8/16), for the device defaults.
+#     floor tracer at lambda 4/8/16 and watertight, flat and bricked maps, trace-only), then the
+#     remaining tuning variants (schedule, shared cache, inline triangles, empty radii, tree
+#     lookup, refinement, uniform lambda 4/8/16), for the device defaults;
 # Bundles as in device-run-3.sh (.bundle/gt, .bundle/gtt).
 B=.bundle/gt; A=$B/assets; R=$OUT; date | tee $R/times.log
 H="--scene $A/sponza_dabrovic.obj --eye -15,3,0 --target 10,5,0 --fov 60 --res 1920x1080 --no-shadows --frames 20 --out ''"
