@@ -25,8 +25,11 @@ summary() {
   awk '/"mrays_pixels":/{m=$2} /"mrays_total":/{t=$2} /"scene":/{sc=$2} /"view":/{vw=$2} /"width":/{w=$2} /"variant":/{v=$2} /"grid":/{g=$2} /"build_ms":/{b=$2} /"frame_ms_median":/{f=$2} /"bound_bytes":/{bb=$2} /^ *}/{if (m!="") print sc, vw, w, v, g, m, t, f, b, bb; m=""}' $1 | tr -d '",'
 }
 # (3) A/B: the build above against the same code with the camera ray kept out of the ray-stack
-#      arrays where no bounce is compiled in (.bundle/gt/run-stackless.sh), the defaults on every
-#      GPU-suite case, alternating, two rounds; registers and local memory in pipeline_stats.
+#      arrays where no bounce is compiled in, the defaults on every GPU-suite case, alternating,
+#      two rounds; registers and local memory in pipeline_stats. The second binary is built with
+#      docs/bench/device-run-21-stackless.patch applied (git apply; on lavapipe it measured no
+#      difference) and bundled as .bundle/gt/gridtrace-stackless with run-stackless.sh, a copy of
+#      run.sh that runs it.
 for i in 1 2; do
   for b in run run-stackless; do
     timeout 60 bash $B/$b.sh bench --suite gpu --assets $A --frames 10 --no-variants --json $R/ab-$b-$i.json > $R/ab-$b-$i.log 2>&1
