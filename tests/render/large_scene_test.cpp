@@ -121,9 +121,45 @@ TEST(LargeScene, ChunkedReferencesMatchWholeAdaptive) {
     expectChunkedMatchesWhole(scene, grid, other);
 }
 
+// A uniform grid's frames through the real kernel (shadows on, inline copies off and on) and the
+// baseline kernel, on the shared context and on `small`, must be identical; `shift` reads the
+// chunk shift under test from the renderer, which must be 0 whole and not 0 on `small`.
+// Returns that shift.
+uint32_t expectKernelsMatchWhole(vk::Context& small, const Scene& scene, const UniformGrid& grid,
+                                 uint32_t (*shift)(const Renderer&)) {
+    const Camera cam = Camera::defaultFor(scene.bounds(), kW, kH);
+    uint32_t chunkedShift = 0;
+    for (int kernel = 0; kernel < 3; ++kernel) {
+        auto frame = [&](vk::Context& ctx, uint32_t& s) {
+            Renderer r(ctx, scene, grid);
+            TraceOptions t;
+            t.width = kW;
+            t.height = kH;
+            t.dumpHits = true;
+            t.inlineTriangles = kernel == 1;
+            t.baseline = kernel == 2;
+            r.setOptions(t);
+            r.render(cam);
+            s = shift(r);
+            return Frame{r.readColor(), r.readHitPrim(), r.readHitT(), 0};
+        };
+        uint32_t wholeShift = 0;
+        const Frame whole = frame(test::gpu(), wholeShift), chunked = frame(small, chunkedShift);
+        EXPECT_EQ(wholeShift, 0u);
+        EXPECT_NE(chunkedShift, 0u) << "kernel " << kernel;
+        EXPECT_EQ(chunked.color, whole.color) << "kernel " << kernel;
+        EXPECT_EQ(chunked.prim, whole.prim) << "kernel " << kernel;
+        EXPECT_EQ(chunked.t, whole.t) << "kernel " << kernel;
+        uint64_t hits = 0;
+        for (uint32_t p : whole.prim) hits += p != 0xFFFFFFFFu;
+        EXPECT_GT(hits, uint64_t(kW) * kH / 8) << "the frame must hit the scene";
+    }
+    EXPECT_EQ(small.validationErrors(), 0u);
+    return chunkedShift;
+}
+
 // The triangles bound in chunks (kBindingTriChunks) where they pass one descriptor's range: the
-// same image, hits and distances as bound whole, through the real kernel (shadows on, both
-// inline settings) and the baseline kernel.
+// same image, hits and distances as bound whole through every kernel.
 TEST(LargeScene, ChunkedTrianglesMatchWhole) {
     const Scene scene = makeProceduralScene("random:3000:5");
     GridBuildOptions o;
@@ -134,33 +170,7 @@ TEST(LargeScene, ChunkedTrianglesMatchWhole) {
     while (range < grid.cellStart.size() * 4ull || range * (1 + gpu::kTriChunkSlots) < triBytes) range *= 2;
     ASSERT_GE(triBytes, 2 * range) << "the triangles must span at least three chunks";
     std::unique_ptr<vk::Context> small = contextWithRange(range);
-    const Camera cam = Camera::defaultFor(scene.bounds(), kW, kH);
-    for (int kernel = 0; kernel < 3; ++kernel) {
-        auto frame = [&](vk::Context& ctx, uint32_t& shift) {
-            Renderer r(ctx, scene, grid);
-            TraceOptions t;
-            t.width = kW;
-            t.height = kH;
-            t.dumpHits = true;
-            t.inlineTriangles = kernel == 1;
-            t.baseline = kernel == 2;
-            r.setOptions(t);
-            r.render(cam);
-            shift = r.scene().triChunkShift();
-            return Frame{r.readColor(), r.readHitPrim(), r.readHitT(), 0};
-        };
-        uint32_t wholeShift = 0, chunkedShift = 0;
-        const Frame whole = frame(test::gpu(), wholeShift), chunked = frame(*small, chunkedShift);
-        EXPECT_EQ(wholeShift, 0u);
-        EXPECT_NE(chunkedShift, 0u) << "range " << range << " for " << triBytes << " bytes of triangles";
-        EXPECT_EQ(chunked.color, whole.color) << "kernel " << kernel;
-        EXPECT_EQ(chunked.prim, whole.prim) << "kernel " << kernel;
-        EXPECT_EQ(chunked.t, whole.t) << "kernel " << kernel;
-        uint64_t hits = 0;
-        for (uint32_t p : whole.prim) hits += p != 0xFFFFFFFFu;
-        EXPECT_GT(hits, uint64_t(kW) * kH / 8) << "the frame must hit the scene";
-    }
-    EXPECT_EQ(small->validationErrors(), 0u);
+    expectKernelsMatchWhole(*small, scene, grid, [](const Renderer& r) { return r.scene().triChunkShift(); });
     // Past 1 + kTriChunkSlots chunks: refused before anything is uploaded, naming the buffer.
     std::unique_ptr<vk::Context> tiny = contextWithRange(range / 4);
     try {
@@ -174,9 +184,8 @@ TEST(LargeScene, ChunkedTrianglesMatchWhole) {
 }
 
 // The uniform grid's cell starts bound in chunks (kBindingCellChunks) where they pass one
-// descriptor's range: the same image, hits and distances as bound whole, through the real kernel
-// (shadows on, both inline settings) and the baseline kernel; past 1 + kCellChunkSlots chunks,
-// refused before the build with a lambda that fits.
+// descriptor's range: the same image, hits and distances as bound whole through every kernel;
+// past 1 + kCellChunkSlots chunks, refused before the build with a lambda that fits.
 TEST(LargeScene, ChunkedCellsMatchWhole) {
     const Scene scene = makeProceduralScene("random:2000:3");
     GridBuildOptions o;
@@ -189,34 +198,9 @@ TEST(LargeScene, ChunkedCellsMatchWhole) {
         range *= 2;
     ASSERT_GT(cellBytes, 2 * range) << "the cell starts must span three chunks";
     std::unique_ptr<vk::Context> small = contextWithRange(range);
-    const Camera cam = Camera::defaultFor(scene.bounds(), kW, kH);
-    for (int kernel = 0; kernel < 3; ++kernel) {
-        auto frame = [&](vk::Context& ctx, uint32_t& shift) {
-            Renderer r(ctx, scene, grid);
-            TraceOptions t;
-            t.width = kW;
-            t.height = kH;
-            t.dumpHits = true;
-            t.inlineTriangles = kernel == 1;
-            t.baseline = kernel == 2;
-            r.setOptions(t);
-            r.render(cam);
-            shift = r.grid().cellChunkShift();
-            return Frame{r.readColor(), r.readHitPrim(), r.readHitT(), 0};
-        };
-        uint32_t wholeShift = 0, chunkedShift = 0;
-        const Frame whole = frame(test::gpu(), wholeShift), chunked = frame(*small, chunkedShift);
-        EXPECT_EQ(wholeShift, 0u);
-        ASSERT_NE(chunkedShift, 0u) << "range " << range << " for " << cellBytes << " bytes of cell starts";
-        EXPECT_EQ(chunkCount(grid.cellStart.size(), chunkedShift), 1u + gpu::kCellChunkSlots);
-        EXPECT_EQ(chunked.color, whole.color) << "kernel " << kernel;
-        EXPECT_EQ(chunked.prim, whole.prim) << "kernel " << kernel;
-        EXPECT_EQ(chunked.t, whole.t) << "kernel " << kernel;
-        uint64_t hits = 0;
-        for (uint32_t p : whole.prim) hits += p != 0xFFFFFFFFu;
-        EXPECT_GT(hits, uint64_t(kW) * kH / 8) << "the frame must hit the scene";
-    }
-    EXPECT_EQ(small->validationErrors(), 0u);
+    const uint32_t shift =
+        expectKernelsMatchWhole(*small, scene, grid, [](const Renderer& r) { return r.grid().cellChunkShift(); });
+    EXPECT_EQ(chunkCount(grid.cellStart.size(), shift), 1u + gpu::kCellChunkSlots);
     // Past 1 + kCellChunkSlots chunks: refused before the build, naming the buffer and a lambda.
     std::unique_ptr<vk::Context> tiny = contextWithRange(range / 2);
     try {
