@@ -258,7 +258,8 @@ void GpuGrid::writeSet(const Lookup& l) const {
     uint32_t n = 0;
     for (const gpu::BindingDecl& b : gpu::kBindings) {
         if (b.set != gpu::kSetGrid) continue;
-        const VkDeviceSize range = b.binding == gpu::kBindingRefs        ? refChunkRange(0)
+        // Arrays bound in chunks take their first chunk here, the rest in writeChunkSlots below.
+        const VkDeviceSize range = b.binding == gpu::kBindingRefs        ? chunkRange(refs_.size, 4, refChunkShift_, 0)
                                    : b.binding == gpu::kBindingCellStart ? chunkRange(cellStart_.size, 4, cellChunkShift_, 0)
                                                                          : VK_WHOLE_SIZE;
         infos[n] = {bufs[b.binding]->get(), 0, range};
@@ -275,9 +276,6 @@ void GpuGrid::writeSet(const Lookup& l) const {
     writeChunkSlots(ctx_, l.set, gpu::kBindingRefChunks, gpu::kRefChunkSlots, refs_, 4, refChunkShift_);
     writeChunkSlots(ctx_, l.set, gpu::kBindingCellChunks, gpu::kCellChunkSlots, cellStart_, 4, cellChunkShift_);
 }
-
-// Bytes chunk c of the references binds (the whole buffer when unsplit).
-VkDeviceSize GpuGrid::refChunkRange(uint32_t c) const { return chunkRange(refs_.size, 4, refChunkShift_, c); }
 
 uint32_t refChunkShift(uint64_t refs, uint64_t maxRangeBytes, uint64_t offsetAlignment) {
     return chunkShift(refs, 4, gpu::kRefChunkSlots, maxRangeBytes, offsetAlignment, "grid references",

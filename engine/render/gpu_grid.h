@@ -87,7 +87,6 @@ private:
     void uploadAdaptive();
     void uploadRefs(const std::vector<uint32_t>& refs, const char* what);
     void uploadInlineTriangles(const GpuScene& scene);
-    VkDeviceSize refChunkRange(uint32_t chunk) const;
     void buildStartNodes(Occupancy& occ, uint32_t maxWords) const;
     void writeSet(const Lookup& l) const;
     void ensureMap(bool bricked);

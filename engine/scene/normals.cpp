@@ -99,4 +99,3 @@ glm::vec3 shadingNormalAsStored(const glm::vec3& n) {
 }
 
 }  // namespace gt
-

@@ -485,6 +485,18 @@ constexpr bool bindingTableInOrder() {
     return next == kBindingCount;
 }
 static_assert(bindingTableInOrder(), "kBindings lists each binding once, in ascending order, in set 0 or 1");
+// Storage buffers the trace kernels bind, single and in chunk arrays: within the 32 a stage
+// that llvmpipe allows (maxPerStageDescriptorStorageBuffers, the smallest among the devices the
+// project runs on), which the chunk slots above are sized to fill.
+GT_CONST kMaxStageStorageBuffers = 32;
+constexpr uint stageStorageBuffers() {
+    uint n = 0;
+    for (const BindingDecl& d : kBindings) n += d.type == BindingType::Storage || d.type == BindingType::StorageDynamic;
+    for (const ChunkBindingDecl& c : kChunkBindings) n += c.count;
+    return n;
+}
+static_assert(stageStorageBuffers() <= kMaxStageStorageBuffers,
+              "more storage buffers than llvmpipe binds a stage: take chunk slots away first");
 static_assert(kViewCount == 5 && kSpecDebugView == 14);
 static_assert(kRefChunkSlots == 7, "gridRef() in bindings.glsl names each slot in a case of its own");
 static_assert(kTriChunkSlots == 3, "triVert() in bindings.glsl names each slot in a case of its own");
