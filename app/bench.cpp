@@ -138,7 +138,7 @@ std::vector<Variant> variants() {
         add("method-adaptive", G::Adaptive, [](Variant& x) { x.method = true; });
         add("schedule-flip", G::Default, [](Variant& x) { x.change = [](TraceOptions& o) { o.persistent = !o.persistent; }; });
         add("shared-flip", G::Default, [](Variant& x) { x.change = [](TraceOptions& o) { o.sharedCache = !o.sharedCache; }; });
-        add("no-inline", G::Default, [](Variant& x) { x.change = [](TraceOptions& o) { o.inlineTriangles = false; }; });
+        add("inline-flip", G::Default, [](Variant& x) { x.change = [](TraceOptions& o) { o.inlineTriangles = !o.inlineTriangles; }; });
         add("uniform-bbox", G::Uniform, [](Variant& x) { x.bbox = true; });
         add("uniform-radii-flip", G::Uniform, [](Variant& x) { x.change = [](TraceOptions& o) { o.emptyRadii = !o.emptyRadii; }; });
         add("adaptive-tree", G::Adaptive, [](Variant& x) { x.change = [](TraceOptions& o) { o.treeLookup = true; }; });

@@ -191,15 +191,19 @@ vec3 tracePath(uvec2 px, vec3 dir, uint cs, inout TraceStats st, inout uint rays
                inout float t, inout uint prim, inout vec3 n0) {
 
     // The ray stack: origin, direction, throughput, the triangle it leaves, and depth | kind << 8
-    // | inside << 16 (inside: the ray travels in a refracting medium).
+    // | inside << 16 (inside: the ray travels in a refracting medium). Without bounces it would
+    // only ever hold the camera ray, and the arrays are not used: a dynamically indexed array
+    // lives in local memory, not registers, on a GPU.
     vec3 stO[kRayStack], stD[kRayStack], stW[kRayStack];
     uint stSkip[kRayStack], stInfo[kRayStack];
     int top = 1;
-    stO[0] = frame.eye.xyz;
-    stD[0] = dir;
-    stW[0] = vec3(1.0);
-    stSkip[0] = kMissPrim;
-    stInfo[0] = kRayPrimary << 8;
+    if (BOUNCES) {
+        stO[0] = frame.eye.xyz;
+        stD[0] = dir;
+        stW[0] = vec3(1.0);
+        stSkip[0] = kMissPrim;
+        stInfo[0] = kRayPrimary << 8;
+    }
 
     // The last hit's lights still to visit (litNext < frame.lightInfo.x): its point, normals,
     // incoming direction, diffuse weight and albedo, specular colour and exponent; and the
@@ -263,7 +267,11 @@ vec3 tracePath(uvec2 px, vec3 dir, uint cs, inout TraceStats st, inout uint rays
         } else {
             if (top == 0) break;
             --top;
-            o = stO[top]; d = stD[top]; w = stW[top]; skip = stSkip[top]; info = stInfo[top];
+            if (BOUNCES) {
+                o = stO[top]; d = stD[top]; w = stW[top]; skip = stSkip[top]; info = stInfo[top];
+            } else {
+                o = frame.eye.xyz; d = dir; w = vec3(1.0); skip = kMissPrim; info = kRayPrimary << 8;
+            }
         }
         uint kind = (info >> 8) & 255u;
         float ht = 1.0 / 0.0;

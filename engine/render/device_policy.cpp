@@ -96,12 +96,18 @@ TraceOptions defaultTraceOptions(const vk::Context& ctx, GridKind grid, bool sha
     // Map layout: the flat map. On llvmpipe (2 cores) it measured 8 % less CPU time per frame than
     // the bricked map with primary rays and 4 % with shadows (geometric means over the lavapipe
     // suite, two rounds; the bricked lookup's second dependent load costs more than the smaller
-    // map saves in cache there). The bricked map (Sponza's map 20.8 -> 7.5 MiB, the same hits) is
-    // not yet measured on a GPU, so GPUs keep the flat map that their defaults were measured
-    // with; `--voxel-map bricked` and the bench variant adaptive-bricked-map measure it
-    // (docs/benchmarks.md, "Bricked voxel map").
+    // map saves in cache there); on the H200 the bricked map was slower too (shadows: Sponza at
+    // hagrid's camera 0.667 vs 0.627 ms, the Cornell box 1.91 vs 1.82 ms; docs/benchmarks.md,
+    // run 21). `--voxel-map bricked` keeps it for the working-set measurements (Sponza's map
+    // 20.8 -> 7.5 MiB, the same hits).
     o.brickedMap = false;
-    o.inlineTriangles = true;
+    // Inline triangle copies (48 bytes a reference, read in the walk's inner loop without the
+    // reference indirection): on llvmpipe 11 % less CPU time a frame (geometric mean over the
+    // lavapipe suite); on the H200 the copies' extra bytes cost more than the indirection saves:
+    // 15 % less time without them with shadows and 12 % with primary rays (geometric means over
+    // the GPU suite, 26 of its 30 cases faster, the other four within 2 %), and Sponza's bound
+    // data 46.9 -> 28.2 MiB (docs/benchmarks.md, run 21).
+    o.inlineTriangles = ctx.isCpu();
     return o;
 }
 
