@@ -97,8 +97,53 @@ def case_table(knob):
     return "\n".join(rows)
 
 
+def dominating(knob, point):
+    """The points of the knob both no slower and no less accurate than `point`, one of them strictly
+    (the plots' Pareto rule): empty where `point` is on the front."""
+    t, e = point["time_ms_median"], point["error"]["value"]
+    return [q for q in knob["points"] if q is not point and q["time_ms_median"] <= t and q["error"]["value"] <= e
+            and (q["time_ms_median"] < t or q["error"]["value"] < e)]
+
+
+# Why a default stays where a point of the sweep dominates it: the design reason, per knob. A
+# knob whose default is off the front without a reason here is reported as such.
+OFF_FRONT_REASON = {
+    "triangle-test": "the points that dominate it run the baseline kernel, the floor tracer (textbook "
+                     "uniform walk, Lambert shading, no empty-space skipping, adaptive grid, materials or "
+                     "effects): they price the triangle test, they are not a setting of the real kernel, "
+                     "which always runs the watertight test (docs/traversal.md)",
+    "enlargement-uniform": "no smaller margin lost a hit on these cases, but the margin is what makes "
+                           "insertion conservative where float rounding at a cell boundary would drop a "
+                           "triangle (docs/traversal.md, \"Insertion is conservative\"); it is a guarantee, "
+                           "kept at the price shown",
+    "enlargement-adaptive": "no smaller margin lost a hit on these cases, but the 4-ulp margin covers the "
+                            "rounding of voxel faces computed in float from lattice coordinates, which "
+                            "grows with the coordinates' magnitude (docs/traversal.md); it is a guarantee, "
+                            "kept at the price shown",
+    "max-depth": "a deeper limit gives the same image on these scenes (both at RMSE 0 against the "
+                 "converged reference) for no less work, so a deeper point measured faster is the run's "
+                 "timing noise; the default depth is the scene's own (0 where nothing "
+                 "reflects or refracts)",
+}
+
+
+def front_note(knob, name):
+    """Whether the knob's default is on the Pareto front, and if not, what dominates it and why."""
+    d = default_point(knob)
+    if not d:
+        return ""
+    dom = dominating(knob, d)
+    if not dom:
+        return "on the front"
+    q = min(dom, key=lambda p: p["time_ms_median"])
+    why = OFF_FRONT_REASON.get(name, "no reason recorded")
+    return "off the front (%s: %.2f× the time, %s %s): %s" % (
+        q["value"], q["time_ms_median"] / d["time_ms_median"], num(q["error"]["value"]), knob["metric"]["name"], why)
+
+
 def summary_rows(doc):
-    """Per accuracy knob: the default against the fastest other point and the most accurate one."""
+    """Per accuracy knob: the default against the fastest other point, and whether the default is
+    on the Pareto front."""
     rows = []
     for name in doc["knob_order"]:
         k = doc["knobs"][name]
@@ -113,10 +158,10 @@ def summary_rows(doc):
         cpu = ""
         if doc.get("cpu_driver") and d.get("cpu_ms_median"):
             cpu = " (CPU time %.2f×)" % (fastest["cpu_ms_median"] / d["cpu_ms_median"])
-        rows.append("| %s | %s: %s ms, %s %s | %s: %.2f× the time%s, %s %s |" % (
+        rows.append("| %s | %s: %s ms, %s %s | %s: %.2f× the time%s, %s %s | %s |" % (
             k["title"], d["value"], ms(d["time_ms_median"]), num(d["error"]["value"]), metric,
             fastest["value"], fastest["time_ms_median"] / d["time_ms_median"], cpu, num(fastest["error"]["value"]),
-            metric))
+            metric, front_note(k, name)))
     return rows
 
 
@@ -307,8 +352,8 @@ def main():
         rows = summary_rows(doc)
         if rows:
             w("### What accuracy costs, %s (%s)\n" % (label, doc["device"]))
-            w("| knob | default | the fastest other value |")
-            w("|---|---|---|")
+            w("| knob | default | the fastest other value | the default and the Pareto front |")
+            w("|---|---|---|---|")
             out.extend(rows)
             w("")
 
