@@ -291,7 +291,7 @@ View sceneView(const std::string& scene, uint32_t w, uint32_t h) {
 // The project's scene files (assets/scenes): beside the sources the binary was built from, else
 // under the working folder (a copy of the repository elsewhere).
 std::string scenesDir() {
-    for (const std::string d : {std::string(GT_SCENES_DIR), std::string("assets/scenes")})
+    for (const std::string& d : {std::string(GT_SCENES_DIR), std::string("assets/scenes")})
         if (std::filesystem::exists(d + "/cornell.json")) return d;
     throw Error("accuracy: the scene files of the sampling knobs (assets/scenes) are neither in " +
                 std::string(GT_SCENES_DIR) + " nor under the working folder; run from the repository or leave out "

@@ -27,7 +27,7 @@ constexpr double kMinEmptyBlockFraction = 0.05;
 constexpr uint32_t kMaxStartNodes = 1u << 20;
 // Lookup variants a grid can have: uniform (bits, bits cached, radii), adaptive (flat map,
 // bricked map, tree, tree cached).
-constexpr uint32_t kMaxLookups = 5;
+constexpr uint32_t kMaxLookups = 8;
 
 }  // namespace
 
@@ -40,10 +40,13 @@ GpuGrid::GpuGrid(const vk::Context& ctx, const GpuScene& scene, const AdaptiveGr
     : GpuGrid(ctx, scene, nullptr, &grid) {}
 
 GpuGrid::GpuGrid(const vk::Context& ctx, const GpuScene& scene, const UniformGrid* uniform, const AdaptiveGrid* adaptive)
-    : ctx_(ctx), uniform_(uniform), adaptive_(adaptive) {
+    : ctx_(ctx), scene_(scene), uniform_(uniform), adaptive_(adaptive) {
     if (uniform_) uploadUniform();
     else uploadAdaptive();
-    uploadInlineTriangles(scene);
+    // Inline copies (3 vec4 a reference) only where they fit the device's storage-buffer range
+    // and a 512 MiB budget; else the reference indirection only.
+    const uint64_t refs = uniform_ ? uniform_->refs.size() : adaptive_->refs.size();
+    refTrisAvailable_ = refs * 3 * sizeof(glm::vec4) <= std::min<uint64_t>(ctx_.limits().maxStorageBufferRange, 512ull << 20);
     placeholder_ = vk::createStorageBuffer(ctx_, nullptr, 16, "unused binding");
     setLayout_ = createTraceSetLayout(ctx_, gpu::kSetGrid);
     pool_ = createTracePool(ctx_, gpu::kSetGrid, kMaxLookups);
@@ -106,9 +109,9 @@ uint64_t GpuGrid::bytes() const {
     return b;
 }
 
-std::vector<std::pair<const char*, uint64_t>> GpuGrid::boundBytes(const Lookup& l, bool inlineTriangles) const {
+std::vector<std::pair<const char*, uint64_t>> GpuGrid::boundBytes(const Lookup& l) const {
     std::vector<std::pair<const char*, uint64_t>> out;
-    const bool inl = inlineTriangles && refTrisAvailable_;
+    const bool inl = l.inlineTriangles;
     if (inl) out.emplace_back("inline_triangles", refTris_.size);
     else out.emplace_back("references", refs_.size);
     if (uniform_) {
@@ -137,24 +140,20 @@ void GpuGrid::uploadRefs(const std::vector<uint32_t>& refs, const char* what) {
     refs_ = vk::createStorageBuffer(ctx_, refs.data(), bytes, what, refChunkShift_ != 0);
 }
 
-// Inline copies of each reference's triangle (v0.w = triangle index), where they fit the
-// device's storage-buffer range and a 512 MiB budget; else the reference indirection only.
-void GpuGrid::uploadInlineTriangles(const GpuScene& scene) {
-    const std::vector<glm::vec4>& tri = scene.packedTriangles();
+// Inline copies of each reference's triangle (v0.w = triangle index), built the first time a
+// lookup reads them (where inlineTrianglesAvailable()).
+void GpuGrid::ensureInlineTriangles() {
+    if (refTris_.get()) return;
+    const std::vector<glm::vec4>& tri = scene_.packedTriangles();
     const std::vector<uint32_t>& r = uniform_ ? uniform_->refs : adaptive_->refs;
-    const uint64_t bytes = uint64_t(r.size()) * 3 * sizeof(glm::vec4);
-    refTrisAvailable_ = bytes <= std::min<uint64_t>(ctx_.limits().maxStorageBufferRange, 512ull << 20);
-    std::vector<glm::vec4> inl;
-    if (refTrisAvailable_) {
-        inl.resize(size_t(r.size()) * 3);
-        for (size_t k = 0; k < r.size(); ++k) {
-            const uint32_t t = r[k];
-            float bits;
-            std::memcpy(&bits, &t, 4);
-            inl[3 * k] = glm::vec4(glm::vec3(tri[3 * t]), bits);
-            inl[3 * k + 1] = tri[3 * t + 1];
-            inl[3 * k + 2] = tri[3 * t + 2];
-        }
+    std::vector<glm::vec4> inl(size_t(r.size()) * 3);
+    for (size_t k = 0; k < r.size(); ++k) {
+        const uint32_t t = r[k];
+        float bits;
+        std::memcpy(&bits, &t, 4);
+        inl[3 * k] = glm::vec4(glm::vec3(tri[3 * t]), bits);
+        inl[3 * k + 1] = tri[3 * t + 1];
+        inl[3 * k + 2] = tri[3 * t + 2];
     }
     refTris_ = vk::createStorageBuffer(ctx_, inl.data(), inl.size() * sizeof(glm::vec4), "inline triangles");
 }
@@ -164,7 +163,8 @@ void GpuGrid::uploadInlineTriangles(const GpuScene& scene) {
 // radii where asked for and not cached. Adaptive grid: with the tree lookup, for each coarse cell
 // of 2^shift sub-voxels per axis the deepest split-tree node whose box contains it, where
 // descents start; the map lookup reads none, so nothing is built or cached for it.
-const GpuGrid::Lookup& GpuGrid::lookup(bool sharedCache, bool emptyRadii, bool treeLookup, bool brickedMap) {
+const GpuGrid::Lookup& GpuGrid::lookup(bool sharedCache, bool emptyRadii, bool treeLookup, bool brickedMap,
+                                       bool inlineTriangles) {
     // The variant as it takes effect on this grid.
     Lookup want;
     want.treeLookup = usesTreeLookup(treeLookup);
@@ -172,14 +172,16 @@ const GpuGrid::Lookup& GpuGrid::lookup(bool sharedCache, bool emptyRadii, bool t
     want.sharedCache = sharedCache && (uniform_ || want.treeLookup);
     want.emptyRadii = uniform_ && emptyRadii && !want.sharedCache;
     want.radiiAsked = want.emptyRadii;
+    want.inlineTriangles = inlineTriangles && refTrisAvailable_;
     for (const std::unique_ptr<Lookup>& l : lookups_)
         if (l->sharedCache == want.sharedCache && l->radiiAsked == want.radiiAsked && l->treeLookup == want.treeLookup &&
-            l->brickedMap == want.brickedMap)
+            l->brickedMap == want.brickedMap && l->inlineTriangles == want.inlineTriangles)
             return *l;
     // The pool holds one set per variant a grid can have; asking again for one returns it.
     if (lookups_.size() >= kMaxLookups)
         throw Error("grid lookup variants: more than " + std::to_string(kMaxLookups) + " asked for one grid");
     if (adaptive_ && !want.treeLookup) ensureMap(want.brickedMap);
+    if (want.inlineTriangles) ensureInlineTriangles();
 
     auto l = std::make_unique<Lookup>(std::move(want));
     const uint32_t limit = ctx_.limits().maxComputeSharedMemorySize;
@@ -250,7 +252,7 @@ void GpuGrid::writeSet(const Lookup& l) const {
     bufs[gpu::kBindingVoxels] = &voxels_;
     bufs[gpu::kBindingTree] = &tree_;
     bufs[gpu::kBindingVoxelMap] = voxelMap_.get() ? &voxelMap_ : &placeholder_;
-    bufs[gpu::kBindingRefTris] = &refTris_;
+    bufs[gpu::kBindingRefTris] = l.inlineTriangles ? &refTris_ : &placeholder_;
     bufs[gpu::kBindingBrickTable] = brickTable_.get() ? &brickTable_ : &placeholder_;
     bufs[gpu::kBindingBricks] = bricks_.get() ? &bricks_ : &placeholder_;
     VkDescriptorBufferInfo infos[gpu::kBindingCount];

@@ -45,7 +45,8 @@ public:
     glm::uvec3 res() const { return uniform_ ? uniform_->res : adaptive_->lattice; }
     glm::vec3 cellSize() const { return uniform_ ? uniform_->cellSize : adaptive_->subSize; }
     uint32_t cellCount() const { return uniform_ ? uint32_t(uniform_->cellCount()) : uint32_t(adaptive_->voxels.size()); }
-    // Each reference carries an inline copy of its triangle (where they fit the device).
+    // Each reference can carry an inline copy of its triangle: they fit the device (they are
+    // built and uploaded when a lookup first asks for them).
     bool inlineTrianglesAvailable() const { return refTrisAvailable_; }
     // Whether lookups descend the split tree: asked for, or the build made no map.
     bool usesTreeLookup(bool requested) const { return adaptive_ && (requested || !adaptive_->hasMap()); }
@@ -61,6 +62,7 @@ public:
     struct Lookup {
         bool sharedCache = false, emptyRadii = false, treeLookup = false;  // the variant, as in force
         bool brickedMap = false;     // adaptive map lookup: the bricked map, else the flat one
+        bool inlineTriangles = false;  // binds the inline triangle copies (built on first use)
         bool radiiAsked = false;     // emptyRadii as asked (before a grid without empty blocks
                                      // turns it off): with the other flags, the cache's key
         Occupancy occ;               // uniform: occupancy bits (+ radii); adaptive tree lookup: start
@@ -73,11 +75,12 @@ public:
     };
     // Built, uploaded and given its descriptor set on first use, then kept: toggling an option
     // back costs nothing. Not thread-safe (the thread that records frames calls it).
-    const Lookup& lookup(bool sharedCache, bool emptyRadii, bool treeLookup, bool brickedMap);
+    // inlineTriangles: the walk reads the inline triangle copies, where they fit the device.
+    const Lookup& lookup(bool sharedCache, bool emptyRadii, bool treeLookup, bool brickedMap, bool inlineTriangles);
 
     // What a frame binds with lookup l and reads, per structure (name, bytes), placeholders
     // left out; inline triangles only where the frame reads them.
-    std::vector<std::pair<const char*, uint64_t>> boundBytes(const Lookup& l, bool inlineTriangles) const;
+    std::vector<std::pair<const char*, uint64_t>> boundBytes(const Lookup& l) const;
     // The bricked map, where one was built (a lookup asked for it).
     const BrickedMap* brickedMap() const { return bricked_ ? &*bricked_ : nullptr; }
 
@@ -86,18 +89,19 @@ private:
     void uploadUniform();
     void uploadAdaptive();
     void uploadRefs(const std::vector<uint32_t>& refs, const char* what);
-    void uploadInlineTriangles(const GpuScene& scene);
+    void ensureInlineTriangles();
     void buildStartNodes(Occupancy& occ, uint32_t maxWords) const;
     void writeSet(const Lookup& l) const;
     void ensureMap(bool bricked);
 
     const vk::Context& ctx_;
+    const GpuScene& scene_;
     const UniformGrid* uniform_ = nullptr;  // exactly one of the two is set
     const AdaptiveGrid* adaptive_ = nullptr;
     bool refTrisAvailable_ = false;
     uint32_t refChunkShift_ = 0, cellChunkShift_ = 0;
-    // The maps are uploaded on first use (a lookup that reads them); until then, and for the
-    // uniform grid, their bindings take the placeholder.
+    // The maps and the inline triangle copies are uploaded on first use (a lookup that reads
+    // them); until then, and for the uniform grid's maps, their bindings take the placeholder.
     vk::Buffer cellStart_, refs_, voxels_, tree_, voxelMap_, refTris_, brickTable_, bricks_, placeholder_;
     std::optional<BrickedMap> bricked_;
     vk::UniqueDescriptorSetLayout setLayout_;

@@ -142,7 +142,9 @@ void Renderer::apply() {
         throw Error("the baseline tracer walks the uniform grid only");
     if (opt_.width == 0 || opt_.height == 0) throw Error("image size must be at least 1x1");
     if (opt_.debugView >= gpu::kViewCount) throw Error("unknown debug view " + std::to_string(opt_.debugView));
-    lookup_ = &grid_->lookup(opt_.sharedCache, opt_.emptyRadii, opt_.treeLookup, opt_.brickedMap);
+    // The baseline kernel reads triangles through the references only.
+    lookup_ = &grid_->lookup(opt_.sharedCache, opt_.emptyRadii, opt_.treeLookup, opt_.brickedMap,
+                             opt_.inlineTriangles && !opt_.baseline);
     scheduleFor({opt_.width, opt_.height}, groupsX_, groupsY_);
     ensureOutputs();
     selectPipeline();
@@ -267,7 +269,7 @@ void Renderer::selectPipeline() {
     spec.set(gpu::kSpecTreeLookup, lookup_->treeLookup);
     spec.set(gpu::kSpecBrickedMap, lookup_->brickedMap);
     spec.set(gpu::kSpecTraceOnly, opt_.traceOnly && !opt_.baseline);
-    spec.set(gpu::kSpecInlineTris, opt_.inlineTriangles && grid_->inlineTrianglesAvailable());
+    spec.set(gpu::kSpecInlineTris, lookup_->inlineTriangles);
     spec.set(gpu::kSpecRefChunkShift, grid_->refChunkShift());
     spec.set(gpu::kSpecTriChunkShift, scene_->triChunkShift());
     spec.set(gpu::kSpecCellChunkShift, grid_->cellChunkShift());
@@ -567,7 +569,7 @@ std::vector<std::pair<const char*, uint64_t>> Renderer::boundBytes() const {
     out.emplace_back("materials", scene_->materials().size);
     if ((effects().bits() & gpu::kFxSmoothNormals) != 0u) out.emplace_back("normals", scene_->cornerNormals().size);
     if (!lookup_) return out;
-    for (const auto& e : grid_->boundBytes(*lookup_, opt_.inlineTriangles && !opt_.baseline)) out.push_back(e);
+    for (const auto& e : grid_->boundBytes(*lookup_)) out.push_back(e);
     return out;
 }
 

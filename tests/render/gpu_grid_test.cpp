@@ -21,14 +21,17 @@ TEST(GpuGridLookups, UniformVariantsFoundAgain) {
     const UniformGrid grid = buildUniformGrid(s, GridBuildOptions{});
     const GpuScene gs(gpu(), s);
     GpuGrid g(gpu(), gs, grid);
-    const GpuGrid::Lookup* first[2][2] = {};
+    const GpuGrid::Lookup* first[2][2][2] = {};
     for (int round = 0; round < 4; ++round)
         for (int cache = 0; cache < 2; ++cache)
-            for (int radii = 0; radii < 2; ++radii) {
-                const GpuGrid::Lookup& l = g.lookup(cache != 0, radii != 0, false, false);
-                if (round == 0) first[cache][radii] = &l;
-                EXPECT_EQ(&l, first[cache][radii]) << "round " << round << " cache " << cache << " radii " << radii;
-            }
+            for (int radii = 0; radii < 2; ++radii)
+                for (int inl = 0; inl < 2; ++inl) {
+                    const GpuGrid::Lookup& l = g.lookup(cache != 0, radii != 0, false, false, inl != 0);
+                    if (round == 0) first[cache][radii][inl] = &l;
+                    EXPECT_EQ(&l, first[cache][radii][inl])
+                        << "round " << round << " cache " << cache << " radii " << radii << " inline " << inl;
+                    EXPECT_EQ(l.inlineTriangles, inl != 0);
+                }
     expectNoNewValidationErrors();
 }
 
@@ -37,15 +40,35 @@ TEST(GpuGridLookups, AdaptiveVariantsFoundAgain) {
     const AdaptiveGrid grid = buildAdaptiveGrid(s, AdaptiveBuildOptions{});
     const GpuScene gs(gpu(), s);
     GpuGrid g(gpu(), gs, grid);
-    const GpuGrid::Lookup* first[2][2][2] = {};
+    const GpuGrid::Lookup* first[2][2][2][2] = {};
     for (int round = 0; round < 3; ++round)
         for (int cache = 0; cache < 2; ++cache)
             for (int tree = 0; tree < 2; ++tree)
-                for (int bricked = 0; bricked < 2; ++bricked) {
-                    const GpuGrid::Lookup& l = g.lookup(cache != 0, true, tree != 0, bricked != 0);
-                    if (round == 0) first[cache][tree][bricked] = &l;
-                    EXPECT_EQ(&l, first[cache][tree][bricked]) << "round " << round;
-                }
+                for (int bricked = 0; bricked < 2; ++bricked)
+                    for (int inl = 0; inl < 2; ++inl) {
+                        const GpuGrid::Lookup& l = g.lookup(cache != 0, true, tree != 0, bricked != 0, inl != 0);
+                        if (round == 0) first[cache][tree][bricked][inl] = &l;
+                        EXPECT_EQ(&l, first[cache][tree][bricked][inl]) << "round " << round;
+                    }
+    expectNoNewValidationErrors();
+}
+
+// The inline triangle copies (48 bytes a reference) are built and uploaded only when a lookup
+// reads them: a grid walked without them holds none.
+TEST(GpuGridLookups, InlineTrianglesUploadedOnFirstUse) {
+    const Scene s = makeProceduralScene("sphereflake:1");
+    const AdaptiveGrid grid = buildAdaptiveGrid(s, AdaptiveBuildOptions{});
+    const GpuScene gs(gpu(), s);
+    GpuGrid g(gpu(), gs, grid);
+    ASSERT_TRUE(g.inlineTrianglesAvailable());
+    const uint64_t copies = uint64_t(grid.refs.size()) * 48;
+    const uint64_t before = g.bytes();
+    (void)g.lookup(false, false, false, false, false);
+    const uint64_t without = g.bytes();
+    EXPECT_LT(without - before, copies) << "a lookup without inline copies uploaded them";
+    const GpuGrid::Lookup& l = g.lookup(false, false, false, false, true);
+    EXPECT_TRUE(l.inlineTriangles);
+    EXPECT_GE(g.bytes() - without, copies);
     expectNoNewValidationErrors();
 }
 

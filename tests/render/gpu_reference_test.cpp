@@ -227,7 +227,9 @@ TEST(GpuVariants, UniformVariantsAgreeExactly) {
         table[row].change(o);
         const GpuFrame g = renderVariant(renderers[table[row].grid], cam, o, o.sharedCache);
         EXPECT_TRUE(renderers[table[row].grid].emptySkippingInUse());
-        if (o.emptyRadii && !o.sharedCache) EXPECT_TRUE(renderers[table[row].grid].emptyRadiiInUse());
+        if (o.emptyRadii && !o.sharedCache) {
+            EXPECT_TRUE(renderers[table[row].grid].emptyRadiiInUse());
+        }
         if (row == 0) {
             ref = g;
             continue;
