@@ -218,14 +218,124 @@ vec3 tracePath(uvec2 px, vec3 dir, uint cs, inout TraceStats st, inout uint rays
     float shEnd = 0.0;
 
     vec3 color = vec3(0.0);
+    bool shadowRay = false;  // the next ray is the pending shadow ray
     for (;;) {
         LOOP_TICK();
         vec3 o, d, w;
         float segEnd = 1.0 / 0.0;
         uint skip, info;
-        // The hit's next lights: those that need no shadow ray are added here, the first that
-        // does is traced by this iteration.
-        bool shadowRay = false;
+        if (shadowRay) {
+            o = shO; d = shD; segEnd = shEnd; skip = litSkip; w = vec3(0.0); info = kRayShadow << 8;
+        } else {
+            if (top == 0) break;
+            --top;
+            if (BOUNCES) {
+                o = stO[top]; d = stD[top]; w = stW[top]; skip = stSkip[top]; info = stInfo[top];
+            } else {
+                o = frame.eye.xyz; d = dir; w = vec3(1.0); skip = kMissPrim; info = kRayPrimary << 8;
+            }
+        }
+        uint kind = (info >> 8) & 255u;
+        float ht = 1.0 / 0.0;
+        uint hp = kMissPrim;
+        vec2 hb = vec2(0.0);
+        bool h = traceScene(o, d, 0.0, segEnd, shadowRay, skip, ht, hp, hb, st);
+        rays++;
+        kinds[kind]++;
+        if (shadowRay) {
+            if (!h) color += shAdd;
+        } else if (kind == kRayPrimary && cs == 0u) {
+            t = ht;
+            prim = hp;
+        }
+        if (!shadowRay && !h) color += w * missColor(px);
+        if (!shadowRay && h) {
+            uint depth = info & 255u;
+            bool inside = ((info >> 16) & 1u) != 0u;
+            // Surface point from barycentrics (more accurate than o + t·d), the facing normal,
+            // the light, and the shadow ray toward it.
+            vec3 v0 = triVert(3u * hp).xyz, v1 = triVert(3u * hp + 1u).xyz, v2 = triVert(3u * hp + 2u).xyz;
+            vec3 p = v0 + hb.x * (v1 - v0) + hb.y * (v2 - v0);
+            vec3 n, albedo;
+            hitSurface(hp, d, n, albedo);
+            if (kind == kRayPrimary && cs == 0u) n0 = n;
+            Material mat = materials[floatBitsToUint(triVert(3u * hp).w)];
+            if (TEXTURES) albedo = textureAlbedo(mat, hp, hb, albedo);
+            // Beer: what the medium absorbed on the way here.
+            if (REFRACTION && inside) w *= pow(mat.absorb.rgb, vec3(ht));
+            // Emission, seen from the front of a front-only emitter or from either side.
+            if (EMISSION && (mat.emission.a != kEmitFrontOnly || dot(cross(v1 - v0, v2 - v0), d) < 0.0))
+                color += w * mat.emission.rgb;
+            vec3 ns = shadingNormal(hp, hb, n);
+
+            // What this surface passes on: mirror reflectance and, for glass, Fresnel's split.
+            vec3 mirrorW = REFLECTION ? mat.mirror.rgb : vec3(0.0);
+            float trans = REFRACTION ? mat.mirror.a : 0.0;
+            vec3 local = w;
+            if (REFLECTION || REFRACTION) local = w * (1.0 - trans) * (vec3(1.0) - mirrorW);
+
+            // Direct light: the ambient and sky terms here, then each light (Lambert, Blinn-Phong)
+            // with its shadow ray when lit, visited at the end of this iteration.
+            if (maxComponent(local) > 0.0) {
+                color += local * albedo * (frame.shading.x + uintBitsToFloat(frame.lightInfo.z) * (0.5 + 0.5 * ns.y));
+                litNext = 0u;
+                litCount = min(frame.lightInfo.x, kMaxLights) + (EMISSIVE_LIGHTS && frame.sampling.x > 0u ? 1u : 0u);
+                litSample = 0u;
+                if (SOFT_SHADOWS) ++litHit;
+                litP = p; litN = n; litNs = ns; litD = d; litW = local; litAlbedo = albedo;
+                litSpec = mat.specular;
+                litSkip = hp;
+            }
+
+            // Secondary rays, from the offset point on the side they leave by, skipping this triangle.
+            if (BOUNCES && depth < MAX_DEPTH) {
+                float cosI = min(max(dot(-d, ns), 0.0), 1.0);
+                vec3 reflW = w * (1.0 - trans) * mirrorW;
+                vec3 refrW = vec3(0.0);
+                vec3 refrD = vec3(0.0);
+                if (REFRACTION && trans > 0.0) {
+                    float ior = mat.absorb.a;
+                    float eta = inside ? ior : 1.0 / ior;
+                    float k = 1.0 - eta * eta * (1.0 - cosI * cosI);
+                    float fr = 1.0;  // total internal reflection where k < 0
+                    if (k >= 0.0) {
+                        float cosT = sqrt(k);
+                        float r0 = (1.0 - ior) / (1.0 + ior);
+                        r0 *= r0;
+                        float c = inside ? cosT : cosI;  // Schlick with the angle on the thinner side
+                        fr = r0 + (1.0 - r0) * pow(1.0 - c, 5.0);
+                        refrD = normalize(eta * d + (eta * cosI - cosT) * ns);
+                        if (dot(refrD, n) >= 0.0) refrD = refract(d, n, eta);  // stays on the far side
+                        if (dot(refrD, refrD) > 0.0) refrW = w * trans * (1.0 - fr);
+                        else fr = 1.0;
+                    }
+                    reflW += w * trans * fr;
+                }
+                uint next = depth + 1u;
+                if (REFLECTION && maxComponent(reflW) > kMinThroughput && top < int(kRayStack)) {
+                    vec3 r = reflect(d, ns);
+                    if (dot(r, n) <= 0.0) r = reflect(d, n);
+                    stO[top] = offsetRay(p, n);
+                    stD[top] = r;
+                    stW[top] = reflW;
+                    stSkip[top] = hp;
+                    stInfo[top] = next | (kRayReflection << 8) | ((inside ? 1u : 0u) << 16);
+                    ++top;
+                }
+                if (REFRACTION && maxComponent(refrW) > kMinThroughput && top < int(kRayStack)) {
+                    stO[top] = offsetRay(p, -n);
+                    stD[top] = refrD;
+                    stW[top] = refrW;
+                    stSkip[top] = hp;
+                    stInfo[top] = next | (kRayRefraction << 8) | ((inside ? 0u : 1u) << 16);
+                    ++top;
+                }
+            }
+        }
+
+        // The last hit's next lights: those that need no shadow ray are added here, the first
+        // that does is traced by the next iteration.
+        shadowRay = false;
         while (litNext < litCount) {
             LOOP_TICK();
             uint li = litNext, si = litSample++;
@@ -262,117 +372,9 @@ vec3 tracePath(uvec2 px, vec3 dir, uint cs, inout TraceStats st, inout uint rays
             }
             color += add;
         }
-        if (shadowRay) {
-            o = shO; d = shD; segEnd = shEnd; skip = litSkip; w = vec3(0.0); info = kRayShadow << 8;
-        } else {
-            if (top == 0) break;
-            --top;
-            if (BOUNCES) {
-                o = stO[top]; d = stD[top]; w = stW[top]; skip = stSkip[top]; info = stInfo[top];
-            } else {
-                o = frame.eye.xyz; d = dir; w = vec3(1.0); skip = kMissPrim; info = kRayPrimary << 8;
-            }
-        }
-        uint kind = (info >> 8) & 255u;
-        float ht = 1.0 / 0.0;
-        uint hp = kMissPrim;
-        vec2 hb = vec2(0.0);
-        bool h = traceScene(o, d, 0.0, segEnd, shadowRay, skip, ht, hp, hb, st);
-        rays++;
-        kinds[kind]++;
-        if (shadowRay) {
-            if (!h) color += shAdd;
-            continue;
-        }
-        if (kind == kRayPrimary && cs == 0u) {
-            t = ht;
-            prim = hp;
-        }
-        if (!h) {
-            color += w * missColor(px);
-            continue;
-        }
-        uint depth = info & 255u;
-        bool inside = ((info >> 16) & 1u) != 0u;
-        // Surface point from barycentrics (more accurate than o + t·d), the facing normal,
-        // the light, and the shadow ray toward it.
-        vec3 v0 = triVert(3u * hp).xyz, v1 = triVert(3u * hp + 1u).xyz, v2 = triVert(3u * hp + 2u).xyz;
-        vec3 p = v0 + hb.x * (v1 - v0) + hb.y * (v2 - v0);
-        vec3 n, albedo;
-        hitSurface(hp, d, n, albedo);
-        if (kind == kRayPrimary && cs == 0u) n0 = n;
-        Material mat = materials[floatBitsToUint(triVert(3u * hp).w)];
-        if (TEXTURES) albedo = textureAlbedo(mat, hp, hb, albedo);
-        // Beer: what the medium absorbed on the way here.
-        if (REFRACTION && inside) w *= pow(mat.absorb.rgb, vec3(ht));
-        // Emission, seen from the front of a front-only emitter or from either side.
-        if (EMISSION && (mat.emission.a != kEmitFrontOnly || dot(cross(v1 - v0, v2 - v0), d) < 0.0))
-            color += w * mat.emission.rgb;
-        vec3 ns = shadingNormal(hp, hb, n);
-
-        // What this surface passes on: mirror reflectance and, for glass, Fresnel's split.
-        vec3 mirrorW = REFLECTION ? mat.mirror.rgb : vec3(0.0);
-        float trans = REFRACTION ? mat.mirror.a : 0.0;
-        vec3 local = w;
-        if (REFLECTION || REFRACTION) local = w * (1.0 - trans) * (vec3(1.0) - mirrorW);
-
-        // Direct light: the ambient and sky terms here, then each light (Lambert, Blinn-Phong) with its
-        // shadow ray when lit, visited from the top of the loop.
-        if (maxComponent(local) > 0.0) {
-            color += local * albedo * (frame.shading.x + uintBitsToFloat(frame.lightInfo.z) * (0.5 + 0.5 * ns.y));
-            litNext = 0u;
-            litCount = min(frame.lightInfo.x, kMaxLights) + (EMISSIVE_LIGHTS && frame.sampling.x > 0u ? 1u : 0u);
-            litSample = 0u;
-            if (SOFT_SHADOWS) ++litHit;
-            litP = p; litN = n; litNs = ns; litD = d; litW = local; litAlbedo = albedo;
-            litSpec = mat.specular;
-            litSkip = hp;
-        }
-
-        // Secondary rays, from the offset point on the side they leave by, skipping this triangle.
-        if (BOUNCES && depth < MAX_DEPTH) {
-            float cosI = min(max(dot(-d, ns), 0.0), 1.0);
-            vec3 reflW = w * (1.0 - trans) * mirrorW;
-            vec3 refrW = vec3(0.0);
-            vec3 refrD = vec3(0.0);
-            if (REFRACTION && trans > 0.0) {
-                float ior = mat.absorb.a;
-                float eta = inside ? ior : 1.0 / ior;
-                float k = 1.0 - eta * eta * (1.0 - cosI * cosI);
-                float fr = 1.0;  // total internal reflection where k < 0
-                if (k >= 0.0) {
-                    float cosT = sqrt(k);
-                    float r0 = (1.0 - ior) / (1.0 + ior);
-                    r0 *= r0;
-                    float c = inside ? cosT : cosI;  // Schlick with the angle on the thinner side
-                    fr = r0 + (1.0 - r0) * pow(1.0 - c, 5.0);
-                    refrD = normalize(eta * d + (eta * cosI - cosT) * ns);
-                    if (dot(refrD, n) >= 0.0) refrD = refract(d, n, eta);  // stays on the far side
-                    if (dot(refrD, refrD) > 0.0) refrW = w * trans * (1.0 - fr);
-                    else fr = 1.0;
-                }
-                reflW += w * trans * fr;
-            }
-            uint next = depth + 1u;
-            if (REFLECTION && maxComponent(reflW) > kMinThroughput && top < int(kRayStack)) {
-                vec3 r = reflect(d, ns);
-                if (dot(r, n) <= 0.0) r = reflect(d, n);
-                stO[top] = offsetRay(p, n);
-                stD[top] = r;
-                stW[top] = reflW;
-                stSkip[top] = hp;
-                stInfo[top] = next | (kRayReflection << 8) | ((inside ? 1u : 0u) << 16);
-                ++top;
-            }
-            if (REFRACTION && maxComponent(refrW) > kMinThroughput && top < int(kRayStack)) {
-                stO[top] = offsetRay(p, -n);
-                stD[top] = refrD;
-                stW[top] = refrW;
-                stSkip[top] = hp;
-                stInfo[top] = next | (kRayRefraction << 8) | ((inside ? 0u : 1u) << 16);
-                ++top;
-            }
-        }
+        // Without shadow rays and bounces the camera ray is the only ray: the loop ends after it
+        // statically, so nothing of the light visit stays live across the walk.
+        if (!SHADOWS && !BOUNCES) break;
     }
 
     return color;
