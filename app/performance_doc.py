@@ -232,6 +232,24 @@ def trace_only_best(bench, scene, view, width):
     return max(rows, key=lambda r: r["trace_only_timing"]["mrays_pixels"], default=None)
 
 
+# Our best trace-only Mrays/s on a camera: the trace-only variants (`primary-trace-only`,
+# `primary-adaptive-trace-only`) or the primary variants' trace-only timing (bench --trace-only).
+def trace_only_mrays(bench, scene, view, width):
+    best = None
+    for r in bench:
+        if r.get("scene") != scene or norm_view(r.get("view", "")) != norm_view(view) or r.get("width") != width:
+            continue
+        if r.get("variant") in ("primary-trace-only", "primary-adaptive-trace-only") and "mrays_pixels" in r:
+            m = r["mrays_pixels"]
+        elif r.get("variant") in ("primary-default", "primary-uniform", "primary-adaptive") and r.get("trace_only_timing"):
+            m = r["trace_only_timing"]["mrays_pixels"]
+        else:
+            continue
+        if best is None or m > best[0]:
+            best = (m, r["grid"])
+    return best
+
+
 def peer_section(out, tables, bench_lp, bench_gpu, lp_path, gpu_path):
     w = out.append
     w("## Peers, on the same cameras\n")
@@ -277,16 +295,24 @@ def peer_section(out, tables, bench_lp, bench_gpu, lp_path, gpu_path):
         return
     dev = bench_gpu[0].get("device", "?")
     w("Ours: %s, `%s`.\n" % (dev, gpu_path))
-    w("| scene | camera, size | ours default Mrays/s | ours best grid | peer | peer Mrays/s | ratio |")
-    w("|---|---|---:|---:|---|---:|---:|")
+    w("\"trace-only\": the trace-only variants (camera rays to their nearest hit, t and triangle out, no "
+      "shading), the work hagrid's kernel and a closest-hit ray-tracing pipeline time; its ratio uses the "
+      "faster grid. Empty where the run did not time it.\n")
+    w("| scene | camera, size | ours default Mrays/s | ours best grid | peer | peer Mrays/s | ratio | ours trace-only | ratio |")
+    w("|---|---|---:|---:|---|---:|---:|---:|---:|")
+
+    def trace_cells(scene, view, width, peer):
+        t = trace_only_mrays(bench_gpu, scene, view, width)
+        return ("%s (%s)" % (num(t[0]), t[1]), "%.2f" % (t[0] / peer)) if t else ("", "")
+
     for r in hrows:
         scene = (col(r, "scene") or "").split()[0]
         d, best = ours(bench_gpu, scene, "hagrid", 1920)
         peer = first_number(col(r, "primary"))
         if best and peer:
-            w("| %s | hagrid's, 1920×1080 | %s (%s) | %s (%s) | hagrid | %s | %.2f |" % (
-                scene, num(d["mrays_pixels"]) if d else "", d["grid"] if d else "", num(best["mrays_pixels"]),
-                best["grid"], num(peer), best["mrays_pixels"] / peer))
+            w("| %s | hagrid's, 1920×1080 | %s (%s) | %s (%s) | hagrid | %s | %.2f | %s | %s |" % (
+                (scene, num(d["mrays_pixels"]) if d else "", d["grid"] if d else "", num(best["mrays_pixels"]),
+                 best["grid"], num(peer), best["mrays_pixels"] / peer) + trace_cells(scene, "hagrid", 1920, peer)))
     for r in nrows:
         label = col(r, "scene") or ""
         scene = label.split()[0]
@@ -300,10 +326,10 @@ def peer_section(out, tables, bench_lp, bench_gpu, lp_path, gpu_path):
                 view = m.group(1) if m else ""
             d, best = ours(bench_gpu, scene, view, width)
             if best and peer:
-                w("| %s | %s, %s | %s (%s) | %s (%s) | NVIDIA VK_KHR_ray_tracing | %s | %.2f |" % (
-                    scene, "hagrid's" if view == "hagrid" else view, size, num(d["mrays_pixels"]) if d else "",
-                    d["grid"] if d else "", num(best["mrays_pixels"]), best["grid"], num(peer),
-                    best["mrays_pixels"] / peer))
+                w("| %s | %s, %s | %s (%s) | %s (%s) | NVIDIA VK_KHR_ray_tracing | %s | %.2f | %s | %s |" % (
+                    (scene, "hagrid's" if view == "hagrid" else view, size, num(d["mrays_pixels"]) if d else "",
+                     d["grid"] if d else "", num(best["mrays_pixels"]), best["grid"], num(peer),
+                     best["mrays_pixels"] / peer) + trace_cells(scene, view, width, peer)))
     w("")
 
 

@@ -103,10 +103,11 @@ TraceOptions defaultTraceOptions(const vk::Context& ctx, GridKind grid, bool sha
     o.brickedMap = false;
     // Inline triangle copies (48 bytes a reference, read in the walk's inner loop without the
     // reference indirection): on llvmpipe 11 % less CPU time a frame (geometric mean over the
-    // lavapipe suite); on the H200 the copies' extra bytes cost more than the indirection saves:
-    // 15 % less time without them with shadows and 12 % with primary rays (geometric means over
-    // the GPU suite, 26 of its 30 cases faster, the other four within 2 %), and Sponza's bound
-    // data 46.9 -> 28.2 MiB (docs/benchmarks.md, run 21).
+    // lavapipe suite); on GPUs the copies' extra bytes cost more than the indirection saves:
+    // without them 0.87x the time with primary rays and 0.91x with shadows on the H100
+    // (geometric means over the GPU suite; 2-3 % slower only in the primary frames of Sponza and
+    // the Cornell box at hagrid's camera), 0.88x / 0.85x on the H200, and Sponza's bound data
+    // 46.9 -> 28.2 MiB (docs/benchmarks.md, runs 21 and 22).
     o.inlineTriangles = ctx.isCpu();
     return o;
 }
