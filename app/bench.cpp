@@ -142,8 +142,6 @@ std::vector<Variant> variants() {
         add("uniform-bbox", G::Uniform, [](Variant& x) { x.bbox = true; });
         add("uniform-radii-flip", G::Uniform, [](Variant& x) { x.change = [](TraceOptions& o) { o.emptyRadii = !o.emptyRadii; }; });
         add("adaptive-tree", G::Adaptive, [](Variant& x) { x.change = [](TraceOptions& o) { o.treeLookup = true; }; });
-        add("adaptive-flat-map", G::Adaptive, [](Variant& x) { x.change = [](TraceOptions& o) { o.brickedMap = false; }; });
-        add("adaptive-bricked-map", G::Adaptive, [](Variant& x) { x.change = [](TraceOptions& o) { o.brickedMap = true; }; });
         add("adaptive-refine-flip", G::Adaptive, [](Variant& x) { x.refineFlip = true; });
         if (!shadows) {
             // Trace-only: the camera ray to its nearest hit, no shading (what hagrid's kernel and a
@@ -312,7 +310,7 @@ nlohmann::json runVariant(const vk::Context& ctx, const BenchCase& c, const Scen
                     {"primary_hits", k.hits}, {"mrays_total", totalMrays},
                     {"cells_per_ray", double(k.cellsVisited) / std::max(1u, k.rays)},
                     {"tris_per_ray", double(k.trisTested) / std::max(1u, k.rays)}, {"pipeline_stats", r.pipelineStats()},
-                    {"bricked_map", r.brickedMapInUse()}, {"trace_only", used.traceOnly}, {"bound_bytes", bound}});
+                    {"trace_only", used.traceOnly}, {"bound_bytes", bound}});
         if (alsoTraceOnly) row["trace_only_timing"] = traced;
     } catch (const Error& e) {
         std::printf("| %s | %s | %ux%u | %zu | %s | failed: %s |\n", c.scene.c_str(), c.view.c_str(), c.w, c.h,

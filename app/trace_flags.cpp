@@ -26,11 +26,6 @@ void addBuildFlags(CLI::App* app, TraceFlags& f) {
     app->add_option("--lookup", f.lookup, "adaptive grid voxel lookup: auto (the map where built) | tree | map")
         ->check(CLI::IsMember({"auto", "tree", "map"}))
         ->capture_default_str();
-    app->add_option("--voxel-map", f.voxelMap,
-                    "adaptive map lookup's layout: auto (the device's) | flat (4 bytes a sub-voxel) | bricked (a table "
-                    "over 4^3 blocks, bricks only where a block spans several voxels; the same voxels)")
-        ->check(CLI::IsMember({"auto", "flat", "bricked"}))
-        ->capture_default_str();
     app->add_option("--expand", f.expand,
                     "adaptive grid: rounds of voxel expansion (each voxel's walk box grows by a layer per face over "
                     "neighbours listing only its triangles); 0 = off, default: the device's")
@@ -145,7 +140,6 @@ TraceConfig resolveConfig(const TraceFlags& f, const vk::Context& ctx, const Sce
     if (f.sharedCache != "auto") c.trace.sharedCache = f.sharedCache == "on";
     if (f.emptyRadii != "auto") c.trace.emptyRadii = f.emptyRadii == "on";
     if (f.lookup != "auto") c.trace.treeLookup = f.lookup == "tree";
-    if (f.voxelMap != "auto") c.trace.brickedMap = f.voxelMap == "bricked";
     c.trace.traceOnly = f.traceOnly;
     if (!f.groups.empty()) parseSize("--groups", f.groups, c.trace.groupsX, c.trace.groupsY);
     c.trace.baseline = f.baseline;

@@ -25,7 +25,6 @@ struct TraceFlags {
     int maxPerVoxel = -1;           // adaptive K; -1 = device default
     double latticeLambda = 0;       // 0 = default
     std::string lookup = "auto";    // auto | tree | map
-    std::string voxelMap = "auto";  // auto | flat | bricked (the map lookup's layout)
     int expand = -1;                // adaptive voxel expansion rounds; -1 = device default
     double refineCost = -1;         // -1 = device default
     double maxBuildMb = 0;          // 0 = no limit beyond the build's own bounds

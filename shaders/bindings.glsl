@@ -10,7 +10,6 @@ layout(constant_id = kSpecSharedWords) const uint SHARED_WORDS = 1;
 layout(constant_id = kSpecLoopGuard) const uint LOOP_GUARD = 0;
 layout(constant_id = kSpecGridKind) const uint GRID_KIND = kGridUniform;
 layout(constant_id = kSpecTreeLookup) const bool TREE_LOOKUP = false;
-layout(constant_id = kSpecBrickedMap) const bool BRICKED_MAP = false;
 layout(constant_id = kSpecTraceOnly) const bool TRACE_ONLY = false;
 layout(constant_id = kSpecAccumulate) const bool ACCUMULATE = false;
 layout(constant_id = kSpecInlineTris) const bool INLINE_TRIS = true;
@@ -72,8 +71,6 @@ layout(std430, set = kSetGrid, binding = kBindingVoxels) restrict readonly buffe
 layout(std430, set = kSetGrid, binding = kBindingTree) restrict readonly buffer TreeBlock { uvec2 treeNodes[]; };
 layout(std430, set = kSetGrid, binding = kBindingVoxelMap) restrict readonly buffer VoxelMapBlock { uint voxelMap[]; };
 layout(std430, set = kSetGrid, binding = kBindingRefTris) restrict readonly buffer RefTriBlock { vec4 refTris[]; };
-layout(std430, set = kSetGrid, binding = kBindingBrickTable) restrict readonly buffer BrickTableBlock { uint brickTable[]; };
-layout(std430, set = kSetGrid, binding = kBindingBricks) restrict readonly buffer BrickBlock { uint bricks[]; };
 layout(std430, set = kSetGrid, binding = kBindingRefChunks) restrict readonly buffer RefChunkBlock { uint d[]; } refChunks[kRefChunkSlots];
 layout(std430, set = kSetGrid, binding = kBindingCellChunks) restrict readonly buffer CellChunkBlock { uint d[]; } cellChunks[kCellChunkSlots];
 

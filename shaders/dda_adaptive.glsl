@@ -7,24 +7,11 @@
 // coordinate) — integers, no epsilon nudging.
 #include "walk_common.glsl"
 
-// The bricked map (shared/layout.h): the block's table entry holds its one voxel, or points at
-// its brick of per-sub-voxel indices (16-bit offsets from the brick's base where narrow).
-uint lookupBricked(uvec3 u) {
-    uvec3 b = u >> kBrickShift;
-    uvec3 blocks = (frame.gridRes.xyz + (kBrickEdge - 1u)) >> kBrickShift;
-    uint entry = brickTable[b.x + blocks.x * (b.y + blocks.y * b.z)];
-    if (brickIsUniform(entry)) return brickVoxel(entry);
-    uint slot = brickSlot(u.x, u.y, u.z);
-    uint base = brickIsNarrow(entry) ? bricks[brickWord(entry)] : 0u;
-    return brickSlotVoxel(entry, slot, bricks[brickSlotWord(entry, slot)], base);
-}
-
-// Voxel containing lattice coordinate c: the per-sub-voxel map (flat or bricked), or a descent
+// Voxel containing lattice coordinate c: the per-sub-voxel map, or a descent
 // of the split tree from the deepest node containing c's coarse cell (from shared memory when
 // the workgroup cached the start nodes).
 uint lookupVoxel(ivec3 c) {
     uvec3 u = uvec3(c);
-    if (!TREE_LOOKUP && BRICKED_MAP) return lookupBricked(u);
     if (!TREE_LOOKUP) return voxelMap[u.x + frame.gridRes.x * (u.y + frame.gridRes.y * u.z)];
     uvec3 cc = u >> frame.occupancy.w;
     uint ci = cc.x + frame.occupancy.x * (cc.y + frame.occupancy.y * cc.z);

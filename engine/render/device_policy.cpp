@@ -93,14 +93,6 @@ TraceOptions defaultTraceOptions(const vk::Context& ctx, GridKind grid, bool sha
     // Adaptive lookup: the per-sub-voxel map where the build made one (H200: bunny +6 % over
     // the tree descent).
     o.treeLookup = false;
-    // Map layout: the flat map. On llvmpipe (2 cores) it measured 8 % less CPU time per frame than
-    // the bricked map with primary rays and 4 % with shadows (geometric means over the lavapipe
-    // suite, two rounds; the bricked lookup's second dependent load costs more than the smaller
-    // map saves in cache there); on the H200 the bricked map was slower too (shadows: Sponza at
-    // hagrid's camera 0.667 vs 0.627 ms, the Cornell box 1.91 vs 1.82 ms; docs/benchmarks.md,
-    // run 21). `--voxel-map bricked` keeps it for the working-set measurements (Sponza's map
-    // 20.8 -> 7.5 MiB, the same hits).
-    o.brickedMap = false;
     // Inline triangle copies (48 bytes a reference, read in the walk's inner loop without the
     // reference indirection): on llvmpipe 11 % less CPU time a frame (geometric mean over the
     // lavapipe suite); on GPUs the copies' extra bytes cost more than the indirection saves:

@@ -25,8 +25,8 @@ constexpr double kMinEmptyBlockFraction = 0.05;
 // Adaptive grid with the tree lookup and no shared-memory cache: at most this many coarse
 // start nodes in global memory.
 constexpr uint32_t kMaxStartNodes = 1u << 20;
-// Lookup variants a grid can have: uniform (bits, bits cached, radii), adaptive (flat map,
-// bricked map, tree, tree cached).
+// Lookup variants a grid can have, each with and without the inline triangle copies: uniform
+// (bits, bits cached, radii), adaptive (map, tree, tree cached).
 constexpr uint32_t kMaxLookups = 8;
 
 }  // namespace
@@ -90,21 +90,14 @@ void GpuGrid::uploadAdaptive() {
     tree_ = vk::createStorageBuffer(ctx_, adaptive_->tree.data(), adaptive_->tree.size() * sizeof(AdaptiveNode), "split tree");
 }
 
-// The adaptive map lookup's data, uploaded the first time a lookup reads it: the flat map, or
-// the bricked map built from it (28-57 % of its bytes over the benchmark suite).
-void GpuGrid::ensureMap(bool bricked) {
-    if (!bricked && !voxelMap_.get())
+// The adaptive map lookup's data, uploaded the first time a lookup reads it.
+void GpuGrid::ensureMap() {
+    if (!voxelMap_.get())
         voxelMap_ = vk::createStorageBuffer(ctx_, adaptive_->voxelMap.data(), adaptive_->voxelMap.size() * 4, "voxel map");
-    if (bricked && !bricked_) {
-        bricked_ = buildBrickedMap(*adaptive_);
-        brickTable_ = vk::createStorageBuffer(ctx_, bricked_->table.data(), bricked_->table.size() * 4, "brick table");
-        bricks_ = vk::createStorageBuffer(ctx_, bricked_->bricks.data(), bricked_->bricks.size() * 4, "bricks");
-    }
 }
 
 uint64_t GpuGrid::bytes() const {
-    uint64_t b = cellStart_.size + refs_.size + voxels_.size + tree_.size + voxelMap_.size + refTris_.size +
-                 brickTable_.size + bricks_.size;
+    uint64_t b = cellStart_.size + refs_.size + voxels_.size + tree_.size + voxelMap_.size + refTris_.size;
     for (const std::unique_ptr<Lookup>& l : lookups_) b += l->buffer.size;
     return b;
 }
@@ -123,9 +116,6 @@ std::vector<std::pair<const char*, uint64_t>> GpuGrid::boundBytes(const Lookup& 
     if (l.treeLookup) {
         out.emplace_back("split_tree", tree_.size);
         out.emplace_back("start_nodes", l.buffer.size);
-    } else if (l.brickedMap) {
-        out.emplace_back("brick_table", brickTable_.size);
-        out.emplace_back("bricks", bricks_.size);
     } else {
         out.emplace_back("voxel_map", voxelMap_.size);
     }
@@ -163,24 +153,22 @@ void GpuGrid::ensureInlineTriangles() {
 // radii where asked for and not cached. Adaptive grid: with the tree lookup, for each coarse cell
 // of 2^shift sub-voxels per axis the deepest split-tree node whose box contains it, where
 // descents start; the map lookup reads none, so nothing is built or cached for it.
-const GpuGrid::Lookup& GpuGrid::lookup(bool sharedCache, bool emptyRadii, bool treeLookup, bool brickedMap,
-                                       bool inlineTriangles) {
+const GpuGrid::Lookup& GpuGrid::lookup(bool sharedCache, bool emptyRadii, bool treeLookup, bool inlineTriangles) {
     // The variant as it takes effect on this grid.
     Lookup want;
     want.treeLookup = usesTreeLookup(treeLookup);
-    want.brickedMap = adaptive_ && !want.treeLookup && brickedMap;
     want.sharedCache = sharedCache && (uniform_ || want.treeLookup);
     want.emptyRadii = uniform_ && emptyRadii && !want.sharedCache;
     want.radiiAsked = want.emptyRadii;
     want.inlineTriangles = inlineTriangles && refTrisAvailable_;
     for (const std::unique_ptr<Lookup>& l : lookups_)
         if (l->sharedCache == want.sharedCache && l->radiiAsked == want.radiiAsked && l->treeLookup == want.treeLookup &&
-            l->brickedMap == want.brickedMap && l->inlineTriangles == want.inlineTriangles)
+            l->inlineTriangles == want.inlineTriangles)
             return *l;
     // The pool holds one set per variant a grid can have; asking again for one returns it.
     if (lookups_.size() >= kMaxLookups)
         throw Error("grid lookup variants: more than " + std::to_string(kMaxLookups) + " asked for one grid");
-    if (adaptive_ && !want.treeLookup) ensureMap(want.brickedMap);
+    if (adaptive_ && !want.treeLookup) ensureMap();
     if (want.inlineTriangles) ensureInlineTriangles();
 
     auto l = std::make_unique<Lookup>(std::move(want));
@@ -253,8 +241,6 @@ void GpuGrid::writeSet(const Lookup& l) const {
     bufs[gpu::kBindingTree] = &tree_;
     bufs[gpu::kBindingVoxelMap] = voxelMap_.get() ? &voxelMap_ : &placeholder_;
     bufs[gpu::kBindingRefTris] = l.inlineTriangles ? &refTris_ : &placeholder_;
-    bufs[gpu::kBindingBrickTable] = brickTable_.get() ? &brickTable_ : &placeholder_;
-    bufs[gpu::kBindingBricks] = bricks_.get() ? &bricks_ : &placeholder_;
     VkDescriptorBufferInfo infos[gpu::kBindingCount];
     VkWriteDescriptorSet writes[gpu::kBindingCount];
     uint32_t n = 0;

@@ -11,7 +11,6 @@
 #include <vector>
 
 #include "accel/adaptive_grid.h"
-#include "accel/bricked_map.h"
 #include "accel/uniform_grid.h"
 #include "render/gpu_scene.h"
 #include "util/bounds.h"
@@ -61,7 +60,6 @@ public:
     // The lookup data a walk reads, for one combination of the trace options that shape it.
     struct Lookup {
         bool sharedCache = false, emptyRadii = false, treeLookup = false;  // the variant, as in force
-        bool brickedMap = false;     // adaptive map lookup: the bricked map, else the flat one
         bool inlineTriangles = false;  // binds the inline triangle copies (built on first use)
         bool radiiAsked = false;     // emptyRadii as asked (before a grid without empty blocks
                                      // turns it off): with the other flags, the cache's key
@@ -76,13 +74,11 @@ public:
     // Built, uploaded and given its descriptor set on first use, then kept: toggling an option
     // back costs nothing. Not thread-safe (the thread that records frames calls it).
     // inlineTriangles: the walk reads the inline triangle copies, where they fit the device.
-    const Lookup& lookup(bool sharedCache, bool emptyRadii, bool treeLookup, bool brickedMap, bool inlineTriangles);
+    const Lookup& lookup(bool sharedCache, bool emptyRadii, bool treeLookup, bool inlineTriangles);
 
     // What a frame binds with lookup l and reads, per structure (name, bytes), placeholders
     // left out; inline triangles only where the frame reads them.
     std::vector<std::pair<const char*, uint64_t>> boundBytes(const Lookup& l) const;
-    // The bricked map, where one was built (a lookup asked for it).
-    const BrickedMap* brickedMap() const { return bricked_ ? &*bricked_ : nullptr; }
 
 private:
     GpuGrid(const vk::Context& ctx, const GpuScene& scene, const UniformGrid* uniform, const AdaptiveGrid* adaptive);
@@ -92,7 +88,7 @@ private:
     void ensureInlineTriangles();
     void buildStartNodes(Occupancy& occ, uint32_t maxWords) const;
     void writeSet(const Lookup& l) const;
-    void ensureMap(bool bricked);
+    void ensureMap();
 
     const vk::Context& ctx_;
     const GpuScene& scene_;
@@ -102,8 +98,7 @@ private:
     uint32_t refChunkShift_ = 0, cellChunkShift_ = 0;
     // The maps and the inline triangle copies are uploaded on first use (a lookup that reads
     // them); until then, and for the uniform grid's maps, their bindings take the placeholder.
-    vk::Buffer cellStart_, refs_, voxels_, tree_, voxelMap_, refTris_, brickTable_, bricks_, placeholder_;
-    std::optional<BrickedMap> bricked_;
+    vk::Buffer cellStart_, refs_, voxels_, tree_, voxelMap_, refTris_, placeholder_;
     vk::UniqueDescriptorSetLayout setLayout_;
     vk::UniqueDescriptorPool pool_;
     std::vector<std::unique_ptr<Lookup>> lookups_;

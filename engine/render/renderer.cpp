@@ -143,8 +143,7 @@ void Renderer::apply() {
     if (opt_.width == 0 || opt_.height == 0) throw Error("image size must be at least 1x1");
     if (opt_.debugView >= gpu::kViewCount) throw Error("unknown debug view " + std::to_string(opt_.debugView));
     // The baseline kernel reads triangles through the references only.
-    lookup_ = &grid_->lookup(opt_.sharedCache, opt_.emptyRadii, opt_.treeLookup, opt_.brickedMap,
-                             opt_.inlineTriangles && !opt_.baseline);
+    lookup_ = &grid_->lookup(opt_.sharedCache, opt_.emptyRadii, opt_.treeLookup, opt_.inlineTriangles && !opt_.baseline);
     scheduleFor({opt_.width, opt_.height}, groupsX_, groupsY_);
     ensureOutputs();
     selectPipeline();
@@ -267,7 +266,6 @@ void Renderer::selectPipeline() {
     spec.set(gpu::kSpecLoopGuard, loopGuard_);
     spec.set(gpu::kSpecGridKind, grid_->kind() == GridKind::Uniform ? gpu::kGridUniform : gpu::kGridAdaptive);
     spec.set(gpu::kSpecTreeLookup, lookup_->treeLookup);
-    spec.set(gpu::kSpecBrickedMap, lookup_->brickedMap);
     spec.set(gpu::kSpecTraceOnly, opt_.traceOnly && !opt_.baseline);
     spec.set(gpu::kSpecInlineTris, lookup_->inlineTriangles);
     spec.set(gpu::kSpecRefChunkShift, grid_->refChunkShift());
@@ -554,7 +552,7 @@ std::string Renderer::describe() const {
     } else if (lookup_->treeLookup)
         s << "tree lookup from " << occ.blocks.x << "x" << occ.blocks.y << "x" << occ.blocks.z << " coarse start nodes";
     else
-        s << (lookup_->brickedMap ? "bricked map lookup" : "flat map lookup");
+        s << "map lookup";
     s << "; shared cache ";
     if (lookup_->sharedCache)
         s << "on (" << lookup_->sharedWords * 4 << " bytes of " << (uniform ? "occupancy bits" : "start nodes") << ")";

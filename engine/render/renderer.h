@@ -44,8 +44,6 @@ struct TraceOptions {
                                  // (not with the shared-memory cache, which holds bits)
     bool treeLookup = false;     // adaptive grid: descend the split tree, else the per-sub-voxel map where
                                  // the build made one
-    bool brickedMap = false;     // adaptive map lookup: the bricked map (coarse table + bricks), else the
-                                 // flat per-sub-voxel map
     bool inlineTriangles = true; // each reference carries a copy of its triangle (where it fits)
     bool traceOnly = false;      // the camera ray only: t and triangle kept (as dumpHits), no shading, no
                                  // other ray (the work hagrid's kernel and a ray query time)
@@ -172,8 +170,8 @@ public:
     uint32_t sharedWords() const { return lookup_ ? lookup_->sharedWords : 1; }
     uint32_t occupancyShift() const { return lookup_ ? lookup_->occ.shift : 0; }
     bool emptyRadiiInUse() const { return lookup_ && !lookup_->occ.radii.empty(); }
-    bool brickedMapInUse() const { return lookup_ && lookup_->brickedMap; }
     bool emptySkippingInUse() const { return lookup_ && lookup_->skipEmpty; }
+    bool inlineTrianglesInUse() const { return lookup_ && lookup_->inlineTriangles; }
     std::string describe() const;
     // What the current frame binds and reads, per structure (name, bytes): the scene's triangles,
     // materials and normals (where read) and the grid's arrays and lookup data.

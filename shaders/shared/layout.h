@@ -71,12 +71,7 @@ GT_CONST kBindingTexels = 17;    // [frame] uint[] (kFxTextures): every texture'
 GT_CONST kBindingLightTris = 18; // [frame] LightTri[max(1, emissive triangles)] (kFxSoftShadows with kFxEmission):
                                  // the emissive triangles sampled as lights, with their area-weighted
                                  // selection ranges; one dummy entry where the scene has none
-// 19-20 hold the bricked voxel map.
-GT_CONST kBindingBrickTable = 19; // [grid] uint[blocks]: the adaptive map's coarse table, one entry per block of
-                                 // kBrickEdge^3 sub-voxels (x fastest), read through brickIsUniform etc. below (kSpecBrickedMap)
-GT_CONST kBindingBricks = 20;    // [grid] uint[]: the bricks the coarse table points into: a wide brick is
-                                 // kBrickCells voxel indices, a narrow one a base index then kBrickCells
-                                 // 16-bit offsets from it, two to a word (low half first)
+// 19 and 20 are free.
 GT_CONST kBindingAccum = 22;     // [frame] vec4[width * height] (kSpecAccumulate): the running mean of the
                                  // frames traced since the view last changed, linear colour (xyz)
 GT_CONST kBindingCount = 23;     // one more than the highest binding number
@@ -136,38 +131,10 @@ GT_CONST kSpecEffects = 16;     // uint: the effect set compiled in, kFx* bits b
 GT_CONST kSpecMaxDepth = 17;    // uint: secondary bounces a path may take (0: primary and shadow rays only)
 GT_CONST kSpecLightSamples = 18; // uint: shadow-ray samples per hit on each area light (kFxSoftShadows), >= 1
 GT_CONST kSpecSpp = 19;          // uint: camera rays per pixel (kFxMultiSample where > 1), >= 1
-GT_CONST kSpecBrickedMap = 20;  // bool: the adaptive map lookup reads the bricked map (kBindingBrickTable,
-                                // kBindingBricks) instead of the flat one (kBindingVoxelMap)
+// 20 is free.
 GT_CONST kSpecTraceOnly = 21;   // bool: the camera ray only, its t and triangle written (kBindingHitT/HitPrim),
                                 // no shading and no other ray: the work a trace-only tracer times
 
-// ---- bricked voxel map (kSpecBrickedMap; built by gt::buildBrickedMap, read by dda_adaptive.glsl
-// and BrickedMap::lookup through these functions) ----------------------------------------------
-// The lattice is cut into blocks of kBrickEdge^3 sub-voxels. A block whose sub-voxels all map to
-// one voxel stores that voxel in its table entry (kBrickUniform set); any other block points at a
-// brick: wide (32-bit voxel indices) or, where its indices lie within 2^16 of its smallest,
-// narrow (kBrickNarrow set: that base, then 16-bit offsets).
-GT_CONST kBrickShift = 2;                 // log2 of the block edge
-GT_CONST kBrickEdge = 1u << kBrickShift;  // sub-voxels per block edge
-GT_CONST kBrickCells = kBrickEdge * kBrickEdge * kBrickEdge;
-GT_CONST kBrickUniform = 0x80000000u;     // table entry: the block's one voxel in the low 31 bits
-GT_CONST kBrickNarrow = 0x40000000u;      // table entry: a narrow brick at word (entry & kBrickOffsetMask)
-GT_CONST kBrickOffsetMask = 0x3FFFFFFFu;  // table entry: the brick's first word in kBindingBricks
-GT_CONST kBrickWideWords = kBrickCells;
-GT_CONST kBrickNarrowWords = 1u + kBrickCells / 2u;
-// A sub-voxel's slot in its block (x fastest) from its lattice coordinates.
-GT_FN uint brickSlot(uint x, uint y, uint z) {
-    return (x & (kBrickEdge - 1u)) | ((y & (kBrickEdge - 1u)) << kBrickShift) | ((z & (kBrickEdge - 1u)) << (2u * kBrickShift));
-}
-GT_FN bool brickIsUniform(uint entry) { return (entry & kBrickUniform) != 0u; }
-GT_FN bool brickIsNarrow(uint entry) { return (entry & kBrickNarrow) != 0u; }
-GT_FN uint brickVoxel(uint entry) { return entry & ~kBrickUniform; }
-GT_FN uint brickWord(uint entry) { return entry & kBrickOffsetMask; }
-// Word of a brick holding slot s, and the slot's voxel from that word (and the base of a narrow brick).
-GT_FN uint brickSlotWord(uint entry, uint slot) { return brickWord(entry) + (brickIsNarrow(entry) ? 1u + (slot >> 1u) : slot); }
-GT_FN uint brickSlotVoxel(uint entry, uint slot, uint word, uint base) {
-    return brickIsNarrow(entry) ? base + ((word >> ((slot & 1u) * 16u)) & 0xFFFFu) : word;
-}
 GT_CONST kSpecRefChunkShift = 22; // uint: references per chunk of kBindingRefs/kBindingRefChunks = 2^shift;
                                 // 0 = one chunk (no split: gridRef reads kBindingRefs directly)
 GT_CONST kSpecAccumulate = 23;  // bool: progressive refinement (the window at rest): each pixel's colour joins
@@ -462,8 +429,6 @@ inline constexpr BindingDecl kBindings[] = {
     {kBindingTexCoords, kSetFrame, BindingType::Storage},
     {kBindingTexels, kSetFrame, BindingType::Storage},
     {kBindingLightTris, kSetFrame, BindingType::Storage},
-    {kBindingBrickTable, kSetGrid, BindingType::Storage},
-    {kBindingBricks, kSetGrid, BindingType::Storage},
     {kBindingAccum, kSetFrame, BindingType::Storage},
 };
 // Binding numbers ascend (numbers kept for later bindings may be missing) and stay below kBindingCount.

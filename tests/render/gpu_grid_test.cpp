@@ -26,7 +26,7 @@ TEST(GpuGridLookups, UniformVariantsFoundAgain) {
         for (int cache = 0; cache < 2; ++cache)
             for (int radii = 0; radii < 2; ++radii)
                 for (int inl = 0; inl < 2; ++inl) {
-                    const GpuGrid::Lookup& l = g.lookup(cache != 0, radii != 0, false, false, inl != 0);
+                    const GpuGrid::Lookup& l = g.lookup(cache != 0, radii != 0, false, inl != 0);
                     if (round == 0) first[cache][radii][inl] = &l;
                     EXPECT_EQ(&l, first[cache][radii][inl])
                         << "round " << round << " cache " << cache << " radii " << radii << " inline " << inl;
@@ -40,16 +40,15 @@ TEST(GpuGridLookups, AdaptiveVariantsFoundAgain) {
     const AdaptiveGrid grid = buildAdaptiveGrid(s, AdaptiveBuildOptions{});
     const GpuScene gs(gpu(), s);
     GpuGrid g(gpu(), gs, grid);
-    const GpuGrid::Lookup* first[2][2][2][2] = {};
+    const GpuGrid::Lookup* first[2][2][2] = {};
     for (int round = 0; round < 3; ++round)
         for (int cache = 0; cache < 2; ++cache)
             for (int tree = 0; tree < 2; ++tree)
-                for (int bricked = 0; bricked < 2; ++bricked)
-                    for (int inl = 0; inl < 2; ++inl) {
-                        const GpuGrid::Lookup& l = g.lookup(cache != 0, true, tree != 0, bricked != 0, inl != 0);
-                        if (round == 0) first[cache][tree][bricked][inl] = &l;
-                        EXPECT_EQ(&l, first[cache][tree][bricked][inl]) << "round " << round;
-                    }
+                for (int inl = 0; inl < 2; ++inl) {
+                    const GpuGrid::Lookup& l = g.lookup(cache != 0, true, tree != 0, inl != 0);
+                    if (round == 0) first[cache][tree][inl] = &l;
+                    EXPECT_EQ(&l, first[cache][tree][inl]) << "round " << round;
+                }
     expectNoNewValidationErrors();
 }
 
@@ -63,10 +62,10 @@ TEST(GpuGridLookups, InlineTrianglesUploadedOnFirstUse) {
     ASSERT_TRUE(g.inlineTrianglesAvailable());
     const uint64_t copies = uint64_t(grid.refs.size()) * 48;
     const uint64_t before = g.bytes();
-    (void)g.lookup(false, false, false, false, false);
+    (void)g.lookup(false, false, false, false);
     const uint64_t without = g.bytes();
     EXPECT_LT(without - before, copies) << "a lookup without inline copies uploaded them";
-    const GpuGrid::Lookup& l = g.lookup(false, false, false, false, true);
+    const GpuGrid::Lookup& l = g.lookup(false, false, false, true);
     EXPECT_TRUE(l.inlineTriangles);
     EXPECT_GE(g.bytes() - without, copies);
     expectNoNewValidationErrors();

@@ -273,23 +273,23 @@ void expectAdaptiveVariantsAgree(const Scene& scene, const Camera& cam, bool exp
     for (uint32_t p : ref.prim) hits += p != 0xFFFFFFFFu;
     EXPECT_GT(hits, ref.prim.size() / 20) << "camera should see the scene";
     const std::vector<NamedVariant> table = {
-        {"bricked map lookup", [](TraceOptions& o) { o.brickedMap = true; }},
-        {"bricked map lookup, persistent", [](TraceOptions& o) { o.brickedMap = true, o.persistent = true; }},
-        {"flat map lookup", [](TraceOptions& o) { o.brickedMap = false; }},
-        {"flat map lookup, persistent", [](TraceOptions& o) { o.brickedMap = false, o.persistent = true; }},
-        {"trace-only, bricked map", [](TraceOptions& o) { o.brickedMap = true, o.traceOnly = true; }},
-        {"trace-only, flat map", [](TraceOptions& o) { o.brickedMap = false, o.traceOnly = true; }},
+        {"map lookup, inline triangles", [](TraceOptions& o) { o.inlineTriangles = true; }},
+        {"map lookup, inline triangles, persistent", [](TraceOptions& o) { o.inlineTriangles = true, o.persistent = true; }},
+        {"map lookup, no inline triangles", [](TraceOptions& o) { o.inlineTriangles = false; }},
+        {"map lookup, no inline triangles, persistent", [](TraceOptions& o) { o.inlineTriangles = false, o.persistent = true; }},
+        {"trace-only, map", [](TraceOptions& o) { o.traceOnly = true; }},
+        {"trace-only, map, no inline triangles", [](TraceOptions& o) { o.inlineTriangles = false, o.traceOnly = true; }},
         {"trace-only, tree lookup", [](TraceOptions& o) { o.treeLookup = true, o.traceOnly = true; }},
         {"map lookup, shared cache asked for (nothing to cache)", [](TraceOptions& o) { o.sharedCache = true; }},
         {"tree lookup", [](TraceOptions& o) { o.treeLookup = true; }},
         {"tree lookup, cached start nodes", [](TraceOptions& o) { o.treeLookup = true, o.sharedCache = true; }},
         {"method (persistent, cached start nodes)",
          [](TraceOptions& o) { o.treeLookup = true, o.sharedCache = true, o.persistent = true; }},
-        {"refined below K, bricked map", [](TraceOptions& o) { o.brickedMap = true; }, 1},
-        {"refined below K, flat map", [](TraceOptions& o) { o.brickedMap = false; }, 1},
+        {"refined below K, map", [](TraceOptions&) {}, 1},
+        {"refined below K, map, no inline triangles", [](TraceOptions& o) { o.inlineTriangles = false; }, 1},
         {"refined below K, tree, persistent", [](TraceOptions& o) { o.treeLookup = true, o.persistent = true; }, 1},
-        {"unexpanded, bricked map", [](TraceOptions& o) { o.brickedMap = true; }, 2},
-        {"unexpanded, flat map", [](TraceOptions& o) { o.brickedMap = false; }, 2},
+        {"unexpanded, map", [](TraceOptions&) {}, 2},
+        {"unexpanded, map, no inline triangles", [](TraceOptions& o) { o.inlineTriangles = false; }, 2},
         {"unexpanded, tree, cached start nodes", [](TraceOptions& o) { o.treeLookup = true, o.sharedCache = true; }, 2},
     };
     for (const NamedVariant& v : table) {
@@ -299,7 +299,7 @@ void expectAdaptiveVariantsAgree(const Scene& scene, const Camera& cam, bool exp
         const bool tree = o.treeLookup || !grids[v.grid].hasMap();
         const GpuFrame g = renderVariant(renderers[v.grid], cam, o, o.sharedCache && tree);
         EXPECT_EQ(differingPixels(g, ref), 0u) << "differs from the uniform grid";
-        EXPECT_EQ(renderers[v.grid].brickedMapInUse(), o.brickedMap && !tree);
+        EXPECT_EQ(renderers[v.grid].inlineTrianglesInUse(), o.inlineTriangles && !o.baseline);
     }
 }
 
