@@ -50,6 +50,7 @@ bool computeCornerNormals(Scene& scene, double creaseDeg) {
         for (int c = 0; c < 3; ++c) corners[fill[scene.triangles[i][c]]++] = uint32_t(3 * i + c);
 
     const double cosCrease = std::cos(creaseDeg * kPi / 180.0);
+    const double cosFlat = std::cos(kFlatWithinDeg * kPi / 180.0);
     std::vector<glm::vec3> out(3 * nt);
     bool smooth = false;
     for (size_t i = 0; i < nt; ++i) {
@@ -67,7 +68,7 @@ bool computeCornerNormals(Scene& scene, double creaseDeg) {
                 const double len = glm::length(sum);
                 sum = len > 0.0 ? sum / len : own;
             }
-            smooth |= glm::dot(sum, own) < 1.0 - 1e-9;
+            smooth |= glm::dot(sum, own) < cosFlat;
             out[3 * i + c] = glm::vec3(sum);
         }
     }

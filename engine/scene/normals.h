@@ -13,12 +13,18 @@ namespace gt {
 
 // Neighbouring faces further apart than this keep a crease between them (degrees).
 inline constexpr double kCreaseAngleDeg = 60.0;
+// Smoothing that moves no corner's normal further than this from its own triangle's normal is
+// not kept (degrees): a mesh of nearly flat faces (quads split into two triangles slightly out of
+// plane, a room of measured walls) then shades flat at no cost. Within 0.1 degrees the cosine
+// term changes by at most sin(0.1°) = 0.0017, under half a level of 8-bit colour.
+inline constexpr double kFlatWithinDeg = 0.1;
 // A vertex shared by more triangles than this (a fan's apex) gives its corners their own
 // triangle's normal: the crease test is quadratic in the count.
 inline constexpr uint32_t kMaxSmoothValence = 256;
 
-// Sets scene.cornerNormals (three per triangle) where the scene has none and smoothing changes
-// some corner's normal; a mesh of flat faces keeps none (and costs no smooth-normal pass).
+// Sets scene.cornerNormals (three per triangle) where the scene has none and smoothing turns
+// some corner's normal by more than kFlatWithinDeg; a mesh of flat or nearly flat faces keeps
+// none (and costs no smooth-normal pass).
 // Degenerate triangles get a zero normal, which the shading replaces by the geometric one.
 // Returns whether it set them.
 bool computeCornerNormals(Scene& scene, double creaseDeg = kCreaseAngleDeg);

@@ -274,6 +274,19 @@ TEST_F(TextureTest, ComputedNormalsSmoothWithinTheCrease) {
     EXPECT_TRUE(creased.cornerNormals.empty());
     // Normals the file gives are kept.
     EXPECT_FALSE(computeCornerNormals(hinge));
+
+    // A quad folded along its diagonal: 0.1 degrees apart the corners move 0.05 degrees, within
+    // kFlatWithinDeg, so it shades flat; 1 degree apart it is smoothed.
+    for (const double foldDeg : {0.1, 1.0}) {
+        Scene quad;
+        const float z = float(std::tan(foldDeg * 3.14159265358979323846 / 180.0) / std::sqrt(2.0));
+        quad.vertices = {{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {0, 1, z}};
+        quad.triangles = {{0, 1, 2}, {0, 2, 3}};
+        quad.materialIds = {0, 0};
+        quad.materials.resize(1);
+        EXPECT_EQ(computeCornerNormals(quad), foldDeg > kFlatWithinDeg) << foldDeg;
+        EXPECT_EQ(quad.cornerNormals.empty(), foldDeg <= kFlatWithinDeg) << foldDeg;
+    }
 }
 
 }  // namespace
