@@ -25,9 +25,9 @@ constexpr double kMinEmptyBlockFraction = 0.05;
 // Adaptive grid with the tree lookup and no shared-memory cache: at most this many coarse
 // start nodes in global memory.
 constexpr uint32_t kMaxStartNodes = 1u << 20;
-// Lookup variants a grid can have, each with and without the inline triangle copies: uniform
-// (bits, bits cached, radii), adaptive (map, tree, tree cached).
-constexpr uint32_t kMaxLookups = 8;
+// Lookup variants a grid can have: uniform (bits, bits cached, radii), adaptive (map, tree, tree
+// cached); each with two descriptor sets (with and without the inline triangle copies).
+constexpr uint32_t kMaxLookups = 5;
 
 }  // namespace
 
@@ -49,7 +49,7 @@ GpuGrid::GpuGrid(const vk::Context& ctx, const GpuScene& scene, const UniformGri
     refTrisAvailable_ = refs * 3 * sizeof(glm::vec4) <= std::min<uint64_t>(ctx_.limits().maxStorageBufferRange, 512ull << 20);
     placeholder_ = vk::createStorageBuffer(ctx_, nullptr, 16, "unused binding");
     setLayout_ = createTraceSetLayout(ctx_, gpu::kSetGrid);
-    pool_ = createTracePool(ctx_, gpu::kSetGrid, kMaxLookups);
+    pool_ = createTracePool(ctx_, gpu::kSetGrid, 2 * kMaxLookups);
 }
 
 // The uniform grid's arrays; the adaptive grid's bindings get 16-byte placeholders.
@@ -102,9 +102,9 @@ uint64_t GpuGrid::bytes() const {
     return b;
 }
 
-std::vector<std::pair<const char*, uint64_t>> GpuGrid::boundBytes(const Lookup& l) const {
+std::vector<std::pair<const char*, uint64_t>> GpuGrid::boundBytes(const Lookup& l, bool inlineTriangles) const {
     std::vector<std::pair<const char*, uint64_t>> out;
-    const bool inl = l.inlineTriangles;
+    const bool inl = inlineTriangles && refTrisAvailable_;
     if (inl) out.emplace_back("inline_triangles", refTris_.size);
     else out.emplace_back("references", refs_.size);
     if (uniform_) {
@@ -153,23 +153,20 @@ void GpuGrid::ensureInlineTriangles() {
 // radii where asked for and not cached. Adaptive grid: with the tree lookup, for each coarse cell
 // of 2^shift sub-voxels per axis the deepest split-tree node whose box contains it, where
 // descents start; the map lookup reads none, so nothing is built or cached for it.
-const GpuGrid::Lookup& GpuGrid::lookup(bool sharedCache, bool emptyRadii, bool treeLookup, bool inlineTriangles) {
+const GpuGrid::Lookup& GpuGrid::lookup(bool sharedCache, bool emptyRadii, bool treeLookup) {
     // The variant as it takes effect on this grid.
     Lookup want;
     want.treeLookup = usesTreeLookup(treeLookup);
     want.sharedCache = sharedCache && (uniform_ || want.treeLookup);
     want.emptyRadii = uniform_ && emptyRadii && !want.sharedCache;
     want.radiiAsked = want.emptyRadii;
-    want.inlineTriangles = inlineTriangles && refTrisAvailable_;
     for (const std::unique_ptr<Lookup>& l : lookups_)
-        if (l->sharedCache == want.sharedCache && l->radiiAsked == want.radiiAsked && l->treeLookup == want.treeLookup &&
-            l->inlineTriangles == want.inlineTriangles)
+        if (l->sharedCache == want.sharedCache && l->radiiAsked == want.radiiAsked && l->treeLookup == want.treeLookup)
             return *l;
-    // The pool holds one set per variant a grid can have; asking again for one returns it.
+    // The pool holds two sets per variant a grid can have; asking again for one returns it.
     if (lookups_.size() >= kMaxLookups)
         throw Error("grid lookup variants: more than " + std::to_string(kMaxLookups) + " asked for one grid");
     if (adaptive_ && !want.treeLookup) ensureMap();
-    if (want.inlineTriangles) ensureInlineTriangles();
 
     auto l = std::make_unique<Lookup>(std::move(want));
     const uint32_t limit = ctx_.limits().maxComputeSharedMemorySize;
@@ -194,15 +191,22 @@ const GpuGrid::Lookup& GpuGrid::lookup(bool sharedCache, bool emptyRadii, bool t
                     " bytes, more than maxComputeSharedMemorySize (" + std::to_string(limit) + ")");
     const std::vector<uint32_t>& data = l->occ.radii.empty() ? l->occ.words : l->occ.radii;
     l->buffer = vk::createStorageBuffer(ctx_, data.data(), data.size() * 4, "grid lookup data");
+    lookups_.push_back(std::move(l));
+    return *lookups_.back();
+}
 
+VkDescriptorSet GpuGrid::descriptorSet(const Lookup& l, bool inlineTriangles) {
+    const bool inl = inlineTriangles && refTrisAvailable_;
+    VkDescriptorSet& set = l.sets[inl ? 1 : 0];
+    if (set != VK_NULL_HANDLE) return set;
+    if (inl) ensureInlineTriangles();
     VkDescriptorSetAllocateInfo ai{VK_STRUCTURE_TYPE_DESCRIPTOR_SET_ALLOCATE_INFO};
     ai.descriptorPool = pool_.get();
     ai.descriptorSetCount = 1;
     ai.pSetLayouts = setLayout_.ptr();
-    VK_CHECK(vkAllocateDescriptorSets(ctx_.device(), &ai, &l->set));
-    writeSet(*l);
-    lookups_.push_back(std::move(l));
-    return *lookups_.back();
+    VK_CHECK(vkAllocateDescriptorSets(ctx_.device(), &ai, &set));
+    writeSet(l, inl, set);
+    return set;
 }
 
 // Adaptive tree lookup: the coarsest level of at most maxWords coarse cells, each holding the
@@ -231,8 +235,9 @@ void GpuGrid::buildStartNodes(Occupancy& occ, uint32_t maxWords) const {
             }
 }
 
-// The grid set: this grid's arrays and the variant's lookup buffer.
-void GpuGrid::writeSet(const Lookup& l) const {
+// A grid set: this grid's arrays (the inline triangle copies, or the placeholder in their
+// binding) and the variant's lookup buffer.
+void GpuGrid::writeSet(const Lookup& l, bool inlineTriangles, VkDescriptorSet set) const {
     const vk::Buffer* bufs[gpu::kBindingCount] = {};
     bufs[gpu::kBindingCellStart] = &cellStart_;
     bufs[gpu::kBindingRefs] = &refs_;
@@ -240,7 +245,7 @@ void GpuGrid::writeSet(const Lookup& l) const {
     bufs[gpu::kBindingVoxels] = &voxels_;
     bufs[gpu::kBindingTree] = &tree_;
     bufs[gpu::kBindingVoxelMap] = voxelMap_.get() ? &voxelMap_ : &placeholder_;
-    bufs[gpu::kBindingRefTris] = l.inlineTriangles ? &refTris_ : &placeholder_;
+    bufs[gpu::kBindingRefTris] = inlineTriangles ? &refTris_ : &placeholder_;
     VkDescriptorBufferInfo infos[gpu::kBindingCount];
     VkWriteDescriptorSet writes[gpu::kBindingCount];
     uint32_t n = 0;
@@ -252,7 +257,7 @@ void GpuGrid::writeSet(const Lookup& l) const {
                                                                          : VK_WHOLE_SIZE;
         infos[n] = {bufs[b.binding]->get(), 0, range};
         writes[n] = {VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET};
-        writes[n].dstSet = l.set;
+        writes[n].dstSet = set;
         writes[n].dstBinding = b.binding;
         writes[n].descriptorCount = 1;
         writes[n].descriptorType = traceDescriptorType(b.type);
@@ -261,8 +266,8 @@ void GpuGrid::writeSet(const Lookup& l) const {
     }
     vkUpdateDescriptorSets(ctx_.device(), n, writes, 0, nullptr);
 
-    writeChunkSlots(ctx_, l.set, gpu::kBindingRefChunks, gpu::kRefChunkSlots, refs_, 4, refChunkShift_);
-    writeChunkSlots(ctx_, l.set, gpu::kBindingCellChunks, gpu::kCellChunkSlots, cellStart_, 4, cellChunkShift_);
+    writeChunkSlots(ctx_, set, gpu::kBindingRefChunks, gpu::kRefChunkSlots, refs_, 4, refChunkShift_);
+    writeChunkSlots(ctx_, set, gpu::kBindingCellChunks, gpu::kCellChunkSlots, cellStart_, 4, cellChunkShift_);
 }
 
 uint32_t refChunkShift(uint64_t refs, uint64_t maxRangeBytes, uint64_t offsetAlignment) {

@@ -60,7 +60,6 @@ public:
     // The lookup data a walk reads, for one combination of the trace options that shape it.
     struct Lookup {
         bool sharedCache = false, emptyRadii = false, treeLookup = false;  // the variant, as in force
-        bool inlineTriangles = false;  // binds the inline triangle copies (built on first use)
         bool radiiAsked = false;     // emptyRadii as asked (before a grid without empty blocks
                                      // turns it off): with the other flags, the cache's key
         Occupancy occ;               // uniform: occupancy bits (+ radii); adaptive tree lookup: start
@@ -69,16 +68,21 @@ public:
         double emptyBlockFraction = 0;  // uniform grid: occupancy blocks without triangles
         bool skipEmpty = false;      // uniform grid: empty cells check their block (kSpecSkipEmpty)
         vk::Buffer buffer;           // what kBindingOccupancy binds
-        VkDescriptorSet set = VK_NULL_HANDLE;  // gpu::kSetGrid: this grid's arrays and this buffer
+        // gpu::kSetGrid: this grid's arrays and this buffer, [0] with the references alone, [1]
+        // with the inline triangle copies; each made on first use (GpuGrid::descriptorSet).
+        mutable VkDescriptorSet sets[2] = {VK_NULL_HANDLE, VK_NULL_HANDLE};
     };
     // Built, uploaded and given its descriptor set on first use, then kept: toggling an option
     // back costs nothing. Not thread-safe (the thread that records frames calls it).
-    // inlineTriangles: the walk reads the inline triangle copies, where they fit the device.
-    const Lookup& lookup(bool sharedCache, bool emptyRadii, bool treeLookup, bool inlineTriangles);
+    const Lookup& lookup(bool sharedCache, bool emptyRadii, bool treeLookup);
+    // The set a frame binds with lookup l: with the inline triangle copies (uploaded on first
+    // use; only where inlineTrianglesAvailable()) or with the references alone. The lookup data
+    // does not depend on the choice, so switching it allocates and writes one set, once.
+    VkDescriptorSet descriptorSet(const Lookup& l, bool inlineTriangles);
 
     // What a frame binds with lookup l and reads, per structure (name, bytes), placeholders
     // left out; inline triangles only where the frame reads them.
-    std::vector<std::pair<const char*, uint64_t>> boundBytes(const Lookup& l) const;
+    std::vector<std::pair<const char*, uint64_t>> boundBytes(const Lookup& l, bool inlineTriangles) const;
 
 private:
     GpuGrid(const vk::Context& ctx, const GpuScene& scene, const UniformGrid* uniform, const AdaptiveGrid* adaptive);
@@ -87,7 +91,7 @@ private:
     void uploadRefs(const std::vector<uint32_t>& refs, const char* what);
     void ensureInlineTriangles();
     void buildStartNodes(Occupancy& occ, uint32_t maxWords) const;
-    void writeSet(const Lookup& l) const;
+    void writeSet(const Lookup& l, bool inlineTriangles, VkDescriptorSet set) const;
     void ensureMap();
 
     const vk::Context& ctx_;

@@ -142,8 +142,10 @@ void Renderer::apply() {
         throw Error("the baseline tracer walks the uniform grid only");
     if (opt_.width == 0 || opt_.height == 0) throw Error("image size must be at least 1x1");
     if (opt_.debugView >= gpu::kViewCount) throw Error("unknown debug view " + std::to_string(opt_.debugView));
+    lookup_ = &grid_->lookup(opt_.sharedCache, opt_.emptyRadii, opt_.treeLookup);
     // The baseline kernel reads triangles through the references only.
-    lookup_ = &grid_->lookup(opt_.sharedCache, opt_.emptyRadii, opt_.treeLookup, opt_.inlineTriangles && !opt_.baseline);
+    inlineTris_ = opt_.inlineTriangles && !opt_.baseline && grid_->inlineTrianglesAvailable();
+    gridSet_ = grid_->descriptorSet(*lookup_, inlineTris_);
     scheduleFor({opt_.width, opt_.height}, groupsX_, groupsY_);
     ensureOutputs();
     selectPipeline();
@@ -267,7 +269,7 @@ void Renderer::selectPipeline() {
     spec.set(gpu::kSpecGridKind, grid_->kind() == GridKind::Uniform ? gpu::kGridUniform : gpu::kGridAdaptive);
     spec.set(gpu::kSpecTreeLookup, lookup_->treeLookup);
     spec.set(gpu::kSpecTraceOnly, opt_.traceOnly && !opt_.baseline);
-    spec.set(gpu::kSpecInlineTris, lookup_->inlineTriangles);
+    spec.set(gpu::kSpecInlineTris, inlineTris_);
     spec.set(gpu::kSpecRefChunkShift, grid_->refChunkShift());
     spec.set(gpu::kSpecTriChunkShift, scene_->triChunkShift());
     spec.set(gpu::kSpecCellChunkShift, grid_->cellChunkShift());
@@ -404,7 +406,7 @@ void Renderer::record(VkCommandBuffer cmd, const Camera& camera, uint32_t slot, 
 
     // The dispatch between the slot's timestamps.
     vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, pipeline_);
-    const VkDescriptorSet sets[2] = {frameSet_, lookup_->set};
+    const VkDescriptorSet sets[2] = {frameSet_, gridSet_};
     const uint32_t offsets[2] = {uint32_t(slot * uboStride_), uint32_t(slot * counterStride_)};  // binding order
     vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, pipelineLayout_.get(), 0, 2, sets, 2, offsets);
     timer_.begin(cmd, slot);
@@ -567,7 +569,7 @@ std::vector<std::pair<const char*, uint64_t>> Renderer::boundBytes() const {
     out.emplace_back("materials", scene_->materials().size);
     if ((effects().bits() & gpu::kFxSmoothNormals) != 0u) out.emplace_back("normals", scene_->cornerNormals().size);
     if (!lookup_) return out;
-    for (const auto& e : grid_->boundBytes(*lookup_)) out.push_back(e);
+    for (const auto& e : grid_->boundBytes(*lookup_, inlineTris_)) out.push_back(e);
     return out;
 }
 

@@ -171,14 +171,16 @@ public:
     uint32_t occupancyShift() const { return lookup_ ? lookup_->occ.shift : 0; }
     bool emptyRadiiInUse() const { return lookup_ && !lookup_->occ.radii.empty(); }
     bool emptySkippingInUse() const { return lookup_ && lookup_->skipEmpty; }
-    bool inlineTrianglesInUse() const { return lookup_ && lookup_->inlineTriangles; }
+    bool inlineTrianglesInUse() const { return lookup_ && inlineTris_; }
     std::string describe() const;
     // What the current frame binds and reads, per structure (name, bytes): the scene's triangles,
     // materials and normals (where read) and the grid's arrays and lookup data.
     std::vector<std::pair<const char*, uint64_t>> boundBytes() const;
     // Inline triangle copies: asked for but left out because they do not fit the device
     // (GpuGrid::inlineTrianglesAvailable); the summary line reports it as a fallback.
-    bool inlineTrianglesFellBack() const { return opt_.inlineTriangles && grid_ && !grid_->inlineTrianglesAvailable(); }
+    bool inlineTrianglesFellBack() const {
+        return opt_.inlineTriangles && !opt_.baseline && grid_ && !grid_->inlineTrianglesAvailable();
+    }
     // The effect set the pipeline in force compiles in (the scene's, less what the options switched off).
     EffectSet effects() const;
     // Light samples per hit on an area light in force (TraceOptions::lightSamples resolved; 1
@@ -213,6 +215,8 @@ private:
     TraceOptions requested_, opt_;
     bool prepared_ = false;
     const GpuGrid::Lookup* lookup_ = nullptr;
+    bool inlineTris_ = false;                 // the frame reads the inline triangle copies
+    VkDescriptorSet gridSet_ = VK_NULL_HANDLE;  // lookup_'s set for inlineTris_
 
     uint32_t groupsX_ = 1, groupsY_ = 1;
     uint32_t loopGuard_ = 0;
