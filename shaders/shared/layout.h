@@ -92,8 +92,8 @@ GT_CONST kBindingTriChunks = 23;  // [frame] vec4[] x kTriChunkSlots: triangle c
 GT_CONST kTriChunkSlots = 3;
 // The uniform grid's cell starts (kBindingCellStart) likewise: chunk 0 at kBindingCellStart,
 // chunk c >= 1 at element c - 1 of kBindingCellChunks, 2^kSpecCellChunkShift entries each;
-// gridCellStart() in bindings.glsl is the one reader. Two slots, the last two of llvmpipe's 32
-// storage buffers a stage: three chunks of 128 MiB hold 100 M cells (lambda 4 at 25 M triangles).
+// gridCellStart() in bindings.glsl is the one reader. Two slots: three chunks of 128 MiB hold 100 M
+// cells (lambda 4 at 25 M triangles).
 GT_CONST kBindingCellChunks = 24; // [grid] uint[] x kCellChunkSlots: cell-start chunks 1..kCellChunkSlots
 GT_CONST kCellChunkSlots = 2;
 
@@ -452,7 +452,7 @@ constexpr bool bindingTableInOrder() {
 static_assert(bindingTableInOrder(), "kBindings lists each binding once, in ascending order, in set 0 or 1");
 // Storage buffers the trace kernels bind, single and in chunk arrays: within the 32 a stage
 // that llvmpipe allows (maxPerStageDescriptorStorageBuffers, the smallest among the devices the
-// project runs on), which the chunk slots above are sized to fill.
+// project runs on): 30 with the chunk slots above, so two are left for a further binding or slot.
 GT_CONST kMaxStageStorageBuffers = 32;
 constexpr uint stageStorageBuffers() {
     uint n = 0;
