@@ -224,14 +224,6 @@ def ours(bench, scene, view, width):
     return d, best
 
 
-# The row of the primary variants whose trace-only timing (bench --trace-only) was fastest.
-def trace_only_best(bench, scene, view, width):
-    rows = [r for r in bench if r.get("scene") == scene and norm_view(r.get("view", "")) == norm_view(view)
-            and r.get("width") == width and r.get("variant") in ("primary-default", "primary-uniform", "primary-adaptive")
-            and r.get("trace_only_timing")]
-    return max(rows, key=lambda r: r["trace_only_timing"]["mrays_pixels"], default=None)
-
-
 # Our best trace-only Mrays/s on a camera: the trace-only variants (`primary-trace-only`,
 # `primary-adaptive-trace-only`) or the primary variants' trace-only timing (bench --trace-only).
 def trace_only_mrays(bench, scene, view, width):
@@ -279,9 +271,8 @@ def peer_section(out, tables, bench_lp, bench_gpu, lp_path, gpu_path):
             if not best:
                 w("| %s | %s | no bench case | | %s | | | | %s | |" % (col(r, "scene"), view, num(e1), num(e16)))
                 continue
-            t = trace_only_best(bench_lp, scene, view, 512)
-            tcells = ("%.1f (%s)" % (t["trace_only_timing"]["mrays_pixels"], t["grid"]),
-                      "%.2f" % (t["trace_only_timing"]["mrays_pixels"] / e1)) if t else ("", "")
+            t = trace_only_mrays(bench_lp, scene, view, 512)
+            tcells = ("%.1f (%s)" % t, "%.2f" % (t[0] / e1)) if t else ("", "")
             w("| %s | %s | %.1f (%s) | %.1f (%s) | %s | %.2f | %s | %s | %s | %.2f |" % (
                 scene, view, d["mrays_pixels"] if d else 0, d["grid"] if d else "", best["mrays_pixels"], best["grid"],
                 num(e1), best["mrays_pixels"] / e1, tcells[0], tcells[1], num(e16), best["mrays_pixels"] / e16))
