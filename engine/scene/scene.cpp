@@ -46,11 +46,13 @@ Bounds Scene::bounds() const {
 }
 
 glm::dvec3 Scene::defaultLight() const {
-    const Bounds b = localBounds();
+    // In double: a box near the float range (vertices up to FLT_MAX are accepted) would put the
+    // light past it in float.
+    const Boundsd b = worldBounds();
     if (b.empty()) return origin + glm::dvec3(0.0, 1.0, 1.0);
-    const glm::vec3 c = b.center(), e = b.extent();
-    const float s = glm::max(glm::max(e.x, e.y), e.z);
-    return toWorld(c + glm::vec3(0.0f, 0.5f * e.y + 0.5f * s, 0.5f * e.z + 0.5f * s));
+    const glm::dvec3 c = 0.5 * (b.lo + b.hi), e = b.extent();
+    const double s = glm::max(glm::max(e.x, e.y), e.z);
+    return c + glm::dvec3(0.0, 0.5 * e.y + 0.5 * s, 0.5 * e.z + 0.5 * s);
 }
 
 glm::dvec3 Scene::lightPosition() const { return hasLight ? light : defaultLight(); }
