@@ -36,6 +36,7 @@ const bool TEXTURES = (EFFECTS & kFxTextures) != 0u;
 const bool BOUNCES = (REFLECTION || REFRACTION) && MAX_DEPTH > 0u;
 layout(constant_id = kSpecLightSamples) const uint LIGHT_SAMPLES = 1u;
 layout(constant_id = kSpecSpp) const uint SPP = 1u;
+layout(constant_id = kSpecLightCount) const uint LIGHT_COUNT = 0u;
 const bool SOFT_SHADOWS = (EFFECTS & kFxSoftShadows) != 0u;
 const bool MULTI_SAMPLE = (EFFECTS & kFxMultiSample) != 0u && SPP > 1u;
 // Emissive triangles sampled as lights (they are area lights, and they emit).

@@ -87,11 +87,11 @@ vec2 stratified(uint s, uint n, uint m, float r1, float r2) {
     return vec2((float(s) + r1) / float(n), r2);
 }
 
-// Samples light li casts per hit: LIGHT_SAMPLES for an area light (li == frame.lightInfo.x: the
+// Samples light li casts per hit: LIGHT_SAMPLES for an area light (li == LIGHT_COUNT: the
 // emissive triangles), one for a point or a direction.
 uint lightSampleCount(uint li) {
     if (!SOFT_SHADOWS) return 1u;
-    if (li >= frame.lightInfo.x) return LIGHT_SAMPLES;
+    if (li >= LIGHT_COUNT) return LIGHT_SAMPLES;
     uint kind = lightKind(frame.lightInfo.y, li);
     return (kind == kLightSphere || kind == kLightRect) ? LIGHT_SAMPLES : 1u;
 }
@@ -118,8 +118,8 @@ bool sampleLight(uint li, uint s, vec3 p, uint hp, uvec3 key, out vec3 q, out bo
     far = false;
     directional = false;
     uint n = lightSampleCount(li);
-    uint kind = li < frame.lightInfo.x ? lightKind(frame.lightInfo.y, li) : kLightPoint;
-    if (li < frame.lightInfo.x && (!SOFT_SHADOWS || kind == kLightPoint || kind == kLightDirectional)) {
+    uint kind = li < LIGHT_COUNT ? lightKind(frame.lightInfo.y, li) : kLightPoint;
+    if (li < LIGHT_COUNT && (!SOFT_SHADOWS || kind == kLightPoint || kind == kLightDirectional)) {
         q = frame.lights[li].xyz;
         directional = kind == kLightDirectional;
         intensity = frame.lights[li].w;
@@ -129,7 +129,7 @@ bool sampleLight(uint li, uint s, vec3 p, uint hp, uvec3 key, out vec3 q, out bo
     float r1 = unitFloat(sampleRandom(frame.sampling.y, key.x, key.y, sk));
     float r2 = unitFloat(sampleRandom(frame.sampling.y, key.x, key.y, sk + 1u));
     vec2 u = stratified(s, n, n == 1u ? 1u : frame.sampling.z, r1, r2);
-    if (li < frame.lightInfo.x) {
+    if (li < LIGHT_COUNT) {
         vec4 lt = frame.lights[li];
         intensity = lt.w / float(n);
         if (kind == kLightSphere) {
@@ -169,6 +169,79 @@ bool sampleLight(uint li, uint s, vec3 p, uint hp, uvec3 key, out vec3 q, out bo
     return true;
 }
 
+// What a light adds at a hit (before its shadow ray): Lambert with the shading normal ns (ndl,
+// its cosine, 0 below kMinLitCosine) and the Blinn-Phong highlight (SPECULAR), for the light
+// direction l, the light's intensity, the incoming direction d, the path's weight w and the
+// surface's albedo and specular colour and exponent.
+vec3 lightAdd(vec3 l, float intensity, vec3 ns, vec3 d, vec3 w, vec3 albedo, vec4 spec, out float ndl) {
+    ndl = dot(ns, l);
+    ndl = ndl > kMinLitCosine ? ndl : 0.0;
+    vec3 add = w * albedo * ((1.0 - frame.shading.x) * intensity * ndl);
+    if (SPECULAR && ndl > 0.0 && spec.a > 0.0) {
+        vec3 hv = normalize(l - d);
+        add += w * spec.rgb * intensity * pow(max(dot(ns, hv), 0.0), spec.a);
+    }
+    return add;
+}
+
+// With no shadow rays and no area lights (every light a point or a direction, one sample) no
+// light waits for a ray: the lights are added where the hit is shaded (addLightsAtHit).
+const bool LIGHTS_AT_HIT = !SHADOWS && !SOFT_SHADOWS;
+// A frame whose pixels trace their camera ray alone: shadePixel then runs no path loop.
+const bool CAMERA_RAY_ONLY = LIGHTS_AT_HIT && !BOUNCES && !MULTI_SAMPLE;
+
+// Adds each light's Lambert (and highlight) term at hit point p, in light order. LIGHT_COUNT is
+// a constant of the pipeline, so the loop unrolls into straight code: llvmpipe runs a loop whose
+// trip count it reads from memory, or any loop in the shading after the walk, far slower.
+void addLightsAtHit(vec3 p, vec3 ns, vec3 d, vec3 w, vec3 albedo, vec4 spec, inout vec3 color) {
+    for (uint li = 0u; li < LIGHT_COUNT; ++li) {
+        bool directional = lightKind(frame.lightInfo.y, li) == kLightDirectional;
+        vec3 q = frame.lights[li].xyz;
+        float ndl;
+        color += lightAdd(directional ? -q : normalize(q - p), frame.lights[li].w, ns, d, w, albedo, spec, ndl);
+    }
+}
+
+// A hit and what it passes on: the surface point (from barycentrics, more accurate than o + t·d),
+// the facing normal n, the shading normal ns, the diffuse albedo, the material, the weight left
+// for direct light (local) and the mirror and glass weights.
+struct Surface {
+    vec3 p, n, ns, albedo, local, mirrorW;
+    float trans;
+    Material mat;
+};
+
+// Shades the hit (triangle hp at distance ht, barycentrics hb) of a ray of direction d and
+// weight w (Beer's absorption applied to w where the ray travelled inside glass): adds its
+// emission, the ambient and sky terms and, LIGHTS_AT_HIT, its lights to color.
+Surface shadeHit(vec3 d, float ht, uint hp, vec2 hb, bool inside, inout vec3 w, inout vec3 color) {
+    Surface sf;
+    vec3 v0 = triVert(3u * hp).xyz, v1 = triVert(3u * hp + 1u).xyz, v2 = triVert(3u * hp + 2u).xyz;
+    sf.p = v0 + hb.x * (v1 - v0) + hb.y * (v2 - v0);
+    hitSurface(hp, d, sf.n, sf.albedo);
+    sf.mat = materials[floatBitsToUint(triVert(3u * hp).w)];
+    if (TEXTURES) sf.albedo = textureAlbedo(sf.mat, hp, hb, sf.albedo);
+    // Beer: what the medium absorbed on the way here.
+    if (REFRACTION && inside) w *= pow(sf.mat.absorb.rgb, vec3(ht));
+    // Emission, seen from the front of a front-only emitter or from either side.
+    if (EMISSION && (sf.mat.emission.a != kEmitFrontOnly || dot(cross(v1 - v0, v2 - v0), d) < 0.0))
+        color += w * sf.mat.emission.rgb;
+    sf.ns = shadingNormal(hp, hb, sf.n);
+
+    // What this surface passes on: mirror reflectance and, for glass, Fresnel's split.
+    sf.mirrorW = REFLECTION ? sf.mat.mirror.rgb : vec3(0.0);
+    sf.trans = REFRACTION ? sf.mat.mirror.a : 0.0;
+    sf.local = w;
+    if (REFLECTION || REFRACTION) sf.local = w * (1.0 - sf.trans) * (vec3(1.0) - sf.mirrorW);
+
+    // Direct light: the ambient and sky terms, and the lights that need no ray.
+    if (maxComponent(sf.local) > 0.0) {
+        color += sf.local * sf.albedo * (frame.shading.x + uintBitsToFloat(frame.lightInfo.z) * (0.5 + 0.5 * sf.ns.y));
+        if (LIGHTS_AT_HIT) addLightsAtHit(sf.p, sf.ns, d, sf.local, sf.albedo, sf.mat.specular, color);
+    }
+    return sf;
+}
+
 // The camera sample cs of pixel px (MULTI_SAMPLE): its stratified, jittered point in the pixel.
 vec2 jitter(uvec2 px, uint cs) {
     uint pixel = px.y * frame.image.x + px.x;
@@ -205,7 +278,7 @@ vec3 tracePath(uvec2 px, vec3 dir, uint cs, inout TraceStats st, inout uint rays
         stInfo[0] = kRayPrimary << 8;
     }
 
-    // The last hit's lights still to visit (litNext < frame.lightInfo.x): its point, normals,
+    // The last hit's lights still to visit (litNext < LIGHT_COUNT): its point, normals,
     // incoming direction, diffuse weight and albedo, specular colour and exponent; and the
     // pending shadow ray with what its light adds when it reaches the light.
     // litSample: the next sample of light litNext; litHit: lit hits so far (the samples' key).
@@ -252,37 +325,19 @@ vec3 tracePath(uvec2 px, vec3 dir, uint cs, inout TraceStats st, inout uint rays
         if (!shadowRay && h) {
             uint depth = info & 255u;
             bool inside = ((info >> 16) & 1u) != 0u;
-            // Surface point from barycentrics (more accurate than o + t·d), the facing normal,
-            // the light, and the shadow ray toward it.
-            vec3 v0 = triVert(3u * hp).xyz, v1 = triVert(3u * hp + 1u).xyz, v2 = triVert(3u * hp + 2u).xyz;
-            vec3 p = v0 + hb.x * (v1 - v0) + hb.y * (v2 - v0);
-            vec3 n, albedo;
-            hitSurface(hp, d, n, albedo);
-            if (kind == kRayPrimary && cs == 0u) n0 = n;
-            Material mat = materials[floatBitsToUint(triVert(3u * hp).w)];
-            if (TEXTURES) albedo = textureAlbedo(mat, hp, hb, albedo);
-            // Beer: what the medium absorbed on the way here.
-            if (REFRACTION && inside) w *= pow(mat.absorb.rgb, vec3(ht));
-            // Emission, seen from the front of a front-only emitter or from either side.
-            if (EMISSION && (mat.emission.a != kEmitFrontOnly || dot(cross(v1 - v0, v2 - v0), d) < 0.0))
-                color += w * mat.emission.rgb;
-            vec3 ns = shadingNormal(hp, hb, n);
+            Surface sf = shadeHit(d, ht, hp, hb, inside, w, color);
+            if (kind == kRayPrimary && cs == 0u) n0 = sf.n;
+            vec3 p = sf.p, n = sf.n, ns = sf.ns, mirrorW = sf.mirrorW;
+            float trans = sf.trans;
+            Material mat = sf.mat;
 
-            // What this surface passes on: mirror reflectance and, for glass, Fresnel's split.
-            vec3 mirrorW = REFLECTION ? mat.mirror.rgb : vec3(0.0);
-            float trans = REFRACTION ? mat.mirror.a : 0.0;
-            vec3 local = w;
-            if (REFLECTION || REFRACTION) local = w * (1.0 - trans) * (vec3(1.0) - mirrorW);
-
-            // Direct light: the ambient and sky terms here, then each light (Lambert, Blinn-Phong)
-            // with its shadow ray when lit, visited at the end of this iteration.
-            if (maxComponent(local) > 0.0) {
-                color += local * albedo * (frame.shading.x + uintBitsToFloat(frame.lightInfo.z) * (0.5 + 0.5 * ns.y));
+            // The lights that wait for shadow rays or samples, visited at the end of this iteration.
+            if (!LIGHTS_AT_HIT && maxComponent(sf.local) > 0.0) {
                 litNext = 0u;
-                litCount = min(frame.lightInfo.x, kMaxLights) + (EMISSIVE_LIGHTS && frame.sampling.x > 0u ? 1u : 0u);
+                litCount = LIGHT_COUNT + (EMISSIVE_LIGHTS && frame.sampling.x > 0u ? 1u : 0u);
                 litSample = 0u;
                 if (SOFT_SHADOWS) ++litHit;
-                litP = p; litN = n; litNs = ns; litD = d; litW = local; litAlbedo = albedo;
+                litP = p; litN = n; litNs = ns; litD = d; litW = sf.local; litAlbedo = sf.albedo;
                 litSpec = mat.specular;
                 litSkip = hp;
             }
@@ -349,13 +404,8 @@ vec3 tracePath(uvec2 px, vec3 dir, uint cs, inout TraceStats st, inout uint rays
             key.z = litHit;
             if (!sampleLight(li, si, litP, litSkip, key, q, directional, intensity, tint, far)) continue;
             vec3 l = directional ? -q : normalize(q - litP);
-            float ndl = dot(litNs, l);
-            ndl = ndl > kMinLitCosine ? ndl : 0.0;
-            vec3 add = litW * litAlbedo * ((1.0 - frame.shading.x) * intensity * ndl);
-            if (SPECULAR && ndl > 0.0 && litSpec.a > 0.0) {
-                vec3 hv = normalize(l - litD);
-                add += litW * litSpec.rgb * intensity * pow(max(dot(litNs, hv), 0.0), litSpec.a);
-            }
+            float ndl;
+            vec3 add = lightAdd(l, intensity, litNs, litD, litW, litAlbedo, litSpec, ndl);
             if (EMISSIVE_LIGHTS) add *= tint;
             if (SHADOWS && ndl > 0.0) {
                 // The shadow ray's origin (OFFSET_MODE; the robust offset unless the accuracy sweep
@@ -401,7 +451,17 @@ void shadePixel(uvec2 px) {
     uint rays = 0u;
     uvec4 kinds = uvec4(0u);
     vec3 color;
-    if (MULTI_SAMPLE) {
+    if (CAMERA_RAY_ONLY) {
+        // The camera ray is the pixel's only ray and its hit's lights need none: no path loop.
+        vec3 d = primaryDirection(px), w = vec3(1.0);
+        vec2 hb = vec2(0.0);
+        bool h = traceScene(frame.eye.xyz, d, 0.0, 1.0 / 0.0, false, kMissPrim, t, prim, hb, st);
+        rays = 1u;
+        kinds[kRayPrimary] = 1u;
+        color = vec3(0.0);
+        if (h) n0 = shadeHit(d, t, prim, hb, false, w, color).n;
+        else color = missColor(px);
+    } else if (MULTI_SAMPLE) {
         color = vec3(0.0);
         for (uint cs = 0u; cs < SPP; ++cs) {
             LOOP_TICK();

@@ -283,6 +283,7 @@ void Renderer::selectPipeline() {
     spec.set(gpu::kSpecEffects, opt_.baseline ? 0u : fx.bits());
     spec.set(gpu::kSpecMaxDepth, opt_.baseline ? 0u : fx.maxDepth);
     spec.set(gpu::kSpecLightSamples, opt_.baseline ? 1u : lightSamples());
+    spec.set(gpu::kSpecLightCount, opt_.baseline ? 0u : lightCount());
     spec.set(gpu::kSpecSpp, opt_.baseline || !fx.multiSample ? 1u : std::min<uint32_t>(opt_.spp, gpu::kMaxSpp));
     spec.set(gpu::kSpecOffsetMode, opt_.shadowOffset == TraceOptions::ShadowOffset::Fixed  ? gpu::kOffsetFixed
                                    : opt_.shadowOffset == TraceOptions::ShadowOffset::None ? gpu::kOffsetNone
@@ -342,9 +343,8 @@ gpu::FrameParams Renderer::frameParams(const Camera& camera, VkExtent2D extent, 
     Light cameraLit;
     if (follows) cameraLit.position = cameraLight(camera);
     const Light* lights = follows ? &cameraLit : scene_->lights().data();
-    const size_t count = follows ? 1 : scene_->lights().size();
     fp.light = glm::vec4(glm::vec3((follows ? cameraLit.position : scene_->light()) - scene_->origin()), 1.0f);
-    fp.lightInfo = glm::uvec4(uint32_t(std::min<size_t>(count, gpu::kMaxLights)), 0u,
+    fp.lightInfo = glm::uvec4(lightCount(), 0u,
                               glm::floatBitsToUint(follows ? float(kDefaultSky) : 0.0f), 0u);
     const EffectSet fx = effects();
     for (uint32_t i = 0; i < fp.lightInfo.x; ++i) packLight(lights[i], fx.softShadows, i, fp);
@@ -528,6 +528,11 @@ EffectSet Renderer::effects() const {
     // Soft shadows sample the lights with shadow rays: nothing to sample without shadows.
     if (!opt_.shadows) fx.softShadows = false;
     return fx;
+}
+
+uint32_t Renderer::lightCount() const {
+    const size_t count = scene_->lightFollowsCamera() ? 1 : scene_->lights().size();
+    return uint32_t(std::min<size_t>(count, gpu::kMaxLights));
 }
 
 uint32_t Renderer::lightSamples() const {

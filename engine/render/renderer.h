@@ -186,6 +186,9 @@ public:
     // Light samples per hit on an area light in force (TraceOptions::lightSamples resolved; 1
     // without soft shadows).
     uint32_t lightSamples() const;
+    // The lights each frame shades with (kSpecLightCount): the scene's, or the one that follows
+    // the camera; at most gpu::kMaxLights.
+    uint32_t lightCount() const;
     // The driver compiler's statistics of the trace pipeline (registers, ...), where offered.
     std::string pipelineStats() const { return vk::pipelineStatistics(ctx_, pipeline_); }
     // Pipeline variants compiled so far (each kept for a later switch back).

@@ -131,7 +131,8 @@ GT_CONST kSpecEffects = 16;     // uint: the effect set compiled in, kFx* bits b
 GT_CONST kSpecMaxDepth = 17;    // uint: secondary bounces a path may take (0: primary and shadow rays only)
 GT_CONST kSpecLightSamples = 18; // uint: shadow-ray samples per hit on each area light (kFxSoftShadows), >= 1
 GT_CONST kSpecSpp = 19;          // uint: camera rays per pixel (kFxMultiSample where > 1), >= 1
-// 20 is free.
+GT_CONST kSpecLightCount = 20;   // uint: the frame's lights in FrameParams::lights (<= kMaxLights), fixed per scene,
+                                 // so the shading's loop over them has a constant trip count and unrolls
 GT_CONST kSpecTraceOnly = 21;   // bool: the camera ray only, its t and triangle written (kBindingHitT/HitPrim),
                                 // no shading and no other ray: the work a trace-only tracer times
 

@@ -192,6 +192,25 @@ TEST(ShadeReference, DirectionalAndSeveralLights) {
     const Compared two = compare(f.scene, cameraOf(f), "spheres, sun and fill");
     EXPECT_GT(two.ref.rays.shadow, one.ref.rays.shadow);
     EXPECT_NE(one.gpu, two.gpu);
+    // Without shadow rays the shader adds the lights where it shades the hit (its loop over the
+    // pipeline's light count unrolled): still every light's share.
+    TraceOptions noShadows;
+    noShadows.shadows = false;
+    const Compared oneFlat = [&] {
+        f.scene.lights = {sun};
+        return compare(f.scene, cameraOf(f), "spheres, sun, no shadows", noShadows);
+    }();
+    f.scene.lights = {sun, fill};
+    const Compared twoFlat = compare(f.scene, cameraOf(f), "spheres, sun and fill, no shadows", noShadows);
+    EXPECT_EQ(twoFlat.ref.rays.shadow, 0u);
+    EXPECT_EQ(twoFlat.counters.raysShadow, 0u);
+    EXPECT_NE(oneFlat.gpu, twoFlat.gpu);
+    EXPECT_NE(twoFlat.gpu, two.gpu);
+    // Without the mirror and the glass too, the camera ray is each pixel's only ray (no path loop).
+    noShadows.effects = gpu::kFxAll & ~(gpu::kFxReflection | gpu::kFxRefraction);
+    const Compared camOnly = compare(f.scene, cameraOf(f), "spheres, sun and fill, camera rays only", noShadows);
+    EXPECT_EQ(camOnly.counters.rays, camOnly.counters.raysPrimary);
+    EXPECT_EQ(camOnly.ref.rays.reflection + camOnly.ref.rays.refraction, 0u);
 }
 
 // A scene file without a light: the view is lit from above and behind the camera with the sky
