@@ -143,31 +143,30 @@ std::vector<Variant> variants() {
         add("uniform-radii-flip", G::Uniform, [](Variant& x) { x.change = [](TraceOptions& o) { o.emptyRadii = !o.emptyRadii; }; });
         add("adaptive-tree", G::Adaptive, [](Variant& x) { x.change = [](TraceOptions& o) { o.treeLookup = true; }; });
         add("adaptive-refine-flip", G::Adaptive, [](Variant& x) { x.refineFlip = true; });
+        // The floor tracer: a straightforward GLSL uniform-grid tracer (one workgroup per tile, no
+        // shared memory, bounding-box insertion, Moller-Trumbore, one point light and, with
+        // shadows, one hard shadow ray), on the same device, at the three densities.
+        auto floor = [](bool woop) {
+            return [woop](Variant& x) {
+                x.bbox = true;
+                x.change = [woop](TraceOptions& o) {
+                    o.baseline = true;
+                    o.baselineWoop = woop;
+                    o.inlineTriangles = false;
+                };
+            };
+        };
+        add("baseline", G::Uniform, floor(false));
+        for (double l : {4.0, 8.0, 16.0})
+            add("baseline-lambda" + std::to_string(int(l)), G::Uniform, [&](Variant& x) { floor(false)(x); x.lambda = l; });
         if (!shadows) {
             // Trace-only: the camera ray to its nearest hit, no shading (what hagrid's kernel and a
             // ray-tracing pipeline's closest-hit trace time).
             add("trace-only", G::Default, [](Variant& x) { x.change = [](TraceOptions& o) { o.traceOnly = true; }; });
             add("adaptive-trace-only", G::Adaptive, [](Variant& x) { x.change = [](TraceOptions& o) { o.traceOnly = true; }; });
-            // The floor tracer: a straightforward GLSL uniform-grid tracer (one workgroup per
-            // tile, no shared memory, bounding-box insertion, Moller-Trumbore), on the same device;
-            // with the watertight test it prices exactness.
-            auto floor = [](bool woop) {
-                return [woop](Variant& x) {
-                    x.bbox = true;
-                    x.change = [woop](TraceOptions& o) {
-                        o.baseline = true;
-                        o.baselineWoop = woop;
-                        o.inlineTriangles = false;
-                    };
-                };
-            };
-            add("baseline", G::Uniform, floor(false));
+            // The floor tracer with the watertight test prices exactness.
             add("baseline-woop", G::Uniform, floor(true));
-            for (double l : {4.0, 8.0, 16.0}) {
-                const std::string n = std::to_string(int(l));
-                add("baseline-lambda" + n, G::Uniform, [&](Variant& x) { floor(false)(x); x.lambda = l; });
-                add("uniform-lambda" + n, G::Uniform, [&](Variant& x) { x.lambda = l; });
-            }
+            for (double l : {4.0, 8.0, 16.0}) add("uniform-lambda" + std::to_string(int(l)), G::Uniform, [&](Variant& x) { x.lambda = l; });
         }
     }
     return v;

@@ -85,7 +85,8 @@ void addTraceFlags(CLI::App* app, TraceFlags& f) {
         ->capture_default_str();
     app->add_flag("--baseline", f.baseline,
                   "run the yardstick kernel instead: a textbook uniform-grid tracer (one workgroup per tile, no shared "
-                  "memory, primary rays; with --bbox-insertion the floor tracer of the benchmark)");
+                  "memory, Lambert from one point light with a hard shadow ray unless --no-shadows; with --bbox-insertion the "
+                  "floor tracer of the benchmark)");
     app->add_option("--triangle-test", f.triangleTest,
                     "baseline kernel's triangle test: mt (Moller-Trumbore) | watertight (Woop-Benthin-Wald, as the "
                     "real kernel)")

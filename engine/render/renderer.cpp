@@ -112,10 +112,9 @@ void Renderer::prepareFor(GpuGrid& grid) {
 void Renderer::prepare(const TraceOptions& options) {
     TraceOptions o = options;
     if (o.baseline) {
-        // The yardstick kernel: uniform grid, one workgroup per tile, no cache, primary rays.
+        // The yardstick kernel: uniform grid, one workgroup per tile, no cache.
         o.persistent = false;
         o.sharedCache = false;
-        o.shadows = false;
     }
     if (o.traceOnly) {
         // The camera ray's t and triangle are the frame's output.

@@ -156,6 +156,34 @@ TEST_P(GpuVsReference, BaselineKernelMatches) {
     expectAgreement(scene, cam, 160, 120, o);
 }
 
+// The yardstick kernel with its shadow ray (primary + shadow, as the benchmark's floor): the same
+// hits, one shadow ray per lit hit, and shadows only ever darken: every channel at most the
+// unshadowed one's, and some pixels darker.
+TEST(BaselineKernel, ShadowRayDarkensOnly) {
+    const Scene scene = makeProceduralScene("cornell:point");
+    const Camera cam = Camera::defaultFor(scene.bounds(), 160, 120);
+    const UniformGrid grid = buildUniformGrid(scene, {});
+    TraceOptions o;
+    o.baseline = true;
+    o.countStats = true;
+    o.dumpHits = true;
+    o.shadows = false;
+    const GpuFrame flat = renderOnGpu(scene, grid, cam, o);
+    o.shadows = true;
+    const GpuFrame lit = renderOnGpu(scene, grid, cam, o);
+    EXPECT_EQ(flat.prim, lit.prim);
+    EXPECT_EQ(flat.counters.rays, flat.counters.raysPrimary);
+    EXPECT_GT(lit.counters.rays, lit.counters.raysPrimary);
+    EXPECT_LE(lit.counters.rays, lit.counters.raysPrimary + lit.counters.hits);
+    size_t darker = 0;
+    for (size_t i = 0; i < flat.color.size(); ++i) {
+        for (int ch = 0; ch < 3; ++ch)
+            ASSERT_LE((lit.color[i] >> (8 * ch)) & 255u, (flat.color[i] >> (8 * ch)) & 255u) << "pixel " << i;
+        darker += lit.color[i] != flat.color[i];
+    }
+    EXPECT_GT(darker, flat.color.size() / 50);  // the boxes' shadows
+}
+
 INSTANTIATE_TEST_SUITE_P(Procedural, GpuVsReference,
                          ::testing::Values("cornell:point", "sphereflake:2", "teapot-stadium:4096", "random:4000:3"),
                          [](const auto& info) {
