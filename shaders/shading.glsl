@@ -184,11 +184,23 @@ vec3 lightAdd(vec3 l, float intensity, vec3 ns, vec3 d, vec3 w, vec3 albedo, vec
     return add;
 }
 
+// The origin of a shadow ray from hit point p with facing normal n (OFFSET_MODE: the robust
+// offset unless the accuracy sweep asks for a fixed epsilon along the normal or none).
+vec3 shadowOrigin(vec3 p, vec3 n) {
+    if (OFFSET_MODE == kOffsetRobust) return offsetRay(p, n);
+    if (OFFSET_MODE == kOffsetFixed) return p + frame.shading.y * n;
+    return p;
+}
+
 // With no shadow rays and no area lights (every light a point or a direction, one sample) no
 // light waits for a ray: the lights are added where the hit is shaded (addLightsAtHit).
 const bool LIGHTS_AT_HIT = !SHADOWS && !SOFT_SHADOWS;
 // A frame whose pixels trace their camera ray alone: shadePixel then runs no path loop.
 const bool CAMERA_RAY_ONLY = LIGHTS_AT_HIT && !BOUNCES && !MULTI_SAMPLE;
+// A frame whose pixels trace their camera ray and one hard shadow ray per lit light (points and
+// directions, nothing bounces): shadePixel traces them in turn without the path loop, whose
+// pending-ray state would stay live across every walk (on a GPU: registers, so occupancy).
+const bool HARD_SHADOWS_ONLY = SHADOWS && !SOFT_SHADOWS && !BOUNCES && !MULTI_SAMPLE;
 
 // Adds each light's Lambert (and highlight) term at hit point p, in light order. LIGHT_COUNT is
 // a constant of the pipeline, so the loop unrolls into straight code: llvmpipe runs a loop whose
@@ -240,6 +252,33 @@ Surface shadeHit(vec3 d, float ht, uint hp, vec2 hb, bool inside, inout vec3 w, 
         if (LIGHTS_AT_HIT) addLightsAtHit(sf.p, sf.ns, d, sf.local, sf.albedo, sf.mat.specular, color);
     }
     return sf;
+}
+
+// Adds each light's term at the hit sf (of triangle hp, seen along d) where its shadow ray
+// reaches the light: the path loop's light visit for HARD_SHADOWS_ONLY frames, in the same order
+// and arithmetic. LIGHT_COUNT is a pipeline constant: with one light the loop is a single walk.
+void addShadowedLights(Surface sf, vec3 d, uint hp, inout vec3 color, inout TraceStats st, inout uint rays,
+                       inout uint shadowRays) {
+    for (uint li = 0u; li < LIGHT_COUNT; ++li) {
+        LOOP_TICK();
+        bool directional = lightKind(frame.lightInfo.y, li) == kLightDirectional;
+        vec3 q = frame.lights[li].xyz;
+        vec3 l = directional ? -q : normalize(q - sf.p);
+        float ndl;
+        vec3 add = lightAdd(l, frame.lights[li].w, sf.ns, d, sf.local, sf.albedo, sf.mat.specular, ndl);
+        if (ndl > 0.0) {
+            vec3 so = shadowOrigin(sf.p, sf.n);
+            float ht = 1.0 / 0.0;
+            uint sp = kMissPrim;
+            vec2 sb = vec2(0.0);
+            bool blocked = traceScene(so, directional ? l : normalize(q - so), 0.0, directional ? 1.0 / 0.0 : length(q - so),
+                                      true, hp, ht, sp, sb, st);
+            rays++;
+            shadowRays++;
+            if (blocked) continue;
+        }
+        color += add;
+    }
 }
 
 // The camera sample cs of pixel px (MULTI_SAMPLE): its stratified, jittered point in the pixel.
@@ -408,11 +447,7 @@ vec3 tracePath(uvec2 px, vec3 dir, uint cs, inout TraceStats st, inout uint rays
             vec3 add = lightAdd(l, intensity, litNs, litD, litW, litAlbedo, litSpec, ndl);
             if (EMISSIVE_LIGHTS) add *= tint;
             if (SHADOWS && ndl > 0.0) {
-                // The shadow ray's origin (OFFSET_MODE; the robust offset unless the accuracy sweep
-                // asks for a fixed epsilon along the normal or none).
-                if (OFFSET_MODE == kOffsetRobust) shO = offsetRay(litP, litN);
-                else if (OFFSET_MODE == kOffsetFixed) shO = litP + frame.shading.y * litN;
-                else shO = litP;
+                shO = shadowOrigin(litP, litN);
                 shD = directional ? l : normalize(q - shO);
                 shEnd = directional ? 1.0 / 0.0 : length(q - shO);
                 if (EMISSIVE_LIGHTS && far) shEnd *= kLightTriReach;
@@ -461,6 +496,21 @@ void shadePixel(uvec2 px) {
         color = vec3(0.0);
         if (h) n0 = shadeHit(d, t, prim, hb, false, w, color).n;
         else color = missColor(px);
+    } else if (HARD_SHADOWS_ONLY) {
+        // The camera ray, then its hit's shadow rays: no path loop either.
+        vec3 d = primaryDirection(px), w = vec3(1.0);
+        vec2 hb = vec2(0.0);
+        bool h = traceScene(frame.eye.xyz, d, 0.0, 1.0 / 0.0, false, kMissPrim, t, prim, hb, st);
+        rays = 1u;
+        kinds[kRayPrimary] = 1u;
+        color = vec3(0.0);
+        if (h) {
+            Surface sf = shadeHit(d, t, prim, hb, false, w, color);
+            n0 = sf.n;
+            if (maxComponent(sf.local) > 0.0) addShadowedLights(sf, d, prim, color, st, rays, kinds[kRayShadow]);
+        } else {
+            color = missColor(px);
+        }
     } else if (MULTI_SAMPLE) {
         color = vec3(0.0);
         for (uint cs = 0u; cs < SPP; ++cs) {

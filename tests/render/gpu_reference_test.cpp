@@ -158,7 +158,8 @@ TEST_P(GpuVsReference, BaselineKernelMatches) {
 
 // The yardstick kernel with its shadow ray (primary + shadow, as the benchmark's floor): the same
 // hits, one shadow ray per lit hit, and shadows only ever darken: every channel at most the
-// unshadowed one's, and some pixels darker.
+// unshadowed one's (give or take one step of rounding: with the visibility no longer the
+// constant 1 a driver may fuse the Lambert product differently), and some pixels darker.
 TEST(BaselineKernel, ShadowRayDarkensOnly) {
     const Scene scene = makeProceduralScene("cornell:point");
     const Camera cam = Camera::defaultFor(scene.bounds(), 160, 120);
@@ -178,8 +179,8 @@ TEST(BaselineKernel, ShadowRayDarkensOnly) {
     size_t darker = 0;
     for (size_t i = 0; i < flat.color.size(); ++i) {
         for (int ch = 0; ch < 3; ++ch)
-            ASSERT_LE((lit.color[i] >> (8 * ch)) & 255u, (flat.color[i] >> (8 * ch)) & 255u) << "pixel " << i;
-        darker += lit.color[i] != flat.color[i];
+            ASSERT_LE((lit.color[i] >> (8 * ch)) & 255u, ((flat.color[i] >> (8 * ch)) & 255u) + 1u) << "pixel " << i;
+        darker += ((lit.color[i] >> 8) & 255u) + 8u < ((flat.color[i] >> 8) & 255u);
     }
     EXPECT_GT(darker, flat.color.size() / 50);  // the boxes' shadows
 }

@@ -211,6 +211,14 @@ TEST(ShadeReference, DirectionalAndSeveralLights) {
     const Compared camOnly = compare(f.scene, cameraOf(f), "spheres, sun and fill, camera rays only", noShadows);
     EXPECT_EQ(camOnly.counters.rays, camOnly.counters.raysPrimary);
     EXPECT_EQ(camOnly.ref.rays.reflection + camOnly.ref.rays.refraction, 0u);
+    // With shadows and still nothing bouncing: the camera ray and then its hit's shadow rays, one
+    // per lit light, again without the path loop.
+    TraceOptions hard;
+    hard.effects = noShadows.effects;
+    const Compared direct = compare(f.scene, cameraOf(f), "spheres, sun and fill, camera and shadow rays", hard);
+    EXPECT_EQ(direct.counters.raysShadow, direct.ref.rays.shadow);
+    EXPECT_GT(direct.counters.raysShadow, direct.counters.hits);  // both lights cast rays
+    EXPECT_EQ(direct.counters.rays, direct.counters.raysPrimary + direct.counters.raysShadow);
 }
 
 // A scene file without a light: the view is lit from above and behind the camera with the sky
