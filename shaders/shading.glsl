@@ -197,10 +197,10 @@ vec3 shadowOrigin(vec3 p, vec3 n) {
 const bool LIGHTS_AT_HIT = !SHADOWS && !SOFT_SHADOWS;
 // A frame whose pixels trace their camera ray alone: shadePixel then runs no path loop.
 const bool CAMERA_RAY_ONLY = LIGHTS_AT_HIT && !BOUNCES && !MULTI_SAMPLE;
-// A frame whose pixels trace their camera ray and one hard shadow ray per lit light (points and
-// directions, nothing bounces): shadePixel traces them in turn without the path loop, whose
+// A frame whose pixels trace their camera ray and then its hit's shadow rays (nothing bounces,
+// one camera ray a pixel): shadePixel traces them in turn without the path loop, whose
 // pending-ray state would stay live across every walk (on a GPU: registers, so occupancy).
-const bool HARD_SHADOWS_ONLY = SHADOWS && !SOFT_SHADOWS && !BOUNCES && !MULTI_SAMPLE;
+const bool DIRECT_ONLY = SHADOWS && !BOUNCES && !MULTI_SAMPLE;
 
 // Adds each light's Lambert (and highlight) term at hit point p, in light order. LIGHT_COUNT is
 // a constant of the pipeline, so the loop unrolls into straight code: llvmpipe runs a loop whose
@@ -254,30 +254,47 @@ Surface shadeHit(vec3 d, float ht, uint hp, vec2 hb, bool inside, inout vec3 w, 
     return sf;
 }
 
-// Adds each light's term at the hit sf (of triangle hp, seen along d) where its shadow ray
-// reaches the light: the path loop's light visit for HARD_SHADOWS_ONLY frames, in the same order
-// and arithmetic. LIGHT_COUNT is a pipeline constant: with one light the loop is a single walk.
-void addShadowedLights(Surface sf, vec3 d, uint hp, inout vec3 color, inout TraceStats st, inout uint rays,
+// Adds each light sample's term at the hit sf (of triangle hp, seen along d) where its shadow
+// ray reaches the light: the path loop's light visit for DIRECT_ONLY frames, in the same order
+// and arithmetic (points and directions one sample each, area lights and the emissive
+// triangles LIGHT_SAMPLES; key: the samples' random-number key). LIGHT_COUNT is a pipeline
+// constant: with one point light the loops are a single walk.
+void addShadowedLights(Surface sf, vec3 d, uint hp, uvec3 key, inout vec3 color, inout TraceStats st, inout uint rays,
                        inout uint shadowRays) {
-    for (uint li = 0u; li < LIGHT_COUNT; ++li) {
+    uint count = LIGHT_COUNT + (EMISSIVE_LIGHTS && frame.sampling.x > 0u ? 1u : 0u);
+    for (uint li = 0u; li < count; ++li) {
         LOOP_TICK();
-        bool directional = lightKind(frame.lightInfo.y, li) == kLightDirectional;
-        vec3 q = frame.lights[li].xyz;
-        vec3 l = directional ? -q : normalize(q - sf.p);
-        float ndl;
-        vec3 add = lightAdd(l, frame.lights[li].w, sf.ns, d, sf.local, sf.albedo, sf.mat.specular, ndl);
-        if (ndl > 0.0) {
-            vec3 so = shadowOrigin(sf.p, sf.n);
-            float ht = 1.0 / 0.0;
-            uint sp = kMissPrim;
-            vec2 sb = vec2(0.0);
-            bool blocked = traceScene(so, directional ? l : normalize(q - so), 0.0, directional ? 1.0 / 0.0 : length(q - so),
-                                      true, hp, ht, sp, sb, st);
-            rays++;
-            shadowRays++;
-            if (blocked) continue;
+        uint samples = lightSampleCount(li);
+        for (uint si = 0u; si < samples; ++si) {
+            LOOP_TICK();
+            vec3 q, tint = vec3(1.0);
+            bool directional, far = false;
+            float intensity;
+            if (!SOFT_SHADOWS) {  // a point or a direction (sampleLight's first case)
+                directional = lightKind(frame.lightInfo.y, li) == kLightDirectional;
+                q = frame.lights[li].xyz;
+                intensity = frame.lights[li].w;
+            } else if (!sampleLight(li, si, sf.p, hp, key, q, directional, intensity, tint, far)) {
+                continue;
+            }
+            vec3 l = directional ? -q : normalize(q - sf.p);
+            float ndl;
+            vec3 add = lightAdd(l, intensity, sf.ns, d, sf.local, sf.albedo, sf.mat.specular, ndl);
+            if (EMISSIVE_LIGHTS) add *= tint;
+            if (ndl > 0.0) {
+                vec3 so = shadowOrigin(sf.p, sf.n);
+                float end = directional ? 1.0 / 0.0 : length(q - so);
+                if (EMISSIVE_LIGHTS && far) end *= kLightTriReach;
+                float ht = 1.0 / 0.0;
+                uint sp = kMissPrim;
+                vec2 sb = vec2(0.0);
+                bool blocked = traceScene(so, directional ? l : normalize(q - so), 0.0, end, true, hp, ht, sp, sb, st);
+                rays++;
+                shadowRays++;
+                if (blocked) continue;
+            }
+            color += add;
         }
-        color += add;
     }
 }
 
@@ -496,7 +513,7 @@ void shadePixel(uvec2 px) {
         color = vec3(0.0);
         if (h) n0 = shadeHit(d, t, prim, hb, false, w, color).n;
         else color = missColor(px);
-    } else if (HARD_SHADOWS_ONLY) {
+    } else if (DIRECT_ONLY) {
         // The camera ray, then its hit's shadow rays: no path loop either.
         vec3 d = primaryDirection(px), w = vec3(1.0);
         vec2 hb = vec2(0.0);
@@ -507,7 +524,9 @@ void shadePixel(uvec2 px) {
         if (h) {
             Surface sf = shadeHit(d, t, prim, hb, false, w, color);
             n0 = sf.n;
-            if (maxComponent(sf.local) > 0.0) addShadowedLights(sf, d, prim, color, st, rays, kinds[kRayShadow]);
+            // The samples' key: the pixel, its camera sample and the lit hit (the first, where sampled).
+            uvec3 key = uvec3(px.y * frame.image.x + px.x, 0u, SOFT_SHADOWS ? 1u : 0u);
+            if (maxComponent(sf.local) > 0.0) addShadowedLights(sf, d, prim, key, color, st, rays, kinds[kRayShadow]);
         } else {
             color = missColor(px);
         }
