@@ -195,12 +195,6 @@ vec3 shadowOrigin(vec3 p, vec3 n) {
 // With no shadow rays and no area lights (every light a point or a direction, one sample) no
 // light waits for a ray: the lights are added where the hit is shaded (addLightsAtHit).
 const bool LIGHTS_AT_HIT = !SHADOWS && !SOFT_SHADOWS;
-// A frame whose pixels trace their camera ray alone: shadePixel then runs no path loop.
-const bool CAMERA_RAY_ONLY = LIGHTS_AT_HIT && !BOUNCES && !MULTI_SAMPLE;
-// A frame whose pixels trace their camera ray and then its hit's shadow rays (nothing bounces,
-// one camera ray a pixel): shadePixel traces them in turn without the path loop, whose
-// pending-ray state would stay live across every walk (on a GPU: registers, so occupancy).
-const bool DIRECT_ONLY = SHADOWS && !BOUNCES && !MULTI_SAMPLE;
 
 // Adds each light's Lambert (and highlight) term at hit point p, in light order. LIGHT_COUNT is
 // a constant of the pipeline, so the loop unrolls into straight code: llvmpipe runs a loop whose
@@ -254,12 +248,12 @@ Surface shadeHit(vec3 d, float ht, uint hp, vec2 hb, bool inside, inout vec3 w, 
     return sf;
 }
 
-// Adds each light sample's term at the hit sf (of triangle hp, seen along d) where its shadow
-// ray reaches the light: the path loop's light visit for DIRECT_ONLY frames, in the same order
-// and arithmetic (points and directions one sample each, area lights and the emissive
-// triangles LIGHT_SAMPLES; key: the samples' random-number key). LIGHT_COUNT is a pipeline
-// constant: with one point light the loops are a single walk.
-void addShadowedLights(Surface sf, vec3 d, uint hp, uvec3 key, inout vec3 color, inout TraceStats st, inout uint rays,
+// Adds each light sample's term at the hit sf (of triangle hp, seen along d), with SHADOWS only
+// where its shadow ray reaches the light: the path loop's light visit for traceDirect, in the
+// same order and arithmetic (points and directions one sample each, area lights and the
+// emissive triangles LIGHT_SAMPLES; key: the samples' random-number key). LIGHT_COUNT is a
+// pipeline constant: with one point light the loops are a single walk.
+void addLightSamples(Surface sf, vec3 d, uint hp, uvec3 key, inout vec3 color, inout TraceStats st, inout uint rays,
                        inout uint shadowRays) {
     uint count = LIGHT_COUNT + (EMISSIVE_LIGHTS && frame.sampling.x > 0u ? 1u : 0u);
     for (uint li = 0u; li < count; ++li) {
@@ -281,7 +275,7 @@ void addShadowedLights(Surface sf, vec3 d, uint hp, uvec3 key, inout vec3 color,
             float ndl;
             vec3 add = lightAdd(l, intensity, sf.ns, d, sf.local, sf.albedo, sf.mat.specular, ndl);
             if (EMISSIVE_LIGHTS) add *= tint;
-            if (ndl > 0.0) {
+            if (SHADOWS && ndl > 0.0) {
                 vec3 so = shadowOrigin(sf.p, sf.n);
                 float end = directional ? 1.0 / 0.0 : length(q - so);
                 if (EMISSIVE_LIGHTS && far) end *= kLightTriReach;
@@ -313,8 +307,8 @@ const uint kRayPrimary = 0u, kRayShadow = 1u, kRayReflection = 2u, kRayRefractio
 // hit its shadow rays (SHADOWS; one per light, LIGHT_SAMPLES per area light), and (BOUNCES) the secondary rays its material sends on: a mirror's
 // reflection, glass's Fresnel-weighted reflection and refraction, each with its throughput,
 // kept on a small stack (kRayStack) and traced only above kMinThroughput and up to MAX_DEPTH
-// bounces. One traceScene call site keeps the shader small (the walk is inlined once). For a
-// diffuse scene (no bounce compiled in) it computes exactly what Lambert with one shadow ray did.
+// bounces. One traceScene call site keeps the shader small (the walk is inlined once). Frames
+// where nothing bounces take traceDirect instead, which computes the same without the loop.
 // cs: the pixel's camera sample (the random numbers' key); its first sets t, prim and n0.
 vec3 tracePath(uvec2 px, vec3 dir, uint cs, inout TraceStats st, inout uint rays, inout uvec4 kinds,
                inout float t, inout uint prim, inout vec3 n0) {
@@ -474,12 +468,42 @@ vec3 tracePath(uvec2 px, vec3 dir, uint cs, inout TraceStats st, inout uint rays
             }
             color += add;
         }
-        // Without shadow rays and bounces the camera ray is the only ray: the loop ends after it
-        // statically, so nothing of the light visit stays live across the walk.
-        if (!SHADOWS && !BOUNCES) break;
     }
 
     return color;
+}
+
+// One camera ray's colour where nothing bounces (no BOUNCES): the camera ray, its hit's
+// shading, then its lights' samples and their shadow rays traced in turn, without the path loop,
+// whose pending-ray state would stay live across every walk (on a GPU: registers, so
+// occupancy). The same order and arithmetic as tracePath; the same arguments.
+vec3 traceDirect(uvec2 px, vec3 d, uint cs, inout TraceStats st, inout uint rays, inout uvec4 kinds,
+                 inout float t, inout uint prim, inout vec3 n0) {
+    float ht = 1.0 / 0.0;
+    uint hp = kMissPrim;
+    vec2 hb = vec2(0.0);
+    bool h = traceScene(frame.eye.xyz, d, 0.0, 1.0 / 0.0, false, kMissPrim, ht, hp, hb, st);
+    rays++;
+    kinds[kRayPrimary]++;
+    if (cs == 0u) {
+        t = ht;
+        prim = hp;
+    }
+    if (!h) return missColor(px);
+    vec3 color = vec3(0.0), w = vec3(1.0);
+    Surface sf = shadeHit(d, ht, hp, hb, false, w, color);
+    if (cs == 0u) n0 = sf.n;
+    // The samples' key: the pixel, its camera sample and the lit hit (the first, where sampled).
+    uvec3 key = uvec3(px.y * frame.image.x + px.x, cs, SOFT_SHADOWS ? 1u : 0u);
+    if (!LIGHTS_AT_HIT && maxComponent(sf.local) > 0.0) addLightSamples(sf, d, hp, key, color, st, rays, kinds[kRayShadow]);
+    return color;
+}
+
+// Camera sample cs's colour: its path where something bounces, else the direct light alone.
+vec3 traceCamera(uvec2 px, vec3 d, uint cs, inout TraceStats st, inout uint rays, inout uvec4 kinds,
+                 inout float t, inout uint prim, inout vec3 n0) {
+    if (BOUNCES) return tracePath(px, d, cs, st, rays, kinds, t, prim, n0);
+    return traceDirect(px, d, cs, st, rays, kinds, t, prim, n0);
 }
 
 // One pixel: its camera rays (SPP of them, jittered, where MULTI_SAMPLE; else one through the
@@ -503,42 +527,15 @@ void shadePixel(uvec2 px) {
     uint rays = 0u;
     uvec4 kinds = uvec4(0u);
     vec3 color;
-    if (CAMERA_RAY_ONLY) {
-        // The camera ray is the pixel's only ray and its hit's lights need none: no path loop.
-        vec3 d = primaryDirection(px), w = vec3(1.0);
-        vec2 hb = vec2(0.0);
-        bool h = traceScene(frame.eye.xyz, d, 0.0, 1.0 / 0.0, false, kMissPrim, t, prim, hb, st);
-        rays = 1u;
-        kinds[kRayPrimary] = 1u;
-        color = vec3(0.0);
-        if (h) n0 = shadeHit(d, t, prim, hb, false, w, color).n;
-        else color = missColor(px);
-    } else if (DIRECT_ONLY) {
-        // The camera ray, then its hit's shadow rays: no path loop either.
-        vec3 d = primaryDirection(px), w = vec3(1.0);
-        vec2 hb = vec2(0.0);
-        bool h = traceScene(frame.eye.xyz, d, 0.0, 1.0 / 0.0, false, kMissPrim, t, prim, hb, st);
-        rays = 1u;
-        kinds[kRayPrimary] = 1u;
-        color = vec3(0.0);
-        if (h) {
-            Surface sf = shadeHit(d, t, prim, hb, false, w, color);
-            n0 = sf.n;
-            // The samples' key: the pixel, its camera sample and the lit hit (the first, where sampled).
-            uvec3 key = uvec3(px.y * frame.image.x + px.x, 0u, SOFT_SHADOWS ? 1u : 0u);
-            if (maxComponent(sf.local) > 0.0) addShadowedLights(sf, d, prim, key, color, st, rays, kinds[kRayShadow]);
-        } else {
-            color = missColor(px);
-        }
-    } else if (MULTI_SAMPLE) {
+    if (MULTI_SAMPLE) {
         color = vec3(0.0);
         for (uint cs = 0u; cs < SPP; ++cs) {
             LOOP_TICK();
-            color += tracePath(px, primaryDirectionAt(px, jitter(px, cs)), cs, st, rays, kinds, t, prim, n0);
+            color += traceCamera(px, primaryDirectionAt(px, jitter(px, cs)), cs, st, rays, kinds, t, prim, n0);
         }
         color /= float(SPP);
     } else {
-        color = tracePath(px, primaryDirection(px), 0u, st, rays, kinds, t, prim, n0);
+        color = traceCamera(px, primaryDirection(px), 0u, st, rays, kinds, t, prim, n0);
     }
     if (DEBUG_VIEW != kViewShaded) color = debugColor(px, prim, t, n0, st);
     writePixel(px, color, t, prim, rays, st.cells, st.tris);
