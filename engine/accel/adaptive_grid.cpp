@@ -1042,11 +1042,12 @@ uint32_t flattenTree(AdaptiveGrid& g, SplitTree& t, unsigned threads) {
     }
     reserveHuge(g.refs, totalRefs);
     g.refs.resize(totalRefs);
+    // The lists are freed with the tree, on this thread: freed on the copying threads (most
+    // were allocated on others) they took longer.
     parallelChunks(leaves.size(), 1024, threads, [&](size_t begin, size_t end) {
         for (size_t vi = begin; vi < end; ++vi) {
-            BuildNode& b = *leaves[vi];
+            const BuildNode& b = *leaves[vi];
             std::copy(b.tris.begin(), b.tris.end(), g.refs.begin() + g.voxels[vi].refStart);
-            std::vector<uint32_t>().swap(b.tris);
         }
     });
     t.store.clear();
