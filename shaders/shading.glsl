@@ -254,7 +254,7 @@ Surface shadeHit(vec3 d, float ht, uint hp, vec2 hb, bool inside, inout vec3 w, 
 // emissive triangles LIGHT_SAMPLES; key: the samples' random-number key). LIGHT_COUNT is a
 // pipeline constant: with one point light the loops are a single walk.
 void addLightSamples(Surface sf, vec3 d, uint hp, uvec3 key, inout vec3 color, inout TraceStats st, inout uint rays,
-                       inout uint shadowRays) {
+                     inout uint shadowRays) {
     uint count = LIGHT_COUNT + (EMISSIVE_LIGHTS && frame.sampling.x > 0u ? 1u : 0u);
     for (uint li = 0u; li < count; ++li) {
         LOOP_TICK();
