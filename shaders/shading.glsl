@@ -107,6 +107,14 @@ uint pickLightTri(uint u) {
     return lo;
 }
 
+// Light li (< LIGHT_COUNT) as a point or a direction: q, its position or (directional) the
+// direction its rays travel, and its intensity.
+void pointLight(uint li, out vec3 q, out bool directional, out float intensity) {
+    directional = lightKind(frame.lightInfo.y, li) == kLightDirectional;
+    q = frame.lights[li].xyz;
+    intensity = frame.lights[li].w;
+}
+
 // Sample s of light li seen from p (the hit on triangle hp): q, the point it shines from (or,
 // `directional`, the direction its rays travel), and what it sends: intensity (a scalar, times
 // `tint` for emissive triangles) with n·l still to apply. False: nothing reaches p (behind a
@@ -120,9 +128,7 @@ bool sampleLight(uint li, uint s, vec3 p, uint hp, uvec3 key, out vec3 q, out bo
     uint n = lightSampleCount(li);
     uint kind = li < LIGHT_COUNT ? lightKind(frame.lightInfo.y, li) : kLightPoint;
     if (li < LIGHT_COUNT && (!SOFT_SHADOWS || kind == kLightPoint || kind == kLightDirectional)) {
-        q = frame.lights[li].xyz;
-        directional = kind == kLightDirectional;
-        intensity = frame.lights[li].w;
+        pointLight(li, q, directional, intensity);
         return true;
     }
     uint sk = lightSampleKey(key.z, li, s, 0u);
@@ -192,6 +198,17 @@ vec3 shadowOrigin(vec3 p, vec3 n) {
     return p;
 }
 
+// The shadow ray from hit point p (facing normal n) toward light sample q (l: the unit direction
+// to it; directional: q is a direction, the ray unbounded; far: q lies on an emissive triangle,
+// which the ray stops short of): origin, direction and where the segment ends.
+void shadowSegment(vec3 p, vec3 n, vec3 q, vec3 l, bool directional, bool far, out vec3 o, out vec3 dir,
+                   out float end) {
+    o = shadowOrigin(p, n);
+    dir = directional ? l : normalize(q - o);
+    end = directional ? 1.0 / 0.0 : length(q - o);
+    if (EMISSIVE_LIGHTS && far) end *= kLightTriReach;
+}
+
 // With no shadow rays and no area lights (every light a point or a direction, one sample) no
 // light waits for a ray: the lights are added where the hit is shaded (addLightsAtHit).
 const bool LIGHTS_AT_HIT = !SHADOWS && !SOFT_SHADOWS;
@@ -201,10 +218,11 @@ const bool LIGHTS_AT_HIT = !SHADOWS && !SOFT_SHADOWS;
 // trip count it reads from memory, or any loop in the shading after the walk, far slower.
 void addLightsAtHit(vec3 p, vec3 ns, vec3 d, vec3 w, vec3 albedo, vec4 spec, inout vec3 color) {
     for (uint li = 0u; li < LIGHT_COUNT; ++li) {
-        bool directional = lightKind(frame.lightInfo.y, li) == kLightDirectional;
-        vec3 q = frame.lights[li].xyz;
-        float ndl;
-        color += lightAdd(directional ? -q : normalize(q - p), frame.lights[li].w, ns, d, w, albedo, spec, ndl);
+        vec3 q;
+        bool directional;
+        float intensity, ndl;
+        pointLight(li, q, directional, intensity);
+        color += lightAdd(directional ? -q : normalize(q - p), intensity, ns, d, w, albedo, spec, ndl);
     }
 }
 
@@ -264,25 +282,20 @@ void addLightSamples(Surface sf, vec3 d, uint hp, uvec3 key, inout vec3 color, i
             vec3 q, tint = vec3(1.0);
             bool directional, far = false;
             float intensity;
-            if (!SOFT_SHADOWS) {  // a point or a direction (sampleLight's first case)
-                directional = lightKind(frame.lightInfo.y, li) == kLightDirectional;
-                q = frame.lights[li].xyz;
-                intensity = frame.lights[li].w;
-            } else if (!sampleLight(li, si, sf.p, hp, key, q, directional, intensity, tint, far)) {
-                continue;
-            }
+            if (!SOFT_SHADOWS) pointLight(li, q, directional, intensity);  // sampleLight's first case
+            else if (!sampleLight(li, si, sf.p, hp, key, q, directional, intensity, tint, far)) continue;
             vec3 l = directional ? -q : normalize(q - sf.p);
             float ndl;
             vec3 add = lightAdd(l, intensity, sf.ns, d, sf.local, sf.albedo, sf.mat.specular, ndl);
             if (EMISSIVE_LIGHTS) add *= tint;
             if (SHADOWS && ndl > 0.0) {
-                vec3 so = shadowOrigin(sf.p, sf.n);
-                float end = directional ? 1.0 / 0.0 : length(q - so);
-                if (EMISSIVE_LIGHTS && far) end *= kLightTriReach;
+                vec3 so, sd;
+                float end;
+                shadowSegment(sf.p, sf.n, q, l, directional, far, so, sd, end);
                 float ht = 1.0 / 0.0;
                 uint sp = kMissPrim;
                 vec2 sb = vec2(0.0);
-                bool blocked = traceScene(so, directional ? l : normalize(q - so), 0.0, end, true, hp, ht, sp, sb, st);
+                bool blocked = traceScene(so, sd, 0.0, end, true, hp, ht, sp, sb, st);
                 rays++;
                 shadowRays++;
                 if (blocked) continue;
@@ -303,30 +316,27 @@ vec2 jitter(uvec2 px, uint cs) {
 // Ray kinds, for the counters.
 const uint kRayPrimary = 0u, kRayShadow = 1u, kRayReflection = 2u, kRayRefraction = 3u;
 
-// One camera ray's path: a loop over its rays, not recursion. The camera ray, then for each lit
-// hit its shadow rays (SHADOWS; one per light, LIGHT_SAMPLES per area light), and (BOUNCES) the secondary rays its material sends on: a mirror's
-// reflection, glass's Fresnel-weighted reflection and refraction, each with its throughput,
-// kept on a small stack (kRayStack) and traced only above kMinThroughput and up to MAX_DEPTH
-// bounces. One traceScene call site keeps the shader small (the walk is inlined once). Frames
-// where nothing bounces take traceDirect instead, which computes the same without the loop.
+// One camera ray's path where mirrors or glass are compiled in (BOUNCES; frames without them take
+// traceDirect): a loop over its rays, not recursion. The camera ray, then for each lit hit its
+// shadow rays (SHADOWS; one per light, LIGHT_SAMPLES per area light), and the secondary rays its
+// material sends on: a mirror's reflection, glass's Fresnel-weighted reflection and refraction,
+// each with its throughput, kept on a small stack (kRayStack) and traced only above
+// kMinThroughput and up to MAX_DEPTH bounces. One traceScene call site keeps the shader small
+// (the walk is inlined once).
 // cs: the pixel's camera sample (the random numbers' key); its first sets t, prim and n0.
 vec3 tracePath(uvec2 px, vec3 dir, uint cs, inout TraceStats st, inout uint rays, inout uvec4 kinds,
                inout float t, inout uint prim, inout vec3 n0) {
 
     // The ray stack: origin, direction, throughput, the triangle it leaves, and depth | kind << 8
-    // | inside << 16 (inside: the ray travels in a refracting medium). Without bounces it would
-    // only ever hold the camera ray, and the arrays are not used: a dynamically indexed array
-    // lives in local memory, not registers, on a GPU.
+    // | inside << 16 (inside: the ray travels in a refracting medium).
     vec3 stO[kRayStack], stD[kRayStack], stW[kRayStack];
     uint stSkip[kRayStack], stInfo[kRayStack];
     int top = 1;
-    if (BOUNCES) {
-        stO[0] = frame.eye.xyz;
-        stD[0] = dir;
-        stW[0] = vec3(1.0);
-        stSkip[0] = kMissPrim;
-        stInfo[0] = kRayPrimary << 8;
-    }
+    stO[0] = frame.eye.xyz;
+    stD[0] = dir;
+    stW[0] = vec3(1.0);
+    stSkip[0] = kMissPrim;
+    stInfo[0] = kRayPrimary << 8;
 
     // The last hit's lights still to visit (litNext < LIGHT_COUNT): its point, normals,
     // incoming direction, diffuse weight and albedo, specular colour and exponent; and the
@@ -352,11 +362,7 @@ vec3 tracePath(uvec2 px, vec3 dir, uint cs, inout TraceStats st, inout uint rays
         } else {
             if (top == 0) break;
             --top;
-            if (BOUNCES) {
-                o = stO[top]; d = stD[top]; w = stW[top]; skip = stSkip[top]; info = stInfo[top];
-            } else {
-                o = frame.eye.xyz; d = dir; w = vec3(1.0); skip = kMissPrim; info = kRayPrimary << 8;
-            }
+            o = stO[top]; d = stD[top]; w = stW[top]; skip = stSkip[top]; info = stInfo[top];
         }
         uint kind = (info >> 8) & 255u;
         float ht = 1.0 / 0.0;
@@ -458,10 +464,7 @@ vec3 tracePath(uvec2 px, vec3 dir, uint cs, inout TraceStats st, inout uint rays
             vec3 add = lightAdd(l, intensity, litNs, litD, litW, litAlbedo, litSpec, ndl);
             if (EMISSIVE_LIGHTS) add *= tint;
             if (SHADOWS && ndl > 0.0) {
-                shO = shadowOrigin(litP, litN);
-                shD = directional ? l : normalize(q - shO);
-                shEnd = directional ? 1.0 / 0.0 : length(q - shO);
-                if (EMISSIVE_LIGHTS && far) shEnd *= kLightTriReach;
+                shadowSegment(litP, litN, q, l, directional, far, shO, shD, shEnd);
                 shAdd = add;
                 shadowRay = true;
                 break;

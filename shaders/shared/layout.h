@@ -286,7 +286,7 @@ struct FrameParams {
     // The lights the shading loop visits (light above is lights[0] as a point, for the baseline
     // kernel): xyz: a point light's position or the direction a directional light's rays travel
     // (unit), a sphere's centre or a rectangle's corner, w: intensity; lightInfo x: count (at most
-    // kMaxLights), y: each light's kind (kLight*, two bits each, lightKind), z: the sky term's
+    // kMaxLights; the shaders read the same number as kSpecLightCount), y: each light's kind (kLight*, two bits each, lightKind), z: the sky term's
     // strength (float bits; 0 but where the light follows the camera, scene.h kDefaultSky).
     vec4 lights[kMaxLights];
     uvec4 lightInfo;
