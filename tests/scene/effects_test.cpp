@@ -3,10 +3,13 @@
 // may switch off (never on).
 #include <filesystem>
 #include <fstream>
+#include <string>
+#include <vector>
+
+#include <unistd.h>
 
 #include <gtest/gtest.h>
 
-#include "shared/layout.h"
 #include "scene/effects.h"
 #include "scene/obj_loader.h"
 #include "scene/procedural.h"
@@ -17,9 +20,23 @@
 namespace gt {
 namespace {
 
+// A folder of this process and test: ctest runs the tests of this file as parallel processes,
+// and two of them writing and reading the same lamp.obj / lamp.mtl raced (a reader saw the MTL
+// truncated by the other's write and fell back to the default material).
 std::string tempDir() {
-    const auto d = std::filesystem::temp_directory_path() / "gt_effects_test";
+    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+    const auto d = std::filesystem::temp_directory_path() /
+                   ("gt-effects-" + std::to_string(::getpid()) + "-" + (info ? info->name() : "none"));
     std::filesystem::create_directories(d);
+    // Removed when the process ends.
+    static struct Folders {
+        std::vector<std::filesystem::path> made;
+        ~Folders() {
+            std::error_code ec;
+            for (const auto& f : made) std::filesystem::remove_all(f, ec);
+        }
+    } folders;
+    if (folders.made.empty() || folders.made.back() != d) folders.made.push_back(d);
     return d.string();
 }
 
