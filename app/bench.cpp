@@ -139,6 +139,7 @@ std::vector<Variant> variants() {
         add("schedule-flip", G::Default, [](Variant& x) { x.change = [](TraceOptions& o) { o.persistent = !o.persistent; }; });
         add("shared-flip", G::Default, [](Variant& x) { x.change = [](TraceOptions& o) { o.sharedCache = !o.sharedCache; }; });
         add("inline-flip", G::Default, [](Variant& x) { x.change = [](TraceOptions& o) { o.inlineTriangles = !o.inlineTriangles; }; });
+        add("texel-flip", G::Default, [](Variant& x) { x.change = [](TraceOptions& o) { o.texelLoads = !o.texelLoads; }; });
         add("uniform-bbox", G::Uniform, [](Variant& x) { x.bbox = true; });
         add("uniform-radii-flip", G::Uniform, [](Variant& x) { x.change = [](TraceOptions& o) { o.emptyRadii = !o.emptyRadii; }; });
         add("adaptive-tree", G::Adaptive, [](Variant& x) { x.change = [](TraceOptions& o) { o.treeLookup = true; }; });
@@ -164,6 +165,12 @@ std::vector<Variant> variants() {
             // ray-tracing pipeline's closest-hit trace time).
             add("trace-only", G::Default, [](Variant& x) { x.change = [](TraceOptions& o) { o.traceOnly = true; }; });
             add("adaptive-trace-only", G::Adaptive, [](Variant& x) { x.change = [](TraceOptions& o) { o.traceOnly = true; }; });
+            add("trace-only-texel-flip", G::Default, [](Variant& x) {
+                x.change = [](TraceOptions& o) {
+                    o.traceOnly = true;
+                    o.texelLoads = !o.texelLoads;
+                };
+            });
             // The floor tracer with the watertight test prices exactness.
             add("baseline-woop", G::Uniform, floor(true));
             for (double l : {4.0, 8.0, 16.0}) add("uniform-lambda" + std::to_string(int(l)), G::Uniform, [&](Variant& x) { x.lambda = l; });
@@ -302,6 +309,7 @@ nlohmann::json runVariant(const vk::Context& ctx, const BenchCase& c, const Scen
                     {"persistent_actual", used.persistent}, {"schedule_fell_back", r.scheduleFellBack()},
                     {"shared_cache", r.sharedCacheInUse()}, {"tree_lookup", used.treeLookup},
                     {"empty_radii", r.emptyRadiiInUse()}, {"inline_triangles", used.inlineTriangles},
+                    {"texel_loads", r.texelLoadsInUse()}, {"texel_loads_fell_back", r.texelLoadsFellBack()},
                     {"baseline", used.baseline}, {"baseline_woop", used.baselineWoop},
                     {"groups", std::to_string(r.groupsX()) + "x" + std::to_string(r.groupsY())},
                     {"grid_bytes", b.bytes}, {"build_ms", b.buildMs}, {"frame_ms_median", t.median},

@@ -170,19 +170,20 @@ int runRender(const RenderArgs& a) {
     // the descriptors the references take (1: bound whole).
     const char* inlineTris = renderer.inlineTrianglesFellBack() ? "off(fallback)"
                              : used.inlineTriangles ? "on" : "off";
+    const char* texel = renderer.texelLoadsFellBack() ? "off(fallback)" : renderer.texelLoadsInUse() ? "on" : "off";
     const uint64_t refCount = g.uniform ? g.uniform->refs.size() : g.adaptive->refs.size();
     const uint32_t refChunks = chunkCount(refCount, renderer.grid().refChunkShift());
     const uint32_t triChunks = chunkCount(3ull * scene.triangles.size(), renderer.scene().triChunkShift());
     const uint32_t cellChunks = g.uniform ? chunkCount(g.uniform->cellStart.size(), renderer.grid().cellChunkShift()) : 0u;
     std::printf("device=%s scene=%s tris=%zu res=%ux%u grid=%s build_ms=%.3f frame_ms=%.4f p95_ms=%.4f mrays=%.3f "
-                "shadows=%d effects=%s max_depth=%u light_samples=%u spp=%u shared=%d schedule=%s inline_tris=%s ref_chunks=%u "
+                "shadows=%d effects=%s max_depth=%u light_samples=%u spp=%u shared=%d schedule=%s inline_tris=%s texel_loads=%s ref_chunks=%u "
                 "tri_chunks=%u cell_chunks=%u groups=%ux%u driver=%s%s\n",
                 noSpaces(ctx.deviceName()).c_str(), noSpaces(scene.name).c_str(), scene.triangles.size(), width, height,
                 a.trace.baseline ? "uniform-baseline" : gridKindName(cfg.grid), g.buildMs, times.median, times.p95,
                 double(width) * height / (times.median * 1e3), int(used.shadows), fx.names().c_str(), fx.maxDepth,
                 renderer.lightSamples(), fx.multiSample ? used.spp : 1u,
                 int(renderer.sharedCacheInUse()),
-                schedule.c_str(), inlineTris, refChunks, triChunks, cellChunks, renderer.groupsX(), renderer.groupsY(),
+                schedule.c_str(), inlineTris, texel, refChunks, triChunks, cellChunks, renderer.groupsX(), renderer.groupsY(),
                 ctx.driver().empty() ? "unknown" : noSpaces(ctx.driver()).c_str(), extra.c_str());
     return 0;
 }

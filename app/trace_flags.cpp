@@ -57,6 +57,11 @@ void addTraceFlags(CLI::App* app, TraceFlags& f) {
                     "cube of empty blocks around it in one step: auto|on|off")
         ->check(CLI::IsMember({"auto", "on", "off"}))
         ->capture_default_str();
+    app->add_option("--texel-loads", f.texelLoads,
+                    "read the grid's arrays and the triangles through texel buffers instead of storage buffers "
+                    "(where they fit; a CPU driver fetches texels for a whole SIMD row at once): auto|on|off")
+        ->check(CLI::IsMember({"auto", "on", "off"}))
+        ->capture_default_str();
     app->add_flag("--no-shadows", f.noShadows, "primary rays only");
     app->add_flag("--trace-only", f.traceOnly,
                   "camera rays traced to their nearest hit (t and triangle kept), no shading and no other ray: the "
@@ -140,6 +145,7 @@ TraceConfig resolveConfig(const TraceFlags& f, const vk::Context& ctx, const Sce
     if (f.schedule != "auto") c.trace.persistent = f.schedule == "persistent";
     if (f.sharedCache != "auto") c.trace.sharedCache = f.sharedCache == "on";
     if (f.emptyRadii != "auto") c.trace.emptyRadii = f.emptyRadii == "on";
+    if (f.texelLoads != "auto") c.trace.texelLoads = f.texelLoads == "on";
     if (f.lookup != "auto") c.trace.treeLookup = f.lookup == "tree";
     c.trace.traceOnly = f.traceOnly;
     if (!f.groups.empty()) parseSize("--groups", f.groups, c.trace.groupsX, c.trace.groupsY);

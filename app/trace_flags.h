@@ -31,7 +31,7 @@ struct TraceFlags {
     // How frames are traced (addTraceFlags).
     std::string schedule = "auto";  // auto | persistent | tile
     std::string groups;             // persistent workgroups WxH ('' = from the device)
-    std::string sharedCache = "auto", emptyRadii = "auto";
+    std::string sharedCache = "auto", emptyRadii = "auto", texelLoads = "auto";
     bool noShadows = false;
     bool traceOnly = false;         // camera rays only: t and triangle, no shading
     std::string effects = "all";    // --effects: which of the scene's effects stay on

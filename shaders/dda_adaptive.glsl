@@ -12,25 +12,28 @@
 // the workgroup cached the start nodes).
 uint lookupVoxel(ivec3 c) {
     uvec3 u = uvec3(c);
-    if (!TREE_LOOKUP) return voxelMap[u.x + frame.gridRes.x * (u.y + frame.gridRes.y * u.z)];
+    if (!TREE_LOOKUP) {
+        uint i = u.x + frame.gridRes.x * (u.y + frame.gridRes.y * u.z);
+        return TEXEL_LOADS ? texelFetch(voxelMapTexel, int(i)).x : voxelMap[i];
+    }
     uvec3 cc = u >> frame.occupancy.w;
     uint ci = cc.x + frame.occupancy.x * (cc.y + frame.occupancy.y * cc.z);
-    uint node = SHARED_CACHE ? sOccupancy[ci] : occupancy[ci];
+    uint node = SHARED_CACHE ? sOccupancy[ci] : lookupWord(ci);
     for (int depth = 0; depth < 64; ++depth) {
         LOOP_TICK();
-        uvec2 nd = treeNodes[node];
+        uvec2 nd = treeNode(node);
         uint axis = nd.x & 3u;
         if (axis == 3u) break;
         uint coord = (axis == 0u) ? u.x : ((axis == 1u) ? u.y : u.z);
         node = (coord < (nd.x >> 2)) ? node + 1u : nd.y;
     }
-    return treeNodes[node].y;
+    return treeNode(node).y;
 }
 
 // Voxel vi as shared/layout.h declares it, from one aligned 16-byte load (the constructor takes
 // the fields in the header's order; sizeof(AdaptiveVoxel) == 16 is asserted there).
 AdaptiveVoxel loadVoxel(uint vi) {
-    uvec4 v = voxels[vi];
+    uvec4 v = TEXEL_LOADS ? texelFetch(voxelsTexel, int(vi)) : voxels[vi];
     return AdaptiveVoxel(v.x, v.y, v.z, v.w);
 }
 // The voxel's walk box [lo, hi) from its 16-bit fields (shared/layout.h).

@@ -27,7 +27,7 @@
 // storage buffer.
 bool blockOccupied(uvec3 block) {
     uint i = block.x + frame.occupancy.x * (block.y + frame.occupancy.y * block.z);
-    return occupancyBit(SHARED_CACHE ? sOccupancy[occupancyWord(i)] : occupancy[occupancyWord(i)], i);
+    return occupancyBit(SHARED_CACHE ? sOccupancy[occupancyWord(i)] : lookupWord(occupancyWord(i)), i);
 }
 
 // 0 for an occupied block; else how far the empty space around it reaches, in blocks: 1 for
@@ -35,7 +35,7 @@ bool blockOccupied(uvec3 block) {
 uint blockEmptyRadius(uvec3 block) {
     if (!EMPTY_RADII) return blockOccupied(block) ? 0u : 1u;
     uint i = block.x + frame.occupancy.x * (block.y + frame.occupancy.y * block.z);
-    return radiusByte(occupancy[radiusWord(i)], i);
+    return radiusByte(lookupWord(radiusWord(i)), i);
 }
 
 // State of one ray's walk through the uniform grid.

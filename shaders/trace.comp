@@ -28,7 +28,7 @@ void main() {
         uint words = min(frame.schedule.w, SHARED_WORDS);
         for (uint i = gl_LocalInvocationIndex; i < words; i += kTileSize * kTileSize) {
             LOOP_TICK();
-            sOccupancy[i] = occupancy[i];
+            sOccupancy[i] = lookupWord(i);
         }
         barrier();
     }

@@ -53,5 +53,5 @@ if(TARGET gridtrace)
   add_test(NAME large_scene_random_1m
            COMMAND gridtrace render --scene random:1000000 --grid uniform --res 32x32 --frames 1 --out "")
   set_tests_properties(large_scene_random_1m PROPERTIES LABELS large TIMEOUT 900
-                       PASS_REGULAR_EXPRESSION "tris=1000000 .* inline_tris=off\\(fallback\\) ref_chunks=[2-8] ")
+                       PASS_REGULAR_EXPRESSION "tris=1000000 .* inline_tris=off\\(fallback\\) texel_loads=off\\(fallback\\) ref_chunks=[2-8] ")
 endif()

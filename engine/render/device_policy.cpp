@@ -101,6 +101,10 @@ TraceOptions defaultTraceOptions(const vk::Context& ctx, GridKind grid, bool sha
     // the Cornell box at hagrid's camera), 0.88x / 0.85x on the H200, and Sponza's bound data
     // 46.9 -> 28.2 MiB (docs/benchmarks.md, runs 21 and 22).
     o.inlineTriangles = ctx.isCpu();
+    // Texel views on CPU drivers: llvmpipe loads a storage buffer at per-lane offsets one lane at
+    // a time, each with its own bounds check and branch, and fetches a texel buffer's texels for
+    // all lanes at once: the lavapipe suite 0.66-0.80x the frame time (docs/benchmarks.md).
+    o.texelLoads = ctx.isCpu();
     return o;
 }
 

@@ -237,7 +237,25 @@ void GpuGrid::buildStartNodes(Occupancy& occ, uint32_t maxWords) const {
 
 // A grid set: this grid's arrays (the inline triangle copies, or the placeholder in their
 // binding) and the variant's lookup buffer.
-void GpuGrid::writeSet(const Lookup& l, bool inlineTriangles, VkDescriptorSet set) const {
+bool GpuGrid::texelLoadsAvailable(const Lookup& l) const {
+    if (refChunkShift_ || cellChunkShift_) return false;
+    auto fits = [&](uint32_t binding, uint64_t bytes) { return fitsTexelView(ctx_, bytes, *gpu::texelBinding(binding)); };
+    return fits(gpu::kBindingRefsTexel, refs_.size) && fits(gpu::kBindingCellStartTexel, cellStart_.size) &&
+           fits(gpu::kBindingVoxelsTexel, voxels_.size) && fits(gpu::kBindingTreeTexel, tree_.size) &&
+           (!adaptive_ || fits(gpu::kBindingVoxelMapTexel, 4 * uint64_t(adaptive_->voxelMap.size()))) &&
+           (!refTrisAvailable_ || fits(gpu::kBindingRefTrisTexel, 48 * uint64_t(adaptive_ ? adaptive_->refs.size() : uniform_->refs.size()))) &&
+           fits(gpu::kBindingOccupancyTexel, l.buffer.size);
+}
+
+// The texel view t of buffer b, made the first time a set binds it.
+VkBufferView GpuGrid::texelView(const vk::Buffer& b, const gpu::TexelBindingDecl& t) {
+    for (const TexelView& v : views_)
+        if (v.buffer == b.get() && v.binding == t.binding) return v.view.get();
+    views_.push_back({b.get(), t.binding, createTexelView(ctx_, b, t)});
+    return views_.back().view.get();
+}
+
+void GpuGrid::writeSet(const Lookup& l, bool inlineTriangles, VkDescriptorSet set) {
     const vk::Buffer* bufs[gpu::kBindingCount] = {};
     bufs[gpu::kBindingCellStart] = &cellStart_;
     bufs[gpu::kBindingRefs] = &refs_;
@@ -247,10 +265,23 @@ void GpuGrid::writeSet(const Lookup& l, bool inlineTriangles, VkDescriptorSet se
     bufs[gpu::kBindingVoxelMap] = voxelMap_.get() ? &voxelMap_ : &placeholder_;
     bufs[gpu::kBindingRefTris] = inlineTriangles ? &refTris_ : &placeholder_;
     VkDescriptorBufferInfo infos[gpu::kBindingCount];
+    VkBufferView views[gpu::kBindingCount];
     VkWriteDescriptorSet writes[gpu::kBindingCount];
     uint32_t n = 0;
     for (const gpu::BindingDecl& b : gpu::kBindings) {
         if (b.set != gpu::kSetGrid) continue;
+        if (b.type == gpu::BindingType::UniformTexel) {
+            const gpu::TexelBindingDecl& t = *gpu::texelBinding(b.binding);
+            views[n] = texelView(*bufs[t.source], t);
+            writes[n] = {VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET};
+            writes[n].dstSet = set;
+            writes[n].dstBinding = b.binding;
+            writes[n].descriptorCount = 1;
+            writes[n].descriptorType = traceDescriptorType(b.type);
+            writes[n].pTexelBufferView = &views[n];
+            ++n;
+            continue;
+        }
         // Arrays bound in chunks take their first chunk here, the rest in writeChunkSlots below.
         const VkDeviceSize range = b.binding == gpu::kBindingRefs        ? chunkRange(refs_.size, 4, refChunkShift_, 0)
                                    : b.binding == gpu::kBindingCellStart ? chunkRange(cellStart_.size, 4, cellChunkShift_, 0)

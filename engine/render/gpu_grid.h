@@ -13,6 +13,7 @@
 #include "accel/adaptive_grid.h"
 #include "accel/uniform_grid.h"
 #include "render/gpu_scene.h"
+#include "shared/layout.h"
 #include "util/bounds.h"
 #include "vk/buffer.h"
 #include "vk/context.h"
@@ -79,6 +80,10 @@ public:
     // use; only where inlineTrianglesAvailable()) or with the references alone. The lookup data
     // does not depend on the choice, so switching it allocates and writes one set, once.
     VkDescriptorSet descriptorSet(const Lookup& l, bool inlineTriangles);
+    // The walk's arrays and lookup l's data fit the device's texel-buffer views
+    // (maxTexelBufferElements) and none is bound in chunks, so the walk may read them through
+    // texelFetch (kSpecTexelLoads).
+    bool texelLoadsAvailable(const Lookup& l) const;
 
     // What a frame binds with lookup l and reads, per structure (name, bytes), placeholders
     // left out; inline triangles only where the frame reads them.
@@ -91,7 +96,8 @@ private:
     void uploadRefs(const std::vector<uint32_t>& refs, const char* what);
     void ensureInlineTriangles();
     void buildStartNodes(Occupancy& occ, uint32_t maxWords) const;
-    void writeSet(const Lookup& l, bool inlineTriangles, VkDescriptorSet set) const;
+    void writeSet(const Lookup& l, bool inlineTriangles, VkDescriptorSet set);
+    VkBufferView texelView(const vk::Buffer& b, const gpu::TexelBindingDecl& t);
     void ensureMap();
 
     const vk::Context& ctx_;
@@ -106,6 +112,14 @@ private:
     vk::UniqueDescriptorSetLayout setLayout_;
     vk::UniqueDescriptorPool pool_;
     std::vector<std::unique_ptr<Lookup>> lookups_;
+    // Texel-buffer views of the arrays the walk can read through texelFetch (kSpecTexelLoads),
+    // made when a set first binds them.
+    struct TexelView {
+        VkBuffer buffer;
+        uint32_t binding;
+        vk::UniqueBufferView view;
+    };
+    std::vector<TexelView> views_;
 };
 
 }  // namespace gt

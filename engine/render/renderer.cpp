@@ -145,6 +145,10 @@ void Renderer::apply() {
     // The baseline kernel reads triangles through the references only.
     inlineTris_ = opt_.inlineTriangles && !opt_.baseline && grid_->inlineTrianglesAvailable();
     gridSet_ = grid_->descriptorSet(*lookup_, inlineTris_);
+    // The texel views where every array fits one (the baseline kernel reads storage buffers).
+    texelLoads_ = opt_.texelLoads && !opt_.baseline && grid_->texelLoadsAvailable(*lookup_) &&
+                  scene_->triChunkShift() == 0 &&
+                  fitsTexelView(ctx_, scene_->triangles().size, *gpu::texelBinding(gpu::kBindingTrianglesTexel));
     scheduleFor({opt_.width, opt_.height}, groupsX_, groupsY_);
     ensureOutputs();
     selectPipeline();
@@ -220,6 +224,10 @@ void Renderer::writeFrameSet() {
     bufs[gpu::kBindingAccum] = &accum_;
     VkDescriptorBufferInfo infos[gpu::kBindingCount];
     VkDescriptorImageInfo image{VK_NULL_HANDLE, color_.view.get(), VK_IMAGE_LAYOUT_GENERAL};
+    if (!trianglesView_)
+        trianglesView_ = createTexelView(ctx_, scene_->triangles(), *gpu::texelBinding(gpu::kBindingTrianglesTexel));
+    static_assert(sizeof(gpu::kTexelBindings) / sizeof(gpu::kTexelBindings[0]) == 8,
+                  "the frame set has one texel view, the triangles'");
     VkWriteDescriptorSet writes[gpu::kBindingCount];
     uint32_t n = 0;
     for (const gpu::BindingDecl& b : gpu::kBindings) {
@@ -232,6 +240,8 @@ void Renderer::writeFrameSet() {
         w.descriptorType = traceDescriptorType(b.type);
         if (b.type == gpu::BindingType::StorageImage) {
             w.pImageInfo = &image;
+        } else if (b.type == gpu::BindingType::UniformTexel) {
+            w.pTexelBufferView = trianglesView_.ptr();
         } else {
             // Dynamic bindings see one slot's part; the offset picks the slot. The triangles'
             // first chunk where they are bound in chunks.
@@ -269,6 +279,7 @@ void Renderer::selectPipeline() {
     spec.set(gpu::kSpecTreeLookup, lookup_->treeLookup);
     spec.set(gpu::kSpecTraceOnly, opt_.traceOnly && !opt_.baseline);
     spec.set(gpu::kSpecInlineTris, inlineTris_);
+    spec.set(gpu::kSpecTexelLoads, texelLoads_);
     spec.set(gpu::kSpecRefChunkShift, grid_->refChunkShift());
     spec.set(gpu::kSpecTriChunkShift, scene_->triChunkShift());
     spec.set(gpu::kSpecCellChunkShift, grid_->cellChunkShift());

@@ -45,6 +45,9 @@ struct TraceOptions {
     bool treeLookup = false;     // adaptive grid: descend the split tree, else the per-sub-voxel map where
                                  // the build made one
     bool inlineTriangles = true; // each reference carries a copy of its triangle (where it fits)
+    bool texelLoads = false;     // the walks and the shading read the grid's arrays and the triangles
+                                 // through texel views (where each fits one view and none is bound in
+                                 // chunks; else storage buffers, reported as a fallback)
     bool traceOnly = false;      // the camera ray only: t and triangle kept (as dumpHits), no shading, no
                                  // other ray (the work hagrid's kernel and a ray query time)
     bool baseline = false;       // run the yardstick kernel (shaders/baseline.comp) instead: a textbook
@@ -172,6 +175,9 @@ public:
     bool emptyRadiiInUse() const { return lookup_ && !lookup_->occ.radii.empty(); }
     bool emptySkippingInUse() const { return lookup_ && lookup_->skipEmpty; }
     bool inlineTrianglesInUse() const { return lookup_ && inlineTris_; }
+    // The texel views as in force, and whether they were asked for but the arrays do not fit them.
+    bool texelLoadsInUse() const { return lookup_ && texelLoads_; }
+    bool texelLoadsFellBack() const { return lookup_ && opt_.texelLoads && !opt_.baseline && !texelLoads_; }
     std::string describe() const;
     // What the current frame binds and reads, per structure (name, bytes): the scene's triangles,
     // materials and normals (where read) and the grid's arrays and lookup data.
@@ -219,6 +225,7 @@ private:
     bool prepared_ = false;
     const GpuGrid::Lookup* lookup_ = nullptr;
     bool inlineTris_ = false;                 // the frame reads the inline triangle copies
+    bool texelLoads_ = false;                 // the frame reads through texel views (kSpecTexelLoads)
     VkDescriptorSet gridSet_ = VK_NULL_HANDLE;  // lookup_'s set for inlineTris_
 
     uint32_t groupsX_ = 1, groupsY_ = 1;
@@ -243,6 +250,7 @@ private:
     vk::UniquePipelineLayout pipelineLayout_;
     vk::UniqueDescriptorPool framePool_;
     VkDescriptorSet frameSet_ = VK_NULL_HANDLE;
+    vk::UniqueBufferView trianglesView_;       // kBindingTrianglesTexel
     vk::UniqueShaderModule module_, baselineModule_;
     std::map<std::vector<uint32_t>, vk::UniquePipeline> pipelines_;  // by module and specialization
     VkPipeline pipeline_ = VK_NULL_HANDLE;

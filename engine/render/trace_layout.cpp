@@ -15,6 +15,7 @@ VkDescriptorType traceDescriptorType(gpu::BindingType t) {
         case gpu::BindingType::Storage: return VK_DESCRIPTOR_TYPE_STORAGE_BUFFER;
         case gpu::BindingType::StorageDynamic: return VK_DESCRIPTOR_TYPE_STORAGE_BUFFER_DYNAMIC;
         case gpu::BindingType::StorageImage: return VK_DESCRIPTOR_TYPE_STORAGE_IMAGE;
+        case gpu::BindingType::UniformTexel: return VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER;
     }
     return VK_DESCRIPTOR_TYPE_STORAGE_BUFFER;
 }
@@ -49,6 +50,30 @@ vk::UniqueDescriptorPool createTracePool(const vk::Context& ctx, uint32_t set, u
     VkDescriptorPool pool;
     VK_CHECK(vkCreateDescriptorPool(ctx.device(), &ci, nullptr, &pool));
     return vk::UniqueDescriptorPool(ctx.device(), pool);
+}
+
+VkFormat texelFormat(const gpu::TexelBindingDecl& t) {
+    switch (t.components) {
+        case 1: return t.isFloat ? VK_FORMAT_R32_SFLOAT : VK_FORMAT_R32_UINT;
+        case 2: return t.isFloat ? VK_FORMAT_R32G32_SFLOAT : VK_FORMAT_R32G32_UINT;
+        default: return t.isFloat ? VK_FORMAT_R32G32B32A32_SFLOAT : VK_FORMAT_R32G32B32A32_UINT;
+    }
+}
+
+vk::UniqueBufferView createTexelView(const vk::Context& ctx, const vk::Buffer& buffer, const gpu::TexelBindingDecl& t) {
+    const uint64_t texel = 4ull * t.components;
+    VkBufferViewCreateInfo ci{VK_STRUCTURE_TYPE_BUFFER_VIEW_CREATE_INFO};
+    ci.buffer = buffer.get();
+    ci.format = texelFormat(t);
+    ci.offset = 0;
+    ci.range = std::max<uint64_t>(1, std::min<uint64_t>(buffer.size / texel, ctx.limits().maxTexelBufferElements)) * texel;
+    VkBufferView view;
+    VK_CHECK(vkCreateBufferView(ctx.device(), &ci, nullptr, &view));
+    return vk::UniqueBufferView(ctx.device(), view);
+}
+
+bool fitsTexelView(const vk::Context& ctx, uint64_t bytes, const gpu::TexelBindingDecl& t) {
+    return bytes / (4ull * t.components) <= ctx.limits().maxTexelBufferElements;
 }
 
 uint32_t chunkShift(uint64_t elements, uint64_t elementBytes, uint32_t slots, uint64_t maxRangeBytes,

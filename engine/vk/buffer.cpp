@@ -89,8 +89,8 @@ Buffer createBuffer(const Context& ctx, VkDeviceSize size, VkBufferUsageFlags us
 Buffer createStorageBuffer(const Context& ctx, const void* data, VkDeviceSize bytes, const std::string& what,
                            bool boundInChunks) {
     Buffer b = createBuffer(ctx, bytes,
-                            VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_TRANSFER_DST_BIT |
-                                VK_BUFFER_USAGE_TRANSFER_SRC_BIT,
+                            VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_UNIFORM_TEXEL_BUFFER_BIT |
+                                VK_BUFFER_USAGE_TRANSFER_DST_BIT | VK_BUFFER_USAGE_TRANSFER_SRC_BIT,
                             MemoryUse::DeviceLocal, what, boundInChunks);
     if (bytes == 0 || !data) return b;
     if (b.mapped) {

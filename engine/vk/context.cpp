@@ -237,8 +237,8 @@ void Context::choosePhysicalDevice(const ContextOptions& options) {
 
 namespace {
 
-// GT_DEVICE_LIMITS: "key=bytes" pairs separated by commas (keys storage_range, allocation,
-// heap); a malformed entry is an error, so a test cannot pass with its override ignored.
+// GT_DEVICE_LIMITS: "key=value" pairs separated by commas (keys storage_range, allocation,
+// heap in bytes, texel_elements in texels); a malformed entry is an error, so a test cannot pass with its override ignored.
 void applyLimitOverrides(Context::BufferLimits& l) {
     const char* env = std::getenv("GT_DEVICE_LIMITS");
     if (!env || !*env) return;
@@ -252,9 +252,10 @@ void applyLimitOverrides(Context::BufferLimits& l) {
         const unsigned long long v = eq == std::string::npos ? 0 : std::strtoull(item.c_str() + eq + 1, &tail, 10);
         const std::string key = item.substr(0, eq);
         uint64_t* field = key == "storage_range" ? &l.storageRange : key == "allocation" ? &l.allocation
-                          : key == "heap"        ? &l.deviceLocalHeap : nullptr;
+                          : key == "heap"           ? &l.deviceLocalHeap
+                          : key == "texel_elements" ? &l.texelElements : nullptr;
         if (!field || !tail || *tail != '\0' || v == 0)
-            throw Error("GT_DEVICE_LIMITS: bad entry '" + item + "' (want storage_range=, allocation= or heap= bytes)");
+            throw Error("GT_DEVICE_LIMITS: bad entry '" + item + "' (want storage_range=, allocation= or heap= bytes, or texel_elements=)");
         *field = std::min<uint64_t>(*field, v);
         pos = end + 1;
     }
@@ -264,6 +265,7 @@ void applyLimitOverrides(Context::BufferLimits& l) {
 
 void Context::queryBufferLimits() {
     bufferLimits_.storageRange = props_.limits.maxStorageBufferRange;
+    bufferLimits_.texelElements = props_.limits.maxTexelBufferElements;
     bufferLimits_.allocation = uint64_t(1) << 32;
     if (props_.apiVersion >= VK_API_VERSION_1_1) {
         VkPhysicalDeviceMaintenance3Properties m3{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_MAINTENANCE_3_PROPERTIES};
@@ -277,6 +279,7 @@ void Context::queryBufferLimits() {
             bufferLimits_.deviceLocalHeap = std::max<uint64_t>(bufferLimits_.deviceLocalHeap, memProps_.memoryHeaps[i].size);
     applyLimitOverrides(bufferLimits_);
     props_.limits.maxStorageBufferRange = uint32_t(std::min<uint64_t>(bufferLimits_.storageRange, UINT32_MAX));
+    props_.limits.maxTexelBufferElements = uint32_t(std::min<uint64_t>(bufferLimits_.texelElements, UINT32_MAX));
 }
 
 // What the device reports: the driver's name and version text (e.g. "llvmpipe Mesa 22.3.6

@@ -57,11 +57,13 @@ public:
     const DeviceInfo& info() const { return info_; }
     // The sizes one buffer must fit: a descriptor's range (maxStorageBufferRange), one allocation
     // (maxMemoryAllocationSize, VK 1.1; 2^32 where the device does not say) and the largest
-    // device-local heap. GT_DEVICE_LIMITS (e.g. "storage_range=65536,allocation=1048576,heap=...",
-    // bytes) lowers them for tests of the fit check and the chunked bindings; limits() then
-    // reports the lowered maxStorageBufferRange too.
+    // device-local heap; and the texels a texel-buffer view may hold (maxTexelBufferElements).
+    // GT_DEVICE_LIMITS (e.g. "storage_range=65536,allocation=1048576,heap=...,texel_elements=...",
+    // bytes, texels) lowers them for tests of the fit check, the chunked bindings and the texel
+    // views' fallback; limits() then reports the lowered maxStorageBufferRange and
+    // maxTexelBufferElements too.
     struct BufferLimits {
-        uint64_t storageRange = 0, allocation = 0, deviceLocalHeap = 0;
+        uint64_t storageRange = 0, allocation = 0, deviceLocalHeap = 0, texelElements = 0;
     };
     const BufferLimits& bufferLimits() const { return bufferLimits_; }
     std::string deviceName() const { return info_.name; }

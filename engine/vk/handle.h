@@ -45,6 +45,7 @@ template <typename T, auto Destroy>
 using Owned = OwnedBy<VkDevice, T, Destroy>;
 
 using UniqueBuffer = Owned<VkBuffer, &vkDestroyBuffer>;
+using UniqueBufferView = Owned<VkBufferView, &vkDestroyBufferView>;
 using UniqueMemory = Owned<VkDeviceMemory, &vkFreeMemory>;
 using UniqueShaderModule = Owned<VkShaderModule, &vkDestroyShaderModule>;
 using UniquePipeline = Owned<VkPipeline, &vkDestroyPipeline>;

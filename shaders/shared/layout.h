@@ -71,10 +71,19 @@ GT_CONST kBindingTexels = 17;    // [frame] uint[] (kFxTextures): every texture'
 GT_CONST kBindingLightTris = 18; // [frame] LightTri[max(1, emissive triangles)] (kFxSoftShadows with kFxEmission):
                                  // the emissive triangles sampled as lights, with their area-weighted
                                  // selection ranges; one dummy entry where the scene has none
-// 19 and 20 are free.
+// Texel views (kSpecTexelLoads): the arrays the walk reads, each its storage binding's buffer
+// again as a uniform texel buffer (kTexelBindings below gives each view's source and texel).
+GT_CONST kBindingRefTrisTexel = 19;  // [grid] kBindingRefTris as RGBA32F
+GT_CONST kBindingVoxelsTexel = 20;   // [grid] kBindingVoxels as RGBA32UI
 GT_CONST kBindingAccum = 22;     // [frame] vec4[width * height] (kSpecAccumulate): the running mean of the
                                  // frames traced since the view last changed, linear colour (xyz)
-GT_CONST kBindingCount = 23;     // one more than the highest binding number
+GT_CONST kBindingVoxelMapTexel = 25; // [grid] kBindingVoxelMap as R32UI
+GT_CONST kBindingCellStartTexel = 26; // [grid] kBindingCellStart as R32UI
+GT_CONST kBindingRefsTexel = 27;      // [grid] kBindingRefs as R32UI
+GT_CONST kBindingOccupancyTexel = 28; // [grid] kBindingOccupancy as R32UI
+GT_CONST kBindingTreeTexel = 29;      // [grid] kBindingTree as RG32UI
+GT_CONST kBindingTrianglesTexel = 30; // [frame] kBindingTriangles as RGBA32F
+GT_CONST kBindingCount = 31;     // one more than the highest binding number
 // Large grids: the references past the first chunk, in kRefChunkSlots further descriptors of one
 // binding array (not in kBindings). A device binds at most
 // maxStorageBufferRange bytes per descriptor (128 MiB on llvmpipe), so a reference array larger
@@ -148,6 +157,10 @@ GT_CONST kSpecTriChunkShift = 24; // uint: vec4s per chunk of kBindingTriangles/
                                   // 0 = one chunk (triVert reads kBindingTriangles directly)
 GT_CONST kSpecCellChunkShift = 25; // uint: entries per chunk of kBindingCellStart/kBindingCellChunks = 2^shift;
                                    // 0 = one chunk (gridCellStart reads kBindingCellStart directly)
+GT_CONST kSpecTexelLoads = 26;  // bool: the walks and the shading read the grid's arrays and the triangles
+                                // through their texel views (kBinding*Texel) instead of as storage buffers
+                                // (only where no array is bound in chunks and each fits the device's
+                                // maxTexelBufferElements)
 
 // kSpecEffects bits. Shadows stay kSpecShadows (their own switch since the first kernel).
 GT_CONST kFxReflection = 1u;     // mirror rays (mirror materials, and glass's Fresnel reflection)
@@ -405,7 +418,7 @@ static_assert(offsetof(TraceCounters, trisTested) == 8);
 
 // Each binding's set and descriptor type, in binding order: the renderer builds both set
 // layouts from this table, and the GLSL declarations (bindings.glsl) follow it.
-enum class BindingType : uint { UniformDynamic, Storage, StorageDynamic, StorageImage };
+enum class BindingType : uint { UniformDynamic, Storage, StorageDynamic, StorageImage, UniformTexel };
 struct BindingDecl {
     uint binding, set;
     BindingType type;
@@ -430,8 +443,47 @@ inline constexpr BindingDecl kBindings[] = {
     {kBindingTexCoords, kSetFrame, BindingType::Storage},
     {kBindingTexels, kSetFrame, BindingType::Storage},
     {kBindingLightTris, kSetFrame, BindingType::Storage},
+    {kBindingRefTrisTexel, kSetGrid, BindingType::UniformTexel},
+    {kBindingVoxelsTexel, kSetGrid, BindingType::UniformTexel},
     {kBindingAccum, kSetFrame, BindingType::Storage},
+    {kBindingVoxelMapTexel, kSetGrid, BindingType::UniformTexel},
+    {kBindingCellStartTexel, kSetGrid, BindingType::UniformTexel},
+    {kBindingRefsTexel, kSetGrid, BindingType::UniformTexel},
+    {kBindingOccupancyTexel, kSetGrid, BindingType::UniformTexel},
+    {kBindingTreeTexel, kSetGrid, BindingType::UniformTexel},
+    {kBindingTrianglesTexel, kSetFrame, BindingType::UniformTexel},
 };
+// Each texel view's storage binding (whose buffer it views) and texel: 4 bytes a component,
+// `components` of them (1, 2 or 4), float or unsigned.
+struct TexelBindingDecl {
+    uint binding, source, components;
+    bool isFloat;
+};
+inline constexpr TexelBindingDecl kTexelBindings[] = {
+    {kBindingRefTrisTexel, kBindingRefTris, 4, true},     {kBindingVoxelsTexel, kBindingVoxels, 4, false},
+    {kBindingVoxelMapTexel, kBindingVoxelMap, 1, false},  {kBindingCellStartTexel, kBindingCellStart, 1, false},
+    {kBindingRefsTexel, kBindingRefs, 1, false},          {kBindingOccupancyTexel, kBindingOccupancy, 1, false},
+    {kBindingTreeTexel, kBindingTree, 2, false},          {kBindingTrianglesTexel, kBindingTriangles, 4, true},
+};
+constexpr const TexelBindingDecl* texelBinding(uint binding) {
+    for (const TexelBindingDecl& t : kTexelBindings)
+        if (t.binding == binding) return &t;
+    return nullptr;
+}
+constexpr bool texelTableMatches() {
+    uint views = 0;
+    for (const BindingDecl& d : kBindings) {
+        if (d.type != BindingType::UniformTexel) continue;
+        const TexelBindingDecl* t = texelBinding(d.binding);
+        if (!t) return false;
+        bool sourceInSet = false;
+        for (const BindingDecl& s : kBindings) sourceInSet |= s.binding == t->source && s.set == d.set && s.type == BindingType::Storage;
+        if (!sourceInSet) return false;
+        ++views;
+    }
+    return views == sizeof(kTexelBindings) / sizeof(kTexelBindings[0]);
+}
+static_assert(texelTableMatches(), "every texel view has one kTexelBindings row naming a storage binding of its own set");
 // Binding numbers ascend (numbers kept for later bindings may be missing) and stay below kBindingCount.
 // Bindings of several descriptors (a binding array), outside kBindings.
 struct ChunkBindingDecl {

@@ -369,6 +369,14 @@ TEST_F(CliGpu, SceneTooLargeForTheDeviceIsRefusedBeforeTheBuild) {
                       "1", "--out", ""}, dir_);
     EXPECT_EQ(r.exitCode, 0) << r.output;
     EXPECT_CONTAINS(r.output, " ref_chunks=1 ");
+    EXPECT_CONTAINS(r.output, " texel_loads=on ");  // llvmpipe's default, where the arrays fit the views
+    // Texel views of at most 4096 texels: the references' view would not hold them, so the walk
+    // reads storage buffers and says so.
+    r = runWithEnv("GT_DEVICE_LIMITS", "texel_elements=4096",
+                   {"render", "--scene", file, "--grid", "uniform", "--lambda", "16", "--res", "16x16", "--frames", "1",
+                    "--out", ""}, dir_);
+    EXPECT_EQ(r.exitCode, 0) << r.output;
+    EXPECT_CONTAINS(r.output, " texel_loads=off(fallback) ");
     // With a 256 KiB range its references are bound in chunks and the frame renders.
     r = runWithEnv("GT_DEVICE_LIMITS", "storage_range=262144",
                    {"render", "--scene", file, "--grid", "uniform", "--lambda", "16", "--res", "16x16", "--frames", "1",
@@ -376,6 +384,7 @@ TEST_F(CliGpu, SceneTooLargeForTheDeviceIsRefusedBeforeTheBuild) {
     EXPECT_EQ(r.exitCode, 0) << r.output;
     EXPECT_EQ(r.output.find(" ref_chunks=1 "), std::string::npos) << r.output;
     EXPECT_CONTAINS(r.output, " inline_tris=off(fallback) ");
+    EXPECT_CONTAINS(r.output, " texel_loads=off(fallback) ");  // chunked arrays read storage buffers
     EXPECT_CONTAINS(r.output, " tri_chunks=1 ");
     // 3000 triangles (144,000 bytes) in descriptors of 64 KiB: the triangles take three chunks.
     r = runWithEnv("GT_DEVICE_LIMITS", "storage_range=65536",

@@ -248,6 +248,12 @@ TEST(GpuVariants, UniformVariantsAgreeExactly) {
         {"no inline triangles", [](TraceOptions& o) { o.inlineTriangles = false; }},
         {"bounding-box insertion", [](TraceOptions&) {}, 1},
         {"bounding-box insertion, shared cache", [](TraceOptions& o) { o.sharedCache = true; }, 1},
+        {"texel loads", [](TraceOptions& o) { o.texelLoads = true; }},
+        {"texel loads, no inline triangles", [](TraceOptions& o) { o.texelLoads = true, o.inlineTriangles = false; }},
+        {"texel loads, shared cache, persistent",
+         [](TraceOptions& o) { o.texelLoads = true, o.sharedCache = true, o.persistent = true; }},
+        {"texel loads, empty radii", [](TraceOptions& o) { o.texelLoads = true, o.emptyRadii = true; }},
+        {"texel loads, bounding-box insertion", [](TraceOptions& o) { o.texelLoads = true; }, 1},
     };
     GpuFrame ref;
     for (size_t row = 0; row < table.size(); ++row) {
@@ -256,6 +262,8 @@ TEST(GpuVariants, UniformVariantsAgreeExactly) {
         table[row].change(o);
         const GpuFrame g = renderVariant(renderers[table[row].grid], cam, o, o.sharedCache);
         EXPECT_TRUE(renderers[table[row].grid].emptySkippingInUse());
+        EXPECT_EQ(renderers[table[row].grid].texelLoadsInUse(), o.texelLoads);
+        EXPECT_FALSE(renderers[table[row].grid].texelLoadsFellBack());
         if (o.emptyRadii && !o.sharedCache) {
             EXPECT_TRUE(renderers[table[row].grid].emptyRadiiInUse());
         }
@@ -320,6 +328,14 @@ void expectAdaptiveVariantsAgree(const Scene& scene, const Camera& cam, bool exp
         {"unexpanded, map", [](TraceOptions&) {}, 2},
         {"unexpanded, map, no inline triangles", [](TraceOptions& o) { o.inlineTriangles = false; }, 2},
         {"unexpanded, tree, cached start nodes", [](TraceOptions& o) { o.treeLookup = true, o.sharedCache = true; }, 2},
+        {"texel loads, map, inline triangles", [](TraceOptions& o) { o.texelLoads = true; }},
+        {"texel loads, map, no inline triangles", [](TraceOptions& o) { o.texelLoads = true, o.inlineTriangles = false; }},
+        {"texel loads, trace-only", [](TraceOptions& o) { o.texelLoads = true, o.traceOnly = true; }},
+        {"texel loads, tree lookup", [](TraceOptions& o) { o.texelLoads = true, o.treeLookup = true; }},
+        {"texel loads, tree, cached start nodes, persistent",
+         [](TraceOptions& o) { o.texelLoads = true, o.treeLookup = true, o.sharedCache = true, o.persistent = true; }},
+        {"texel loads, refined below K", [](TraceOptions& o) { o.texelLoads = true; }, 1},
+        {"texel loads, unexpanded, no inline triangles", [](TraceOptions& o) { o.texelLoads = true, o.inlineTriangles = false; }, 2},
     };
     for (const NamedVariant& v : table) {
         SCOPED_TRACE(v.name);
@@ -329,6 +345,7 @@ void expectAdaptiveVariantsAgree(const Scene& scene, const Camera& cam, bool exp
         const GpuFrame g = renderVariant(renderers[v.grid], cam, o, o.sharedCache && tree);
         EXPECT_EQ(differingPixels(g, ref), 0u) << "differs from the uniform grid";
         EXPECT_EQ(renderers[v.grid].inlineTrianglesInUse(), o.inlineTriangles && !o.baseline);
+        EXPECT_EQ(renderers[v.grid].texelLoadsInUse(), o.texelLoads);
     }
 }
 
