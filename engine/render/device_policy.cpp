@@ -103,7 +103,8 @@ TraceOptions defaultTraceOptions(const vk::Context& ctx, GridKind grid, bool sha
     o.inlineTriangles = ctx.isCpu();
     // Texel views on CPU drivers: llvmpipe loads a storage buffer at per-lane offsets one lane at
     // a time, each with its own bounds check and branch, and fetches a texel buffer's texels for
-    // all lanes at once: the lavapipe suite 0.66-0.80x the frame time (docs/benchmarks.md).
+    // all lanes at once: over the lavapipe suite 0.75-0.77x the frame time with shadows, 0.81-0.87x
+    // primary (geometric means; docs/benchmarks.md, "Texel loads").
     o.texelLoads = ctx.isCpu();
     return o;
 }
