@@ -104,7 +104,8 @@ TraceOptions defaultTraceOptions(const vk::Context& ctx, GridKind grid, bool sha
     // Texel views on CPU drivers: llvmpipe loads a storage buffer at per-lane offsets one lane at
     // a time, each with its own bounds check and branch, and fetches a texel buffer's texels for
     // all lanes at once: over the lavapipe suite 0.75-0.77x the frame time with shadows, 0.81-0.87x
-    // primary (geometric means; docs/benchmarks.md, "Texel loads").
+    // primary with Mesa 22.3, 0.83x and 0.94x with Mesa 25.0, whose storage loads are faster
+    // (geometric means; docs/benchmarks.md, "Texel loads").
     o.texelLoads = ctx.isCpu();
     return o;
 }
