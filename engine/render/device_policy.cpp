@@ -105,7 +105,8 @@ TraceOptions defaultTraceOptions(const vk::Context& ctx, GridKind grid, bool sha
     // a time, each with its own bounds check and branch, and fetches a texel buffer's texels for
     // all lanes at once: over the lavapipe suite 0.75-0.77x the frame time with shadows, 0.81-0.87x
     // primary with Mesa 22.3, 0.83x and 0.94x with Mesa 25.0, whose storage loads are faster
-    // (geometric means; docs/benchmarks.md, "Texel loads").
+    // (geometric means; docs/benchmarks.md, "Texel loads"). Off on GPUs: on the H100 they cost
+    // 1.04-1.10x over the GPU suite, winning only at Sponza's and the Cornell box's hagrid camera.
     o.texelLoads = ctx.isCpu();
     return o;
 }
