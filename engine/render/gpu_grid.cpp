@@ -270,29 +270,24 @@ void GpuGrid::writeSet(const Lookup& l, bool inlineTriangles, VkDescriptorSet se
     uint32_t n = 0;
     for (const gpu::BindingDecl& b : gpu::kBindings) {
         if (b.set != gpu::kSetGrid) continue;
-        if (b.type == gpu::BindingType::UniformTexel) {
-            const gpu::TexelBindingDecl& t = *gpu::texelBinding(b.binding);
-            views[n] = texelView(*bufs[t.source], t);
-            writes[n] = {VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET};
-            writes[n].dstSet = set;
-            writes[n].dstBinding = b.binding;
-            writes[n].descriptorCount = 1;
-            writes[n].descriptorType = traceDescriptorType(b.type);
-            writes[n].pTexelBufferView = &views[n];
-            ++n;
-            continue;
-        }
-        // Arrays bound in chunks take their first chunk here, the rest in writeChunkSlots below.
-        const VkDeviceSize range = b.binding == gpu::kBindingRefs        ? chunkRange(refs_.size, 4, refChunkShift_, 0)
-                                   : b.binding == gpu::kBindingCellStart ? chunkRange(cellStart_.size, 4, cellChunkShift_, 0)
-                                                                         : VK_WHOLE_SIZE;
-        infos[n] = {bufs[b.binding]->get(), 0, range};
         writes[n] = {VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET};
         writes[n].dstSet = set;
         writes[n].dstBinding = b.binding;
         writes[n].descriptorCount = 1;
         writes[n].descriptorType = traceDescriptorType(b.type);
-        writes[n].pBufferInfo = &infos[n];
+        if (b.type == gpu::BindingType::UniformTexel) {
+            // A texel view of the buffer its storage binding names (kTexelBindings).
+            const gpu::TexelBindingDecl& t = *gpu::texelBinding(b.binding);
+            views[n] = texelView(*bufs[t.source], t);
+            writes[n].pTexelBufferView = &views[n];
+        } else {
+            // Arrays bound in chunks take their first chunk here, the rest in writeChunkSlots below.
+            const VkDeviceSize range = b.binding == gpu::kBindingRefs        ? chunkRange(refs_.size, 4, refChunkShift_, 0)
+                                       : b.binding == gpu::kBindingCellStart ? chunkRange(cellStart_.size, 4, cellChunkShift_, 0)
+                                                                             : VK_WHOLE_SIZE;
+            infos[n] = {bufs[b.binding]->get(), 0, range};
+            writes[n].pBufferInfo = &infos[n];
+        }
         ++n;
     }
     vkUpdateDescriptorSets(ctx_.device(), n, writes, 0, nullptr);
