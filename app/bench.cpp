@@ -140,18 +140,6 @@ std::vector<Variant> variants() {
         add("shared-flip", G::Default, [](Variant& x) { x.change = [](TraceOptions& o) { o.sharedCache = !o.sharedCache; }; });
         add("inline-flip", G::Default, [](Variant& x) { x.change = [](TraceOptions& o) { o.inlineTriangles = !o.inlineTriangles; }; });
         add("texel-flip", G::Default, [](Variant& x) { x.change = [](TraceOptions& o) { o.texelLoads = !o.texelLoads; }; });
-        // One group of arrays at a time through texel views (the others as storage buffers).
-        for (auto [name, bit] : {std::pair{"lookup", gpu::kTexelLookup}, std::pair{"cells", gpu::kTexelCells},
-                                 std::pair{"refs", gpu::kTexelRefs}, std::pair{"tris", gpu::kTexelTris},
-                                 std::pair{"lookup-cells", gpu::kTexelLookup | gpu::kTexelCells}}) {
-            const uint32_t b = bit;
-            add(std::string("texel-") + name, G::Default, [b](Variant& x) {
-                x.change = [b](TraceOptions& o) {
-                    o.texelLoads = true;
-                    o.texelMask = b;
-                };
-            });
-        }
         add("uniform-bbox", G::Uniform, [](Variant& x) { x.bbox = true; });
         add("uniform-radii-flip", G::Uniform, [](Variant& x) { x.change = [](TraceOptions& o) { o.emptyRadii = !o.emptyRadii; }; });
         add("adaptive-tree", G::Adaptive, [](Variant& x) { x.change = [](TraceOptions& o) { o.treeLookup = true; }; });
@@ -183,17 +171,6 @@ std::vector<Variant> variants() {
                     o.texelLoads = !o.texelLoads;
                 };
             });
-            for (auto [name, bit] : {std::pair{"lookup", gpu::kTexelLookup}, std::pair{"cells", gpu::kTexelCells},
-                                     std::pair{"refs", gpu::kTexelRefs}, std::pair{"lookup-cells", gpu::kTexelLookup | gpu::kTexelCells}}) {
-                const uint32_t b = bit;
-                add(std::string("trace-only-texel-") + name, G::Default, [b](Variant& x) {
-                    x.change = [b](TraceOptions& o) {
-                        o.traceOnly = true;
-                        o.texelLoads = true;
-                        o.texelMask = b;
-                    };
-                });
-            }
             // The floor tracer with the watertight test prices exactness.
             add("baseline-woop", G::Uniform, floor(true));
             for (double l : {4.0, 8.0, 16.0}) add("uniform-lambda" + std::to_string(int(l)), G::Uniform, [&](Variant& x) { x.lambda = l; });

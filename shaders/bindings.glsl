@@ -13,11 +13,7 @@ layout(constant_id = kSpecTreeLookup) const bool TREE_LOOKUP = false;
 layout(constant_id = kSpecTraceOnly) const bool TRACE_ONLY = false;
 layout(constant_id = kSpecAccumulate) const bool ACCUMULATE = false;
 layout(constant_id = kSpecInlineTris) const bool INLINE_TRIS = true;
-layout(constant_id = kSpecTexelLoads) const uint TEXEL_LOADS = 0u;
-const bool TEXEL_LOOKUP = (TEXEL_LOADS & kTexelLookup) != 0u;
-const bool TEXEL_CELLS = (TEXEL_LOADS & kTexelCells) != 0u;
-const bool TEXEL_REFS = (TEXEL_LOADS & kTexelRefs) != 0u;
-const bool TEXEL_TRIS = (TEXEL_LOADS & kTexelTris) != 0u;
+layout(constant_id = kSpecTexelLoads) const bool TEXEL_LOADS = false;
 layout(constant_id = kSpecEmptyRadii) const bool EMPTY_RADII = false;
 layout(constant_id = kSpecBaselineWoop) const bool BASELINE_WOOP = false;
 layout(constant_id = kSpecTileOwners) const bool TILE_OWNERS = false;
@@ -95,7 +91,7 @@ layout(std430, set = kSetGrid, binding = kBindingCellChunks) restrict readonly b
 // one array, or chunks of 2^TRI_CHUNK_SHIFT vec4s where the scene passes the device's
 // per-descriptor range (layout.h), each named by a constant index.
 vec4 triVert(uint i) {
-    if (TEXEL_TRIS) return texelFetch(trianglesTexel, int(i));
+    if (TEXEL_LOADS) return texelFetch(trianglesTexel, int(i));
     if (TRI_CHUNK_SHIFT == 0u) return triVerts[i];
     uint j = i & ((1u << TRI_CHUNK_SHIFT) - 1u);
     switch (i >> TRI_CHUNK_SHIFT) {
@@ -110,7 +106,7 @@ vec4 triVert(uint i) {
 // 2^REF_CHUNK_SHIFT where the array passes the device's per-descriptor range (layout.h). Each
 // chunk is named by a constant index, which needs no descriptor-indexing feature.
 uint gridRef(uint k) {
-    if (TEXEL_REFS) return texelFetch(refsTexel, int(k)).x;
+    if (TEXEL_LOADS) return texelFetch(refsTexel, int(k)).x;
     if (REF_CHUNK_SHIFT == 0u) return refs[k];
     uint j = k & ((1u << REF_CHUNK_SHIFT) - 1u);
     switch (k >> REF_CHUNK_SHIFT) {
@@ -129,7 +125,7 @@ uint gridRef(uint k) {
 // references [gridCellStart(c), gridCellStart(c + 1))): one array, or chunks of
 // 2^CELL_CHUNK_SHIFT where it passes the device's per-descriptor range (layout.h).
 uint gridCellStart(uint i) {
-    if (TEXEL_CELLS) return texelFetch(cellStartTexel, int(i)).x;
+    if (TEXEL_LOADS) return texelFetch(cellStartTexel, int(i)).x;
     if (CELL_CHUNK_SHIFT == 0u) return cellStart[i];
     uint j = i & ((1u << CELL_CHUNK_SHIFT) - 1u);
     switch (i >> CELL_CHUNK_SHIFT) {
@@ -142,5 +138,5 @@ uint gridCellStart(uint i) {
 // The grid's lookup data (occupancy bits or tree start nodes), loaded once per workgroup (SHARED_CACHE).
 shared uint sOccupancy[SHARED_WORDS];
 // Word i of the lookup data (kBindingOccupancy) and node i of the split tree, from memory.
-uint lookupWord(uint i) { return TEXEL_LOOKUP ? texelFetch(occupancyTexel, int(i)).x : occupancy[i]; }
-uvec2 treeNode(uint i) { return TEXEL_LOOKUP ? texelFetch(treeTexel, int(i)).xy : treeNodes[i]; }
+uint lookupWord(uint i) { return TEXEL_LOADS ? texelFetch(occupancyTexel, int(i)).x : occupancy[i]; }
+uvec2 treeNode(uint i) { return TEXEL_LOADS ? texelFetch(treeTexel, int(i)).xy : treeNodes[i]; }

@@ -14,7 +14,7 @@ uint lookupVoxel(ivec3 c) {
     uvec3 u = uvec3(c);
     if (!TREE_LOOKUP) {
         uint i = u.x + frame.gridRes.x * (u.y + frame.gridRes.y * u.z);
-        return TEXEL_LOOKUP ? texelFetch(voxelMapTexel, int(i)).x : voxelMap[i];
+        return TEXEL_LOADS ? texelFetch(voxelMapTexel, int(i)).x : voxelMap[i];
     }
     uvec3 cc = u >> frame.occupancy.w;
     uint ci = cc.x + frame.occupancy.x * (cc.y + frame.occupancy.y * cc.z);
@@ -33,7 +33,7 @@ uint lookupVoxel(ivec3 c) {
 // Voxel vi as shared/layout.h declares it, from one aligned 16-byte load (the constructor takes
 // the fields in the header's order; sizeof(AdaptiveVoxel) == 16 is asserted there).
 AdaptiveVoxel loadVoxel(uint vi) {
-    uvec4 v = TEXEL_CELLS ? texelFetch(voxelsTexel, int(vi)) : voxels[vi];
+    uvec4 v = TEXEL_LOADS ? texelFetch(voxelsTexel, int(vi)) : voxels[vi];
     return AdaptiveVoxel(v.x, v.y, v.z, v.w);
 }
 // The voxel's walk box [lo, hi) from its 16-bit fields (shared/layout.h).

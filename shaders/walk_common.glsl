@@ -41,12 +41,12 @@ void testRef(uint k, RayShear sh, float tMin, float tMax, uint skipPrim, inout f
     vec3 v0, v1, v2;
     if (INLINE_TRIS) {
         // The reference's own copy of its triangle: one dependent load fewer.
-        vec4 a = TEXEL_REFS ? texelFetch(refTrisTexel, int(3u * k)) : refTris[3u * k];
+        vec4 a = TEXEL_LOADS ? texelFetch(refTrisTexel, int(3u * k)) : refTris[3u * k];
         tri = floatBitsToUint(a.w);
         if (tri == skipPrim) return;
         v0 = a.xyz;
-        v1 = (TEXEL_REFS ? texelFetch(refTrisTexel, int(3u * k + 1u)) : refTris[3u * k + 1u]).xyz;
-        v2 = (TEXEL_REFS ? texelFetch(refTrisTexel, int(3u * k + 2u)) : refTris[3u * k + 2u]).xyz;
+        v1 = (TEXEL_LOADS ? texelFetch(refTrisTexel, int(3u * k + 1u)) : refTris[3u * k + 1u]).xyz;
+        v2 = (TEXEL_LOADS ? texelFetch(refTrisTexel, int(3u * k + 2u)) : refTris[3u * k + 2u]).xyz;
     } else {
         tri = gridRef(k);
         if (tri == skipPrim) return;

@@ -279,7 +279,7 @@ void Renderer::selectPipeline() {
     spec.set(gpu::kSpecTreeLookup, lookup_->treeLookup);
     spec.set(gpu::kSpecTraceOnly, opt_.traceOnly && !opt_.baseline);
     spec.set(gpu::kSpecInlineTris, inlineTris_);
-    spec.set(gpu::kSpecTexelLoads, texelLoads_ ? opt_.texelMask & gpu::kTexelAll : 0u);
+    spec.set(gpu::kSpecTexelLoads, texelLoads_);
     spec.set(gpu::kSpecRefChunkShift, grid_->refChunkShift());
     spec.set(gpu::kSpecTriChunkShift, scene_->triChunkShift());
     spec.set(gpu::kSpecCellChunkShift, grid_->cellChunkShift());

@@ -45,7 +45,6 @@ struct TraceOptions {
     bool treeLookup = false;     // adaptive grid: descend the split tree, else the per-sub-voxel map where
                                  // the build made one
     bool inlineTriangles = true; // each reference carries a copy of its triangle (where it fits)
-    uint32_t texelMask = gpu::kTexelAll;  // with texelLoads: which arrays (kTexel* bits) are read through views
     bool texelLoads = false;     // the walks and the shading read the grid's arrays and the triangles
                                  // through texel views (where each fits one view and none is bound in
                                  // chunks; else storage buffers, reported as a fallback)

@@ -157,15 +157,10 @@ GT_CONST kSpecTriChunkShift = 24; // uint: vec4s per chunk of kBindingTriangles/
                                   // 0 = one chunk (triVert reads kBindingTriangles directly)
 GT_CONST kSpecCellChunkShift = 25; // uint: entries per chunk of kBindingCellStart/kBindingCellChunks = 2^shift;
                                    // 0 = one chunk (gridCellStart reads kBindingCellStart directly)
-GT_CONST kSpecTexelLoads = 26;  // uint, kTexel* bits: which of the grid's arrays and the triangles the walks and
-                                // the shading read through their texel views (kBinding*Texel) instead of as
-                                // storage buffers (0 = none; views only where no array is bound in chunks and
-                                // each fits the device's maxTexelBufferElements)
-GT_CONST kTexelLookup = 1u;     // the voxel map, the lookup words, the split tree
-GT_CONST kTexelCells = 2u;      // the adaptive voxels, the uniform grid's cell starts
-GT_CONST kTexelRefs = 4u;       // the references and the inline triangle copies
-GT_CONST kTexelTris = 8u;       // the triangles' vertices
-GT_CONST kTexelAll = 15u;
+GT_CONST kSpecTexelLoads = 26;  // bool: the walks and the shading read the grid's arrays and the triangles
+                                // through their texel views (kBinding*Texel) instead of as storage buffers
+                                // (only where no array is bound in chunks and each fits the device's
+                                // maxTexelBufferElements)
 
 // kSpecEffects bits. Shadows stay kSpecShadows (their own switch since the first kernel).
 GT_CONST kFxReflection = 1u;     // mirror rays (mirror materials, and glass's Fresnel reflection)
