@@ -226,7 +226,7 @@ void Renderer::writeFrameSet() {
     VkDescriptorImageInfo image{VK_NULL_HANDLE, color_.view.get(), VK_IMAGE_LAYOUT_GENERAL};
     if (!trianglesView_)
         trianglesView_ = createTexelView(ctx_, scene_->triangles(), *gpu::texelBinding(gpu::kBindingTrianglesTexel));
-    static_assert(sizeof(gpu::kTexelBindings) / sizeof(gpu::kTexelBindings[0]) == 8,
+    static_assert(gpu::texelViewsInSet(gpu::kSetFrame) == 1 && gpu::bindingSet(gpu::kBindingTrianglesTexel) == gpu::kSetFrame,
                   "the frame set has one texel view, the triangles'");
     VkWriteDescriptorSet writes[gpu::kBindingCount];
     uint32_t n = 0;

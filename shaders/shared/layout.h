@@ -465,6 +465,16 @@ inline constexpr TexelBindingDecl kTexelBindings[] = {
     {kBindingRefsTexel, kBindingRefs, 1, false},          {kBindingOccupancyTexel, kBindingOccupancy, 1, false},
     {kBindingTreeTexel, kBindingTree, 2, false},          {kBindingTrianglesTexel, kBindingTriangles, 4, true},
 };
+constexpr uint bindingSet(uint binding) {
+    for (const BindingDecl& d : kBindings)
+        if (d.binding == binding) return d.set;
+    return ~0u;
+}
+constexpr uint texelViewsInSet(uint set) {
+    uint n = 0;
+    for (const BindingDecl& d : kBindings) n += d.type == BindingType::UniformTexel && d.set == set;
+    return n;
+}
 constexpr const TexelBindingDecl* texelBinding(uint binding) {
     for (const TexelBindingDecl& t : kTexelBindings)
         if (t.binding == binding) return &t;
