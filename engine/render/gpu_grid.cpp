@@ -235,16 +235,25 @@ void GpuGrid::buildStartNodes(Occupancy& occ, uint32_t maxWords) const {
             }
 }
 
-// A grid set: this grid's arrays (the inline triangle copies, or the placeholder in their
-// binding) and the variant's lookup buffer.
-bool GpuGrid::texelLoadsAvailable(const Lookup& l) const {
+// What each storage binding of a grid set binds: this grid's arrays (the inline triangle copies,
+// or the placeholder in their binding; the map or its placeholder) and the variant's lookup buffer.
+void GpuGrid::boundBuffers(const Lookup& l, bool inlineTriangles, const vk::Buffer* bufs[gpu::kBindingCount]) const {
+    bufs[gpu::kBindingCellStart] = &cellStart_;
+    bufs[gpu::kBindingRefs] = &refs_;
+    bufs[gpu::kBindingOccupancy] = &l.buffer;
+    bufs[gpu::kBindingVoxels] = &voxels_;
+    bufs[gpu::kBindingTree] = &tree_;
+    bufs[gpu::kBindingVoxelMap] = voxelMap_.get() ? &voxelMap_ : &placeholder_;
+    bufs[gpu::kBindingRefTris] = inlineTriangles ? &refTris_ : &placeholder_;
+}
+
+bool GpuGrid::texelLoadsAvailable(const Lookup& l, bool inlineTriangles) const {
     if (refChunkShift_ || cellChunkShift_) return false;
-    auto fits = [&](uint32_t binding, uint64_t bytes) { return fitsTexelView(ctx_, bytes, *gpu::texelBinding(binding)); };
-    return fits(gpu::kBindingRefsTexel, refs_.size) && fits(gpu::kBindingCellStartTexel, cellStart_.size) &&
-           fits(gpu::kBindingVoxelsTexel, voxels_.size) && fits(gpu::kBindingTreeTexel, tree_.size) &&
-           (!adaptive_ || fits(gpu::kBindingVoxelMapTexel, 4 * uint64_t(adaptive_->voxelMap.size()))) &&
-           (!refTrisAvailable_ || fits(gpu::kBindingRefTrisTexel, 48 * uint64_t(adaptive_ ? adaptive_->refs.size() : uniform_->refs.size()))) &&
-           fits(gpu::kBindingOccupancyTexel, l.buffer.size);
+    const vk::Buffer* bufs[gpu::kBindingCount] = {};
+    boundBuffers(l, inlineTriangles && refTrisAvailable_, bufs);
+    for (const gpu::TexelBindingDecl& t : gpu::kTexelBindings)
+        if (bufs[t.source] && !fitsTexelView(ctx_, bufs[t.source]->size, t)) return false;
+    return true;
 }
 
 // The texel view t of buffer b, made the first time a set binds it.
@@ -255,15 +264,10 @@ VkBufferView GpuGrid::texelView(const vk::Buffer& b, const gpu::TexelBindingDecl
     return views_.back().view.get();
 }
 
+// A grid set: the buffers boundBuffers names, each texel binding a view of its source's buffer.
 void GpuGrid::writeSet(const Lookup& l, bool inlineTriangles, VkDescriptorSet set) {
     const vk::Buffer* bufs[gpu::kBindingCount] = {};
-    bufs[gpu::kBindingCellStart] = &cellStart_;
-    bufs[gpu::kBindingRefs] = &refs_;
-    bufs[gpu::kBindingOccupancy] = &l.buffer;
-    bufs[gpu::kBindingVoxels] = &voxels_;
-    bufs[gpu::kBindingTree] = &tree_;
-    bufs[gpu::kBindingVoxelMap] = voxelMap_.get() ? &voxelMap_ : &placeholder_;
-    bufs[gpu::kBindingRefTris] = inlineTriangles ? &refTris_ : &placeholder_;
+    boundBuffers(l, inlineTriangles, bufs);
     VkDescriptorBufferInfo infos[gpu::kBindingCount];
     VkBufferView views[gpu::kBindingCount];
     VkWriteDescriptorSet writes[gpu::kBindingCount];

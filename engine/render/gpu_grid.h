@@ -80,10 +80,11 @@ public:
     // use; only where inlineTrianglesAvailable()) or with the references alone. The lookup data
     // does not depend on the choice, so switching it allocates and writes one set, once.
     VkDescriptorSet descriptorSet(const Lookup& l, bool inlineTriangles);
-    // The walk's arrays and lookup l's data fit the device's texel-buffer views
+    // The arrays set descriptorSet(l, inlineTriangles) binds (call it first: it uploads the map
+    // and the inline copies) and lookup l's data fit the device's texel-buffer views
     // (maxTexelBufferElements) and none is bound in chunks, so the walk may read them through
     // texelFetch (kSpecTexelLoads).
-    bool texelLoadsAvailable(const Lookup& l) const;
+    bool texelLoadsAvailable(const Lookup& l, bool inlineTriangles) const;
 
     // What a frame binds with lookup l and reads, per structure (name, bytes), placeholders
     // left out; inline triangles only where the frame reads them.
@@ -96,6 +97,7 @@ private:
     void uploadRefs(const std::vector<uint32_t>& refs, const char* what);
     void ensureInlineTriangles();
     void buildStartNodes(Occupancy& occ, uint32_t maxWords) const;
+    void boundBuffers(const Lookup& l, bool inlineTriangles, const vk::Buffer* bufs[gpu::kBindingCount]) const;
     void writeSet(const Lookup& l, bool inlineTriangles, VkDescriptorSet set);
     VkBufferView texelView(const vk::Buffer& b, const gpu::TexelBindingDecl& t);
     void ensureMap();

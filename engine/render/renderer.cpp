@@ -146,9 +146,8 @@ void Renderer::apply() {
     inlineTris_ = opt_.inlineTriangles && !opt_.baseline && grid_->inlineTrianglesAvailable();
     gridSet_ = grid_->descriptorSet(*lookup_, inlineTris_);
     // The texel views where every array fits one (the baseline kernel reads storage buffers).
-    texelLoads_ = opt_.texelLoads && !opt_.baseline && grid_->texelLoadsAvailable(*lookup_) &&
-                  scene_->triChunkShift() == 0 &&
-                  fitsTexelView(ctx_, scene_->triangles().size, *gpu::texelBinding(gpu::kBindingTrianglesTexel));
+    texelLoads_ = opt_.texelLoads && !opt_.baseline && grid_->texelLoadsAvailable(*lookup_, inlineTris_) &&
+                  sceneFitsTexelViews();
     scheduleFor({opt_.width, opt_.height}, groupsX_, groupsY_);
     ensureOutputs();
     selectPipeline();
@@ -208,8 +207,8 @@ void Renderer::ensureOutputs() {
     writeFrameSet();
 }
 
-void Renderer::writeFrameSet() {
-    const vk::Buffer* bufs[gpu::kBindingCount] = {};
+// What each buffer binding of the frame set binds.
+void Renderer::frameBuffers(const vk::Buffer* bufs[gpu::kBindingCount]) const {
     bufs[gpu::kBindingFrame] = &frameUbo_;
     bufs[gpu::kBindingTriangles] = &scene_->triangles();
     bufs[gpu::kBindingMaterials] = &scene_->materials();
@@ -222,12 +221,24 @@ void Renderer::writeFrameSet() {
     bufs[gpu::kBindingTexels] = &scene_->texels();
     bufs[gpu::kBindingLightTris] = &scene_->lightTriangles();
     bufs[gpu::kBindingAccum] = &accum_;
+}
+
+// The scene's arrays the frame set also binds as texel views fit one each, and the triangles
+// are bound whole.
+bool Renderer::sceneFitsTexelViews() const {
+    if (scene_->triChunkShift() != 0) return false;
+    const vk::Buffer* bufs[gpu::kBindingCount] = {};
+    frameBuffers(bufs);
+    for (const gpu::TexelBindingDecl& t : gpu::kTexelBindings)
+        if (bufs[t.source] && !fitsTexelView(ctx_, bufs[t.source]->size, t)) return false;
+    return true;
+}
+
+void Renderer::writeFrameSet() {
+    const vk::Buffer* bufs[gpu::kBindingCount] = {};
+    frameBuffers(bufs);
     VkDescriptorBufferInfo infos[gpu::kBindingCount];
     VkDescriptorImageInfo image{VK_NULL_HANDLE, color_.view.get(), VK_IMAGE_LAYOUT_GENERAL};
-    if (!trianglesView_)
-        trianglesView_ = createTexelView(ctx_, scene_->triangles(), *gpu::texelBinding(gpu::kBindingTrianglesTexel));
-    static_assert(gpu::texelViewsInSet(gpu::kSetFrame) == 1 && gpu::bindingSet(gpu::kBindingTrianglesTexel) == gpu::kSetFrame,
-                  "the frame set has one texel view, the triangles'");
     VkWriteDescriptorSet writes[gpu::kBindingCount];
     uint32_t n = 0;
     for (const gpu::BindingDecl& b : gpu::kBindings) {
@@ -241,7 +252,11 @@ void Renderer::writeFrameSet() {
         if (b.type == gpu::BindingType::StorageImage) {
             w.pImageInfo = &image;
         } else if (b.type == gpu::BindingType::UniformTexel) {
-            w.pTexelBufferView = trianglesView_.ptr();
+            // A texel view of the scene buffer its storage binding names (kTexelBindings), made
+            // once: the scene does not change.
+            const gpu::TexelBindingDecl& t = *gpu::texelBinding(b.binding);
+            if (!frameViews_[b.binding]) frameViews_[b.binding] = createTexelView(ctx_, *bufs[t.source], t);
+            w.pTexelBufferView = frameViews_[b.binding].ptr();
         } else {
             // Dynamic bindings see one slot's part; the offset picks the slot. The triangles'
             // first chunk where they are bound in chunks.

@@ -207,6 +207,8 @@ private:
     void apply();
     void ensureOutputs();
     void writeFrameSet();
+    void frameBuffers(const vk::Buffer* bufs[gpu::kBindingCount]) const;
+    bool sceneFitsTexelViews() const;
     VkDeviceSize triangleChunkRange(uint32_t c) const;  // bytes chunk c of the triangles binds
     void selectPipeline();
     void scheduleFor(VkExtent2D extent, uint32_t& gx, uint32_t& gy) const;
@@ -250,7 +252,7 @@ private:
     vk::UniquePipelineLayout pipelineLayout_;
     vk::UniqueDescriptorPool framePool_;
     VkDescriptorSet frameSet_ = VK_NULL_HANDLE;
-    vk::UniqueBufferView trianglesView_;       // kBindingTrianglesTexel
+    vk::UniqueBufferView frameViews_[gpu::kBindingCount];  // the frame set's texel views, by binding
     vk::UniqueShaderModule module_, baselineModule_;
     std::map<std::vector<uint32_t>, vk::UniquePipeline> pipelines_;  // by module and specialization
     VkPipeline pipeline_ = VK_NULL_HANDLE;

@@ -454,7 +454,9 @@ inline constexpr BindingDecl kBindings[] = {
     {kBindingTrianglesTexel, kSetFrame, BindingType::UniformTexel},
 };
 // Each texel view's storage binding (whose buffer it views) and texel: 4 bytes a component,
-// `components` of them (1, 2 or 4), float or unsigned.
+// `components` of them (1, 2 or 4), float or unsigned. bindings.glsl declares each view with the
+// matching sampler type (samplerBuffer for float, usamplerBuffer for unsigned); the validation
+// layer checks view format against sampler type on every dispatch the tests record.
 struct TexelBindingDecl {
     uint binding, source, components;
     bool isFloat;
@@ -465,16 +467,6 @@ inline constexpr TexelBindingDecl kTexelBindings[] = {
     {kBindingRefsTexel, kBindingRefs, 1, false},          {kBindingOccupancyTexel, kBindingOccupancy, 1, false},
     {kBindingTreeTexel, kBindingTree, 2, false},          {kBindingTrianglesTexel, kBindingTriangles, 4, true},
 };
-constexpr uint bindingSet(uint binding) {
-    for (const BindingDecl& d : kBindings)
-        if (d.binding == binding) return d.set;
-    return ~0u;
-}
-constexpr uint texelViewsInSet(uint set) {
-    uint n = 0;
-    for (const BindingDecl& d : kBindings) n += d.type == BindingType::UniformTexel && d.set == set;
-    return n;
-}
 constexpr const TexelBindingDecl* texelBinding(uint binding) {
     for (const TexelBindingDecl& t : kTexelBindings)
         if (t.binding == binding) return &t;
