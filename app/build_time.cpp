@@ -98,8 +98,8 @@ Scene load(std::string name) {
 }
 
 // FNV-1a over the bytes of a vector (the build's output arrays, for bit-identity checks).
-template <typename T>
-uint64_t hashOf(const std::vector<T>& v, uint64_t h = 1469598103934665603ull) {
+template <typename T, typename A>
+uint64_t hashOf(const std::vector<T, A>& v, uint64_t h = 1469598103934665603ull) {
     const unsigned char* p = reinterpret_cast<const unsigned char*>(v.data());
     for (size_t i = 0; i < v.size() * sizeof(T); ++i) h = (h ^ p[i]) * 1099511628211ull;
     return h;

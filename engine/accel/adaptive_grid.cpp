@@ -59,8 +59,8 @@ struct alignas(64) TriangleBox {
 };
 
 struct TriangleSet {
-    std::vector<TriangleBox> box;
-    std::vector<std::array<glm::vec3, 3>> corners;  // the vertices, together (the SAT reads them)
+    HugeVector<TriangleBox> box;
+    HugeVector<std::array<glm::vec3, 3>> corners;  // the vertices, together (the SAT reads them)
     std::vector<uint32_t> listed;   // what the grid lists, ascending: all but those with a repeated vertex
     size_t size() const { return box.size(); }
     uint64_t bytes() const { return box.size() * (sizeof(TriangleBox) + 3 * sizeof(glm::vec3) + 1) + listed.size() * 4; }
@@ -70,9 +70,7 @@ struct TriangleSet {
 TriangleSet classifyTriangles(const Scene& scene, unsigned threads) {
     const size_t n = scene.triangleCount();
     TriangleSet ts;
-    reserveHuge(ts.box, n);
     ts.box.resize(n);
-    reserveHuge(ts.corners, n);
     ts.corners.resize(n);
     std::vector<uint8_t> keep(n);
     parallelRanges(n, threads, [&](unsigned, size_t begin, size_t end) {
@@ -660,8 +658,6 @@ public:
     }
 
     explicit OccupiedBits(const AdaptiveGrid& g) : l_(g.lattice), wx_(words(l_.x)), wy_(words(l_.y)) {
-        reserveHuge(alongX_, size_t(wx_) * l_.y * l_.z);
-        reserveHuge(alongY_, size_t(wy_) * l_.z * l_.x);
         alongX_.assign(size_t(wx_) * l_.y * l_.z, 0);
         alongY_.assign(size_t(wy_) * l_.z * l_.x, 0);
         for (const AdaptiveVoxel& v : g.voxels) {
@@ -751,7 +747,7 @@ private:
 
     glm::uvec3 l_;
     uint32_t wx_, wy_;
-    std::vector<uint64_t> alongX_, alongY_;
+    HugeVector<uint64_t> alongX_, alongY_;
 };
 
 // A split-tree node with its lattice box (boxes follow from the planes on the way down).
@@ -1003,7 +999,7 @@ uint32_t flattenTree(AdaptiveGrid& g, SplitTree& t, unsigned threads) {
     };
     size_t nodes = 1;
     for (const NodeStore& d : t.store) nodes += d.size();
-    reserveHuge(g.tree, nodes);
+    g.tree.reserve(nodes);
     std::vector<Pending> stack{{&t.root, ~0u, 0}};
     std::vector<BuildNode*> leaves;
     leaves.reserve(nodes / 2 + 1);
@@ -1028,7 +1024,7 @@ uint32_t flattenTree(AdaptiveGrid& g, SplitTree& t, unsigned threads) {
     }
     if (totalRefs > 0xFFFFFFFFull) throw Error("adaptive grid build: references exceed 2^32-1");
     // Voxels with their reference ranges in leaf order, then the lists copied on the threads.
-    reserveHuge(g.voxels, leaves.size());
+    g.voxels.reserve(leaves.size());
     g.voxels.resize(leaves.size());
     uint32_t next = 0;
     for (uint32_t vi = 0; vi < leaves.size(); ++vi) {
@@ -1040,7 +1036,7 @@ uint32_t flattenTree(AdaptiveGrid& g, SplitTree& t, unsigned threads) {
         v.refCount = uint32_t(b.tris.size());
         next += v.refCount;
     }
-    reserveHuge(g.refs, totalRefs);
+    g.refs.reserve(totalRefs);
     g.refs.resize(totalRefs);
     // The lists are freed with the tree, on this thread: freed on the copying threads (most
     // were allocated on others) they took longer.
@@ -1057,7 +1053,7 @@ uint32_t flattenTree(AdaptiveGrid& g, SplitTree& t, unsigned threads) {
 // Step 5: the per-sub-voxel map (voxel index per sub-voxel, x fastest), written by voxels on
 // the threads (voxels tile the lattice: each entry is written once).
 void buildVoxelMap(AdaptiveGrid& g, unsigned threads) {
-    reserveHuge(g.voxelMap, g.latticeCount());
+    g.voxelMap.reserve(g.latticeCount());
     g.voxelMap.resize(g.latticeCount());
     parallelChunks(g.voxels.size(), 256, threads, [&](size_t begin, size_t end) {
         for (size_t vi = begin; vi < end; ++vi) {
@@ -1275,7 +1271,7 @@ CpuHit traceAdaptiveCpu(const Scene& scene, const AdaptiveGrid& grid, const glm:
     const RayShear sh = makeShear(d);
     hit.cellsVisited = walkAdaptiveGrid(grid, o, d, tMin, tMax, [&](uint32_t vi, float tExit) {
         const AdaptiveVoxel& v = grid.voxels[vi];
-        if (testRefs(scene, grid.refs, v.refStart, v.refStart + v.refCount, sh, o, tMin, tMax, anyHit, skipPrim, hit))
+        if (testRefs(scene, grid.refs.data(), v.refStart, v.refStart + v.refCount, sh, o, tMin, tMax, anyHit, skipPrim, hit))
             return true;
         return hit.hit() && hit.t <= tExit;
     });

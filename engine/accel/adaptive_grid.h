@@ -236,10 +236,10 @@ struct AdaptiveGrid {
     glm::uvec3 lattice{1};      // sub-voxels per axis (each <= 2^16)
     glm::vec3 subSize{1};       // box extent / lattice
     glm::dvec3 enlarge{0};      // world enlargement of voxel boxes per side used for insertion
-    std::vector<AdaptiveVoxel> voxels;
-    std::vector<uint32_t> refs;          // triangle indices, sorted ascending within a voxel
-    std::vector<uint32_t> voxelMap;      // per sub-voxel: voxel index (x fastest); empty for large lattices
-    std::vector<AdaptiveNode> tree;      // depth-first, root = 0
+    HugeVector<AdaptiveVoxel> voxels;
+    HugeVector<uint32_t> refs;           // triangle indices, sorted ascending within a voxel
+    HugeVector<uint32_t> voxelMap;       // per sub-voxel: voxel index (x fastest); empty for large lattices
+    HugeVector<AdaptiveNode> tree;       // depth-first, root = 0
     AdaptiveStats stats;
 
     bool hasMap() const { return !voxelMap.empty(); }

@@ -6,6 +6,8 @@
 #include <ctime>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
+#include <new>
 #include <thread>
 #include <vector>
 
@@ -108,6 +110,22 @@ void adviseHugePages(void* p, size_t bytes) {
     (void)p;
     (void)bytes;
 #endif
+}
+
+void* allocateHuge(size_t bytes, size_t align) {
+    constexpr size_t kHuge = size_t(2) << 20;
+    void* p = nullptr;
+    if (bytes < kHuge) {
+        if (align <= alignof(std::max_align_t)) p = std::malloc(std::max<size_t>(bytes, 1));
+        else p = std::aligned_alloc(align, (std::max<size_t>(bytes, 1) + align - 1) / align * align);
+    } else {
+        const size_t rounded = (bytes + kHuge - 1) / kHuge * kHuge;
+        if (rounded < bytes) throw std::bad_alloc();
+        p = std::aligned_alloc(kHuge, rounded);
+        if (p != nullptr) adviseHugePages(p, rounded);
+    }
+    if (p == nullptr) throw std::bad_alloc();
+    return p;
 }
 
 namespace {

@@ -3,7 +3,9 @@
 // twin of clipToGrid in shaders/dda_uniform.glsl), and the build's thread helpers.
 #include <cmath>
 #include <cstddef>
+#include <cstdlib>
 #include <functional>
+#include <new>
 #include <string>
 #include <vector>
 
@@ -85,11 +87,32 @@ void parallelChunks(size_t count, size_t chunk, unsigned threads, const std::fun
 // No effect below 2 MiB, where the system has no transparent huge pages, or off Linux.
 void adviseHugePages(void* p, size_t bytes);
 
-// v.reserve(n), advised for huge pages (for arrays filled right after).
+// Storage for the grids' big arrays (HugeVector): a block of 2 MiB or more starts on a
+// 2 MiB boundary, is a whole number of 2 MiB long and is advised for huge pages, so that all of it
+// can be backed by huge pages. A malloc'd block starts just past a 4 KiB boundary and ends
+// anywhere, so up to 4 MiB of it (its partial 2 MiB at both ends) took 4 KiB faults, about 9 µs
+// each on the VM measured (docs/build-time.md). Smaller blocks come from malloc.
+// Aligned to at least `align` (a power of two up to 2 MiB).
+void* allocateHuge(size_t bytes, size_t align);  // throws std::bad_alloc; free with std::free
+
 template <typename T>
-void reserveHuge(std::vector<T>& v, size_t n) {
-    v.reserve(n);
-    adviseHugePages(v.data(), v.capacity() * sizeof(T));
-}
+struct HugePageAllocator {
+    using value_type = T;
+    HugePageAllocator() = default;
+    template <typename U>
+    HugePageAllocator(const HugePageAllocator<U>&) noexcept {}
+    T* allocate(size_t n) {
+        if (n > size_t(-1) / sizeof(T)) throw std::bad_alloc();
+        return static_cast<T*>(allocateHuge(n * sizeof(T), alignof(T)));
+    }
+    void deallocate(T* p, size_t) noexcept { std::free(p); }
+    template <typename U>
+    bool operator==(const HugePageAllocator<U>&) const noexcept { return true; }
+    template <typename U>
+    bool operator!=(const HugePageAllocator<U>&) const noexcept { return false; }
+};
+
+template <typename T>
+using HugeVector = std::vector<T, HugePageAllocator<T>>;
 
 }  // namespace gt

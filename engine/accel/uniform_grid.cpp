@@ -155,7 +155,7 @@ void layGrid(UniformGrid& g, const Scene& scene, const GridBuildOptions& options
 struct FoundCells {
     std::vector<std::vector<uint32_t>> perThread;
     std::vector<uint32_t> perTriangle;
-    std::vector<uint32_t> counts;  // references per cell
+    HugeVector<uint32_t> counts;  // references per cell
     uint64_t refs = 0;
 };
 
@@ -168,7 +168,6 @@ void findCells(FoundCells& f, const UniformGrid& g, const Scene& scene, const Gr
     const size_t numTris = scene.triangleCount();
     const uint64_t limit = options.maxBuildBytes;
     const bool concurrent = std::min<size_t>(threads, numTris) > 1;  // else plain increments
-    reserveHuge(f.counts, g.cellCount());
     f.counts.assign(g.cellCount(), 0);
     f.perTriangle.assign(numTris, 0);
     f.perThread.resize(threads);
@@ -207,9 +206,8 @@ void findCells(FoundCells& f, const UniformGrid& g, const Scene& scene, const Gr
 }
 
 // Step 3 (pass 2): exclusive prefix sum of the counts into cellStart (numCells + 1 entries).
-void prefixSum(UniformGrid& g, const std::vector<uint32_t>& counts) {
+void prefixSum(UniformGrid& g, const HugeVector<uint32_t>& counts) {
     const uint64_t numCells = g.cellCount();
-    reserveHuge(g.cellStart, numCells + 1);
     g.cellStart.resize(numCells + 1);
     uint64_t running = 0;
     for (uint64_t c = 0; c < numCells; ++c) {
@@ -225,7 +223,6 @@ void insertRefs(UniformGrid& g, FoundCells& f, unsigned threads) {
     const size_t numTris = f.perTriangle.size();
     const bool concurrent = std::min<size_t>(threads, numTris) > 1;
     for (uint64_t c = 0; c < g.cellCount(); ++c) f.counts[c] = g.cellStart[c];
-    reserveHuge(g.refs, f.refs);
     g.refs.resize(f.refs);
     parallelRanges(numTris, threads, [&](unsigned t, size_t begin, size_t end) {
         const std::vector<uint32_t>& list = f.perThread[t];

@@ -63,8 +63,8 @@ struct UniformGrid {
     glm::uvec3 res{1};        // cells per axis
     glm::vec3 cellSize{1};    // box extent / res
     glm::dvec3 enlarge{0};    // enlargement of cell boxes per side used for insertion
-    std::vector<uint32_t> cellStart;  // numCells + 1
-    std::vector<uint32_t> refs;       // triangle indices
+    HugeVector<uint32_t> cellStart;  // numCells + 1
+    HugeVector<uint32_t> refs;       // triangle indices
     GridStats stats;
 
     uint64_t cellCount() const { return uint64_t(res.x) * res.y * res.z; }

@@ -95,14 +95,14 @@ CpuHit traceUniformCpu(const Scene& scene, const UniformGrid& grid, const Occupa
     const RayShear sh = makeShear(d);
     hit.cellsVisited = walkUniformGrid(grid, occ, o, d, tMin, tMax, [&](const glm::ivec3& c, float tExit) {
         const uint32_t ci = grid.cellIndex(glm::uvec3(c));
-        if (testRefs(scene, grid.refs, grid.cellStart[ci], grid.cellStart[ci + 1], sh, o, tMin, tMax, anyHit, skipPrim, hit))
+        if (testRefs(scene, grid.refs.data(), grid.cellStart[ci], grid.cellStart[ci + 1], sh, o, tMin, tMax, anyHit, skipPrim, hit))
             return true;
         return hit.hit() && hit.t <= tExit;
     });
     return hit;
 }
 
-bool testRefs(const Scene& scene, const std::vector<uint32_t>& refs, uint32_t begin, uint32_t end, const RayShear& sh,
+bool testRefs(const Scene& scene, const uint32_t* refs, uint32_t begin, uint32_t end, const RayShear& sh,
               const glm::vec3& o, float tMin, float tMax, bool anyHit, uint32_t skipPrim, CpuHit& hit) {
     for (uint32_t k = begin; k < end; ++k) {
         const uint32_t tri = refs[k];

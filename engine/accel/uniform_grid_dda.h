@@ -37,7 +37,7 @@ struct CpuHit {
 // The loop over one cell's or voxel's references refs[begin, end) both CPU walks run, as the
 // shader's: each triangle but skipPrim tested (counted in hit.trisTested) for a hit in
 // [tMin, min(hit.t, tMax)], the nearest kept in `hit`. True when anyHit and one was found.
-bool testRefs(const Scene& scene, const std::vector<uint32_t>& refs, uint32_t begin, uint32_t end, const RayShear& sh,
+bool testRefs(const Scene& scene, const uint32_t* refs, uint32_t begin, uint32_t end, const RayShear& sh,
               const glm::vec3& o, float tMin, float tMax, bool anyHit, uint32_t skipPrim, CpuHit& hit);
 
 // Nearest hit (or any hit) through the grid, exactly as the shader's traceUniform.

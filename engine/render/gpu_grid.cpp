@@ -124,7 +124,7 @@ std::vector<std::pair<const char*, uint64_t>> GpuGrid::boundBytes(const Lookup& 
 
 // The references: one buffer, bound whole where it fits the device's per-descriptor range, else
 // in chunks of the largest power of two of references within it (kBindingRefChunks, layout.h).
-void GpuGrid::uploadRefs(const std::vector<uint32_t>& refs, const char* what) {
+void GpuGrid::uploadRefs(const HugeVector<uint32_t>& refs, const char* what) {
     const uint64_t bytes = uint64_t(refs.size()) * 4;
     refChunkShift_ = gt::refChunkShift(refs.size(), ctx_.limits().maxStorageBufferRange, ctx_.limits().minStorageBufferOffsetAlignment);
     refs_ = vk::createStorageBuffer(ctx_, refs.data(), bytes, what, refChunkShift_ != 0);
@@ -135,7 +135,7 @@ void GpuGrid::uploadRefs(const std::vector<uint32_t>& refs, const char* what) {
 void GpuGrid::ensureInlineTriangles() {
     if (refTris_.get()) return;
     const std::vector<glm::vec4>& tri = scene_.packedTriangles();
-    const std::vector<uint32_t>& r = uniform_ ? uniform_->refs : adaptive_->refs;
+    const HugeVector<uint32_t>& r = uniform_ ? uniform_->refs : adaptive_->refs;
     std::vector<glm::vec4> inl(size_t(r.size()) * 3);
     for (size_t k = 0; k < r.size(); ++k) {
         const uint32_t t = r[k];

@@ -94,7 +94,7 @@ private:
     GpuGrid(const vk::Context& ctx, const GpuScene& scene, const UniformGrid* uniform, const AdaptiveGrid* adaptive);
     void uploadUniform();
     void uploadAdaptive();
-    void uploadRefs(const std::vector<uint32_t>& refs, const char* what);
+    void uploadRefs(const HugeVector<uint32_t>& refs, const char* what);
     void ensureInlineTriangles();
     void buildStartNodes(Occupancy& occ, uint32_t maxWords) const;
     void boundBuffers(const Lookup& l, bool inlineTriangles, const vk::Buffer* bufs[gpu::kBindingCount]) const;

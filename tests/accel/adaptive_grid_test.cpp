@@ -774,7 +774,7 @@ TEST(AdaptiveGrid, EmptyScene) {
     EXPECT_EQ(g.voxels[0].hi, uvec3(1));
     EXPECT_EQ(g.voxels[0].refCount, 0u);
     EXPECT_TRUE(g.refs.empty());
-    EXPECT_EQ(g.voxelMap, std::vector<uint32_t>({0}));
+    EXPECT_EQ(g.voxelMap, HugeVector<uint32_t>({0}));
     ASSERT_EQ(g.tree.size(), 1u);
     EXPECT_EQ(g.tree[0].axisPlane, 3u);
     EXPECT_EQ(g.tree[0].right, 0u);

@@ -294,7 +294,7 @@ TEST(UniformGrid, EmptyScene) {
     const gt::Scene s;
     const gt::UniformGrid g = gt::buildUniformGrid(s);
     EXPECT_EQ(g.res, uvec3(1));
-    EXPECT_EQ(g.cellStart, std::vector<uint32_t>({0, 0}));
+    EXPECT_EQ(g.cellStart, gt::HugeVector<uint32_t>({0, 0}));
     EXPECT_TRUE(g.refs.empty());
     for (int k = 0; k < 3; ++k) EXPECT_GT(g.box.hi[k] - g.box.lo[k], 0.0f);
     EXPECT_EQ(g.stats.emptyFraction, 1.0);
