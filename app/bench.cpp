@@ -173,8 +173,9 @@ std::vector<Variant> variants() {
             });
             // The floor tracer with the watertight test prices exactness.
             add("baseline-woop", G::Uniform, floor(true));
-            for (double l : {4.0, 8.0, 16.0}) add("uniform-lambda" + std::to_string(int(l)), G::Uniform, [&](Variant& x) { x.lambda = l; });
         }
+        // The uniform walk at the floor's densities (where one lambda does not fit all scenes).
+        for (double l : {4.0, 8.0, 16.0}) add("uniform-lambda" + std::to_string(int(l)), G::Uniform, [&](Variant& x) { x.lambda = l; });
     }
     return v;
 }

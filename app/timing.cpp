@@ -25,13 +25,19 @@ double median(std::vector<double> v) {
 }  // namespace
 
 FrameTimes timeFrames(Renderer& renderer, const Camera& cam, int frames) {
-    // Warm-up: at least 2 frames and 0.3 s of rendering, so a GPU has left its idle clocks
-    // (a discrete GPU measured cold runs several times slower) and caches are filled.
+    // Warm-up: at least 2 frames and 0.3 s of rendering (2 s on a GPU's first call in the
+    // process), so a GPU has left its idle clocks and caches are filled. Counted in time, not
+    // frames: after a 200-frame cap (6 ms of 30 µs frames) the H100's first round of the suite
+    // ran some cases 1.7-5x slower than the rounds after it, every frame alike (docs/benchmarks.md).
     FrameTimes t;
+    static bool firstOnGpu = true;
+    const bool gpu = !renderer.context().isCpu();
+    const auto warmUp = std::chrono::milliseconds(gpu && firstOnGpu ? 2000 : 300);
+    if (gpu) firstOnGpu = false;
     const auto start = std::chrono::steady_clock::now();
-    for (int i = 0; i < 200; ++i) {
+    for (int i = 0;; ++i) {
         renderer.render(cam);
-        if (i >= 1 && std::chrono::steady_clock::now() - start > std::chrono::milliseconds(300)) break;
+        if (i >= 1 && std::chrono::steady_clock::now() - start > warmUp) break;
     }
     std::vector<double> cpu;
     for (int i = 0; i < frames; ++i) {

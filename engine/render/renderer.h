@@ -117,6 +117,7 @@ public:
     // another grid, without binding it, so that a later setGrid(grid) costs nothing.
     void prepareFor(GpuGrid& grid);
     const GpuScene& scene() const { return *scene_; }
+    const vk::Context& context() const { return ctx_; }
 
     // Applies options: the pipeline variant (from the cache or compiled), the grid's lookup
     // data and the schedule; outputs are reallocated only when their size or kind changes, and
