@@ -740,9 +740,13 @@ private:
             row[w] |= mask(w == a / 64 ? a % 64 : 0, w == (b - 1) / 64 ? (b - 1) % 64 + 1 : 64);
     }
     static bool test(const uint64_t* row, uint32_t a, uint32_t b) {
-        for (uint32_t w = a / 64; w <= (b - 1) / 64; ++w)
-            if (row[w] & mask(w == a / 64 ? a % 64 : 0, w == (b - 1) / 64 ? (b - 1) % 64 + 1 : 64)) return true;
-        return false;
+        const uint32_t wa = a / 64, wb = (b - 1) / 64;
+        const uint64_t first = ~0ull << (a % 64), last = ~0ull >> (63 - (b - 1) % 64);
+        if (wa == wb) return (row[wa] & first & last) != 0;
+        if (row[wa] & first) return true;
+        for (uint32_t w = wa + 1; w < wb; ++w)
+            if (row[w]) return true;
+        return (row[wb] & last) != 0;
     }
 
     glm::uvec3 l_;
