@@ -226,6 +226,37 @@ public:
         return Result::Kept;
     }
     void released(uint64_t bytes) { bytes_.fetch_sub(bytes, std::memory_order_relaxed); }  // a parent's list
+
+    // One thread's accounting not yet added to the shared counts (buildParallel, where a budget
+    // passed only discards the tree for the sequential rule): the shared atomics, one cache line
+    // for both threads, are touched once every kFlushSplits splits or kFlushBytes bytes instead of
+    // four times a split (they were half of the split loop's own samples on two threads). The
+    // voxel and reference counts only grow, so a budget is passed by the counts flushed at some
+    // point exactly when the exact accounting would pass it; the bytes held may pass the byte
+    // limit by up to kFlushBytes a thread (plus one split) before a flush sees it.
+    struct Pending {
+        uint64_t voxels = 0, refs = 0;
+        int64_t bytes = 0;
+        uint32_t splits = 0;
+    };
+    static constexpr uint32_t kFlushSplits = 256;
+    static constexpr int64_t kFlushBytes = int64_t(1) << 20;
+    // Accounts the split of n into l and r in p; false once the flushed counts pass a budget.
+    bool addSplit(Pending& p, const BuildNode& n, const BuildNode& l, const BuildNode& r) {
+        p.voxels += 1;
+        p.refs += uint64_t(l.count) + r.count - n.count;
+        p.bytes += int64_t(BuildBytes::kPerSplit + 4 * (uint64_t(l.tris.capacity()) + r.tris.capacity()));
+        return ++p.splits < kFlushSplits && p.bytes < kFlushBytes ? true : flush(p);
+    }
+    static void release(Pending& p, uint64_t bytes) { p.bytes -= int64_t(bytes); }
+    // Adds p to the shared counts and clears it; false if they pass a budget.
+    bool flush(Pending& p) {
+        const uint64_t v = voxels_.fetch_add(p.voxels, std::memory_order_relaxed) + p.voxels;
+        const uint64_t r = refs_.fetch_add(p.refs, std::memory_order_relaxed) + p.refs;
+        const uint64_t b = bytes_.fetch_add(uint64_t(p.bytes), std::memory_order_relaxed) + uint64_t(p.bytes);
+        p = Pending{};
+        return v <= maxVoxels_ && r <= maxRefs_ && !overBuildLimit(b, limit_);
+    }
     uint64_t voxels() const { return voxels_.load(); }
     uint64_t refs() const { return refs_.load(); }
     uint64_t bytes() const { return bytes_.load(); }
@@ -446,13 +477,14 @@ bool buildParallel(const Splitter& sp, BuildNode* root, unsigned threads, SplitB
     store.resize(threads);
 
     // Splits a node and then its left child and so on, handing right children to idle threads.
-    auto descend = [&](BuildNode* n, NodeStore& mine, std::vector<BuildNode*>& local, SplitScratch& scratch) {
+    auto descend = [&](BuildNode* n, NodeStore& mine, std::vector<BuildNode*>& local, SplitScratch& scratch,
+                       SplitBudget::Pending& pending) {
         while (sp.wantsSplit(*n)) {
             BuildNode* l = mine.add();
             BuildNode* r = mine.add();
             const bool kept = sp.split(*n, *l, *r, scratch);
-            if (!kept || budget.trySplit(*n, *l, *r) != SplitBudget::Result::Kept) {
-                if (kept) {  // a budget would be passed: the sequential build decides
+            if (!kept || !budget.addSplit(pending, *n, *l, *r)) {
+                if (kept) {  // a budget is passed: the sequential build decides
                     Splitter::undo(*n);
                     abort.store(true);
                 }
@@ -460,7 +492,7 @@ bool buildParallel(const Splitter& sp, BuildNode* root, unsigned threads, SplitB
                 mine.removeLast();
                 return;
             }
-            budget.released(Splitter::commit(*n));
+            SplitBudget::release(pending, Splitter::commit(*n));
             n->left = l;
             n->right = r;
             if (waitingHint.load(std::memory_order_relaxed) != 0) {
@@ -476,6 +508,7 @@ bool buildParallel(const Splitter& sp, BuildNode* root, unsigned threads, SplitB
     auto worker = [&](unsigned t) {
         SplitScratch scratch;
         std::vector<BuildNode*> local;
+        SplitBudget::Pending pending;
         for (;;) {
             {
                 std::unique_lock<std::mutex> lock(mutex);
@@ -485,6 +518,7 @@ bool buildParallel(const Splitter& sp, BuildNode* root, unsigned threads, SplitB
                 --waiting;
                 waitingHint.store(waiting, std::memory_order_relaxed);
                 if (shared.empty() || abort.load()) {
+                    if (!budget.flush(pending)) abort.store(true);
                     cv.notify_all();
                     return;
                 }
@@ -495,7 +529,7 @@ bool buildParallel(const Splitter& sp, BuildNode* root, unsigned threads, SplitB
             while (!local.empty() && !abort.load(std::memory_order_relaxed)) {
                 BuildNode* n = local.back();
                 local.pop_back();
-                descend(n, store[t], local, scratch);
+                descend(n, store[t], local, scratch, pending);
             }
             local.clear();
             std::lock_guard<std::mutex> lock(mutex);
