@@ -208,8 +208,7 @@ public:
     enum class Result { Kept, OverCount, OverBytes };
     // Accounts the split of n into l and r unless it would pass a budget (then nothing changes).
     Result trySplit(const BuildNode& n, const BuildNode& l, const BuildNode& r) {
-        const uint64_t addRefs = uint64_t(l.count) + r.count - n.count;  // >= 0: every listed triangle goes to a side
-        const uint64_t addBytes = BuildBytes::kPerSplit + 4 * (uint64_t(l.tris.capacity()) + r.tris.capacity());
+        const uint64_t addRefs = refsAdded(n, l, r), addBytes = bytesAdded(l, r);
         if (voxels_.fetch_add(1, std::memory_order_relaxed) + 1 > maxVoxels_ ||
             refs_.fetch_add(addRefs, std::memory_order_relaxed) + addRefs > maxRefs_) {
             voxels_.fetch_sub(1, std::memory_order_relaxed);
@@ -244,8 +243,8 @@ public:
     // Accounts the split of n into l and r in p; false once the flushed counts pass a budget.
     bool addSplit(Pending& p, const BuildNode& n, const BuildNode& l, const BuildNode& r) {
         p.voxels += 1;
-        p.refs += uint64_t(l.count) + r.count - n.count;
-        p.bytes += int64_t(BuildBytes::kPerSplit + 4 * (uint64_t(l.tris.capacity()) + r.tris.capacity()));
+        p.refs += refsAdded(n, l, r);
+        p.bytes += int64_t(bytesAdded(l, r));
         return ++p.splits < kFlushSplits && p.bytes < kFlushBytes ? true : flush(p);
     }
     static void release(Pending& p, uint64_t bytes) { p.bytes -= int64_t(bytes); }
@@ -262,6 +261,15 @@ public:
     uint64_t bytes() const { return bytes_.load(); }
 
 private:
+    // What a split adds: references (>= 0: every listed triangle goes to a side) and bytes (the
+    // two nodes and their lists).
+    static uint64_t refsAdded(const BuildNode& n, const BuildNode& l, const BuildNode& r) {
+        return uint64_t(l.count) + r.count - n.count;
+    }
+    static uint64_t bytesAdded(const BuildNode& l, const BuildNode& r) {
+        return BuildBytes::kPerSplit + 4 * (uint64_t(l.tris.capacity()) + r.tris.capacity());
+    }
+
     uint64_t maxVoxels_, maxRefs_, limit_;
     std::atomic<uint64_t> voxels_, refs_, bytes_;
 };
@@ -765,22 +773,32 @@ private:
     }
     size_t rowX(uint32_t y, uint32_t z) const { return (size_t(z) * l_.y + y) * wx_; }
     size_t rowY(uint32_t z, uint32_t x) const { return (size_t(x) * l_.z + z) * wy_; }
-    // Bits [a, b) of a row, a < b.
-    static uint64_t mask(uint32_t a, uint32_t b) {  // within one word: 0 <= a < b <= 64
-        return (b == 64 ? ~0ull : (1ull << b) - 1) & ~((1ull << a) - 1);
+    // Bits [a, b) of a row, a < b: the words wa..wb they span, the first word's bits from a up and
+    // the last word's up to b - 1 (every bit of the words between).
+    struct Span {
+        uint32_t wa, wb;
+        uint64_t first, last;
+    };
+    static Span span(uint32_t a, uint32_t b) {
+        return {a / 64, (b - 1) / 64, ~0ull << (a % 64), ~0ull >> (63 - (b - 1) % 64)};
     }
     static void set(uint64_t* row, uint32_t a, uint32_t b) {
-        for (uint32_t w = a / 64; w <= (b - 1) / 64; ++w)
-            row[w] |= mask(w == a / 64 ? a % 64 : 0, w == (b - 1) / 64 ? (b - 1) % 64 + 1 : 64);
+        const Span s = span(a, b);
+        if (s.wa == s.wb) {
+            row[s.wa] |= s.first & s.last;
+            return;
+        }
+        row[s.wa] |= s.first;
+        for (uint32_t w = s.wa + 1; w < s.wb; ++w) row[w] = ~0ull;
+        row[s.wb] |= s.last;
     }
     static bool test(const uint64_t* row, uint32_t a, uint32_t b) {
-        const uint32_t wa = a / 64, wb = (b - 1) / 64;
-        const uint64_t first = ~0ull << (a % 64), last = ~0ull >> (63 - (b - 1) % 64);
-        if (wa == wb) return (row[wa] & first & last) != 0;
-        if (row[wa] & first) return true;
-        for (uint32_t w = wa + 1; w < wb; ++w)
+        const Span s = span(a, b);
+        if (s.wa == s.wb) return (row[s.wa] & s.first & s.last) != 0;
+        if (row[s.wa] & s.first) return true;
+        for (uint32_t w = s.wa + 1; w < s.wb; ++w)
             if (row[w]) return true;
-        return (row[wb] & last) != 0;
+        return (row[s.wb] & s.last) != 0;
     }
 
     glm::uvec3 l_;
@@ -1062,7 +1080,6 @@ uint32_t flattenTree(AdaptiveGrid& g, SplitTree& t, unsigned threads) {
     }
     if (totalRefs > 0xFFFFFFFFull) throw Error("adaptive grid build: references exceed 2^32-1");
     // Voxels with their reference ranges in leaf order, then the lists copied on the threads.
-    g.voxels.reserve(leaves.size());
     g.voxels.resize(leaves.size());
     uint32_t next = 0;
     for (uint32_t vi = 0; vi < leaves.size(); ++vi) {
@@ -1074,7 +1091,6 @@ uint32_t flattenTree(AdaptiveGrid& g, SplitTree& t, unsigned threads) {
         v.refCount = uint32_t(b.tris.size());
         next += v.refCount;
     }
-    g.refs.reserve(totalRefs);
     g.refs.resize(totalRefs);
     // The lists are freed with the tree, on this thread: freed on the copying threads (most
     // were allocated on others) they took longer.
@@ -1091,7 +1107,6 @@ uint32_t flattenTree(AdaptiveGrid& g, SplitTree& t, unsigned threads) {
 // Step 5: the per-sub-voxel map (voxel index per sub-voxel, x fastest), written by voxels on
 // the threads (voxels tile the lattice: each entry is written once).
 void buildVoxelMap(AdaptiveGrid& g, unsigned threads) {
-    g.voxelMap.reserve(g.latticeCount());
     g.voxelMap.resize(g.latticeCount());
     parallelChunks(g.voxels.size(), 256, threads, [&](size_t begin, size_t end) {
         for (size_t vi = begin; vi < end; ++vi) {

@@ -251,9 +251,7 @@ bool GpuGrid::texelLoadsAvailable(const Lookup& l, bool inlineTriangles) const {
     if (refChunkShift_ || cellChunkShift_) return false;
     const vk::Buffer* bufs[gpu::kBindingCount] = {};
     boundBuffers(l, inlineTriangles && refTrisAvailable_, bufs);
-    for (const gpu::TexelBindingDecl& t : gpu::kTexelBindings)
-        if (bufs[t.source] && !fitsTexelView(ctx_, bufs[t.source]->size, t)) return false;
-    return true;
+    return texelViewsFit(ctx_, bufs);
 }
 
 // The texel view t of buffer b, made the first time a set binds it.

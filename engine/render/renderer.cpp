@@ -229,9 +229,7 @@ bool Renderer::sceneFitsTexelViews() const {
     if (scene_->triChunkShift() != 0) return false;
     const vk::Buffer* bufs[gpu::kBindingCount] = {};
     frameBuffers(bufs);
-    for (const gpu::TexelBindingDecl& t : gpu::kTexelBindings)
-        if (bufs[t.source] && !fitsTexelView(ctx_, bufs[t.source]->size, t)) return false;
-    return true;
+    return texelViewsFit(ctx_, bufs);
 }
 
 void Renderer::writeFrameSet() {

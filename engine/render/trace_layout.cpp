@@ -72,8 +72,11 @@ vk::UniqueBufferView createTexelView(const vk::Context& ctx, const vk::Buffer& b
     return vk::UniqueBufferView(ctx.device(), view);
 }
 
-bool fitsTexelView(const vk::Context& ctx, uint64_t bytes, const gpu::TexelBindingDecl& t) {
-    return bytes / (4ull * t.components) <= ctx.limits().maxTexelBufferElements;
+bool texelViewsFit(const vk::Context& ctx, const vk::Buffer* const bufs[gpu::kBindingCount]) {
+    for (const gpu::TexelBindingDecl& t : gpu::kTexelBindings)
+        if (bufs[t.source] && bufs[t.source]->size / (4ull * t.components) > ctx.limits().maxTexelBufferElements)
+            return false;
+    return true;
 }
 
 uint32_t chunkShift(uint64_t elements, uint64_t elementBytes, uint32_t slots, uint64_t maxRangeBytes,

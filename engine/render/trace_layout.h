@@ -20,9 +20,10 @@ vk::UniqueDescriptorSetLayout createTraceSetLayout(const vk::Context& ctx, uint3
 vk::UniqueDescriptorPool createTracePool(const vk::Context& ctx, uint32_t set, uint32_t sets);
 
 // Texel views (kSpecTexelLoads): a view of `buffer` as the texels of view t (no more of them than
-// the device's maxTexelBufferElements), and whether `bytes` of them fit one view.
+// the device's maxTexelBufferElements), and whether every texel binding whose source binding a
+// set binds (`bufs`, by binding; null where the set does not bind it) fits its buffer in one view.
 vk::UniqueBufferView createTexelView(const vk::Context& ctx, const vk::Buffer& buffer, const gpu::TexelBindingDecl& t);
-bool fitsTexelView(const vk::Context& ctx, uint64_t bytes, const gpu::TexelBindingDecl& t);
+bool texelViewsFit(const vk::Context& ctx, const vk::Buffer* const bufs[gpu::kBindingCount]);
 
 // Arrays bound in chunks past one descriptor's range (the references, the triangles; layout.h):
 // chunk 0 at the array's own binding, chunks 1.. at the elements of a binding array.
