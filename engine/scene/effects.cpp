@@ -61,8 +61,11 @@ EffectSet EffectSet::everything() {
 
 std::string EffectSet::names() const {
     std::string s;
-    for (const EffectName& n : kEffectNames)
-        if (this->*n.flag) s += (s.empty() ? "" : ",") + std::string(n.name);
+    for (const EffectName& n : kEffectNames) {
+        if (!(this->*n.flag)) continue;
+        if (!s.empty()) s += ',';
+        s += n.name;
+    }
     return s.empty() ? "none" : s;
 }
 
