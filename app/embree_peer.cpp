@@ -21,6 +21,7 @@
 
 #include "scene/camera.h"
 #include "scene/obj_loader.h"
+#include "scene/procedural.h"
 #include "util/error.h"
 
 namespace {
@@ -59,8 +60,8 @@ int main(int argc, char** argv) {
             else if (!a.empty() && a[0] == '-') throw gt::Error("unknown option " + a);
             else path = a;
         }
-        if (path.empty()) throw gt::Error("usage: embree_peer [--threads N] [--frames N] [--res WxH] [--fov DEG] [--eye x,y,z --target x,y,z] SCENE.obj");
-        const gt::Scene scene = gt::loadObj(path);
+        if (path.empty()) throw gt::Error("usage: embree_peer [--threads N] [--frames N] [--res WxH] [--fov DEG] [--eye x,y,z --target x,y,z] SCENE.obj|PROCEDURAL");
+        const gt::Scene scene = gt::isProceduralScene(path) ? gt::makeProceduralScene(path) : gt::loadObj(path);
         if (!eyeGiven || !targetGiven) {
             const double fov = cam.fovDeg;
             cam = gt::Camera::defaultFor(scene.worldBounds(), w, h, fov);

@@ -11,7 +11,6 @@
 #include <new>
 #include <memory>
 #include <mutex>
-#include <queue>
 #include <thread>
 
 #include "accel/grid_common.h"
@@ -122,11 +121,11 @@ struct BuildNode {
     glm::uvec3 lo, hi;
     std::vector<uint32_t> tris;
     uint32_t count = 0;   // tris.size(), kept after the list moves to the output
-    uint32_t weight = 0;  // triangles of the list that have area: what K, the cost and the queue count
-    uint32_t id = 0;      // creation order (the priority queue's tie rule)
+    uint32_t weight = 0;  // triangles of the list that have area: what K, the cost and the threshold count
     uint32_t depth = 0;   // root = 0
     uint32_t axis = kLeafAxis, plane = 0;
     bool final = false;   // a refinement split was tried and rejected: stays a leaf
+    bool keepList = false;  // an extension's start leaf: its list stays until the extension is kept
     BuildNode* left = nullptr;
     BuildNode* right = nullptr;
 };
@@ -168,6 +167,9 @@ public:
         --size_;
         (blocks_[size_ / kBlock] + size_ % kBlock)->~BuildNode();
     }
+    void truncate(size_t size) {  // the nodes added since size() was size
+        while (size_ > size) removeLast();
+    }
     size_t size() const { return size_; }
     template <typename F>
     void forEach(F&& f) const {
@@ -185,12 +187,13 @@ private:
 };
 
 // The build's memory, as it accounts it (adaptiveBuildByteBound): per triangle the boxes, class
-// and index lists (and the root's list); per voxel two split nodes with the priority build's
-// index and queue entries, then the output voxel, two tree nodes and the flattening's leaf
-// pointer; per reference its list entry and its output entry (lists are sized exactly).
+// and index lists (and the root's list); per voxel two split nodes, then the output voxel, two
+// tree nodes and the flattening's leaf pointer; per reference its list entry and its output
+// entry (lists are sized exactly; while a threshold extension runs, the lists of its start
+// leaves are held beside their children's, which the output entries' share covers).
 struct BuildBytes {
     static constexpr uint64_t kPerTriangle = sizeof(TriangleBox) + 3 * sizeof(glm::vec3) + 1 + 4 + 4;
-    static constexpr uint64_t kPerSplit = 2 * (sizeof(BuildNode) + 2 * sizeof(uint64_t));
+    static constexpr uint64_t kPerSplit = 2 * sizeof(BuildNode);
     static constexpr uint64_t kPerOutputVoxel = sizeof(AdaptiveVoxel) + 2 * sizeof(AdaptiveNode) + sizeof(void*);
     static constexpr uint64_t kPerVoxel = kPerSplit + kPerOutputVoxel;
     static constexpr uint64_t kPerRef = 8;
@@ -201,33 +204,23 @@ struct BuildBytes {
 // lists exist and before it is kept.
 class SplitBudget {
 public:
-
     SplitBudget(uint64_t maxVoxels, uint64_t maxRefs, uint64_t byteLimit, uint64_t bytes, uint64_t rootRefs)
         : maxVoxels_(maxVoxels), maxRefs_(maxRefs), limit_(byteLimit), voxels_(1), refs_(rootRefs), bytes_(bytes) {}
 
-    enum class Result { Kept, OverCount, OverBytes };
-    // Accounts the split of n into l and r unless it would pass a budget (then nothing changes).
-    Result trySplit(const BuildNode& n, const BuildNode& l, const BuildNode& r) {
-        const uint64_t addRefs = refsAdded(n, l, r), addBytes = bytesAdded(l, r);
-        if (voxels_.fetch_add(1, std::memory_order_relaxed) + 1 > maxVoxels_ ||
-            refs_.fetch_add(addRefs, std::memory_order_relaxed) + addRefs > maxRefs_) {
-            voxels_.fetch_sub(1, std::memory_order_relaxed);
-            refs_.fetch_sub(addRefs, std::memory_order_relaxed);
-            return Result::OverCount;
-        }
-        const uint64_t now = bytes_.fetch_add(addBytes, std::memory_order_relaxed) + addBytes;
-        if (overBuildLimit(now, limit_)) {
-            voxels_.fetch_sub(1, std::memory_order_relaxed);
-            refs_.fetch_sub(addRefs, std::memory_order_relaxed);
-            bytes_.fetch_sub(addBytes, std::memory_order_relaxed);
-            return Result::OverBytes;
-        }
-        return Result::Kept;
-    }
     void released(uint64_t bytes) { bytes_.fetch_sub(bytes, std::memory_order_relaxed); }  // a parent's list
+    // Accounts the split of n into l and r unless it would pass the voxel or reference budget
+    // (then nothing changes). One thread only.
+    bool tryAdd(const BuildNode& n, const BuildNode& l, const BuildNode& r) {
+        const uint64_t addRefs = refsAdded(n, l, r);
+        if (voxels() + 1 > maxVoxels_ || refs() + addRefs > maxRefs_) return false;
+        voxels_.fetch_add(1, std::memory_order_relaxed);
+        refs_.fetch_add(addRefs, std::memory_order_relaxed);
+        bytes_.fetch_add(bytesAdded(l, r), std::memory_order_relaxed);
+        return true;
+    }
 
-    // One thread's accounting not yet added to the shared counts (buildParallel, where a budget
-    // passed only discards the tree for the sequential rule): the shared atomics, one cache line
+    // One thread's accounting not yet added to the shared counts (a budget passed only discards
+    // what the running buildParallel added): the shared atomics, one cache line
     // for both threads, are touched once every kFlushSplits splits or kFlushBytes bytes instead of
     // four times a split (they were half of the split loop's own samples on two threads). The
     // voxel and reference counts only grow, so a budget is passed by the counts flushed at some
@@ -259,6 +252,19 @@ public:
     uint64_t voxels() const { return voxels_.load(); }
     uint64_t refs() const { return refs_.load(); }
     uint64_t bytes() const { return bytes_.load(); }
+    bool overCounts() const { return voxels() > maxVoxels_ || refs() > maxRefs_; }
+    bool overBytes() const { return overBuildLimit(bytes(), limit_); }
+
+    // The shared counts, to return to after an extension that passed a budget (no thread runs).
+    struct Counts {
+        uint64_t voxels, refs, bytes;
+    };
+    Counts counts() const { return {voxels(), refs(), bytes()}; }
+    void restore(const Counts& c) {
+        voxels_.store(c.voxels);
+        refs_.store(c.refs);
+        bytes_.store(c.bytes);
+    }
 
 private:
     // What a split adds: references (>= 0: every listed triangle goes to a side) and bytes (the
@@ -469,30 +475,29 @@ private:
     double refine_;
 };
 
-// Depth-first build of the whole tree on a pool of threads: every voxel that wantsSplit is
-// split. Returns false (tree incomplete, to be discarded) if a split would pass a budget.
-// Nodes live in per-thread stores (stable addresses); idle threads take work from a shared
-// stack that busy threads feed while someone is waiting.
-bool buildParallel(const Splitter& sp, BuildNode* root, unsigned threads, SplitBudget& budget,
-                   std::vector<NodeStore>& store) {
+// Depth-first build on a pool of threads below the given leaves: every voxel that wantsSplit and
+// weighs at least minWeight is split (the start leaves' lists are kept where keepList is set).
+// Returns false (the new nodes incomplete, to be discarded) if a split would pass a budget.
+// Nodes live in per-thread stores (stable addresses, store[t] for thread t); idle threads take
+// work from a shared stack that busy threads feed while someone is waiting.
+bool buildParallel(const Splitter& sp, std::vector<BuildNode*> shared, uint32_t minWeight, unsigned threads,
+                   SplitBudget& budget, std::vector<NodeStore>& store) {
     std::mutex mutex;
     std::condition_variable cv;
-    std::vector<BuildNode*> shared{root};
     unsigned active = 0, waiting = 0;
     std::atomic<unsigned> waitingHint{0};
     std::atomic<bool> abort{false};
-    store.clear();
-    store.resize(threads);
+    if (store.size() < threads) store.resize(threads);
 
     // Splits a node and then its left child and so on, handing right children to idle threads.
     auto descend = [&](BuildNode* n, NodeStore& mine, std::vector<BuildNode*>& local, SplitScratch& scratch,
                        SplitBudget::Pending& pending) {
-        while (sp.wantsSplit(*n)) {
+        while (n->weight >= minWeight && sp.wantsSplit(*n)) {
             BuildNode* l = mine.add();
             BuildNode* r = mine.add();
             const bool kept = sp.split(*n, *l, *r, scratch);
             if (!kept || !budget.addSplit(pending, *n, *l, *r)) {
-                if (kept) {  // a budget is passed: the sequential build decides
+                if (kept) {  // a budget is passed: the caller discards what this call added
                     Splitter::undo(*n);
                     abort.store(true);
                 }
@@ -500,7 +505,7 @@ bool buildParallel(const Splitter& sp, BuildNode* root, unsigned threads, SplitB
                 mine.removeLast();
                 return;
             }
-            SplitBudget::release(pending, Splitter::commit(*n));
+            if (!n->keepList) SplitBudget::release(pending, Splitter::commit(*n));
             n->left = l;
             n->right = r;
             if (waitingHint.load(std::memory_order_relaxed) != 0) {
@@ -553,48 +558,6 @@ bool buildParallel(const Splitter& sp, BuildNode* root, unsigned threads, SplitB
         for (std::thread& th : pool) th.join();
     }
     return !abort.load();
-}
-
-// The sequential rule: a max-priority queue on the weight (equal weights: the earlier created
-// voxel first). Splitting stops at the first split that would pass the voxel or reference
-// budget (the rest stay leaves); one that would pass the byte limit throws.
-void buildPriority(const Splitter& sp, BuildNode* root, SplitBudget& budget, NodeStore& store,
-                   uint64_t byteLimit) {
-    auto key = [](uint32_t weight, uint32_t id) { return (uint64_t(weight) << 32) | uint32_t(~id); };
-    std::vector<BuildNode*> byId{root};
-    std::priority_queue<uint64_t> queue;
-    queue.push(key(root->weight, 0));
-    SplitScratch scratch;
-    while (!queue.empty()) {
-        BuildNode* n = byId[~uint32_t(queue.top())];
-        if (n->weight < sp.splitFloor()) break;  // the rest weigh less: all leaves
-        queue.pop();
-        if (!sp.wantsSplit(*n)) continue;      // one sub-voxel (or the depth limit): stays a leaf
-        BuildNode* l = store.add();
-        BuildNode* r = store.add();
-        l->id = uint32_t(byId.size());
-        r->id = l->id + 1;
-        const bool kept = sp.split(*n, *l, *r, scratch);
-        const SplitBudget::Result res = kept ? budget.trySplit(*n, *l, *r) : SplitBudget::Result::Kept;
-        if (!kept || res != SplitBudget::Result::Kept) {
-            store.removeLast();
-            store.removeLast();
-            if (!kept) continue;  // refinement rejected: n stays a leaf
-            Splitter::undo(*n);
-            if (res == SplitBudget::Result::OverBytes)
-                throwBuildLimit("adaptive grid build", byteLimit,
-                                "splitting voxels (" + std::to_string(budget.voxels()) + " voxels, " +
-                                    std::to_string(budget.refs()) + " references so far)");
-            break;  // a budget spent: the rest stay leaves
-        }
-        budget.released(Splitter::commit(*n));
-        n->left = l;
-        n->right = r;
-        byId.push_back(l);
-        byId.push_back(r);
-        queue.push(key(l->weight, l->id));
-        queue.push(key(r->weight, r->id));
-    }
 }
 
 // Histogram bin of a voxel count: [0], [1], [2-3], [4-7], ...
@@ -992,12 +955,18 @@ struct SplitTree {
     BuildNode root;
     std::vector<NodeStore> store;
     uint64_t bytes = 0;          // held at the end of the phase (SplitBudget)
+    uint64_t peakBytes = 0;      // held at most during the phase
     bool budgetLimited = false;  // a voxel or reference budget stopped splitting
 };
 
-// Step 3: splits. Every voxel that wants a split is split, depth first on the threads; if a
-// budget would be passed on the way, the tree is built again by the sequential rule (most
-// weight first), which stops at the budget, so the result never depends on the threads.
+// Step 3: splits. Every voxel that wants a split is split, depth first on the threads. If a
+// budget would be passed on the way, the tree is built again as S(W) for the smallest weight
+// threshold W whose tree fits the budgets (S(W): every voxel weighing at least W that wants a
+// split is split). S(W) grows as W falls and each split depends only on its voxel, so W is found
+// by search (halving W from the root's weight until a tree passes a budget, then bisection),
+// each trial extending the last tree that fitted from its leaves (in parallel) and discarding
+// the extension if it passes a budget. Then voxels of weight W - 1 are split in leaf order up to
+// the budget. The result never depends on the threads or the trials.
 void splitVoxels(SplitTree& t, const Splitter& sp, const TriangleSet& ts, const AdaptiveGrid& g,
                  const AdaptiveBuildOptions& options, uint64_t heldBytes, unsigned threads) {
     const AdaptiveBudgets budgets = adaptiveBudgets(ts.size(), options);
@@ -1010,21 +979,111 @@ void splitVoxels(SplitTree& t, const Splitter& sp, const TriangleSet& ts, const 
         for (uint32_t i : ts.listed) t.root.weight += ts.box[i].weight;
     };
     const uint64_t rootBytes = 4 * uint64_t(ts.listed.size());
+    auto throwIfOverBytes = [&](const SplitBudget& budget) {
+        if (budget.overBytes() && !budget.overCounts())
+            throwBuildLimit("adaptive grid build", options.maxBuildBytes,
+                            "splitting voxels (" + std::to_string(budget.voxels()) + " voxels, " +
+                                std::to_string(budget.refs()) + " references so far)");
+    };
     makeRoot();
     {
         SplitBudget budget(budgets.voxels, budgets.refs, options.maxBuildBytes, heldBytes + rootBytes, t.root.count);
-        if (buildParallel(sp, &t.root, threads, budget, t.store)) {
-            t.bytes = budget.bytes();
-            return;
-        }
+        const bool fits = buildParallel(sp, {&t.root}, 0, threads, budget, t.store);
+        t.bytes = t.peakBytes = budget.bytes();
+        if (fits) return;
+        throwIfOverBytes(budget);
     }
     t.store.clear();
-    t.store.resize(1);
     makeRoot();
-    SplitBudget budget(budgets.voxels, budgets.refs, options.maxBuildBytes, heldBytes + rootBytes, t.root.count);
-    buildPriority(sp, &t.root, budget, t.store[0], options.maxBuildBytes);
-    t.bytes = budget.bytes();
     t.budgetLimited = true;
+    SplitBudget budget(budgets.voxels, budgets.refs, options.maxBuildBytes, heldBytes + rootBytes, t.root.count);
+    std::vector<BuildNode*> leaves{&t.root}, starts, below;
+    std::vector<size_t> marks;
+    uint32_t fails = sp.splitFloor(), fits = t.root.weight + 1;  // S(fails) passes a budget; S(fits) fits
+    while (fits - fails > 1) {
+        // Halve the threshold until a tree passes a budget, then bisect (geometrically).
+        const double mid = std::max(std::sqrt(double(fails) * double(fits)), 0.5 * double(fits));
+        const uint32_t w = std::clamp(uint32_t(mid), fails + 1, fits - 1);
+        starts.clear();
+        for (BuildNode* n : leaves)
+            if (n->weight >= w && sp.wantsSplit(*n)) starts.push_back(n);
+        if (starts.empty()) {  // S(w) is S(fits)
+            fits = w;
+            continue;
+        }
+        const SplitBudget::Counts before = budget.counts();
+        marks.clear();
+        for (const NodeStore& st : t.store) marks.push_back(st.size());
+        for (BuildNode* n : starts) n->keepList = true;
+        const bool extended = buildParallel(sp, starts, w, threads, budget, t.store);
+        t.peakBytes = std::max(t.peakBytes, budget.bytes());
+        for (BuildNode* n : starts) n->keepList = false;
+        if (!extended) {
+            throwIfOverBytes(budget);
+            for (BuildNode* n : starts) {
+                if (n->left) Splitter::undo(*n);
+                n->left = n->right = nullptr;
+            }
+            for (size_t i = 0; i < marks.size(); ++i) t.store[i].truncate(marks[i]);
+            budget.restore(before);
+            fails = w;
+            continue;
+        }
+        // Kept: the start leaves that split give their lists up; the leaves below them join.
+        below.clear();
+        for (BuildNode* n : leaves) {
+            if (!n->left) {
+                below.push_back(n);
+                continue;
+            }
+            budget.released(Splitter::commit(*n));
+            std::vector<BuildNode*> stack{n};
+            while (!stack.empty()) {
+                BuildNode* m = stack.back();
+                stack.pop_back();
+                if (m->left) {
+                    stack.push_back(m->right);
+                    stack.push_back(m->left);
+                } else {
+                    below.push_back(m);
+                }
+            }
+        }
+        leaves.swap(below);
+        fits = w;
+    }
+    // The budget's rest goes to voxels of the weight just below, in depth-first leaf order (their
+    // children of that weight right after them), one split at a time up to the first that would
+    // pass a budget.
+    const uint32_t w = fits - 1;
+    SplitScratch scratch;
+    NodeStore& st = t.store[0];
+    std::vector<BuildNode*> stack;
+    for (size_t i = leaves.size(); i-- > 0;) stack.push_back(leaves[i]);
+    while (!stack.empty()) {
+        BuildNode* n = stack.back();
+        stack.pop_back();
+        if (n->weight < w || !sp.wantsSplit(*n)) continue;
+        BuildNode* l = st.add();
+        BuildNode* r = st.add();
+        const bool kept = sp.split(*n, *l, *r, scratch);
+        const bool fitsBudget = kept && budget.tryAdd(*n, *l, *r);
+        if (!fitsBudget) {
+            st.removeLast();
+            st.removeLast();
+            if (!kept) continue;  // refinement rejected: n stays a leaf
+            Splitter::undo(*n);
+            break;
+        }
+        t.peakBytes = std::max(t.peakBytes, budget.bytes());
+        throwIfOverBytes(budget);
+        budget.released(Splitter::commit(*n));
+        n->left = l;
+        n->right = r;
+        stack.push_back(r);
+        stack.push_back(l);
+    }
+    t.bytes = budget.bytes();
 }
 
 // Before step 4: what the split tree and the output arrays hold together (the leaves' voxels,
@@ -1190,7 +1249,7 @@ AdaptiveGrid buildAdaptiveGrid(const Scene& scene, const AdaptiveBuildOptions& o
                           options.refineStepCost);
         splitVoxels(tree, sp, ts, g, options, ts.bytes(), threads);
         g.stats.budgetLimited = tree.budgetLimited;
-        peak = std::max(peak, tree.bytes);
+        peak = std::max(peak, tree.peakBytes);
     }
     clock.mark("splits");
 

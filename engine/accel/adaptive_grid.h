@@ -43,9 +43,9 @@
 // 2026-12-16): random 10k 6.3 instead of 10.0 triangles tested per ray for 2.8 instead of 2.2
 // voxels; frame time -7 % (random) to -29 % (teapot.obj) with shadow rays.
 //
-// Split rule: split the voxel with the most triangles first (a priority queue, so a budget
-// stops the build gracefully; a voxel at depth maxTreeDepth (<= 63) is not split either, so a
-// tree lookup reads at most maxTreeDepth + 1 nodes). Here and in K and the refinement cost a
+// Split rule: every voxel with more than K triangles is split (where a budget binds, only those
+// above a weight threshold, see "Determinism" below; a voxel at depth maxTreeDepth (<= 63) is
+// not split either, so a tree lookup reads at most maxTreeDepth + 1 nodes). Here and in K and the refinement cost a
 // voxel's triangles are those of its list that have area: zero-area triangles stay listed where
 // they overlap (the float test can report one with three distinct vertices, at a rounding) but
 // drive no split, no plane and no cost. Its split axis is its longest axis in
@@ -86,7 +86,7 @@
 // accounts the bytes it holds (stats.peakBuildBytes; per triangle its box, class and lists, per
 // voxel two split nodes and the output voxel and tree nodes, per reference its list and output
 // entry, plus map and occupancy bits), which stays under adaptiveBuildByteBound(N): about
-// 2.8 KB a triangle + 27 MiB + the map and bits at the budgets, measured 0.35-0.75 KB a
+// 2.4 KB a triangle + 24 MiB + the map and bits at the budgets, measured 0.35-0.75 KB a
 // triangle on the shared assets. With
 // maxBuildBytes set, a build that would pass it throws gt::Error naming the limit and what it
 // was building; the optional map and occupancy bits are left out instead where they alone
@@ -96,10 +96,13 @@
 // number more than K (more than one sub-voxel, depth below maxTreeDepth) is split, and a split
 // depends only on the voxel's own box and list, so the tree does not depend on the order of
 // splits; the build runs it depth first on a pool of threads. If a budget would be passed, the
-// build restarts with the sequential priority queue (most weight first; among equal weights the
-// earlier created), which then decides which voxels stay unsplit. Voxel indices follow the
-// depth-first (left first) leaf order of the tree, so voxels, refs, tree and map are
-// independent of the thread count.
+// tree is instead S(W) for the smallest weight W whose tree fits the budgets, where S(W) splits
+// every voxel that weighs at least W and would be split without a budget (so the heaviest
+// voxels are split first). S(W) only grows as W falls, so the build finds W by search, each
+// trial extending the last tree that fitted, on the threads; then voxels of weight W − 1 are
+// split one at a time in depth-first leaf order until the next split would pass a budget.
+// Voxel indices follow the depth-first (left first) leaf order of the tree, so voxels, refs,
+// tree and map are independent of the thread count.
 //
 // GPU traversal (mirrored by walkAdaptiveGrid below and shaders/dda_adaptive.glsl):
 //   1. Clip the ray to the region box; entry lattice coordinate = floor((p - lo) / subSize)
