@@ -271,36 +271,49 @@ Surface shadeHit(vec3 d, float ht, uint hp, vec2 hb, bool inside, inout vec3 w, 
 // same order and arithmetic (points and directions one sample each, area lights and the
 // emissive triangles LIGHT_SAMPLES; key: the samples' random-number key). LIGHT_COUNT is a
 // pipeline constant: with one point light the loops are a single walk.
+void addLightSample(Surface sf, vec3 d, uint hp, uvec3 key, uint li, uint si, inout vec3 color, inout TraceStats st,
+                    inout uint rays, inout uint shadowRays) {
+    vec3 q, tint = vec3(1.0);
+    bool directional, far = false;
+    float intensity;
+    if (!SOFT_SHADOWS) pointLight(li, q, directional, intensity);  // sampleLight's first case
+    else if (!sampleLight(li, si, sf.p, hp, key, q, directional, intensity, tint, far)) return;
+    vec3 l = directional ? -q : normalize(q - sf.p);
+    float ndl;
+    vec3 add = lightAdd(l, intensity, sf.ns, d, sf.local, sf.albedo, sf.mat.specular, ndl);
+    if (EMISSIVE_LIGHTS) add *= tint;
+    if (SHADOWS && ndl > 0.0) {
+        vec3 so, sd;
+        float end;
+        shadowSegment(sf.p, sf.n, q, l, directional, far, so, sd, end);
+        float ht = 1.0 / 0.0;
+        uint sp = kMissPrim;
+        vec2 sb = vec2(0.0);
+        bool blocked = traceScene(so, sd, 0.0, end, true, hp, ht, sp, sb, st);
+        rays++;
+        shadowRays++;
+        if (blocked) return;
+    }
+    color += add;
+}
+
+// The lights in order, then the emissive triangles (LIGHT_SAMPLES samples) where the frame has
+// any: the emissive set's loop has the pipeline's constant trip count, which llvmpipe runs far
+// faster than one it reads from memory.
 void addLightSamples(Surface sf, vec3 d, uint hp, uvec3 key, inout vec3 color, inout TraceStats st, inout uint rays,
                      inout uint shadowRays) {
-    uint count = LIGHT_COUNT + (EMISSIVE_LIGHTS && frame.sampling.x > 0u ? 1u : 0u);
-    for (uint li = 0u; li < count; ++li) {
+    for (uint li = 0u; li < LIGHT_COUNT; ++li) {
         LOOP_TICK();
         uint samples = lightSampleCount(li);
         for (uint si = 0u; si < samples; ++si) {
             LOOP_TICK();
-            vec3 q, tint = vec3(1.0);
-            bool directional, far = false;
-            float intensity;
-            if (!SOFT_SHADOWS) pointLight(li, q, directional, intensity);  // sampleLight's first case
-            else if (!sampleLight(li, si, sf.p, hp, key, q, directional, intensity, tint, far)) continue;
-            vec3 l = directional ? -q : normalize(q - sf.p);
-            float ndl;
-            vec3 add = lightAdd(l, intensity, sf.ns, d, sf.local, sf.albedo, sf.mat.specular, ndl);
-            if (EMISSIVE_LIGHTS) add *= tint;
-            if (SHADOWS && ndl > 0.0) {
-                vec3 so, sd;
-                float end;
-                shadowSegment(sf.p, sf.n, q, l, directional, far, so, sd, end);
-                float ht = 1.0 / 0.0;
-                uint sp = kMissPrim;
-                vec2 sb = vec2(0.0);
-                bool blocked = traceScene(so, sd, 0.0, end, true, hp, ht, sp, sb, st);
-                rays++;
-                shadowRays++;
-                if (blocked) continue;
-            }
-            color += add;
+            addLightSample(sf, d, hp, key, li, si, color, st, rays, shadowRays);
+        }
+    }
+    if (EMISSIVE_LIGHTS && frame.sampling.x > 0u) {
+        for (uint si = 0u; si < LIGHT_SAMPLES; ++si) {
+            LOOP_TICK();
+            addLightSample(sf, d, hp, key, LIGHT_COUNT, si, color, st, rays, shadowRays);
         }
     }
 }
