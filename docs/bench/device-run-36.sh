@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Device-machine run 36 (2026-12-23, night): the defaults against the floor tracer and the uniform
+# Device-machine run 36 (2026-12-24): the defaults against the floor tracer and the uniform
 # walk at each density, with the warm-up counted in time (0.3 s a variant, 2 s on the first); two
 # rounds of the GPU suite at 20 frames a variant, primary and with shadows. Results in $OUT/r,
 # packed by the caller. ROUNDS=N sets the rounds, RES=WxH keeps the cases of one image size.

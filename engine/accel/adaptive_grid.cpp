@@ -356,13 +356,13 @@ public:
             // point of each child's enlarged box it reaches the range of.
             const bool within = double(tb.lo[b1]) >= lo1 && double(tb.hi[b1]) <= hi1 && double(tb.lo[b2]) >= lo2 &&
                                 double(tb.hi[b2]) <= hi2;
-            bool inL, inR;
-            if (thi <= bandHi) inL = true;
-            else if (tlo > bandHi) inL = false;
-            else inL = within || overlaps(t, lc, lh);
-            if (tlo >= bandLo) inR = true;
-            else if (thi < bandLo) inR = false;
-            else inR = within || overlaps(t, rc, rh);
+            const bool testL = !(thi <= bandHi) && !(tlo > bandHi), testR = !(tlo >= bandLo) && !(thi < bandLo);
+            // Nor is one where t crosses the split plane inside n's enlarged box: that crossing
+            // lies in both children's enlarged boxes (the common case of a triangle larger
+            // than the voxel, whose two SATs would have to pass all thirteen axes).
+            const bool both = within || ((testL || testR) && crossesFace(t, axis, xp, lo1, hi1, lo2, hi2));
+            const bool inL = testL ? both || overlaps(t, lc, lh) : thi <= bandHi;
+            const bool inR = testR ? both || overlaps(t, rc, rh) : tlo >= bandLo;
             if (inL) {
                 s.left.push_back(t);
                 wl += tb.weight;
@@ -414,6 +414,37 @@ private:
             centre[k] = 0.5 * (a + b);
             half[k] = 0.5 * (b - a) + eps_[k];
         }
+    }
+
+    // True if triangle t meets the plane x_axis = xp in the rectangle [lo1, hi1] x [lo2, hi2] of
+    // the other two axes (in axis order); false where it does not or a vertex lies on the plane
+    // (left to the SAT). Its crossing is the segment between two edges' crossings, tested
+    // against the rectangle on the rectangle's axes and the segment's normal.
+    bool crossesFace(uint32_t t, int axis, double xp, double lo1, double hi1, double lo2, double hi2) const {
+        const std::array<glm::vec3, 3>& v = ts_.corners[t];
+        const int b1 = axis == 0 ? 1 : 0, b2 = axis == 2 ? 1 : 2;
+        double s[3];
+        for (int i = 0; i < 3; ++i) {
+            s[i] = double(v[i][axis]) - xp;
+            if (s[i] == 0.0) return false;
+        }
+        double p[2][2];
+        int m = 0;
+        for (int i = 0; i < 3; ++i) {
+            const int j = (i + 1) % 3;
+            if ((s[i] < 0.0) == (s[j] < 0.0)) continue;
+            const double f = s[i] / (s[i] - s[j]);
+            p[m][0] = double(v[i][b1]) + f * (double(v[j][b1]) - double(v[i][b1]));
+            p[m][1] = double(v[i][b2]) + f * (double(v[j][b2]) - double(v[i][b2]));
+            ++m;
+        }
+        if (m != 2) return false;  // all on one side
+        if (std::min(p[0][0], p[1][0]) > hi1 || std::max(p[0][0], p[1][0]) < lo1) return false;
+        if (std::min(p[0][1], p[1][1]) > hi2 || std::max(p[0][1], p[1][1]) < lo2) return false;
+        const double n1 = p[0][1] - p[1][1], n2 = p[1][0] - p[0][0];
+        const double c1 = 0.5 * (lo1 + hi1), c2 = 0.5 * (lo2 + hi2);
+        const double r = 0.5 * (hi1 - lo1) * std::abs(n1) + 0.5 * (hi2 - lo2) * std::abs(n2);
+        return std::abs(n1 * (c1 - p[0][0]) + n2 * (c2 - p[0][1])) <= r;
     }
 
     bool overlaps(uint32_t t, const glm::dvec3& centre, const glm::dvec3& half) const {
