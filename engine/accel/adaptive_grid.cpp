@@ -122,8 +122,10 @@ struct BuildNode {
     std::vector<uint32_t> tris;
     uint32_t count = 0;   // tris.size(), kept after the list moves to the output
     uint32_t weight = 0;  // triangles of the list that have area: what K, the cost and the threshold count
-    uint32_t depth = 0;   // root = 0
-    uint32_t axis = kLeafAxis, plane = 0;
+    uint32_t plane = 0;
+    float share = 1.0f;   // the root's list's share below this voxel (SplitBudget::Forecast)
+    uint8_t depth = 0;    // root = 0
+    uint8_t axis = kLeafAxis;
     bool final = false;   // a refinement split was tried and rejected: stays a leaf
     bool keepList = false;  // an extension's start leaf: its list stays until the extension is kept
     BuildNode* left = nullptr;
@@ -230,6 +232,8 @@ public:
         uint64_t voxels = 0, refs = 0;
         int64_t bytes = 0;
         uint32_t splits = 0;
+        double doneShare = 0.0;  // the forecast's finished leaves (forecast())
+        uint64_t doneRefs = 0, doneLeaves = 0;
     };
     static constexpr uint32_t kFlushSplits = 256;
     static constexpr int64_t kFlushBytes = int64_t(1) << 20;
@@ -241,13 +245,44 @@ public:
         return ++p.splits < kFlushSplits && p.bytes < kFlushBytes ? true : flush(p);
     }
     static void release(Pending& p, uint64_t bytes) { p.bytes -= int64_t(bytes); }
+    static void leafDone(Pending& p, const BuildNode& n) {
+        p.doneShare += double(n.share);
+        p.doneRefs += n.count;
+        p.doneLeaves += 1;
+    }
+
+    // The forecast (the first, unlimited attempt only): a build that will pass its budgets by
+    // far is given up early instead of at the budget. Each voxel carries its share of the
+    // root's list (split in proportion to the children's lists); once the finished leaves hold
+    // kForecastShare of it, a flush fails if they extrapolate to more than `factor` times a
+    // budget (AdaptiveBuildOptions::budgetForecast). A mistaken forecast costs time, not the
+    // result: the budget-limited search then starts without assuming that the unlimited tree
+    // passes a budget (splitVoxels). Random triangles extrapolate to within a few per cent.
+    static constexpr double kForecastShare = 0.125;
+    void forecast(double factor) {
+        forecast_ = factor > 0.0;
+        forecastFactor_ = factor;
+    }
+    bool forecastFailed() const { return forecastFailed_.load(); }
     // Adds p to the shared counts and clears it; false if they pass a budget.
     bool flush(Pending& p) {
         const uint64_t v = voxels_.fetch_add(p.voxels, std::memory_order_relaxed) + p.voxels;
         const uint64_t r = refs_.fetch_add(p.refs, std::memory_order_relaxed) + p.refs;
         const uint64_t b = bytes_.fetch_add(uint64_t(p.bytes), std::memory_order_relaxed) + uint64_t(p.bytes);
+        bool ok = v <= maxVoxels_ && r <= maxRefs_ && !overBuildLimit(b, limit_);
+        if (forecast_) {
+            const uint64_t add = uint64_t(p.doneShare * kShareUnit);
+            const double share = double(doneShare_.fetch_add(add, std::memory_order_relaxed) + add) / kShareUnit;
+            const double refs = double(doneRefs_.fetch_add(p.doneRefs, std::memory_order_relaxed) + p.doneRefs);
+            const double leaves = double(doneLeaves_.fetch_add(p.doneLeaves, std::memory_order_relaxed) + p.doneLeaves);
+            if (share >= kForecastShare && (refs > forecastFactor_ * share * double(maxRefs_) ||
+                                            leaves > forecastFactor_ * share * double(maxVoxels_))) {
+                forecastFailed_.store(true);
+                ok = false;
+            }
+        }
         p = Pending{};
-        return v <= maxVoxels_ && r <= maxRefs_ && !overBuildLimit(b, limit_);
+        return ok;
     }
     uint64_t voxels() const { return voxels_.load(); }
     uint64_t refs() const { return refs_.load(); }
@@ -276,8 +311,14 @@ private:
         return BuildBytes::kPerSplit + 4 * (uint64_t(l.tris.capacity()) + r.tris.capacity());
     }
 
+    static constexpr double kShareUnit = 1099511627776.0;  // 2^40: the shares' fixed point
+
     uint64_t maxVoxels_, maxRefs_, limit_;
     std::atomic<uint64_t> voxels_, refs_, bytes_;
+    bool forecast_ = false;
+    double forecastFactor_ = 0.0;
+    std::atomic<uint64_t> doneShare_{0}, doneRefs_{0}, doneLeaves_{0};
+    std::atomic<bool> forecastFailed_{false};
 };
 
 // Scratch space of one thread.
@@ -324,7 +365,7 @@ public:
     bool split(BuildNode& n, BuildNode& l, BuildNode& r, SplitScratch& s) const {
         const int axis = splitAxis(n.lo, n.hi);
         const uint32_t plane = choosePlane(n, axis, s);
-        n.axis = uint32_t(axis);
+        n.axis = uint8_t(axis);
         n.plane = plane;
         l.lo = n.lo;
         l.hi = n.hi;
@@ -332,7 +373,7 @@ public:
         r.lo = n.lo;
         r.lo[axis] = plane;
         r.hi = n.hi;
-        l.depth = r.depth = n.depth + 1;
+        l.depth = r.depth = uint8_t(n.depth + 1);
 
         // Enlarged child boxes for the SAT, and the plane's ±eps band.
         const double xp = coord(axis, plane), e = eps_[axis];
@@ -374,6 +415,9 @@ public:
         }
         l.count = uint32_t(s.left.size());
         r.count = uint32_t(s.right.size());
+        const float total = float(l.count) + float(r.count);
+        l.share = total > 0.0f ? n.share * (float(l.count) / total) : 0.0f;
+        r.share = n.share - l.share;
         l.weight = wl;
         r.weight = wr;
         if (n.weight <= k_ && !lowersCost(n, l, r)) {
@@ -523,7 +567,11 @@ bool buildParallel(const Splitter& sp, std::vector<BuildNode*> shared, uint32_t 
     // Splits a node and then its left child and so on, handing right children to idle threads.
     auto descend = [&](BuildNode* n, NodeStore& mine, std::vector<BuildNode*>& local, SplitScratch& scratch,
                        SplitBudget::Pending& pending) {
-        while (n->weight >= minWeight && sp.wantsSplit(*n)) {
+        for (;;) {
+            if (n->weight < minWeight || !sp.wantsSplit(*n)) {
+                SplitBudget::leafDone(pending, *n);
+                return;
+            }
             BuildNode* l = mine.add();
             BuildNode* r = mine.add();
             const bool kept = sp.split(*n, *l, *r, scratch);
@@ -531,6 +579,8 @@ bool buildParallel(const Splitter& sp, std::vector<BuildNode*> shared, uint32_t 
                 if (kept) {  // a budget is passed: the caller discards what this call added
                     Splitter::undo(*n);
                     abort.store(true);
+                } else {
+                    SplitBudget::leafDone(pending, *n);
                 }
                 mine.removeLast();
                 mine.removeLast();
@@ -1017,20 +1067,23 @@ void splitVoxels(SplitTree& t, const Splitter& sp, const TriangleSet& ts, const 
                                 std::to_string(budget.refs()) + " references so far)");
     };
     makeRoot();
+    bool forecastOnly = false;  // the first attempt was given up on its forecast, not a budget
     {
         SplitBudget budget(budgets.voxels, budgets.refs, options.maxBuildBytes, heldBytes + rootBytes, t.root.count);
+        budget.forecast(options.budgetForecast);
         const bool fits = buildParallel(sp, {&t.root}, 0, threads, budget, t.store);
         t.bytes = t.peakBytes = budget.bytes();
         if (fits) return;
         throwIfOverBytes(budget);
+        forecastOnly = budget.forecastFailed() && !budget.overCounts();
     }
     t.store.clear();
     makeRoot();
-    t.budgetLimited = true;
     SplitBudget budget(budgets.voxels, budgets.refs, options.maxBuildBytes, heldBytes + rootBytes, t.root.count);
     std::vector<BuildNode*> leaves{&t.root}, starts, below;
     std::vector<size_t> marks;
-    uint32_t fails = sp.splitFloor(), fits = t.root.weight + 1;  // S(fails) passes a budget; S(fits) fits
+    // S(fails) passes a budget (or, after a forecast, is the unlimited tree); S(fits) fits.
+    uint32_t fails = sp.splitFloor() - (forecastOnly ? 1 : 0), fits = t.root.weight + 1;
     while (fits - fails > 1) {
         // Halve the threshold until a tree passes a budget, then bisect (geometrically).
         const double mid = std::max(std::sqrt(double(fails) * double(fits)), 0.5 * double(fits));
@@ -1115,6 +1168,7 @@ void splitVoxels(SplitTree& t, const Splitter& sp, const TriangleSet& ts, const 
         stack.push_back(l);
     }
     t.bytes = budget.bytes();
+    t.budgetLimited = fails >= sp.splitFloor();
 }
 
 // Before step 4: what the split tree and the output arrays hold together (the leaves' voxels,

@@ -100,7 +100,8 @@
 // every voxel that weighs at least W and would be split without a budget (so the heaviest
 // voxels are split first). S(W) only grows as W falls, so the build finds W by search, each
 // trial extending the last tree that fitted, on the threads; then voxels of weight W − 1 are
-// split one at a time in depth-first leaf order until the next split would pass a budget.
+// split one at a time in depth-first leaf order until the next split would pass a budget. (The
+// depth-first attempt may be given up early on a forecast, budgetForecast; only time changes.)
 // Voxel indices follow the depth-first (left first) leaf order of the tree, so voxels, refs,
 // tree and map are independent of the thread count.
 //
@@ -174,6 +175,10 @@ struct AdaptiveBuildOptions {
     uint64_t maxMapSubVoxels = 1u << 22;    // build voxelMap (4 bytes a sub-voxel) only up to this many
     uint32_t maxVoxels = 1u << 22;     // budget: stop splitting beyond this many voxels (and 8·N + 2^16)
     uint32_t maxTreeDepth = 63;        // voxels at this depth are not split: a descent reads <= 64 nodes (at most 63)
+    // The first (unlimited) attempt is given up once its finished voxels, holding an eighth of
+    // the root's list or more, extrapolate to more than this many times the voxel or reference
+    // budget (0 = never: it runs into the budget). Only the build time depends on it.
+    double budgetForecast = 1.25;
     // Voxel expansion (hagrid's cell expansion, Perard-Gayot et al. 2017), 0 = off: up to this many
     // rounds, each growing every voxel's walk box by one lattice layer on each of its six faces
     // where every voxel meeting that layer lists only triangles the voxel lists too (empty

@@ -643,6 +643,55 @@ TEST(AdaptiveGrid, VoxelBudget) {
     }
 }
 
+// Two builds made the same tree: voxels (boxes, walk boxes, lists), references and split tree.
+void expectSameGrid(const AdaptiveGrid& a, const AdaptiveGrid& b) {
+    ASSERT_EQ(a.voxels.size(), b.voxels.size());
+    for (size_t v = 0; v < a.voxels.size(); ++v) {
+        const AdaptiveVoxel &x = a.voxels[v], &y = b.voxels[v];
+        ASSERT_TRUE(x.lo == y.lo && x.hi == y.hi && x.walkLo == y.walkLo && x.walkHi == y.walkHi &&
+                    x.refStart == y.refStart && x.refCount == y.refCount)
+            << "voxel " << v;
+    }
+    ASSERT_TRUE(std::equal(a.refs.begin(), a.refs.end(), b.refs.begin(), b.refs.end()));
+    ASSERT_EQ(a.tree.size(), b.tree.size());
+    for (size_t i = 0; i < a.tree.size(); ++i)
+        ASSERT_TRUE(a.tree[i].axisPlane == b.tree[i].axisPlane && a.tree[i].right == b.tree[i].right) << "node " << i;
+}
+
+// The budget-limited search (thresholds tried in turn, each extending the last tree that fitted)
+// builds the tree the rule defines whichever way it is reached: a forecast that gives up the
+// first attempt on any scene (budgetForecast tiny) still ends at the unlimited tree where that
+// fits, and where a budget binds, the tree is the same with the forecast on or off and on one
+// thread or two.
+TEST(AdaptiveGrid, BudgetSearchBuildsTheRulesTree) {
+    const Scene s = stadiumScene(2000, 8);
+    AdaptiveBuildOptions plain;
+    plain.threads = 2;
+    const AdaptiveGrid unlimited = buildAdaptiveGrid(s, plain);
+    ASSERT_FALSE(unlimited.stats.budgetLimited);
+    AdaptiveBuildOptions mistaken = plain;
+    mistaken.budgetForecast = 1e-9;
+    const AdaptiveGrid searched = buildAdaptiveGrid(s, mistaken);
+    EXPECT_FALSE(searched.stats.budgetLimited);
+    expectSameGrid(unlimited, searched);
+
+    AdaptiveBuildOptions bound = plain;
+    bound.maxVoxels = uint32_t(unlimited.voxels.size() / 3);
+    const AdaptiveGrid limited = buildAdaptiveGrid(s, bound);
+    EXPECT_TRUE(limited.stats.budgetLimited);
+    EXPECT_EQ(limited.voxels.size(), bound.maxVoxels);
+    checkAll(limited, s, bound);
+    for (double forecast : {0.0, 1e-9}) {
+        for (unsigned threads : {1u, 2u}) {
+            AdaptiveBuildOptions o = bound;
+            o.budgetForecast = forecast;
+            o.threads = threads;
+            SCOPED_TRACE("forecast " + std::to_string(forecast) + ", threads " + std::to_string(threads));
+            expectSameGrid(limited, buildAdaptiveGrid(s, o));
+        }
+    }
+}
+
 TEST(AdaptiveGrid, TreeDepthLimit) {
     // K = 0 on a fine lattice splits deep; the depth limit stops it like the budget does, at
     // the same tree for any thread count.
