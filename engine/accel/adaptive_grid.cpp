@@ -275,8 +275,10 @@ public:
             const double share = double(doneShare_.fetch_add(add, std::memory_order_relaxed) + add) / kShareUnit;
             const double refs = double(doneRefs_.fetch_add(p.doneRefs, std::memory_order_relaxed) + p.doneRefs);
             const double leaves = double(doneLeaves_.fetch_add(p.doneLeaves, std::memory_order_relaxed) + p.doneLeaves);
-            if (share >= kForecastShare && (refs > forecastFactor_ * share * double(maxRefs_) ||
-                                            leaves > forecastFactor_ * share * double(maxVoxels_))) {
+            // From half the list on the extrapolation can overshoot by 2x at most: a closer margin.
+            const double factor = share >= 0.5 ? 1.0 + 0.2 * (forecastFactor_ - 1.0) : forecastFactor_;
+            if (share >= kForecastShare && (refs > factor * share * double(maxRefs_) ||
+                                            leaves > factor * share * double(maxVoxels_))) {
                 forecastFailed_.store(true);
                 ok = false;
             }
@@ -1084,9 +1086,26 @@ void splitVoxels(SplitTree& t, const Splitter& sp, const TriangleSet& ts, const 
     std::vector<size_t> marks;
     // S(fails) passes a budget (or, after a forecast, is the unlimited tree); S(fits) fits.
     uint32_t fails = sp.splitFloor() - (forecastOnly ? 1 : 0), fits = t.root.weight + 1;
+    // The last two trees that fitted: threshold, voxels, references. The counts grow about as a
+    // power of 1 / W, so the two predict where a budget is reached.
+    struct Fitted {
+        double w, voxels, refs;
+    };
+    Fitted last{double(fits), 1.0, double(t.root.count)}, before = last;
+    auto crossing = [](double w1, double y1, double w2, double y2, double limit) {  // w1 > w2
+        const double k = std::log(y2 / y1) / std::log(w1 / w2);
+        return k > 1e-3 && y2 < limit ? w2 * std::pow(y2 / limit, 1.0 / k) : 0.0;
+    };
+    bool failed = false;
     while (fits - fails > 1) {
-        // Halve the threshold until a tree passes a budget, then bisect (geometrically).
-        const double mid = std::max(std::sqrt(double(fails) * double(fits)), 0.5 * double(fits));
+        // Halve the threshold until a tree passes a budget, then bisect (geometrically); where
+        // the last two trees predict the budgets' threshold inside that step, try 10 % above it.
+        double mid = failed ? std::sqrt(double(fails) * double(fits)) : 0.5 * double(fits);
+        if (before.w > last.w) {
+            const double predicted = std::max(crossing(before.w, before.voxels, last.w, last.voxels, double(budgets.voxels)),
+                                              crossing(before.w, before.refs, last.w, last.refs, double(budgets.refs)));
+            if (1.1 * predicted > mid) mid = std::ceil(1.1 * predicted);  // above it: a failed trial is lost work
+        }
         const uint32_t w = std::clamp(uint32_t(mid), fails + 1, fits - 1);
         starts.clear();
         for (BuildNode* n : leaves)
@@ -1095,7 +1114,7 @@ void splitVoxels(SplitTree& t, const Splitter& sp, const TriangleSet& ts, const 
             fits = w;
             continue;
         }
-        const SplitBudget::Counts before = budget.counts();
+        const SplitBudget::Counts countsBefore = budget.counts();
         marks.clear();
         for (const NodeStore& st : t.store) marks.push_back(st.size());
         for (BuildNode* n : starts) n->keepList = true;
@@ -1109,8 +1128,9 @@ void splitVoxels(SplitTree& t, const Splitter& sp, const TriangleSet& ts, const 
                 n->left = n->right = nullptr;
             }
             for (size_t i = 0; i < marks.size(); ++i) t.store[i].truncate(marks[i]);
-            budget.restore(before);
+            budget.restore(countsBefore);
             fails = w;
+            failed = true;
             continue;
         }
         // Kept: the start leaves that split give their lists up; the leaves below them join.
@@ -1135,6 +1155,8 @@ void splitVoxels(SplitTree& t, const Splitter& sp, const TriangleSet& ts, const 
         }
         leaves.swap(below);
         fits = w;
+        before = last;
+        last = {double(w), double(budget.voxels()), double(budget.refs())};
     }
     // The budget's rest goes to voxels of the weight just below, in depth-first leaf order (their
     // children of that weight right after them), one split at a time up to the first that would
