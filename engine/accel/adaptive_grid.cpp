@@ -1097,23 +1097,34 @@ void splitVoxels(SplitTree& t, const Splitter& sp, const TriangleSet& ts, const 
         return k > 1e-3 && y2 < limit ? w2 * std::pow(y2 / limit, 1.0 / k) : 0.0;
     };
     bool failed = false;
+    int predictedRun = 0;  // trials in a row at a predicted threshold
     while (fits - fails > 1) {
         // Halve the threshold until a tree passes a budget, then bisect (geometrically); where
-        // the last two trees predict the budgets' threshold inside that step, try 10 % above it.
+        // the last two trees predict the budgets' threshold inside that step, try 10 % above it
+        // (at most three times in a row, so the halving and bisection bound the trials).
         double mid = failed ? std::sqrt(double(fails) * double(fits)) : 0.5 * double(fits);
-        if (before.w > last.w) {
+        bool predictedStep = false;
+        if (predictedRun < 3 && before.w > last.w) {
             const double predicted = std::max(crossing(before.w, before.voxels, last.w, last.voxels, double(budgets.voxels)),
                                               crossing(before.w, before.refs, last.w, last.refs, double(budgets.refs)));
-            if (1.1 * predicted > mid) mid = std::ceil(1.1 * predicted);  // above it: a failed trial is lost work
+            if (1.1 * predicted > mid) {  // above it: a failed trial is lost work
+                mid = std::ceil(1.1 * predicted);
+                predictedStep = true;
+            }
         }
         const uint32_t w = std::clamp(uint32_t(mid), fails + 1, fits - 1);
         starts.clear();
-        for (BuildNode* n : leaves)
-            if (n->weight >= w && sp.wantsSplit(*n)) starts.push_back(n);
-        if (starts.empty()) {  // S(w) is S(fits)
-            fits = w;
+        uint32_t heaviestBelow = 0;  // of the leaves that want a split and weigh less than w
+        for (BuildNode* n : leaves) {
+            if (!sp.wantsSplit(*n)) continue;
+            if (n->weight >= w) starts.push_back(n);
+            else heaviestBelow = std::max(heaviestBelow, n->weight);
+        }
+        if (starts.empty()) {  // S(v) is S(fits) for every v above the heaviest leaf left
+            fits = std::max(fails + 1, heaviestBelow + 1);
             continue;
         }
+        predictedRun = predictedStep ? predictedRun + 1 : 0;
         const SplitBudget::Counts countsBefore = budget.counts();
         marks.clear();
         for (const NodeStore& st : t.store) marks.push_back(st.size());
