@@ -44,21 +44,22 @@
 // voxels; frame time -7 % (random) to -29 % (teapot.obj) with shadow rays.
 //
 // Split rule: every voxel with more than K triangles is split (where a budget binds, only those
-// above a weight threshold, see "Determinism" below; a voxel at depth maxTreeDepth (<= 63) is
-// not split either, so a tree lookup reads at most maxTreeDepth + 1 nodes). Here and in K and the refinement cost a
-// voxel's triangles are those of its list that have area: zero-area triangles stay listed where
-// they overlap (the float test can report one with three distinct vertices, at a rounding) but
-// drive no split, no plane and no cost. Its split axis is its longest axis in
-// world units among those more than one sub-voxel wide (equal lengths: the lower axis). Its split plane is, among
-// up to 63 candidate lattice planes spread evenly over the voxel's lattice range on that axis
-// (all interior planes when there are at most 63; else plane_j = lo + floor((j + 1)·n / 64),
-// j = 0..62, n = hi − lo, which includes the middle plane lo + floor(n / 2)), the one that best
+// above a weight threshold, see "Determinism" below; a voxel at depth maxTreeDepth (<= 63) is not
+// split either, so a tree lookup reads at most maxTreeDepth + 1 nodes). Here and in K and the
+// refinement cost a voxel's triangles are those of its list that have area: zero-area triangles
+// stay listed where they overlap (the float test can report one with three distinct vertices, at a
+// rounding) but drive no split, no plane and no cost. Its split axis is its longest axis in world
+// units among those more than one sub-voxel wide (equal lengths: the lower axis). Its split plane
+// is, among up to 63 candidate lattice planes spread evenly over the voxel's lattice range on that
+// axis (all interior planes when there are at most 63; else plane_j = lo + floor((j + 1)·n / 64), j
+// = 0..62, n = hi − lo, which includes the middle plane lo + floor(n / 2)), the one that best
 // balances L_j = #triangles whose bounding box starts below the plane against R_j = #triangles
 // whose bounding box ends above it (|L_j − R_j| smallest; ties: nearest the middle, then the
-// lower). The children's lists are then exact: a triangle of the parent goes into a child when
-// it overlaps the child's enlarged box (SAT, tri_box.h; a triangle whose bounding box lies on
-// one side of the plane's ±eps band goes to that side without a test, and one whose bounding
-// box lies within the voxel's enlarged box on the other two axes to both).
+// lower). The children's lists are then exact: a triangle of the parent goes into a child when it
+// overlaps the child's enlarged box (SAT, tri_box.h; a triangle whose bounding box lies on one side
+// of the plane's ±eps band goes to that side without a test, and one whose bounding box lies within
+// the voxel's enlarged box on the other two axes, or whose crossing of the plane lies inside that
+// box, to both).
 //
 // Insertion: a triangle is listed in a voxel when it overlaps the voxel's world box enlarged on
 // each side by enlarge[k] = max(1e-4 · subSize[k], 4 · 2^-23 · M), M = the largest |coordinate|
