@@ -258,7 +258,7 @@ public:
     // budget (AdaptiveBuildOptions::budgetForecast). A mistaken forecast costs time, not the
     // result: the budget-limited search then starts without assuming that the unlimited tree
     // passes a budget (splitVoxels). Random triangles extrapolate to within a few per cent.
-    static constexpr double kForecastShare = 0.125;
+    static constexpr double kForecastShare = 1.0 / 32;
     void forecast(double factor) {
         forecast_ = factor > 0.0;
         forecastFactor_ = factor;
