@@ -7,6 +7,7 @@
 #include <cmath>
 #include <cstdio>
 #include <condition_variable>
+#include <functional>
 #include <cstdlib>
 #include <new>
 #include <memory>
@@ -1042,6 +1043,123 @@ struct SplitTree {
     bool budgetLimited = false;  // a voxel or reference budget stopped splitting
 };
 
+// Over a budget: the tree grown by thresholds (splitVoxels). The tree so far is S(fits) for the
+// last threshold that fitted; a trial extends it from its leaves to S(w), w < fits, on the
+// threads, and is kept or undone.
+class ThresholdSearch {
+public:
+    ThresholdSearch(SplitTree& t, const Splitter& sp, SplitBudget& budget, unsigned threads,
+                    const std::function<void(const SplitBudget&)>& throwIfOverBytes)
+        : t_(t), sp_(sp), budget_(budget), threads_(threads), throwIfOverBytes_(throwIfOverBytes), leaves_{&t.root} {}
+
+    // The leaves that want a split and weigh at least w (starts()), and the heaviest of the
+    // others that want one (0 if none).
+    uint32_t collectStarts(uint32_t w) {
+        starts_.clear();
+        uint32_t heaviestBelow = 0;
+        for (BuildNode* n : leaves_) {
+            if (!sp_.wantsSplit(*n)) continue;
+            if (n->weight >= w) starts_.push_back(n);
+            else heaviestBelow = std::max(heaviestBelow, n->weight);
+        }
+        return heaviestBelow;
+    }
+    bool noStarts() const { return starts_.empty(); }
+
+    // Extends the tree from the collected starts to S(w); false (and the tree as it was) if that
+    // passes a budget. The starts keep their lists until the extension is kept.
+    bool extend(uint32_t w) {
+        const SplitBudget::Counts before = budget_.counts();
+        marks_.clear();
+        for (const NodeStore& st : t_.store) marks_.push_back(st.size());
+        for (BuildNode* n : starts_) n->keepList = true;
+        const bool extended = buildParallel(sp_, starts_, w, threads_, budget_, t_.store);
+        t_.peakBytes = std::max(t_.peakBytes, budget_.bytes());
+        for (BuildNode* n : starts_) n->keepList = false;
+        if (!extended) {
+            throwIfOverBytes_(budget_);
+            for (BuildNode* n : starts_) {
+                if (n->left) Splitter::undo(*n);
+                n->left = n->right = nullptr;
+            }
+            for (size_t i = 0; i < marks_.size(); ++i) t_.store[i].truncate(marks_[i]);
+            budget_.restore(before);
+            return false;
+        }
+        // Kept: the start leaves that split give their lists up; the leaves below them join (in
+        // depth-first leaf order, which fill() follows).
+        below_.clear();
+        for (BuildNode* n : leaves_) {
+            if (!n->left) {
+                below_.push_back(n);
+                continue;
+            }
+            budget_.released(Splitter::commit(*n));
+            stack_.assign(1, n);
+            while (!stack_.empty()) {
+                BuildNode* m = stack_.back();
+                stack_.pop_back();
+                if (m->left) {
+                    stack_.push_back(m->right);
+                    stack_.push_back(m->left);
+                } else {
+                    below_.push_back(m);
+                }
+            }
+        }
+        leaves_.swap(below_);
+        return true;
+    }
+
+    // The budget's rest to voxels of weight w and more, in depth-first leaf order (their
+    // children of that weight right after them), one split at a time up to the first that would
+    // pass a budget.
+    void fill(uint32_t w) {
+        SplitScratch scratch;
+        NodeStore& st = t_.store[0];
+        stack_.clear();
+        for (size_t i = leaves_.size(); i-- > 0;) stack_.push_back(leaves_[i]);
+        while (!stack_.empty()) {
+            BuildNode* n = stack_.back();
+            stack_.pop_back();
+            if (n->weight < w || !sp_.wantsSplit(*n)) continue;
+            BuildNode* l = st.add();
+            BuildNode* r = st.add();
+            const bool kept = sp_.split(*n, *l, *r, scratch);
+            if (!kept || !budget_.tryAdd(*n, *l, *r)) {
+                st.removeLast();
+                st.removeLast();
+                if (!kept) continue;  // refinement rejected: n stays a leaf
+                Splitter::undo(*n);
+                return;
+            }
+            t_.peakBytes = std::max(t_.peakBytes, budget_.bytes());
+            throwIfOverBytes_(budget_);
+            budget_.released(Splitter::commit(*n));
+            n->left = l;
+            n->right = r;
+            stack_.push_back(r);
+            stack_.push_back(l);
+        }
+    }
+
+private:
+    SplitTree& t_;
+    const Splitter& sp_;
+    SplitBudget& budget_;
+    unsigned threads_;
+    const std::function<void(const SplitBudget&)>& throwIfOverBytes_;
+    std::vector<BuildNode*> leaves_, starts_, below_, stack_;
+    std::vector<size_t> marks_;
+};
+
+// Where the voxel or reference count reaches `limit`, from two trees that fitted, (w1, y1) and
+// (w2, y2) with w1 > w2, the count taken as a power of 1/W (0: no prediction).
+double predictedThreshold(double w1, double y1, double w2, double y2, double limit) {
+    const double k = std::log(y2 / y1) / std::log(w1 / w2);
+    return k > 1e-3 && y2 < limit ? w2 * std::pow(y2 / limit, 1.0 / k) : 0.0;
+}
+
 // Step 3: splits. Every voxel that wants a split is split, depth first on the threads. If a
 // budget would be passed on the way, the tree is built again as S(W) for the smallest weight
 // threshold W whose tree fits the budgets (S(W): every voxel weighing at least W that wants a
@@ -1062,7 +1180,7 @@ void splitVoxels(SplitTree& t, const Splitter& sp, const TriangleSet& ts, const 
         for (uint32_t i : ts.listed) t.root.weight += ts.box[i].weight;
     };
     const uint64_t rootBytes = 4 * uint64_t(ts.listed.size());
-    auto throwIfOverBytes = [&](const SplitBudget& budget) {
+    const std::function<void(const SplitBudget&)> throwIfOverBytes = [&](const SplitBudget& budget) {
         if (budget.overBytes() && !budget.overCounts())
             throwBuildLimit("adaptive grid build", options.maxBuildBytes,
                             "splitting voxels (" + std::to_string(budget.voxels()) + " voxels, " +
@@ -1082,124 +1200,49 @@ void splitVoxels(SplitTree& t, const Splitter& sp, const TriangleSet& ts, const 
     t.store.clear();
     makeRoot();
     SplitBudget budget(budgets.voxels, budgets.refs, options.maxBuildBytes, heldBytes + rootBytes, t.root.count);
-    std::vector<BuildNode*> leaves{&t.root}, starts, below;
-    std::vector<size_t> marks;
+    ThresholdSearch search(t, sp, budget, threads, throwIfOverBytes);
     // S(fails) passes a budget (or, after a forecast, is the unlimited tree); S(fits) fits.
     uint32_t fails = sp.splitFloor() - (forecastOnly ? 1 : 0), fits = t.root.weight + 1;
-    // The last two trees that fitted: threshold, voxels, references. The counts grow about as a
-    // power of 1 / W, so the two predict where a budget is reached.
+    // The last two trees that fitted: threshold, voxels, references.
     struct Fitted {
         double w, voxels, refs;
     };
     Fitted last{double(fits), 1.0, double(t.root.count)}, before = last;
-    auto crossing = [](double w1, double y1, double w2, double y2, double limit) {  // w1 > w2
-        const double k = std::log(y2 / y1) / std::log(w1 / w2);
-        return k > 1e-3 && y2 < limit ? w2 * std::pow(y2 / limit, 1.0 / k) : 0.0;
-    };
     bool failed = false;
     int predictedRun = 0;  // trials in a row at a predicted threshold
     while (fits - fails > 1) {
         // Halve the threshold until a tree passes a budget, then bisect (geometrically); where
         // the last two trees predict the budgets' threshold inside that step, try 10 % above it
-        // (at most three times in a row, so the halving and bisection bound the trials).
+        // (a failed trial is lost work; at most three times in a row, so the halving and the
+        // bisection bound the trials).
         double mid = failed ? std::sqrt(double(fails) * double(fits)) : 0.5 * double(fits);
         bool predictedStep = false;
         if (predictedRun < 3 && before.w > last.w) {
-            const double predicted = std::max(crossing(before.w, before.voxels, last.w, last.voxels, double(budgets.voxels)),
-                                              crossing(before.w, before.refs, last.w, last.refs, double(budgets.refs)));
-            if (1.1 * predicted > mid) {  // above it: a failed trial is lost work
+            const double predicted =
+                std::max(predictedThreshold(before.w, before.voxels, last.w, last.voxels, double(budgets.voxels)),
+                         predictedThreshold(before.w, before.refs, last.w, last.refs, double(budgets.refs)));
+            if (1.1 * predicted > mid) {
                 mid = std::ceil(1.1 * predicted);
                 predictedStep = true;
             }
         }
         const uint32_t w = std::clamp(uint32_t(mid), fails + 1, fits - 1);
-        starts.clear();
-        uint32_t heaviestBelow = 0;  // of the leaves that want a split and weigh less than w
-        for (BuildNode* n : leaves) {
-            if (!sp.wantsSplit(*n)) continue;
-            if (n->weight >= w) starts.push_back(n);
-            else heaviestBelow = std::max(heaviestBelow, n->weight);
-        }
-        if (starts.empty()) {  // S(v) is S(fits) for every v above the heaviest leaf left
+        const uint32_t heaviestBelow = search.collectStarts(w);
+        if (search.noStarts()) {  // S(v) is S(fits) for every v above the heaviest leaf left
             fits = std::max(fails + 1, heaviestBelow + 1);
             continue;
         }
         predictedRun = predictedStep ? predictedRun + 1 : 0;
-        const SplitBudget::Counts countsBefore = budget.counts();
-        marks.clear();
-        for (const NodeStore& st : t.store) marks.push_back(st.size());
-        for (BuildNode* n : starts) n->keepList = true;
-        const bool extended = buildParallel(sp, starts, w, threads, budget, t.store);
-        t.peakBytes = std::max(t.peakBytes, budget.bytes());
-        for (BuildNode* n : starts) n->keepList = false;
-        if (!extended) {
-            throwIfOverBytes(budget);
-            for (BuildNode* n : starts) {
-                if (n->left) Splitter::undo(*n);
-                n->left = n->right = nullptr;
-            }
-            for (size_t i = 0; i < marks.size(); ++i) t.store[i].truncate(marks[i]);
-            budget.restore(countsBefore);
+        if (!search.extend(w)) {
             fails = w;
             failed = true;
             continue;
         }
-        // Kept: the start leaves that split give their lists up; the leaves below them join.
-        below.clear();
-        for (BuildNode* n : leaves) {
-            if (!n->left) {
-                below.push_back(n);
-                continue;
-            }
-            budget.released(Splitter::commit(*n));
-            std::vector<BuildNode*> stack{n};
-            while (!stack.empty()) {
-                BuildNode* m = stack.back();
-                stack.pop_back();
-                if (m->left) {
-                    stack.push_back(m->right);
-                    stack.push_back(m->left);
-                } else {
-                    below.push_back(m);
-                }
-            }
-        }
-        leaves.swap(below);
         fits = w;
         before = last;
         last = {double(w), double(budget.voxels()), double(budget.refs())};
     }
-    // The budget's rest goes to voxels of the weight just below, in depth-first leaf order (their
-    // children of that weight right after them), one split at a time up to the first that would
-    // pass a budget.
-    const uint32_t w = fits - 1;
-    SplitScratch scratch;
-    NodeStore& st = t.store[0];
-    std::vector<BuildNode*> stack;
-    for (size_t i = leaves.size(); i-- > 0;) stack.push_back(leaves[i]);
-    while (!stack.empty()) {
-        BuildNode* n = stack.back();
-        stack.pop_back();
-        if (n->weight < w || !sp.wantsSplit(*n)) continue;
-        BuildNode* l = st.add();
-        BuildNode* r = st.add();
-        const bool kept = sp.split(*n, *l, *r, scratch);
-        const bool fitsBudget = kept && budget.tryAdd(*n, *l, *r);
-        if (!fitsBudget) {
-            st.removeLast();
-            st.removeLast();
-            if (!kept) continue;  // refinement rejected: n stays a leaf
-            Splitter::undo(*n);
-            break;
-        }
-        t.peakBytes = std::max(t.peakBytes, budget.bytes());
-        throwIfOverBytes(budget);
-        budget.released(Splitter::commit(*n));
-        n->left = l;
-        n->right = r;
-        stack.push_back(r);
-        stack.push_back(l);
-    }
+    search.fill(fits - 1);
     t.bytes = budget.bytes();
     t.budgetLimited = fails >= sp.splitFloor();
 }
