@@ -266,11 +266,8 @@ Surface shadeHit(vec3 d, float ht, uint hp, vec2 hb, bool inside, inout vec3 w, 
     return sf;
 }
 
-// Adds each light sample's term at the hit sf (of triangle hp, seen along d), with SHADOWS only
-// where its shadow ray reaches the light: the path loop's light visit for traceDirect, in the
-// same order and arithmetic (points and directions one sample each, area lights and the
-// emissive triangles LIGHT_SAMPLES; key: the samples' random-number key). LIGHT_COUNT is a
-// pipeline constant: with one point light the loops are a single walk.
+// Adds sample si of light li (LIGHT_COUNT: the emissive triangles) at the hit sf (of triangle
+// hp, seen along d), with SHADOWS only where its shadow ray reaches the light.
 void addLightSample(Surface sf, vec3 d, uint hp, uvec3 key, uint li, uint si, inout vec3 color, inout TraceStats st,
                     inout uint rays, inout uint shadowRays) {
     vec3 q, tint = vec3(1.0);
@@ -297,9 +294,12 @@ void addLightSample(Surface sf, vec3 d, uint hp, uvec3 key, uint li, uint si, in
     color += add;
 }
 
-// The lights in order, then the emissive triangles (LIGHT_SAMPLES samples) where the frame has
-// any: the emissive set's loop has the pipeline's constant trip count, which llvmpipe runs far
-// faster than one it reads from memory.
+// Adds each light sample's term at the hit sf: the path loop's light visit for traceDirect, in
+// the same order and arithmetic (points and directions one sample each, area lights and the
+// emissive triangles LIGHT_SAMPLES; key: the samples' random-number key). LIGHT_COUNT is a
+// pipeline constant: with one point light the loops are a single walk. The emissive triangles
+// come last in a loop of their own, whose trip count is the pipeline's LIGHT_SAMPLES: llvmpipe
+// runs a loop whose trip count it reads from memory far slower.
 void addLightSamples(Surface sf, vec3 d, uint hp, uvec3 key, inout vec3 color, inout TraceStats st, inout uint rays,
                      inout uint shadowRays) {
     for (uint li = 0u; li < LIGHT_COUNT; ++li) {

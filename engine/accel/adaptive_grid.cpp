@@ -124,7 +124,7 @@ struct BuildNode {
     uint32_t count = 0;   // tris.size(), kept after the list moves to the output
     uint32_t weight = 0;  // triangles of the list that have area: what K, the cost and the threshold count
     uint32_t plane = 0;
-    float share = 1.0f;   // the root's list's share below this voxel (SplitBudget::Forecast)
+    float share = 1.0f;   // the root's list's share below this voxel (SplitBudget::forecast)
     uint8_t depth = 0;    // root = 0
     uint8_t axis = kLeafAxis;
     bool final = false;   // a refinement split was tried and rejected: stays a leaf
@@ -223,9 +223,9 @@ public:
     }
 
     // One thread's accounting not yet added to the shared counts (a budget passed only discards
-    // what the running buildParallel added): the shared atomics, one cache line
-    // for both threads, are touched once every kFlushSplits splits or kFlushBytes bytes instead of
-    // four times a split (they were half of the split loop's own samples on two threads). The
+    // what the running buildParallel added): the shared atomics, one cache line for both
+    // threads, are touched once every kFlushSplits splits or kFlushBytes bytes instead of four
+    // times a split (they were half of the split loop's own samples on two threads). The
     // voxel and reference counts only grow, so a budget is passed by the counts flushed at some
     // point exactly when the exact accounting would pass it; the bytes held may pass the byte
     // limit by up to kFlushBytes a thread (plus one split) before a flush sees it.
@@ -1197,7 +1197,9 @@ void splitVoxels(SplitTree& t, const Splitter& sp, const TriangleSet& ts, const 
         throwIfOverBytes(budget);
         forecastOnly = budget.forecastFailed() && !budget.overCounts();
     }
+    // One store a thread from the start, so that a trial's marks cover every node it adds.
     t.store.clear();
+    t.store.resize(threads);
     makeRoot();
     SplitBudget budget(budgets.voxels, budgets.refs, options.maxBuildBytes, heldBytes + rootBytes, t.root.count);
     ThresholdSearch search(t, sp, budget, threads, throwIfOverBytes);

@@ -643,8 +643,13 @@ TEST(AdaptiveGrid, VoxelBudget) {
     }
 }
 
-// Two builds made the same tree: voxels (boxes, walk boxes, lists), references and split tree.
+// Two builds made the same grid: region, lattice, voxels (boxes, walk boxes, lists), references,
+// map and split tree.
 void expectSameGrid(const AdaptiveGrid& a, const AdaptiveGrid& b) {
+    EXPECT_EQ(a.box.lo, b.box.lo);
+    EXPECT_EQ(a.box.hi, b.box.hi);
+    EXPECT_EQ(a.lattice, b.lattice);
+    EXPECT_TRUE(a.voxelMap == b.voxelMap);
     ASSERT_EQ(a.voxels.size(), b.voxels.size());
     for (size_t v = 0; v < a.voxels.size(); ++v) {
         const AdaptiveVoxel &x = a.voxels[v], &y = b.voxels[v];
@@ -791,26 +796,8 @@ TEST(AdaptiveGrid, SameOutputForAnyThreadCount) {
     four.threads = 4;
     const AdaptiveGrid a = buildAdaptiveGrid(s, one);
     for (const AdaptiveBuildOptions* opt : {&two, &four}) {
-        const AdaptiveGrid b = buildAdaptiveGrid(s, *opt);
-        EXPECT_EQ(a.box.lo, b.box.lo);
-        EXPECT_EQ(a.box.hi, b.box.hi);
-        EXPECT_EQ(a.lattice, b.lattice);
-        ASSERT_EQ(a.voxels.size(), b.voxels.size());
-        for (size_t v = 0; v < a.voxels.size(); ++v) {
-            EXPECT_EQ(a.voxels[v].lo, b.voxels[v].lo);
-            EXPECT_EQ(a.voxels[v].hi, b.voxels[v].hi);
-            EXPECT_EQ(a.voxels[v].walkLo, b.voxels[v].walkLo);  // expansion runs on the threads too
-            EXPECT_EQ(a.voxels[v].walkHi, b.voxels[v].walkHi);
-            EXPECT_EQ(a.voxels[v].refStart, b.voxels[v].refStart);
-            EXPECT_EQ(a.voxels[v].refCount, b.voxels[v].refCount);
-        }
-        EXPECT_EQ(a.refs, b.refs);
-        EXPECT_EQ(a.voxelMap, b.voxelMap);
-        ASSERT_EQ(a.tree.size(), b.tree.size());
-        for (size_t n = 0; n < a.tree.size(); ++n) {
-            EXPECT_EQ(a.tree[n].axisPlane, b.tree[n].axisPlane);
-            EXPECT_EQ(a.tree[n].right, b.tree[n].right);
-        }
+        SCOPED_TRACE(std::to_string(opt->threads) + " threads");
+        expectSameGrid(a, buildAdaptiveGrid(s, *opt));  // walk boxes too: expansion runs on the threads
     }
 }
 
