@@ -59,6 +59,9 @@ void addBenchFlags(CLI::App* app, BenchArgs& a) {
     app->add_option("--max-per-voxel", a.build.maxPerVoxel, "base configuration: adaptive grid K")->check(CLI::Range(1, 100000));
     app->add_option("--refine-cost", a.build.refineCost, "base configuration: adaptive refinement below K (0 = off)")
         ->check(numberIn(0.0, 1000.0, false, false));
+    app->add_option("--lattice-fineness", a.build.latticeFineness,
+                    "base configuration: adaptive sub-voxels across a small triangle (default 0.5)")
+        ->check(numberIn(0.0, 64.0, true, false));
 }
 
 namespace {

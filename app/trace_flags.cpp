@@ -23,6 +23,10 @@ void addBuildFlags(CLI::App* app, TraceFlags& f) {
         ->check(CLI::Range(0, 100000));
     app->add_option("--lattice-lambda", f.latticeLambda, "adaptive grid: at least lambda x triangles sub-voxels, (0, 1000]")
         ->check(numberIn(0.0, 1000.0, true, false));
+    app->add_option("--lattice-fineness", f.latticeFineness,
+                    "adaptive grid: sub-voxels across a small triangle (the 10 % quantile of the triangles' sizes; "
+                    "default 0.5, one sub-voxel spanning two), (0, 64]")
+        ->check(numberIn(0.0, 64.0, true, false));
     app->add_option("--lookup", f.lookup, "adaptive grid voxel lookup: auto (the map where built) | tree | map")
         ->check(CLI::IsMember({"auto", "tree", "map"}))
         ->capture_default_str();
@@ -122,6 +126,7 @@ TraceConfig resolveConfig(const TraceFlags& f, const vk::Context& ctx, const Sce
     c.adaptive = defaultAdaptiveBuild(ctx);
     if (f.maxPerVoxel >= 0) c.adaptive.maxPerVoxel = uint32_t(f.maxPerVoxel);
     if (f.latticeLambda > 0) c.adaptive.latticeLambda = f.latticeLambda;
+    if (f.latticeFineness > 0) c.adaptive.subVoxelsPerTriangle = f.latticeFineness;
     if (f.expand >= 0) c.adaptive.expandLayers = uint32_t(f.expand);
     if (f.refineCost >= 0) c.adaptive.refineStepCost = f.refineCost;
     // The builds' absolute memory limit: --max-build-mb, else half of the machine's available memory.
@@ -157,8 +162,9 @@ TraceConfig resolveConfig(const TraceFlags& f, const vk::Context& ctx, const Sce
 std::string TraceConfig::describeGrid() const {
     char buf[256];
     if (grid == GridKind::Adaptive)
-        std::snprintf(buf, sizeof buf, "adaptive (K %u, lattice lambda %.3g, refinement cost %.3g, expansion %u)",
-                      adaptive.maxPerVoxel, adaptive.latticeLambda, adaptive.refineStepCost, adaptive.expandLayers);
+        std::snprintf(buf, sizeof buf, "adaptive (K %u, lattice lambda %.3g, fineness %.3g, refinement cost %.3g, expansion %u)",
+                      adaptive.maxPerVoxel, adaptive.latticeLambda, adaptive.subVoxelsPerTriangle, adaptive.refineStepCost,
+                      adaptive.expandLayers);
     else
         std::snprintf(buf, sizeof buf, "uniform (%s insertion, lambda %.3g)",
                       uniform.exactInsertion ? "exact" : "bounding-box", uniform.lambda);

@@ -24,6 +24,7 @@ struct TraceFlags {
     bool bboxInsertion = false;
     int maxPerVoxel = -1;           // adaptive K; -1 = device default
     double latticeLambda = 0;       // 0 = default
+    double latticeFineness = 0;     // adaptive sub-voxels across a small triangle; 0 = default
     std::string lookup = "auto";    // auto | tree | map
     int expand = -1;                // adaptive voxel expansion rounds; -1 = device default
     double refineCost = -1;         // -1 = device default

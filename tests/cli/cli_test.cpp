@@ -241,6 +241,8 @@ TEST_F(Cli, BadFlagsAreRejectedWithTheValidRange) {
         {{"--frames", "-3"}, "--frames: Value -3 not in range 1 to 100000"},
         {{"--frames", "two"}, "--frames"},
         {{"--max-per-voxel", "-1"}, "--max-per-voxel: Value -1 not in range 0 to 100000"},
+        {{"--lattice-fineness", "0"}, "--lattice-fineness: must be in (0, 64], got 0"},
+        {{"--lattice-fineness", "65"}, "--lattice-fineness: must be in (0, 64], got 65"},
         {{"--light", "1,2"}, "--light 1,2: expected three comma-separated numbers"},
         {{"--triangle-test", "exact"}, "--triangle-test"},
         {{"--schedule", "random"}, "--schedule"},
