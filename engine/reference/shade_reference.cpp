@@ -140,6 +140,117 @@ struct StackRay {
     bool inside;
 };
 
+// A hit as the shading sees it (shading.glsl): the point from its barycentrics, the geometric
+// normal facing the ray (−d for a degenerate triangle), the shading normal (interpolated where
+// the scene has corner normals and smooth normals are on) and the unnormalised face normal.
+struct RefSurface {
+    glm::dvec2 b;
+    glm::dvec3 p, n, ns, front;
+};
+
+RefSurface surfaceAt(const Scene& scene, const EffectSet& fx, uint32_t hp, const glm::dvec3& o, const glm::dvec3& d,
+                     double t) {
+    RefSurface sf;
+    const glm::uvec3 tri = scene.triangles[hp];
+    const glm::dvec3 v0(scene.vertices[tri.x]), v1(scene.vertices[tri.y]), v2(scene.vertices[tri.z]);
+    // Barycentrics of the hit (the shader's point is v0 + b.x·(v1−v0) + b.y·(v2−v0)).
+    const glm::dvec3 e1 = v1 - v0, e2 = v2 - v0, q = o + t * d - v0;
+    const double d11 = glm::dot(e1, e1), d12 = glm::dot(e1, e2), d22 = glm::dot(e2, e2);
+    const double q1 = glm::dot(q, e1), q2 = glm::dot(q, e2), den = d11 * d22 - d12 * d12;
+    sf.b = den != 0.0 ? glm::dvec2((d22 * q1 - d12 * q2) / den, (d11 * q2 - d12 * q1) / den) : glm::dvec2(0.0);
+    sf.p = v0 + sf.b.x * e1 + sf.b.y * e2;
+    sf.front = glm::cross(e1, e2);
+    const double len = glm::length(sf.front);
+    sf.n = len > 0.0 ? sf.front / len : -d;
+    if (glm::dot(sf.n, d) > 0.0) sf.n = -sf.n;
+    sf.ns = sf.n;
+    if (fx.smoothNormals && !scene.cornerNormals.empty()) {
+        // The normals as the GPU holds them (packed, shared/layout.h unpackOctNormal).
+        auto corner = [&](size_t c) { return glm::dvec3(shadingNormalAsStored(scene.cornerNormals[3 * hp + c])); };
+        const glm::dvec3 s = (1.0 - sf.b.x - sf.b.y) * corner(0) + sf.b.x * corner(1) + sf.b.y * corner(2);
+        const double sl = glm::length(s);
+        if (sl > 0.0) sf.ns = glm::dot(s / sl, sf.n) < 0.0 ? -s / sl : s / sl;
+    }
+    return sf;
+}
+
+// Direct light at a hit whose diffuse weight is `diffuse` (the path weight left to the surface
+// times its albedo) and whose whole weight is `local`: the ambient and sky term, then each
+// light's samples, Lambert and Phong, each behind its shadow ray where shadows are on.
+glm::dvec3 directLight(const Scene& scene, const RefShadeOptions& opt, const std::vector<Light>& lights,
+                       const RefSurface& sf, const glm::dvec3& d, uint32_t hp, const Material& mat,
+                       const glm::dvec3& diffuse, const glm::dvec3& local, const RefSampleKey& key, uint32_t hitIndex,
+                       RefRayCounts& counts) {
+    const EffectSet& fx = opt.effects;
+    const double ambient = opt.ambient;
+    glm::dvec3 color = diffuse * (ambient + opt.sky * (0.5 + 0.5 * sf.ns.y));
+    const bool emissive = fx.softShadows && fx.emission && !opt.lightTris.empty();
+    const size_t count = lights.size() + (emissive ? 1 : 0);
+    for (size_t li = 0; li < count; ++li)
+        for (uint32_t si = 0; si < sampleCount(opt, lights, li); ++si) {
+            LightDraw ld;
+            if (!drawLight(scene, opt, lights, li, si, sf.p, hp, key, hitIndex, ld)) continue;
+            const double intensity = ld.intensity;
+            const glm::dvec3 l = ld.directional ? -ld.q : glm::normalize(ld.q - sf.p);
+            double ndl = glm::dot(sf.ns, l);
+            ndl = ndl > double(gpu::kMinLitCosine) ? ndl : 0.0;
+            glm::dvec3 add = diffuse * ((1.0 - ambient) * intensity * ndl);
+            if (fx.specular && ndl > 0.0 && mat.shininess > 0.0f) {
+                const glm::dvec3 hv = glm::normalize(l - d);
+                add += local * glm::dvec3(mat.specular) * intensity *
+                       std::pow(std::max(glm::dot(sf.ns, hv), 0.0), double(mat.shininess));
+            }
+            if (emissive) add *= ld.tint;
+            if (fx.shadows && ndl > 0.0) {
+                const glm::dvec3 so = offsetRayRef(sf.p, sf.n);
+                double end = ld.directional ? std::numeric_limits<double>::infinity() : glm::length(ld.q - so);
+                if (ld.far) end *= double(gpu::kLightTriReach);
+                const glm::dvec3 sd = ld.directional ? l : glm::normalize(ld.q - so);
+                ++counts.shadow;
+                if (traceSkipping(scene, so, sd, end, hp).hit()) continue;
+            }
+            color += add;
+        }
+    return color;
+}
+
+// Mirror and glass at a hit: the reflected ray (the mirror's weight and the glass's Fresnel
+// part, total internal reflection included) and the refracted one pushed onto the stack where
+// their weight is worth tracing and the stack has room.
+void pushBounces(const EffectSet& fx, const StackRay& ray, const RefSurface& sf, uint32_t hp, const Material& mat,
+                 const glm::dvec3& mirrorW, double trans, const glm::dvec3& w, StackRay* stack, int& top) {
+    const glm::dvec3 d = ray.d, n = sf.n, ns = sf.ns;
+    const double cosI = std::clamp(glm::dot(-d, ns), 0.0, 1.0);
+    glm::dvec3 reflW = w * (1.0 - trans) * mirrorW;
+    glm::dvec3 refrW(0.0), refrD(0.0);
+    if (fx.refraction && trans > 0.0) {
+        const double ior = mat.ior;
+        const double eta = ray.inside ? ior : 1.0 / ior;
+        const double k = 1.0 - eta * eta * (1.0 - cosI * cosI);
+        double fr = 1.0;  // total internal reflection where k < 0
+        if (k >= 0.0) {
+            const double cosT = std::sqrt(k);
+            double r0 = (1.0 - ior) / (1.0 + ior);
+            r0 *= r0;
+            const double c = ray.inside ? cosT : cosI;
+            fr = r0 + (1.0 - r0) * std::pow(1.0 - c, 5.0);
+            refrD = glm::normalize(eta * d + (eta * cosI - cosT) * ns);
+            if (glm::dot(refrD, n) >= 0.0) refrD = refractD(d, n, eta);
+            if (glm::dot(refrD, refrD) > 0.0) refrW = w * trans * (1.0 - fr);
+            else fr = 1.0;
+        }
+        reflW += w * trans * fr;
+    }
+    const uint32_t next = ray.depth + 1;
+    if (fx.reflection && maxComponent(reflW) > gpu::kMinThroughput && top < int(gpu::kRayStack)) {
+        glm::dvec3 r = reflectD(d, ns);
+        if (glm::dot(r, n) <= 0.0) r = reflectD(d, n);
+        stack[top++] = {offsetRayRef(sf.p, n), glm::normalize(r), reflW, hp, next, kReflection, ray.inside};
+    }
+    if (fx.refraction && maxComponent(refrW) > gpu::kMinThroughput && top < int(gpu::kRayStack))
+        stack[top++] = {offsetRayRef(sf.p, -n), glm::normalize(refrD), refrW, hp, next, kRefraction, !ray.inside};
+}
+
 }  // namespace
 
 RefRayCounts& RefRayCounts::operator+=(const RefRayCounts& o) {
@@ -191,8 +302,6 @@ glm::dvec3 shadeRayReference(const Scene& scene, const RefShadeOptions& opt, con
     uint32_t hitIndex = 0;  // lit hits so far (the light samples' key, as shading.glsl litHit)
     const EffectSet& fx = opt.effects;
     const bool bounces = (fx.reflection || fx.refraction) && fx.maxDepth > 0;
-    const double ambient = opt.ambient;
-
     StackRay stack[gpu::kRayStack];
     int top = 1;
     stack[0] = {o0, glm::normalize(d0), glm::dvec3(1.0), kNone, 0, kPrimary, inside0};
@@ -210,104 +319,22 @@ glm::dvec3 shadeRayReference(const Scene& scene, const RefShadeOptions& opt, con
             continue;
         }
         const uint32_t hp = hit.prim;
-        const glm::uvec3 tri = scene.triangles[hp];
-        const glm::dvec3 v0(scene.vertices[tri.x]), v1(scene.vertices[tri.y]), v2(scene.vertices[tri.z]);
-        // Barycentrics of the hit (the shader's point is v0 + b.x·(v1−v0) + b.y·(v2−v0)).
-        const glm::dvec3 e1 = v1 - v0, e2 = v2 - v0, q = ray.o + hit.t * d - v0;
-        const double d11 = glm::dot(e1, e1), d12 = glm::dot(e1, e2), d22 = glm::dot(e2, e2);
-        const double q1 = glm::dot(q, e1), q2 = glm::dot(q, e2), den = d11 * d22 - d12 * d12;
-        const glm::dvec2 b = den != 0.0 ? glm::dvec2((d22 * q1 - d12 * q2) / den, (d11 * q2 - d12 * q1) / den)
-                                        : glm::dvec2(0.0);
-        const glm::dvec3 p = v0 + b.x * e1 + b.y * e2;
-        // The facing geometric normal (−d for a degenerate triangle).
-        glm::dvec3 n = glm::cross(e1, e2);
-        const double len = glm::length(n);
-        n = len > 0.0 ? n / len : -d;
-        if (glm::dot(n, d) > 0.0) n = -n;
+        const RefSurface sf = surfaceAt(scene, fx, hp, ray.o, d, hit.t);
         const Material& mat = scene.materials[scene.materialIds[hp]];
-        const glm::dvec3 albedo = surfaceAlbedo(scene, fx, mat, hp, b);
+        const glm::dvec3 albedo = surfaceAlbedo(scene, fx, mat, hp, sf.b);
         if (fx.refraction && ray.inside) w *= glm::pow(glm::dvec3(mat.filter), glm::dvec3(hit.t));
         // Emission, seen from the front of a front-only emitter or from either side.
-        if (fx.emission && (!mat.emitsFrontOnly || glm::dot(glm::cross(e1, e2), d) < 0.0))
-            color += w * glm::dvec3(mat.emission);
-        glm::dvec3 ns = n;
-        if (fx.smoothNormals && !scene.cornerNormals.empty()) {
-            // The normals as the GPU holds them (packed, shared/layout.h unpackOctNormal).
-            auto corner = [&](size_t c) { return glm::dvec3(shadingNormalAsStored(scene.cornerNormals[3 * hp + c])); };
-            const glm::dvec3 s = (1.0 - b.x - b.y) * corner(0) + b.x * corner(1) + b.y * corner(2);
-            const double sl = glm::length(s);
-            if (sl > 0.0) ns = glm::dot(s / sl, n) < 0.0 ? -s / sl : s / sl;
-        }
+        if (fx.emission && (!mat.emitsFrontOnly || glm::dot(sf.front, d) < 0.0)) color += w * glm::dvec3(mat.emission);
 
         const glm::dvec3 mirrorW = fx.reflection ? glm::dvec3(mat.mirror) : glm::dvec3(0.0);
         const double trans = fx.refraction ? double(mat.transmission) : 0.0;
         glm::dvec3 local = w;
         if (fx.reflection || fx.refraction) local = w * (1.0 - trans) * (glm::dvec3(1.0) - mirrorW);
-
-        // Direct light: the ambient term, then each light with its shadow ray when lit.
         if (maxComponent(local) > 0.0) {
-            color += local * albedo * (ambient + opt.sky * (0.5 + 0.5 * ns.y));
             if (fx.softShadows) ++hitIndex;
-            const bool emissive = fx.softShadows && fx.emission && !opt.lightTris.empty();
-            const size_t count = lights.size() + (emissive ? 1 : 0);
-            for (size_t li = 0; li < count; ++li)
-                for (uint32_t si = 0; si < sampleCount(opt, lights, li); ++si) {
-                    LightDraw ld;
-                    if (!drawLight(scene, opt, lights, li, si, p, hp, key, hitIndex, ld)) continue;
-                    const double intensity = ld.intensity;
-                    const glm::dvec3 l = ld.directional ? -ld.q : glm::normalize(ld.q - p);
-                    double ndl = glm::dot(ns, l);
-                    ndl = ndl > double(gpu::kMinLitCosine) ? ndl : 0.0;
-                    glm::dvec3 add = local * albedo * ((1.0 - ambient) * intensity * ndl);
-                    if (fx.specular && ndl > 0.0 && mat.shininess > 0.0f) {
-                        const glm::dvec3 hv = glm::normalize(l - d);
-                        add += local * glm::dvec3(mat.specular) * intensity *
-                               std::pow(std::max(glm::dot(ns, hv), 0.0), double(mat.shininess));
-                    }
-                    if (emissive) add *= ld.tint;
-                    if (fx.shadows && ndl > 0.0) {
-                        const glm::dvec3 so = offsetRayRef(p, n);
-                        double end = ld.directional ? std::numeric_limits<double>::infinity() : glm::length(ld.q - so);
-                        if (ld.far) end *= double(gpu::kLightTriReach);
-                        const glm::dvec3 sd = ld.directional ? l : glm::normalize(ld.q - so);
-                        ++counts.shadow;
-                        if (traceSkipping(scene, so, sd, end, hp).hit()) continue;
-                    }
-                    color += add;
-                }
+            color += directLight(scene, opt, lights, sf, d, hp, mat, local * albedo, local, key, hitIndex, counts);
         }
-
-        if (bounces && ray.depth < fx.maxDepth) {
-            const double cosI = std::clamp(glm::dot(-d, ns), 0.0, 1.0);
-            glm::dvec3 reflW = w * (1.0 - trans) * mirrorW;
-            glm::dvec3 refrW(0.0), refrD(0.0);
-            if (fx.refraction && trans > 0.0) {
-                const double ior = mat.ior;
-                const double eta = ray.inside ? ior : 1.0 / ior;
-                const double k = 1.0 - eta * eta * (1.0 - cosI * cosI);
-                double fr = 1.0;  // total internal reflection where k < 0
-                if (k >= 0.0) {
-                    const double cosT = std::sqrt(k);
-                    double r0 = (1.0 - ior) / (1.0 + ior);
-                    r0 *= r0;
-                    const double c = ray.inside ? cosT : cosI;
-                    fr = r0 + (1.0 - r0) * std::pow(1.0 - c, 5.0);
-                    refrD = glm::normalize(eta * d + (eta * cosI - cosT) * ns);
-                    if (glm::dot(refrD, n) >= 0.0) refrD = refractD(d, n, eta);
-                    if (glm::dot(refrD, refrD) > 0.0) refrW = w * trans * (1.0 - fr);
-                    else fr = 1.0;
-                }
-                reflW += w * trans * fr;
-            }
-            const uint32_t next = ray.depth + 1;
-            if (fx.reflection && maxComponent(reflW) > gpu::kMinThroughput && top < int(gpu::kRayStack)) {
-                glm::dvec3 r = reflectD(d, ns);
-                if (glm::dot(r, n) <= 0.0) r = reflectD(d, n);
-                stack[top++] = {offsetRayRef(p, n), glm::normalize(r), reflW, hp, next, kReflection, ray.inside};
-            }
-            if (fx.refraction && maxComponent(refrW) > gpu::kMinThroughput && top < int(gpu::kRayStack))
-                stack[top++] = {offsetRayRef(p, -n), glm::normalize(refrD), refrW, hp, next, kRefraction, !ray.inside};
-        }
+        if (bounces && ray.depth < fx.maxDepth) pushBounces(fx, ray, sf, hp, mat, mirrorW, trans, w, stack, top);
     }
     return color;
 }

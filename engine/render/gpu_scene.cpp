@@ -12,7 +12,6 @@
 namespace gt {
 
 GpuScene::GpuScene(const vk::Context& ctx, const Scene& scene) {
-    // Triangles as three vec4 each, v0.w carrying the material id bits.
     numTriangles_ = uint32_t(scene.triangles.size());
     light_ = scene.lightPosition();
     lights_ = scene.effectiveLights();
@@ -25,6 +24,21 @@ GpuScene::GpuScene(const vk::Context& ctx, const Scene& scene) {
         }
     origin_ = scene.origin;
     bounds_ = scene.bounds();
+    effects_ = sceneEffects(scene);
+    uploadTriangles(ctx, scene);
+    const std::vector<uint32_t> texelStart = uploadTextures(ctx, scene);
+    uploadMaterials(ctx, scene, texelStart);
+    uploadCornerData(ctx, scene);
+    // Emissive triangles as lights, where the scene has them (soft shadows then sample them).
+    std::vector<gpu::LightTri> lightTris = emissiveTriangles(scene);
+    numLightTris_ = uint32_t(lightTris.size());
+    if (lightTris.empty()) lightTris.push_back(gpu::LightTri{});
+    lightTris_ = vk::createStorageBuffer(ctx, lightTris.data(), lightTris.size() * sizeof(gpu::LightTri),
+                                         "emissive triangles");
+}
+
+// Triangles as three vec4 each, v0.w carrying the material id bits.
+void GpuScene::uploadTriangles(const vk::Context& ctx, const Scene& scene) {
     packed_.resize(3 * size_t(numTriangles_));
     for (uint32_t i = 0; i < numTriangles_; ++i) {
         const glm::uvec3 t = scene.triangles[i];
@@ -41,10 +55,11 @@ GpuScene::GpuScene(const vk::Context& ctx, const Scene& scene) {
                                 ctx.limits().minStorageBufferOffsetAlignment, scene.name + ": triangles", "use a smaller scene");
     triangles_ = vk::createStorageBuffer(ctx, packed_.data(), packed_.size() * sizeof(glm::vec4), "triangles",
                                          triChunkShift_ != 0);
+}
 
-    effects_ = sceneEffects(scene);
-    // Textures (kFxTextures only): every texture's texels one after another, each material's
-    // texture placed by its first texel and size; one dummy word for a scene without.
+// Textures (kFxTextures only): every texture's texels one after another, each material's texture
+// placed by its first texel (returned per texture) and size; one dummy word for a scene without.
+std::vector<uint32_t> GpuScene::uploadTextures(const vk::Context& ctx, const Scene& scene) {
     std::vector<uint32_t> texels(1, 0u), texelStart;
     if (effects_.textures) {
         texels.clear();
@@ -57,7 +72,12 @@ GpuScene::GpuScene(const vk::Context& ctx, const Scene& scene) {
         }
         if (texels.empty()) texels.push_back(0u);
     }
-    // Materials: the shared/layout.h Material per material (a default one when the scene has none).
+    texels_ = vk::createStorageBuffer(ctx, texels.data(), texels.size() * sizeof(uint32_t), "texels");
+    return texelStart;
+}
+
+// Materials: the shared/layout.h Material per material (a default one when the scene has none).
+void GpuScene::uploadMaterials(const vk::Context& ctx, const Scene& scene, const std::vector<uint32_t>& texelStart) {
     std::vector<gpu::Material> mats;
     for (const Material& m : scene.materials) {
         gpu::Material g{};
@@ -81,26 +101,20 @@ GpuScene::GpuScene(const vk::Context& ctx, const Scene& scene) {
         mats.push_back(g);
     }
     materials_ = vk::createStorageBuffer(ctx, mats.data(), mats.size() * sizeof(gpu::Material), "materials");
+}
 
-    // Shading normals per corner, where the scene has them (its effect set then has smooth normals).
+// Per corner: shading normals where the scene has them (its effect set then has smooth normals),
+// texture coordinates where a material is textured; one dummy entry each without.
+void GpuScene::uploadCornerData(const vk::Context& ctx, const Scene& scene) {
     std::vector<uint32_t> normals(1, gpu::kZeroNormal);
     if (effects_.smoothNormals) {
         normals.resize(3 * size_t(numTriangles_));
         for (size_t i = 0; i < normals.size(); ++i) normals[i] = packOctNormal(scene.cornerNormals[i]);
     }
     normals_ = vk::createStorageBuffer(ctx, normals.data(), normals.size() * sizeof(uint32_t), "corner normals");
-    // Texture coordinates per corner, where a material is textured.
     std::vector<glm::vec2> uvs(1, glm::vec2(0.0f));
     if (effects_.textures) uvs = scene.cornerUVs;
     texCoords_ = vk::createStorageBuffer(ctx, uvs.data(), uvs.size() * sizeof(glm::vec2), "corner texture coordinates");
-    texels_ = vk::createStorageBuffer(ctx, texels.data(), texels.size() * sizeof(uint32_t), "texels");
-
-    // Emissive triangles as lights, where the scene has them (soft shadows then sample them).
-    std::vector<gpu::LightTri> lightTris = emissiveTriangles(scene);
-    numLightTris_ = uint32_t(lightTris.size());
-    if (lightTris.empty()) lightTris.push_back(gpu::LightTri{});
-    lightTris_ = vk::createStorageBuffer(ctx, lightTris.data(), lightTris.size() * sizeof(gpu::LightTri),
-                                         "emissive triangles");
 }
 
 }  // namespace gt

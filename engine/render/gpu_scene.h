@@ -52,6 +52,12 @@ public:
     }
 
 private:
+    // The constructor's steps, one buffer (or a pair) each.
+    void uploadTriangles(const vk::Context& ctx, const Scene& scene);
+    std::vector<uint32_t> uploadTextures(const vk::Context& ctx, const Scene& scene);  // first texel per texture
+    void uploadMaterials(const vk::Context& ctx, const Scene& scene, const std::vector<uint32_t>& texelStart);
+    void uploadCornerData(const vk::Context& ctx, const Scene& scene);
+
     uint32_t numTriangles_ = 0, numLightTris_ = 0, triChunkShift_ = 0;
     glm::dvec3 light_{0}, origin_{0};
     std::vector<Light> lights_;
