@@ -493,6 +493,45 @@ void attachTextures(Scene& scene, const std::vector<tinyobj::material_t>& mtls, 
     }
 }
 
+// Materials, in MTL order, into the scene; the default material is appended only if some face
+// needs it. A usemtl name finds the first MTL material of that name (as tinyobjloader does), else
+// the one named by its first word (tinyobjloader's reading), else the default. Returns each
+// face's material.
+std::vector<uint32_t> faceMaterials(Scene& scene, const ObjSummary& summary, const std::vector<tinyobj::material_t>& mtls,
+                                    std::string& warn) {
+    std::map<std::string, uint32_t> byName;
+    for (size_t i = 0; i < mtls.size(); ++i) {
+        scene.materials.push_back(convertMaterial(mtls[i], i));
+        byName.emplace(mtls[i].name, uint32_t(i));
+    }
+    uint32_t defaultId = UINT32_MAX;
+    std::vector<uint32_t> used(summary.usedMaterials.size());
+    auto defaultMaterial = [&]() {
+        if (defaultId == UINT32_MAX) {
+            defaultId = uint32_t(scene.materials.size());
+            scene.materials.push_back(Material{});
+        }
+        return defaultId;
+    };
+    for (size_t i = 0; i < used.size(); ++i) {
+        const std::string& name = summary.usedMaterials[i];
+        auto it = byName.find(name);
+        if (it == byName.end()) it = byName.find(name.substr(0, name.find_first_of(" \t")));
+        if (it != byName.end()) {
+            used[i] = it->second;
+        } else {
+            warn += "material " + shown(name) + " not found; using the default material\n";
+            used[i] = defaultMaterial();
+        }
+    }
+    std::vector<uint32_t> ids(summary.faceMaterials.size());
+    for (size_t face = 0; face < ids.size(); ++face) {
+        const int32_t m = summary.faceMaterials[face];
+        ids[face] = m < 0 ? defaultMaterial() : used[size_t(m)];
+    }
+    return ids;
+}
+
 Scene buildScene(const std::string& path, const ObjSummary& summary, const tinyobj::attrib_t& attrib,
                  const std::vector<tinyobj::shape_t>& shapes,
                  const std::vector<tinyobj::material_t>& mtls, const MtlLibraryReader& reader, std::string& warn) {
@@ -520,38 +559,7 @@ Scene buildScene(const std::string& path, const ObjSummary& summary, const tinyo
         world[i] = p;
     }
 
-    // Materials, in MTL order; the default material is appended only if some face needs it.
-    // A usemtl name finds the first MTL material of that name (as tinyobjloader does), else
-    // the one named by its first word (tinyobjloader's reading), else the default.
-    std::map<std::string, uint32_t> byName;
-    for (size_t i = 0; i < mtls.size(); ++i) {
-        scene.materials.push_back(convertMaterial(mtls[i], i));
-        byName.emplace(mtls[i].name, uint32_t(i));
-    }
-    uint32_t defaultId = UINT32_MAX;
-    std::vector<uint32_t> used(summary.usedMaterials.size());
-    auto defaultMaterial = [&]() {
-        if (defaultId == UINT32_MAX) {
-            defaultId = uint32_t(scene.materials.size());
-            scene.materials.push_back(Material{});
-        }
-        return defaultId;
-    };
-    for (size_t i = 0; i < used.size(); ++i) {
-        const std::string& name = summary.usedMaterials[i];
-        auto it = byName.find(name);
-        if (it == byName.end()) it = byName.find(name.substr(0, name.find_first_of(" \t")));
-        if (it != byName.end()) {
-            used[i] = it->second;
-        } else {
-            warn += "material " + shown(name) + " not found; using the default material\n";
-            used[i] = defaultMaterial();
-        }
-    }
-    auto materialFor = [&](size_t face) -> uint32_t {
-        const int32_t m = summary.faceMaterials[face];
-        return m < 0 ? defaultMaterial() : used[size_t(m)];
-    };
+    const std::vector<uint32_t> materialOf = faceMaterials(scene, summary, mtls, warn);
 
     // Faces -> fan triangles (v0, vk, vk+1).
     scene.triangles.reserve(summary.triangleCount);
@@ -565,7 +573,8 @@ Scene buildScene(const std::string& path, const ObjSummary& summary, const tinyo
             const size_t n = summary.faceSizes[face];
             if ((n & 0xFF) != mesh.num_face_vertices[f] || first + n > mesh.indices.size())
                 internal("face size");
-            const uint32_t material = materialFor(face);
+            if (face >= materialOf.size()) internal("face materials");
+            const uint32_t material = materialOf[face];
             auto vertex = [&](size_t k) -> uint32_t {
                 const int v = mesh.indices[first + k].vertex_index;
                 if (v < 0 || size_t(v) >= nv) throw internal("vertex index");
