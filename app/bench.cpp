@@ -59,6 +59,9 @@ void addBenchFlags(CLI::App* app, BenchArgs& a) {
     app->add_option("--max-per-voxel", a.build.maxPerVoxel, "base configuration: adaptive grid K")->check(CLI::Range(1, 100000));
     app->add_option("--refine-cost", a.build.refineCost, "base configuration: adaptive refinement below K (0 = off)")
         ->check(numberIn(0.0, 1000.0, false, false));
+    app->add_option("--merge-cost", a.build.mergeCost,
+                    "base configuration: adaptive voxel merging, a step priced as C triangle tests (0 = off)")
+        ->check(numberIn(0.0, 1000.0, false, false));
     app->add_option("--lattice-fineness", a.build.latticeFineness,
                     "base configuration: adaptive sub-voxels across a small triangle (default 0.5)")
         ->check(numberIn(0.0, 64.0, true, false));
@@ -116,6 +119,7 @@ struct Variant {
     bool shadows = true;
     bool bbox = false;       // uniform grid by bounding boxes
     bool refineFlip = false; // adaptive refinement below K the other way than the default
+    bool mergeFlip = false;  // adaptive voxel merging the other way than the base configuration
     double lambda = 0;       // uniform grid density; 0 = the base configuration's
     bool method = false;     // the paper's configuration (methodTraceOptions)
     std::function<void(TraceOptions&)> change = [](TraceOptions&) {};
@@ -147,6 +151,7 @@ std::vector<Variant> variants() {
         add("uniform-radii-flip", G::Uniform, [](Variant& x) { x.change = [](TraceOptions& o) { o.emptyRadii = !o.emptyRadii; }; });
         add("adaptive-tree", G::Adaptive, [](Variant& x) { x.change = [](TraceOptions& o) { o.treeLookup = true; }; });
         add("adaptive-refine-flip", G::Adaptive, [](Variant& x) { x.refineFlip = true; });
+        add("adaptive-merge-flip", G::Adaptive, [](Variant& x) { x.mergeFlip = true; });
         // The floor tracer: a straightforward GLSL uniform-grid tracer (one workgroup per tile, no
         // shared memory, bounding-box insertion, Moller-Trumbore, one point light and, with
         // shadows, one hard shadow ray), on the same device, at the three densities.
@@ -201,7 +206,8 @@ public:
         if (kind == GridKind::Adaptive) {
             AdaptiveBuildOptions ao = base_.adaptive;
             if (v.refineFlip) ao.refineStepCost = ao.refineStepCost > 0 ? 0.0 : defaultAdaptiveBuild(ctx_).refineStepCost;
-            const std::string key = "adaptive:" + std::to_string(ao.refineStepCost);
+            if (v.mergeFlip) ao.mergeStepCost = ao.mergeStepCost > 0 ? 0.0 : kMergeStepCost;
+            const std::string key = "adaptive:" + std::to_string(ao.refineStepCost) + ":" + std::to_string(ao.mergeStepCost);
             Entry& e = entries_[key];
             if (!e.renderer) {
                 checkSceneFits(ctx_, scene_, kind, base_.uniform, ao);

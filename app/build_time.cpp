@@ -2,7 +2,7 @@
 // defaults, and prints each build phase (docs/build-time.md is measured with it).
 //
 //   build_time [--grid uniform|adaptive|both] [--reps N] [--threads T] [--expand N]
-//              [--refine C] [--lambda L] [--max-build-mb MB] SCENE...
+//              [--refine C] [--merge C] [--lambda L] [--max-build-mb MB] SCENE...
 //
 // SCENE: an OBJ file, a procedural scene name (random:1000000, sphereflake:4, ...) or
 // spheres:N[:seed] (N random UV spheres of 528 triangles in a cube of side 10·N^(1/3), the
@@ -139,7 +139,7 @@ int main(int argc, char** argv) {
     int reps = 5;
     unsigned threads = 0;
     uint32_t expand = AdaptiveBuildOptions{}.expandLayers;
-    double refine = 0.5, lambda = 8.0;
+    double refine = 0.5, lambda = 8.0, merge = 0.0;
     uint64_t maxBuildMb = 0;
     std::vector<std::string> scenes;
     for (int i = 1; i < argc; ++i) {
@@ -156,6 +156,7 @@ int main(int argc, char** argv) {
         else if (a == "--threads") threads = unsigned(std::atoi(value().c_str()));
         else if (a == "--expand") expand = uint32_t(std::atoi(value().c_str()));
         else if (a == "--refine") refine = std::atof(value().c_str());
+        else if (a == "--merge") merge = std::atof(value().c_str());
         else if (a == "--lambda") lambda = std::atof(value().c_str());
         else if (a == "--max-build-mb") maxBuildMb = std::strtoull(value().c_str(), nullptr, 10);
         else scenes.push_back(a);
@@ -188,6 +189,7 @@ int main(int argc, char** argv) {
             if (grid == "adaptive" || grid == "both") {
                 AdaptiveBuildOptions o;
                 o.refineStepCost = refine;
+                o.mergeStepCost = merge;
                 o.expandLayers = expand;
                 o.maxMapSubVoxels = uint64_t(1) << 23;  // as the app builds it
                 o.threads = threads;

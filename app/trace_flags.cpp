@@ -38,6 +38,11 @@ void addBuildFlags(CLI::App* app, TraceFlags& f) {
                     "adaptive grid: also split voxels of <= K triangles where the surface-area cost drops, a step "
                     "costing C triangle tests (0 = off; default: the device's)")
         ->check(numberIn(0.0, 1000.0, false, false));
+    app->add_option("--merge-cost", f.mergeCost,
+                    "adaptive grid: merge neighbouring voxels whose shared face is whole on both where the "
+                    "surface-area cost, a step priced as C triangle tests, does not rise (0 = off; default: the "
+                    "device's)")
+        ->check(numberIn(0.0, 1000.0, false, false));
     app->add_option("--max-build-mb", f.maxBuildMb,
                     "refuse a grid build that would need more than this many MiB of memory (default: half of the "
                     "machine's available memory)")
@@ -129,6 +134,7 @@ TraceConfig resolveConfig(const TraceFlags& f, const vk::Context& ctx, const Sce
     if (f.latticeFineness > 0) c.adaptive.subVoxelsPerTriangle = f.latticeFineness;
     if (f.expand >= 0) c.adaptive.expandLayers = uint32_t(f.expand);
     if (f.refineCost >= 0) c.adaptive.refineStepCost = f.refineCost;
+    if (f.mergeCost >= 0) c.adaptive.mergeStepCost = f.mergeCost;
     // The builds' absolute memory limit: --max-build-mb, else half of the machine's available memory.
     const uint64_t limit = f.maxBuildMb > 0 ? uint64_t(f.maxBuildMb * 1048576.0) : defaultBuildByteLimit();
     c.uniform.maxBuildBytes = c.adaptive.maxBuildBytes = limit;
@@ -162,9 +168,9 @@ TraceConfig resolveConfig(const TraceFlags& f, const vk::Context& ctx, const Sce
 std::string TraceConfig::describeGrid() const {
     char buf[256];
     if (grid == GridKind::Adaptive)
-        std::snprintf(buf, sizeof buf, "adaptive (K %u, lattice lambda %.3g, fineness %.3g, refinement cost %.3g, expansion %u)",
+        std::snprintf(buf, sizeof buf, "adaptive (K %u, lattice lambda %.3g, fineness %.3g, refinement cost %.3g, merge cost %.3g, expansion %u)",
                       adaptive.maxPerVoxel, adaptive.latticeLambda, adaptive.subVoxelsPerTriangle, adaptive.refineStepCost,
-                      adaptive.expandLayers);
+                      adaptive.mergeStepCost, adaptive.expandLayers);
     else
         std::snprintf(buf, sizeof buf, "uniform (%s insertion, lambda %.3g)",
                       uniform.exactInsertion ? "exact" : "bounding-box", uniform.lambda);

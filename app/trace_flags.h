@@ -28,6 +28,7 @@ struct TraceFlags {
     std::string lookup = "auto";    // auto | tree | map
     int expand = -1;                // adaptive voxel expansion rounds; -1 = device default
     double refineCost = -1;         // -1 = device default
+    double mergeCost = -1;          // adaptive voxel merging step cost; -1 = device default (0 = off)
     double maxBuildMb = 0;          // 0 = no limit beyond the build's own bounds
     // How frames are traced (addTraceFlags).
     std::string schedule = "auto";  // auto | persistent | tile

@@ -16,13 +16,15 @@ GridSet::~GridSet() {
 }
 
 std::string GridSet::describe(GridKind kind, const GridBuildParams& p) const {
-    char buf[200];
+    char buf[256];
     if (kind == GridKind::Uniform)
         std::snprintf(buf, sizeof buf, "lambda %.3g, %s insertion", p.uniform.lambda,
                       p.uniform.exactInsertion ? "exact" : "bounding-box");
     else
-        std::snprintf(buf, sizeof buf, "K %u, expansion %u, refinement cost %.3g, lattice lambda %.3g", p.adaptive.maxPerVoxel,
-                      p.adaptive.expandLayers, p.adaptive.refineStepCost, p.adaptive.latticeLambda);
+        std::snprintf(buf, sizeof buf,
+                      "K %u, expansion %u, refinement cost %.3g, merge cost %.3g, lattice lambda %.3g, fineness %.3g",
+                      p.adaptive.maxPerVoxel, p.adaptive.expandLayers, p.adaptive.refineStepCost, p.adaptive.mergeStepCost,
+                      p.adaptive.latticeLambda, p.adaptive.subVoxelsPerTriangle);
     return buf;
 }
 

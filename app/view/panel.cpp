@@ -144,6 +144,11 @@ void Viewer::panelGrids() {
         if (ImGui::SliderInt("voxel expansion", &expand, 0, 64)) p.adaptive.expandLayers = uint32_t(expand);
         float refine = float(p.adaptive.refineStepCost);
         if (ImGui::SliderFloat("refinement cost", &refine, 0.0f, 4.0f, "%.2f")) p.adaptive.refineStepCost = refine;
+        float merge = float(p.adaptive.mergeStepCost);
+        if (ImGui::SliderFloat("merge cost (0 = off)", &merge, 0.0f, 4.0f, "%.2f")) p.adaptive.mergeStepCost = merge;
+        float fineness = float(p.adaptive.subVoxelsPerTriangle);
+        if (ImGui::SliderFloat("lattice fineness", &fineness, 0.125f, 2.0f, "%.3f", ImGuiSliderFlags_Logarithmic))
+            p.adaptive.subVoxelsPerTriangle = fineness;
         for (GridKind kind : {GridKind::Uniform, GridKind::Adaptive}) {
             ImGui::PushID(int(kind));
             if (grids_.building(kind)) {

@@ -11,6 +11,7 @@
 #include <cstdlib>
 #include <new>
 #include <memory>
+#include <iterator>
 #include <mutex>
 #include <thread>
 
@@ -200,6 +201,11 @@ struct BuildBytes {
     static constexpr uint64_t kPerOutputVoxel = sizeof(AdaptiveVoxel) + 2 * sizeof(AdaptiveNode) + sizeof(void*);
     static constexpr uint64_t kPerVoxel = kPerSplit + kPerOutputVoxel;
     static constexpr uint64_t kPerRef = 8;
+    // Voxel merging: a pass's merged lists, rebuilt references and list scratch (each at most the
+    // references there are, two lists of scratch) and its per-voxel scratch and rebuilt voxels,
+    // beside the voxel-to-merged-voxel index (VoxelMerger).
+    static constexpr uint64_t kMergePerRef = 16;
+    static constexpr uint64_t kMergePerVoxel = sizeof(AdaptiveVoxel) + 44;
 };
 
 // What the split phase may hold (header: "Bounded builds"): voxels, references in the lists of
@@ -724,7 +730,10 @@ uint64_t adaptiveBuildByteBound(size_t triangles, const AdaptiveBuildOptions& op
     const uint64_t n = triangles;
     const uint64_t perVoxel = BuildBytes::kPerVoxel, perRef = BuildBytes::kPerRef;
     const uint64_t bits = options.expandLayers ? std::max(kExpandBitsMinBytes, kExpandBitsBytesPerTriangle * n) : 0;
-    return BuildBytes::kPerTriangle * n + perVoxel * b.voxels + perRef * b.refs + 4 * options.maxMapSubVoxels + bits;
+    const uint64_t merge =
+        options.mergeStepCost > 0.0 ? BuildBytes::kMergePerRef * b.refs + BuildBytes::kMergePerVoxel * b.voxels : 0;
+    return BuildBytes::kPerTriangle * n + perVoxel * b.voxels + perRef * b.refs + 4 * options.maxMapSubVoxels + bits +
+           merge;
 }
 
 AdaptiveBudgets adaptiveBudgets(size_t triangles, const AdaptiveBuildOptions& options) {
@@ -1342,6 +1351,218 @@ void buildVoxelMap(AdaptiveGrid& g, unsigned threads) {
     });
 }
 
+// Step 5b: voxel merging (AdaptiveBuildOptions::mergeStepCost; hagrid's merge, Pérard-Gayot et
+// al. 2017). Passes along x, y, z in turn until three in a row merge nothing (or kMergePasses):
+// along the pass's axis, voxels whose +axis face is exactly a neighbour's -axis face (the same
+// extent on the other two axes) form runs; each run is merged greedily from its lower end while
+// the merged box's surface-area cost A·(n + s) (A its surface area, n its triangles, s the step
+// priced in triangle tests) stays at or below the sum of its parts'. A merged voxel lists the union
+// of its parts' lists (ascending) and its box is their union; at the end the tree's leaves and the
+// map's entries name the voxel their sub-voxels now belong to (several leaves may name one voxel).
+// Sequential, so the result does not depend on the threads. Returns the voxels removed.
+class VoxelMerger {
+public:
+    static constexpr uint32_t kMergePasses = 9;
+    // Bytes a pass may hold beyond the grid: the merged lists and the rebuilt references (each at
+    // most the references there are), the per-voxel scratch and the rebuilt voxels.
+    static uint64_t passBytes(uint64_t voxels, uint64_t refs) {
+        return BuildBytes::kMergePerRef * refs + (BuildBytes::kMergePerVoxel - 4) * voxels;
+    }
+
+    VoxelMerger(AdaptiveGrid& g, double stepCost) : g_(g), step_(stepCost), groupOf_(g.voxels.size()) {
+        for (uint32_t v = 0; v < groupOf_.size(); ++v) groupOf_[v] = v;
+    }
+
+    // held: what the build holds now; passes stop where one would pass `limit`.
+    uint32_t run(uint64_t held, uint64_t limit, uint64_t& peak) {
+        const size_t before = g_.voxels.size();
+        held += 4 * groupOf_.size();
+        uint32_t idle = 0;
+        for (uint32_t pass = 0; pass < kMergePasses && idle < 3; ++pass) {
+            const uint64_t extra = passBytes(g_.voxels.size(), g_.refs.size());
+            if (overBuildLimit(held + extra, limit)) break;
+            peak = std::max(peak, held + extra);
+            idle = mergeAlong(int(pass % 3)) ? 0 : idle + 1;
+        }
+        if (g_.voxels.size() == before) return 0;
+        // Leaves and map entries to the merged voxels.
+        for (AdaptiveNode& n : g_.tree)
+            if ((n.axisPlane & 3u) == kLeafAxis) n.right = groupOf_[n.right];
+        for (uint32_t& m : g_.voxelMap) m = groupOf_[m];
+        return uint32_t(before - g_.voxels.size());
+    }
+
+private:
+    double area(const glm::uvec3& lo, const glm::uvec3& hi) const {
+        const double x = double(hi.x - lo.x) * g_.subSize.x, y = double(hi.y - lo.y) * g_.subSize.y,
+                     z = double(hi.z - lo.z) * g_.subSize.z;
+        return x * y + y * z + z * x;
+    }
+    double cost(const glm::uvec3& lo, const glm::uvec3& hi, size_t n) const { return area(lo, hi) * (double(n) + step_); }
+    // The voxel (as merged so far) holding lattice coordinate c: leaves and map still name the
+    // voxels the splits made.
+    uint32_t lookup(const glm::uvec3& c) const { return groupOf_[g_.lookup(c)]; }
+
+    // out = a ∪ [b, e) (both ascending), unless it would hold more than `cap`: then false.
+    static bool boundedUnion(const std::vector<uint32_t>& a, HugeVector<uint32_t>::const_iterator b,
+                             HugeVector<uint32_t>::const_iterator e, size_t cap, std::vector<uint32_t>& out) {
+        out.clear();
+        auto i = a.begin();
+        while (i != a.end() || b != e) {
+            if (out.size() >= cap) return false;
+            if (b == e || (i != a.end() && *i < *b)) out.push_back(*i++);
+            else if (i == a.end() || *b < *i) out.push_back(*b++);
+            else {
+                out.push_back(*i++);
+                ++b;
+            }
+        }
+        return true;
+    }
+
+    // One pass along `axis`; false if nothing merged.
+    bool mergeAlong(int axis) {
+        const size_t n = g_.voxels.size();
+        const int b1 = axis == 0 ? 1 : 0, b2 = axis == 2 ? 1 : 2;
+        // next[v]: the voxel across v's +axis face where that face is exactly its -axis face.
+        std::vector<uint32_t>& next = next_;
+        std::vector<uint8_t>& hasPrev = hasPrev_;
+        next.assign(n, ~0u);
+        hasPrev.assign(n, 0);
+        for (uint32_t v = 0; v < n; ++v) {
+            const AdaptiveVoxel& a = g_.voxels[v];
+            if (a.hi[axis] >= g_.lattice[axis]) continue;
+            glm::uvec3 c = a.lo;
+            c[axis] = a.hi[axis];
+            const uint32_t w = lookup(c);
+            const AdaptiveVoxel& b = g_.voxels[w];
+            if (b.lo[axis] != a.hi[axis] || b.lo[b1] != a.lo[b1] || b.hi[b1] != a.hi[b1] || b.lo[b2] != a.lo[b2] ||
+                b.hi[b2] != a.hi[b2])
+                continue;
+            next[v] = w;
+            hasPrev[w] = 1;
+        }
+        // Runs from their lower ends; merged groups' lists into `merged`, their boxes into `groups`.
+        std::vector<Group>& groups = groups_;
+        std::vector<uint32_t>& head = head_;              // per voxel: the first voxel of its group
+        std::vector<uint32_t>& groupIndex = groupIndex_;  // per group head of several voxels: its Group
+        HugeVector<uint32_t>& merged = merged_;
+        std::vector<uint32_t>& list = list_;
+        std::vector<uint32_t>& trial = trial_;
+        groups.clear();
+        head.assign(n, ~0u);
+        groupIndex.assign(n, ~0u);
+        merged.clear();
+        auto refsOf = [&](uint32_t v) {
+            const AdaptiveVoxel& x = g_.voxels[v];
+            return std::make_pair(g_.refs.begin() + x.refStart, g_.refs.begin() + x.refStart + x.refCount);
+        };
+        for (uint32_t v = 0; v < n; ++v) {
+            if (hasPrev[v] || next[v] == ~0u) continue;
+            uint32_t first = v, members = 1;
+            glm::uvec3 lo = g_.voxels[v].lo, hi = g_.voxels[v].hi;
+            list.assign(refsOf(v).first, refsOf(v).second);
+            double c = cost(lo, hi, list.size());
+            auto close = [&] {
+                if (members > 1) {
+                    groupIndex[first] = uint32_t(groups.size());
+                    groups.push_back({lo, hi, merged.size(), uint32_t(list.size())});
+                    merged.insert(merged.end(), list.begin(), list.end());
+                }
+            };
+            head[v] = v;
+            for (uint32_t w = next[v]; w != ~0u; w = next[w]) {
+                const AdaptiveVoxel& b = g_.voxels[w];
+                const auto [wb, we] = refsOf(w);
+                glm::uvec3 mhi = hi;
+                mhi[axis] = b.hi[axis];
+                const double cw = cost(b.lo, b.hi, b.refCount);
+                // The merged list may hold at most `most` triangles (a little more, against
+                // rounding: the exact test below decides); the union stops once past it.
+                const double most = (c + cw) / area(lo, mhi) - step_;
+                const size_t cap = most < 0.0 ? 0 : size_t(std::min(most * (1.0 + 1e-9) + 1.0, 4294967296.0));
+                const bool fits = std::max(list.size(), size_t(b.refCount)) <= cap && boundedUnion(list, wb, we, cap, trial);
+                if (fits && cost(lo, mhi, trial.size()) <= c + cw) {
+                    const double cm = cost(lo, mhi, trial.size());
+                    list.swap(trial);
+                    hi = mhi;
+                    c = cm;
+                    ++members;
+                } else {
+                    close();
+                    first = w;
+                    members = 1;
+                    lo = b.lo;
+                    hi = b.hi;
+                    list.assign(wb, we);
+                    c = cw;
+                }
+                head[w] = first;
+            }
+            close();
+        }
+        if (groups.empty()) return false;
+        // The voxels again, each group in the place of its first voxel, lists in voxel order.
+        std::vector<uint32_t>& newIndex = newIndex_;
+        newIndex.assign(n, ~0u);
+        uint32_t count = 0;
+        uint64_t refs = 0;
+        for (uint32_t v = 0; v < n; ++v) {
+            const uint32_t h = head[v] == ~0u ? v : head[v];
+            if (h != v) continue;
+            newIndex[v] = count++;
+            refs += groupIndex[v] != ~0u ? groups[groupIndex[v]].count : g_.voxels[v].refCount;
+        }
+        for (uint32_t v = 0; v < n; ++v) newIndex[v] = newIndex[head[v] == ~0u ? v : head[v]];
+        // Into the buffers the pass before left (no fresh memory a pass).
+        HugeVector<AdaptiveVoxel>& voxels = spareVoxels_;
+        HugeVector<uint32_t>& out = spareRefs_;
+        voxels.resize(count);
+        out.resize(refs);
+        uint64_t at = 0;
+        for (uint32_t v = 0; v < n; ++v) {
+            if ((head[v] == ~0u ? v : head[v]) != v) continue;
+            AdaptiveVoxel& x = voxels[newIndex[v]];
+            const uint32_t gi = groupIndex[v];
+            if (gi != ~0u) {
+                const Group& gr = groups[gi];
+                x.lo = gr.lo;
+                x.hi = gr.hi;
+                x.refCount = gr.count;
+                std::copy(merged.begin() + gr.start, merged.begin() + gr.start + gr.count, out.begin() + at);
+            } else {
+                x = g_.voxels[v];
+                const auto [b, e] = refsOf(v);
+                std::copy(b, e, out.begin() + at);
+            }
+            x.refStart = uint32_t(at);
+            x.walkLo = x.lo;
+            x.walkHi = x.hi;
+            at += x.refCount;
+        }
+        for (uint32_t& o : groupOf_) o = newIndex[o];
+        g_.voxels.swap(voxels);
+        g_.refs.swap(out);
+        return true;
+    }
+
+    struct Group {
+        glm::uvec3 lo, hi;
+        uint64_t start;
+        uint32_t count;
+    };
+
+    AdaptiveGrid& g_;
+    double step_;
+    std::vector<uint32_t> groupOf_;  // voxel of the splits -> voxel now
+    // A pass's scratch, kept from pass to pass.
+    std::vector<uint32_t> next_, head_, groupIndex_, newIndex_, list_, trial_;
+    std::vector<uint8_t> hasPrev_;
+    std::vector<Group> groups_;
+    HugeVector<uint32_t> merged_, spareRefs_;
+    HugeVector<AdaptiveVoxel> spareVoxels_;
+};
+
 // Step 7: statistics.
 void fillStats(AdaptiveGrid& g, size_t numTris, uint32_t depth) {
     AdaptiveStats& s = g.stats;
@@ -1431,6 +1652,15 @@ AdaptiveGrid buildAdaptiveGrid(const Scene& scene, const AdaptiveBuildOptions& o
     }
     clock.mark("map");
 
+    // 5b. Voxel merging, pass by pass while a pass fits the byte limit.
+    if (options.mergeStepCost > 0.0) {
+        VoxelMerger merger(g, options.mergeStepCost);
+        g.stats.mergedVoxels = merger.run(held, limit, peak);
+        held = g.voxels.size() * sizeof(AdaptiveVoxel) + g.tree.size() * sizeof(AdaptiveNode) + 4 * g.refs.size() +
+               4 * g.voxelMap.size();
+        clock.mark("merge");
+    }
+
     // 6. Voxel expansion, with the occupancy bits where they are small enough and fit.
     if (options.expandLayers > 0) {
         const uint64_t bitsBytes = OccupiedBits::bytesFor(g.lattice);
@@ -1480,6 +1710,9 @@ std::string AdaptiveStats::summary() const {
         out += "precision cap      lattice reduced: sub-voxels no narrower than " + std::to_string(int(kMinCellUlps)) +
                " float ulps of the largest coordinate\n";
     if (budgetLimited) out += "budget             splitting stopped at the voxel or reference budget\n";
+    if (mergedVoxels != 0)
+        out += "merged             " + std::to_string(mergedVoxels) + " voxels into their neighbours (" +
+               std::to_string(voxels + mergedVoxels) + " before)\n";
     out += "voxels by refs    ";
     for (size_t bin = 0; bin < histogram.size(); ++bin) {
         if (bin == 0) std::snprintf(buf, sizeof(buf), " [0] %u", histogram[bin]);

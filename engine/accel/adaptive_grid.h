@@ -187,6 +187,12 @@ struct AdaptiveBuildOptions {
     // triangle hit inside it lies in a voxel there, whose triangles the voxel tests, so the first
     // hit within the walk box is still the nearest.
     uint32_t expandLayers = 16;
+    // Voxel merging before the expansion (hagrid's merge), 0 = off: neighbouring voxels whose
+    // shared face is a whole face of both are merged into one (the union of their boxes and
+    // lists) where the surface-area cost A·(n + mergeStepCost) of the merged voxel is at most the
+    // sum of the two (the step priced in triangle tests); see VoxelMerger in adaptive_grid.cpp.
+    // Fewer, larger voxels: fewer steps a ray, maybe more triangles tested; the same hits.
+    double mergeStepCost = 0.0;
     // Insertion enlargement (see "Insertion" above): enlarge[k] = max(cellEnlargement · subSize[k],
     // enlargementUlps · 2^-23 · M). Both 0 = the exact voxel boxes (measured by `gridtrace accuracy`).
     double cellEnlargement = 1e-4;
@@ -196,6 +202,9 @@ struct AdaptiveBuildOptions {
     // defaultBuildByteLimit() in util/memory.h or --max-build-mb); passing it throws gt::Error.
     uint64_t maxBuildBytes = 0;
 };
+
+// The merge step cost benchmarks compare against no merging: a step priced as one triangle test.
+inline constexpr double kMergeStepCost = 1.0;
 
 // Largest lattice resolution per axis the build accepts.
 constexpr uint32_t kAdaptiveMaxLatticePerAxis = 1u << 16;
@@ -214,6 +223,7 @@ struct AdaptiveStats {
     uint64_t bytesVoxels = 0, bytesRefs = 0, bytesMap = 0, bytesTree = 0;  // bytesMap = 0: no map
     double expandedVoxels = 0;         // fraction of voxels whose walk box grew (expandLayers)
     double walkVolumeRatio = 1;        // mean walk-box volume / voxel volume
+    uint32_t mergedVoxels = 0;         // voxels removed by merging (mergeStepCost); tree leaves = voxels + this
     bool precisionCapped = false;      // the lattice was reduced: sub-voxels >= kMinCellUlps float ulps wide
     bool budgetLimited = false;        // the voxel or reference budget stopped splitting (adaptiveBudgets)
     uint64_t peakBuildBytes = 0;       // the most the build held at once, by its own accounting
@@ -234,7 +244,8 @@ struct AdaptiveVoxel {
 
 // Split tree node, 8 bytes. Inner: axis 0..2, plane = lattice coordinate of the split (left
 // child holds coordinates < plane, right >= plane), left child = index + 1, right child =
-// `right`. Leaf: axis = 3, `right` = voxel index.
+// `right`. Leaf: axis = 3, `right` = voxel index (after merging, mergeStepCost, several leaves
+// may name one voxel, whose box holds theirs).
 struct AdaptiveNode {
     uint32_t axisPlane;  // bits 0-1 axis (3 = leaf), bits 2-31 plane
     uint32_t right;      // inner: right child index; leaf: voxel index

@@ -68,6 +68,8 @@ AdaptiveBuildOptions defaultAdaptiveBuild(const vk::Context&) {
     // Voxel expansion, 16 rounds: same hits, every GPU-suite case faster or even on the H100
     // (Sponza at hagrid's camera 6,420 -> 8,383 Mrays/s; docs/benchmarks.md).
     o.expandLayers = 16;
+    // Voxel merging: off (docs/benchmarks.md, "Voxel merging").
+    o.mergeStepCost = 0.0;
     // The per-sub-voxel map up to 2^23 sub-voxels (32 MiB): map lookups beat tree descents on
     // the H200 (bunny +6 %) and spare llvmpipe's loop budget.
     o.maxMapSubVoxels = uint64_t(1) << 23;

@@ -788,6 +788,95 @@ TEST(AdaptiveGrid, ExpansionIsItsDefinition) {
     }
 }
 
+// Merging (mergeStepCost): each merged voxel is the union of split voxels (boxes and lists),
+// the voxels still tile the lattice, both lookups agree everywhere, merged runs obey the cost
+// rule, the result does not depend on the threads, the memory stays under the bound, and the walk
+// finds the brute force's hits.
+TEST(AdaptiveGrid, MergedVoxelsAreUnionsOfSplitVoxels) {
+    const Scene scenes[] = {randomScene(3000, 7), stadiumScene(4000, 3), makeProceduralScene("sphereflake:1")};
+    for (const Scene& s : scenes) {
+        for (uint32_t expand : {0u, 16u}) {
+            SCOPED_TRACE(s.name + ", expand " + std::to_string(expand));
+            AdaptiveBuildOptions opt;
+            opt.expandLayers = expand;
+            opt.threads = 2;
+            const AdaptiveGrid g0 = buildAdaptiveGrid(s, opt);
+            opt.mergeStepCost = kMergeStepCost;
+            const AdaptiveGrid g = buildAdaptiveGrid(s, opt);
+            ASSERT_GT(g.stats.mergedVoxels, 0u);
+            ASSERT_EQ(g.voxels.size() + g.stats.mergedVoxels, g0.voxels.size());
+            EXPECT_LE(g.refs.size(), g0.refs.size());
+            EXPECT_LE(g.stats.peakBuildBytes, adaptiveBuildByteBound(s.triangleCount(), opt));
+            // The same splits; each leaf names the merged voxel that holds its split voxel.
+            ASSERT_EQ(g.tree.size(), g0.tree.size());
+            std::vector<std::vector<uint32_t>> parts(g.voxels.size());
+            for (size_t n = 0; n < g.tree.size(); ++n) {
+                ASSERT_EQ(g.tree[n].axisPlane, g0.tree[n].axisPlane);
+                if ((g.tree[n].axisPlane & 3u) != 3u) continue;
+                const AdaptiveVoxel& part = g0.voxels[g0.tree[n].right];
+                ASSERT_LT(g.tree[n].right, g.voxels.size());
+                const AdaptiveVoxel& whole = g.voxels[g.tree[n].right];
+                ASSERT_TRUE(glm::all(glm::lessThanEqual(whole.lo, part.lo)) && glm::all(glm::lessThanEqual(part.hi, whole.hi)));
+                parts[g.tree[n].right].push_back(g0.tree[n].right);
+            }
+            uint64_t volume = 0;
+            uint32_t nextRef = 0;
+            for (uint32_t v = 0; v < g.voxels.size(); ++v) {
+                const AdaptiveVoxel& x = g.voxels[v];
+                ASSERT_FALSE(parts[v].empty()) << "voxel " << v;
+                // Its box is the parts' union (their volumes add up: they tile it), its list
+                // their lists' union, ascending, in voxel order.
+                uint64_t partsVolume = 0;
+                std::vector<uint32_t> want;
+                for (uint32_t p : parts[v]) {
+                    const AdaptiveVoxel& y = g0.voxels[p];
+                    partsVolume += uint64_t(y.hi.x - y.lo.x) * (y.hi.y - y.lo.y) * (y.hi.z - y.lo.z);
+                    want.insert(want.end(), g0.refs.begin() + y.refStart, g0.refs.begin() + y.refStart + y.refCount);
+                }
+                std::sort(want.begin(), want.end());
+                want.erase(std::unique(want.begin(), want.end()), want.end());
+                const uint64_t vol = uint64_t(x.hi.x - x.lo.x) * (x.hi.y - x.lo.y) * (x.hi.z - x.lo.z);
+                ASSERT_EQ(partsVolume, vol) << "voxel " << v;
+                volume += vol;
+                ASSERT_EQ(x.refStart, nextRef);
+                nextRef += x.refCount;
+                ASSERT_EQ(std::vector<uint32_t>(g.refs.begin() + x.refStart, g.refs.begin() + x.refStart + x.refCount), want)
+                    << "voxel " << v;
+                if (expand == 0) {
+                    EXPECT_EQ(x.walkLo, x.lo);
+                    EXPECT_EQ(x.walkHi, x.hi);
+                }
+                // Merged voxels pay at most what their parts did: A·(n + s) against the sum.
+                if (parts[v].size() > 1) {
+                    auto cost = [&](const AdaptiveVoxel& y, size_t n) {
+                        const glm::dvec3 e = glm::dvec3(y.hi - y.lo) * glm::dvec3(g.subSize);
+                        return (e.x * e.y + e.y * e.z + e.z * e.x) * (double(n) + kMergeStepCost);
+                    };
+                    double sum = 0.0;
+                    for (uint32_t p : parts[v]) sum += cost(g0.voxels[p], g0.voxels[p].refCount);
+                    EXPECT_LE(cost(x, x.refCount), sum * (1.0 + 1e-9)) << "voxel " << v;
+                }
+            }
+            ASSERT_EQ(nextRef, g.refs.size());
+            ASSERT_EQ(volume, g.latticeCount());
+            // Lookups: the map and the tree name the same voxel, which holds the sub-voxel.
+            Rng r(91 + expand);
+            for (int i = 0; i < 20000; ++i) {
+                const uvec3 c(r.next() % g.lattice.x, r.next() % g.lattice.y, r.next() % g.lattice.z);
+                const uint32_t v = g.lookupTree(c);
+                ASSERT_TRUE(glm::all(glm::greaterThanEqual(c, g.voxels[v].lo)) && glm::all(glm::lessThan(c, g.voxels[v].hi)));
+                if (g.hasMap()) {
+                    ASSERT_EQ(g.lookupMap(c), v);
+                }
+            }
+            if (expand > 0) checkWalkBoxes(g, opt);
+            opt.threads = 1;
+            expectSameGrid(g, buildAdaptiveGrid(s, opt));
+            checkHits(s, g, 2000, 41 + expand, 200);
+        }
+    }
+}
+
 TEST(AdaptiveGrid, SameOutputForAnyThreadCount) {
     const Scene s = stadiumScene(3000, 5);
     AdaptiveBuildOptions one, two, four;

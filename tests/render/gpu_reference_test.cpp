@@ -298,13 +298,16 @@ void expectAdaptiveVariantsAgree(const Scene& scene, const Camera& cam, bool exp
     refined.refineStepCost = 0.5;
     AdaptiveBuildOptions plain;
     plain.expandLayers = 0;  // voxels walked by their own boxes
-    const AdaptiveGrid grids[3] = {buildAdaptiveGrid(scene, {}), buildAdaptiveGrid(scene, refined),
-                                   buildAdaptiveGrid(scene, plain)};
+    AdaptiveBuildOptions merged;
+    merged.mergeStepCost = kMergeStepCost;  // several tree leaves to one voxel
+    const AdaptiveGrid grids[4] = {buildAdaptiveGrid(scene, {}), buildAdaptiveGrid(scene, refined),
+                                   buildAdaptiveGrid(scene, plain), buildAdaptiveGrid(scene, merged)};
     EXPECT_EQ(grids[0].hasMap(), expectMap);
     EXPECT_GT(grids[0].stats.expandedVoxels, 0.0) << "the default build should expand voxels";
     EXPECT_GT(grids[1].stats.voxels, grids[0].stats.voxels) << "refinement below K should split some voxels";
-    Renderer renderers[3] = {Renderer(gpu(), scene, grids[0]), Renderer(gpu(), scene, grids[1]),
-                             Renderer(gpu(), scene, grids[2])};
+    EXPECT_GT(grids[3].stats.mergedVoxels, 0u) << "merging should merge some voxels";
+    Renderer renderers[4] = {Renderer(gpu(), scene, grids[0]), Renderer(gpu(), scene, grids[1]),
+                             Renderer(gpu(), scene, grids[2]), Renderer(gpu(), scene, grids[3])};
     const GpuFrame ref = renderOnGpu(scene, buildUniformGrid(scene, {}), cam, base);
     size_t hits = 0;
     for (uint32_t p : ref.prim) hits += p != 0xFFFFFFFFu;
@@ -336,6 +339,11 @@ void expectAdaptiveVariantsAgree(const Scene& scene, const Camera& cam, bool exp
          [](TraceOptions& o) { o.texelLoads = true, o.treeLookup = true, o.sharedCache = true, o.persistent = true; }},
         {"texel loads, refined below K", [](TraceOptions& o) { o.texelLoads = true; }, 1},
         {"texel loads, unexpanded, no inline triangles", [](TraceOptions& o) { o.texelLoads = true, o.inlineTriangles = false; }, 2},
+        {"merged, map", [](TraceOptions&) {}, 3},
+        {"merged, map, no inline triangles", [](TraceOptions& o) { o.inlineTriangles = false; }, 3},
+        {"merged, tree, cached start nodes, persistent",
+         [](TraceOptions& o) { o.treeLookup = true, o.sharedCache = true, o.persistent = true; }, 3},
+        {"merged, texel loads, tree lookup", [](TraceOptions& o) { o.texelLoads = true, o.treeLookup = true; }, 3},
     };
     for (const NamedVariant& v : table) {
         SCOPED_TRACE(v.name);
