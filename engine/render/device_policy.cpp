@@ -68,8 +68,14 @@ AdaptiveBuildOptions defaultAdaptiveBuild(const vk::Context&) {
     // Voxel expansion, 16 rounds: same hits, every GPU-suite case faster or even on the H100
     // (Sponza at hagrid's camera 6,420 -> 8,383 Mrays/s; docs/benchmarks.md).
     o.expandLayers = 16;
-    // Voxel merging: off (docs/benchmarks.md, "Voxel merging").
+    // Voxel merging off: beside expansion it changes frames by a few per cent either way (H200
+    // geometric means 0.998 primary, 1.001 with shadows; lavapipe 0.95-1.02x, the teapot with
+    // shadows 1.16-1.38x) and makes builds 10-60 % longer (docs/benchmarks.md, "Voxel merging").
     o.mergeStepCost = 0.0;
+    // Lattice fineness 0.5 (sub-voxels across a 10 %-quantile triangle): coarser lattices shrink
+    // Sponza's map (20.8 -> 6.1 MiB at 0.33) but slow its frames on both devices (H200 2-45 %,
+    // lavapipe 12 %; docs/benchmarks.md).
+    o.subVoxelsPerTriangle = 0.5;
     // The per-sub-voxel map up to 2^23 sub-voxels (32 MiB): map lookups beat tree descents on
     // the H200 (bunny +6 %) and spare llvmpipe's loop budget.
     o.maxMapSubVoxels = uint64_t(1) << 23;
