@@ -1289,7 +1289,9 @@ uint32_t flattenTree(AdaptiveGrid& g, SplitTree& t, unsigned threads) {
     g.tree.reserve(nodes);
     std::vector<Pending> stack{{&t.root, ~0u, 0}};
     std::vector<BuildNode*> leaves;
+    std::vector<uint64_t> leafStart;  // each leaf's first reference
     leaves.reserve(nodes / 2 + 1);
+    leafStart.reserve(nodes / 2 + 1);
     uint32_t depth = 0;
     uint64_t totalRefs = 0;
     while (!stack.empty()) {
@@ -1301,6 +1303,7 @@ uint32_t flattenTree(AdaptiveGrid& g, SplitTree& t, unsigned threads) {
         if (v.left == nullptr) {
             g.tree.push_back({kLeafAxis, uint32_t(leaves.size())});
             leaves.push_back(&v);
+            leafStart.push_back(totalRefs);
             totalRefs += v.tris.size();
             depth = std::max(depth, p.depth);
         } else {
@@ -1310,25 +1313,21 @@ uint32_t flattenTree(AdaptiveGrid& g, SplitTree& t, unsigned threads) {
         }
     }
     if (totalRefs > 0xFFFFFFFFull) throw Error("adaptive grid build: references exceed 2^32-1");
-    // Voxels with their reference ranges in leaf order, then the lists copied on the threads.
+    // Voxels with their reference ranges in leaf order and their lists, written on the threads
+    // (which so take the arrays' first-touch page faults: resize leaves them unwritten). The
+    // lists are freed with the tree, on this thread: freed on the copying threads (most were
+    // allocated on others) they took longer.
     g.voxels.resize(leaves.size());
-    uint32_t next = 0;
-    for (uint32_t vi = 0; vi < leaves.size(); ++vi) {
-        const BuildNode& b = *leaves[vi];
-        AdaptiveVoxel& v = g.voxels[vi];
-        v.lo = v.walkLo = b.lo;
-        v.hi = v.walkHi = b.hi;
-        v.refStart = next;
-        v.refCount = uint32_t(b.tris.size());
-        next += v.refCount;
-    }
     g.refs.resize(totalRefs);
-    // The lists are freed with the tree, on this thread: freed on the copying threads (most
-    // were allocated on others) they took longer.
     parallelChunks(leaves.size(), 1024, threads, [&](size_t begin, size_t end) {
         for (size_t vi = begin; vi < end; ++vi) {
             const BuildNode& b = *leaves[vi];
-            std::copy(b.tris.begin(), b.tris.end(), g.refs.begin() + g.voxels[vi].refStart);
+            AdaptiveVoxel& v = g.voxels[vi];
+            v.lo = v.walkLo = b.lo;
+            v.hi = v.walkHi = b.hi;
+            v.refStart = uint32_t(leafStart[vi]);
+            v.refCount = uint32_t(b.tris.size());
+            std::copy(b.tris.begin(), b.tris.end(), g.refs.begin() + leafStart[vi]);
         }
     });
     t.store.clear();

@@ -7,6 +7,8 @@
 #include <functional>
 #include <new>
 #include <string>
+#include <type_traits>
+#include <utility>
 #include <vector>
 
 #include <glm/glm.hpp>
@@ -106,6 +108,19 @@ struct HugePageAllocator {
         return static_cast<T*>(allocateHuge(n * sizeof(T), alignof(T)));
     }
     void deallocate(T* p, size_t) noexcept { std::free(p); }
+    // resize(n) default-initialises the new elements (a trivial type's stay unwritten) instead of
+    // zeroing them: every grid array is written in full after it is sized, and a zeroing pass on
+    // one thread took the first-touch page faults of the whole array, the costliest part of
+    // filling it on the VM measured (docs/build-time.md); they now fall to the threads that write
+    // it. assign(n, v) and resize(n, v) still fill.
+    template <typename U>
+    void construct(U* p) noexcept(std::is_nothrow_default_constructible_v<U>) {
+        ::new (static_cast<void*>(p)) U;
+    }
+    template <typename U, typename... Args>
+    void construct(U* p, Args&&... args) {
+        ::new (static_cast<void*>(p)) U(std::forward<Args>(args)...);
+    }
     template <typename U>
     bool operator==(const HugePageAllocator<U>&) const noexcept { return true; }
     template <typename U>
