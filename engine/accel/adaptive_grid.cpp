@@ -13,6 +13,7 @@
 #include <memory>
 #include <iterator>
 #include <mutex>
+#include <numeric>
 #include <thread>
 
 #include "accel/grid_common.h"
@@ -59,24 +60,72 @@ struct alignas(64) TriangleBox {
     uint32_t weight;  // 1: has area; 0: zero area (listed where it overlaps, counts for nothing)
 };
 
+// The split phase numbers the triangles in the Z order of their boxes' centres (Morton codes,
+// 10 bits an axis, ties in scene order): a voxel's list then names boxes and vertices that lie
+// close together in memory, where scene order can scatter them over the whole array (triangle
+// soups, merged meshes). The splits depend on no numbering, so the tree is the same; the
+// output lists are mapped back to scene indices (flattenTree).
 struct TriangleSet {
-    HugeVector<TriangleBox> box;
+    HugeVector<TriangleBox> box;                   // by split-phase number
     HugeVector<std::array<glm::vec3, 3>> corners;  // the vertices, together (the SAT reads them)
+    std::vector<uint32_t> sceneIndex;              // split-phase number -> scene triangle index
     std::vector<uint32_t> listed;   // what the grid lists, ascending: all but those with a repeated vertex
     size_t size() const { return box.size(); }
-    uint64_t bytes() const { return box.size() * (sizeof(TriangleBox) + 3 * sizeof(glm::vec3) + 1) + listed.size() * 4; }
+    uint64_t bytes() const { return box.size() * (sizeof(TriangleBox) + 3 * sizeof(glm::vec3) + 1 + 4) + listed.size() * 4; }
 };
 
-// Step 1: the triangles' boxes, vertices, weights and which are listed at all.
-TriangleSet classifyTriangles(const Scene& scene, unsigned threads) {
+// Scene indices in the Z order of the triangles' box centres within sceneBox (LSD radix sort of
+// 30-bit Morton codes, stable: ties keep scene order).
+std::vector<uint32_t> zOrder(const Scene& scene, const Bounds& sceneBox, unsigned threads) {
+    const size_t n = scene.triangleCount();
+    std::vector<uint64_t> keyed(n), tmp(n);
+    const glm::vec3 lo = sceneBox.lo, ext = glm::max(sceneBox.hi - sceneBox.lo, glm::vec3(1e-30f));
+    auto spread = [](uint32_t x) {  // 10 bits to every third bit
+        uint64_t r = x & 0x3FF;
+        r = (r | r << 16) & 0x30000FF;
+        r = (r | r << 8) & 0x300F00F;
+        r = (r | r << 4) & 0x30C30C3;
+        return (r | r << 2) & 0x9249249;
+    };
+    parallelRanges(n, threads, [&](unsigned, size_t begin, size_t end) {
+        for (size_t i = begin; i < end; ++i) {
+            const glm::uvec3 t = scene.triangles[i];
+            const glm::vec3 a = scene.vertices[t.x], b = scene.vertices[t.y], c = scene.vertices[t.z];
+            const glm::vec3 centre = 0.5f * (glm::min(a, glm::min(b, c)) + glm::max(a, glm::max(b, c)));
+            const glm::vec3 u = glm::clamp((centre - lo) / ext, 0.0f, 1.0f) * 1023.0f;
+            const uint64_t code = spread(uint32_t(u.x)) | spread(uint32_t(u.y)) << 1 | spread(uint32_t(u.z)) << 2;
+            keyed[i] = code << 32 | i;  // NaN centres (non-finite scenes are refused first) would clamp
+        }
+    });
+    for (int shift = 32; shift < 62; shift += 10) {  // three stable passes of 10 bits
+        std::array<size_t, 1025> at{};
+        for (uint64_t k : keyed) ++at[((k >> shift) & 0x3FF) + 1];
+        for (size_t d = 1; d < at.size(); ++d) at[d] += at[d - 1];
+        for (uint64_t k : keyed) tmp[at[(k >> shift) & 0x3FF]++] = k;
+        keyed.swap(tmp);
+    }
+    std::vector<uint32_t> order(n);
+    for (size_t i = 0; i < n; ++i) order[i] = uint32_t(keyed[i]);
+    return order;
+}
+
+// Step 1: the triangles' boxes, vertices, weights and which are listed at all, in Z order
+// within *sceneBox (scene order where none is given).
+TriangleSet classifyTriangles(const Scene& scene, const Bounds* sceneBox, unsigned threads) {
     const size_t n = scene.triangleCount();
     TriangleSet ts;
+    if (sceneBox) {
+        ts.sceneIndex = zOrder(scene, *sceneBox, threads);
+    } else {
+        ts.sceneIndex.resize(n);
+        std::iota(ts.sceneIndex.begin(), ts.sceneIndex.end(), 0u);
+    }
     ts.box.resize(n);
     ts.corners.resize(n);
     std::vector<uint8_t> keep(n);
     parallelRanges(n, threads, [&](unsigned, size_t begin, size_t end) {
         for (size_t i = begin; i < end; ++i) {
-            const glm::uvec3 t = scene.triangles[i];
+            const glm::uvec3 t = scene.triangles[ts.sceneIndex[i]];
             const glm::vec3 a = scene.vertices[t.x], b = scene.vertices[t.y], c = scene.vertices[t.z];
             ts.corners[i] = {a, b, c};
             TriangleBox& tb = ts.box[i];
@@ -196,7 +245,7 @@ private:
 // entry (lists are sized exactly; while a threshold extension runs, the lists of its start
 // leaves are held beside their children's, which the output entries' share covers).
 struct BuildBytes {
-    static constexpr uint64_t kPerTriangle = sizeof(TriangleBox) + 3 * sizeof(glm::vec3) + 1 + 4 + 4;
+    static constexpr uint64_t kPerTriangle = sizeof(TriangleBox) + 3 * sizeof(glm::vec3) + 1 + 4 + 4 + 4;
     static constexpr uint64_t kPerSplit = 2 * sizeof(BuildNode);
     static constexpr uint64_t kPerOutputVoxel = sizeof(AdaptiveVoxel) + 2 * sizeof(AdaptiveNode) + sizeof(void*);
     static constexpr uint64_t kPerVoxel = kPerSplit + kPerOutputVoxel;
@@ -412,7 +461,9 @@ public:
             // than the voxel, whose two SATs would have to pass all thirteen axes).
             const bool both = within || ((testL || testR) && crossesFace(t, axis, xp, lo1, hi1, lo2, hi2));
             const bool inL = testL ? both || overlaps(t, lc, lh) : thi <= bandHi;
-            const bool inR = testR ? both || overlaps(t, rc, rh) : tlo >= bandLo;
+            // t meets n's enlarged box, which the children's enlarged boxes cover: outside the
+            // left one, it meets the right one.
+            const bool inR = testR ? both || !inL || overlaps(t, rc, rh) : tlo >= bandLo;
             if (inL) {
                 s.left.push_back(t);
                 wl += tb.weight;
@@ -625,8 +676,11 @@ bool buildParallel(const Splitter& sp, std::vector<BuildNode*> shared, uint32_t 
                     cv.notify_all();
                     return;
                 }
-                local.push_back(shared.back());
-                shared.pop_back();
+                // A share of what is there (an extension starts from up to every leaf: one at
+                // a time, the lock was most of its time).
+                const size_t take = std::clamp<size_t>(shared.size() / (4 * threads), 1, 256);
+                local.insert(local.end(), shared.end() - take, shared.end());
+                shared.resize(shared.size() - take);
                 ++active;
             }
             while (!local.empty() && !abort.load(std::memory_order_relaxed)) {
@@ -720,7 +774,7 @@ glm::uvec3 latticeFor(const Bounds& sceneBox, const TriangleSet& ts, const Adapt
 glm::uvec3 adaptiveLatticeResolution(const Scene& scene, const AdaptiveBuildOptions& options, bool* precisionCapped) {
     bool capped = false;
     const glm::uvec3 res =
-        latticeFor(scene.localBounds(), classifyTriangles(scene, resolveThreads(options.threads)), options, capped);
+        latticeFor(scene.localBounds(), classifyTriangles(scene, nullptr, resolveThreads(options.threads)), options, capped);
     if (precisionCapped) *precisionCapped = capped;
     return res;
 }
@@ -1046,6 +1100,7 @@ void layLattice(AdaptiveGrid& g, const Bounds& sceneBox, const TriangleSet& ts, 
 // The split tree while it is built: the root and the nodes below it.
 struct SplitTree {
     BuildNode root;
+    std::vector<uint32_t> sceneIndex;  // the lists' split-phase numbers -> scene indices (TriangleSet)
     std::vector<NodeStore> store;
     uint64_t bytes = 0;          // held at the end of the phase (SplitBudget)
     uint64_t peakBytes = 0;      // held at most during the phase
@@ -1225,7 +1280,7 @@ void splitVoxels(SplitTree& t, const Splitter& sp, const TriangleSet& ts, const 
         // Halve the threshold until a tree passes a budget, then bisect (geometrically); where
         // the last two trees predict the budgets' threshold inside that step, try 10 % above it
         // (a failed trial is lost work; at most three times in a row, so the halving and the
-        // bisection bound the trials).
+        // bisection bound the trials), or, once nearly full, one below the last.
         double mid = failed ? std::sqrt(double(fails) * double(fits)) : 0.5 * double(fits);
         bool predictedStep = false;
         if (predictedRun < 3 && before.w > last.w) {
@@ -1234,6 +1289,11 @@ void splitVoxels(SplitTree& t, const Splitter& sp, const TriangleSet& ts, const 
                          predictedThreshold(before.w, before.refs, last.w, last.refs, double(budgets.refs)));
             if (1.1 * predicted > mid) {
                 mid = std::ceil(1.1 * predicted);
+                predictedStep = true;
+            }
+            // Within 2 % of a budget, the next threshold down is all that may still fit.
+            if (last.refs >= 0.98 * double(budgets.refs) || last.voxels >= 0.98 * double(budgets.voxels)) {
+                mid = double(fits - 1);
                 predictedStep = true;
             }
         }
@@ -1277,7 +1337,7 @@ uint64_t checkOutputFits(const SplitTree& t, uint64_t limit) {
 
 // Step 4: flatten the tree depth first (left subtree right after its parent, the right child's
 // index patched in once it is emitted); leaves become voxels in that order, taking their lists
-// (ascending: each list is a filtered copy of its parent's). Returns the tree depth.
+// as scene indices, ascending. Returns the tree depth.
 uint32_t flattenTree(AdaptiveGrid& g, SplitTree& t, unsigned threads) {
     struct Pending {
         BuildNode* node;
@@ -1327,7 +1387,9 @@ uint32_t flattenTree(AdaptiveGrid& g, SplitTree& t, unsigned threads) {
             v.hi = v.walkHi = b.hi;
             v.refStart = uint32_t(leafStart[vi]);
             v.refCount = uint32_t(b.tris.size());
-            std::copy(b.tris.begin(), b.tris.end(), g.refs.begin() + leafStart[vi]);
+            uint32_t* out = g.refs.data() + leafStart[vi];
+            for (size_t i = 0; i < b.tris.size(); ++i) out[i] = t.sceneIndex[b.tris[i]];
+            std::sort(out, out + b.tris.size());
         }
     });
     t.store.clear();
@@ -1619,7 +1681,7 @@ AdaptiveGrid buildAdaptiveGrid(const Scene& scene, const AdaptiveBuildOptions& o
         throwBuildLimit("adaptive grid build", limit, std::to_string(numTris) + " triangles (" + mebibytes(peak) + ")");
     SplitTree tree;
     {
-        TriangleSet ts = classifyTriangles(scene, threads);
+        TriangleSet ts = classifyTriangles(scene, &sceneBox, threads);
         clock.mark("triangle boxes");
 
         // 2. Region, implicit lattice and insertion enlargement; each triangle's lattice planes.
@@ -1632,6 +1694,7 @@ AdaptiveGrid buildAdaptiveGrid(const Scene& scene, const AdaptiveBuildOptions& o
                           options.refineStepCost);
         splitVoxels(tree, sp, ts, g, options, ts.bytes(), threads);
         g.stats.budgetLimited = tree.budgetLimited;
+        tree.sceneIndex = std::move(ts.sceneIndex);
         peak = std::max(peak, tree.peakBytes);
     }
     clock.mark("splits");
