@@ -415,16 +415,17 @@ TEST_F(CliGpu, OutOfDeviceMemoryIsReportedWithTheBuffer) {
 }
 
 // A frame that does not finish within the wait (GT_GPU_TIMEOUT_S, here 1 s for a frame that
-// takes longer on llvmpipe) ends the run with a "likely hang" message naming the dispatch and
-// its sizes, exit 1, the output untouched, and no hang of the program itself.
+// takes several on llvmpipe on two cores: 64 M pixels) ends the run with a "likely hang" message
+// naming the dispatch and its sizes, exit 1, the output untouched, and no hang of the program
+// itself.
 TEST_F(CliGpu, GpuWaitTimeoutReportsALikelyHang) {
     const std::string before = readFile(precious_);
     RunResult r = runWithEnv("GT_GPU_TIMEOUT_S", "1",
-                             {"render", "--scene", "sphereflake", "--res", "2048x2048", "--frames", "1", "--out",
+                             {"render", "--scene", "sphereflake", "--res", "8192x8192", "--frames", "1", "--out",
                               precious_}, dir_);
     if (r.exitCode == 0) GTEST_SKIP() << "this device renders the frame within 1 s";
     EXPECT_EQ(r.exitCode, 1) << r.output;
-    EXPECT_CONTAINS(r.output, "trace dispatch (2048x2048 pixels, grid ");
+    EXPECT_CONTAINS(r.output, "trace dispatch (8192x8192 pixels, grid ");
     EXPECT_CONTAINS(r.output, "the GPU did not finish within 1 s");
     EXPECT_CONTAINS(r.output, "a likely hang");
     EXPECT_EQ(readFile(precious_), before);
