@@ -442,9 +442,15 @@ public:
         // n's enlarged box on the other two axes (the children's too).
         const int b1 = axis == 0 ? 1 : 0, b2 = axis == 2 ? 1 : 2;
         const double lo1 = lc[b1] - lh[b1], hi1 = lc[b1] + lh[b1], lo2 = lc[b2] - lh[b2], hi2 = lc[b2] + lh[b2];
-        s.left.clear();
-        s.right.clear();
-        uint32_t wl = 0, wr = 0;
+        // The lists are written branch-free (each triangle's sides are data-dependent, and
+        // mispredicted branches were most of this loop's time on triangle soups).
+        if (s.left.size() < n.tris.size()) {
+            s.left.resize(n.tris.size());
+            s.right.resize(n.tris.size());
+        }
+        uint32_t* outL = s.left.data();
+        uint32_t* outR = s.right.data();
+        uint32_t nl = 0, nr = 0, wl = 0, wr = 0;
         for (uint32_t t : n.tris) {
             const TriangleBox& tb = ts_.box[t];
             const double tlo = tb.lo[axis], thi = tb.hi[axis];
@@ -453,28 +459,30 @@ public:
             // one needed where t's bounding box lies within n's enlarged box on the other two
             // axes: t reaches every coordinate between tlo and thi on the split axis, and so a
             // point of each child's enlarged box it reaches the range of.
-            const bool within = double(tb.lo[b1]) >= lo1 && double(tb.hi[b1]) <= hi1 && double(tb.lo[b2]) >= lo2 &&
-                                double(tb.hi[b2]) <= hi2;
-            const bool testL = !(thi <= bandHi) && !(tlo > bandHi), testR = !(tlo >= bandLo) && !(thi < bandLo);
+            const bool within = (double(tb.lo[b1]) >= lo1) & (double(tb.hi[b1]) <= hi1) & (double(tb.lo[b2]) >= lo2) &
+                                (double(tb.hi[b2]) <= hi2);
+            const bool sideL = thi <= bandHi, sideR = tlo >= bandLo;
+            const bool testL = !sideL & !(tlo > bandHi), testR = !sideR & !(thi < bandLo);
+            bool inL = sideL | (testL & within), inR = sideR | (testR & within);
             // Nor is one where t crosses the split plane inside n's enlarged box: that crossing
             // lies in both children's enlarged boxes (the common case of a triangle larger
-            // than the voxel, whose two SATs would have to pass all thirteen axes).
-            const bool both = within || ((testL || testR) && crossesFace(t, axis, xp, lo1, hi1, lo2, hi2));
-            const bool inL = testL ? both || overlaps(t, lc, lh) : thi <= bandHi;
-            // t meets n's enlarged box, which the children's enlarged boxes cover: outside the
-            // left one, it meets the right one.
-            const bool inR = testR ? both || !inL || overlaps(t, rc, rh) : tlo >= bandLo;
-            if (inL) {
-                s.left.push_back(t);
-                wl += tb.weight;
+            // than the voxel, whose two SATs would have to pass all thirteen axes). And t meets
+            // n's enlarged box, which the children's enlarged boxes cover: outside the left one,
+            // it meets the right one.
+            if ((testL | testR) & !within) {
+                const bool both = crossesFace(t, axis, xp, lo1, hi1, lo2, hi2);
+                inL = testL ? both || overlaps(t, lc, lh) : inL;
+                inR = testR ? both || !inL || overlaps(t, rc, rh) : inR;
             }
-            if (inR) {
-                s.right.push_back(t);
-                wr += tb.weight;
-            }
+            outL[nl] = t;
+            outR[nr] = t;
+            nl += inL;
+            nr += inR;
+            wl += inL ? tb.weight : 0;
+            wr += inR ? tb.weight : 0;
         }
-        l.count = uint32_t(s.left.size());
-        r.count = uint32_t(s.right.size());
+        l.count = nl;
+        r.count = nr;
         const float total = float(l.count) + float(r.count);
         l.share = total > 0.0f ? n.share * (float(l.count) / total) : 0.0f;
         r.share = n.share - l.share;
@@ -485,8 +493,8 @@ public:
             n.final = true;
             return false;
         }
-        l.tris.assign(s.left.begin(), s.left.end());
-        r.tris.assign(s.right.begin(), s.right.end());
+        l.tris.assign(outL, outL + nl);
+        r.tris.assign(outR, outR + nr);
         return true;
     }
     static void undo(BuildNode& n) {
@@ -527,28 +535,26 @@ private:
     bool crossesFace(uint32_t t, int axis, double xp, double lo1, double hi1, double lo2, double hi2) const {
         const std::array<glm::vec3, 3>& v = ts_.corners[t];
         const int b1 = axis == 0 ? 1 : 0, b2 = axis == 2 ? 1 : 2;
-        double s[3];
-        for (int i = 0; i < 3; ++i) {
-            s[i] = double(v[i][axis]) - xp;
-            if (s[i] == 0.0) return false;
-        }
+        const double s[3] = {double(v[0][axis]) - xp, double(v[1][axis]) - xp, double(v[2][axis]) - xp};
+        const bool neg[3] = {s[0] < 0.0, s[1] < 0.0, s[2] < 0.0};
+        if ((s[0] == 0.0) | (s[1] == 0.0) | (s[2] == 0.0) | ((neg[0] == neg[1]) & (neg[1] == neg[2]))) return false;
+        // The vertex alone on its side is k; the crossing edges (edge i runs from vertex i to
+        // i + 1) are the two at k, taken in edge order.
+        const int k = neg[0] == neg[1] ? 2 : (neg[0] == neg[2] ? 1 : 0);
+        static constexpr int kFirst[3] = {0, 0, 1}, kSecond[3] = {2, 1, 2};
         double p[2][2];
-        int m = 0;
-        for (int i = 0; i < 3; ++i) {
-            const int j = (i + 1) % 3;
-            if ((s[i] < 0.0) == (s[j] < 0.0)) continue;
+        for (int e = 0; e < 2; ++e) {
+            const int i = e == 0 ? kFirst[k] : kSecond[k], j = i == 2 ? 0 : i + 1;
             const double f = s[i] / (s[i] - s[j]);
-            p[m][0] = double(v[i][b1]) + f * (double(v[j][b1]) - double(v[i][b1]));
-            p[m][1] = double(v[i][b2]) + f * (double(v[j][b2]) - double(v[i][b2]));
-            ++m;
+            p[e][0] = double(v[i][b1]) + f * (double(v[j][b1]) - double(v[i][b1]));
+            p[e][1] = double(v[i][b2]) + f * (double(v[j][b2]) - double(v[i][b2]));
         }
-        if (m != 2) return false;  // all on one side
-        if (std::min(p[0][0], p[1][0]) > hi1 || std::max(p[0][0], p[1][0]) < lo1) return false;
-        if (std::min(p[0][1], p[1][1]) > hi2 || std::max(p[0][1], p[1][1]) < lo2) return false;
+        const bool inRect = (std::min(p[0][0], p[1][0]) <= hi1) & (std::max(p[0][0], p[1][0]) >= lo1) &
+                            (std::min(p[0][1], p[1][1]) <= hi2) & (std::max(p[0][1], p[1][1]) >= lo2);
         const double n1 = p[0][1] - p[1][1], n2 = p[1][0] - p[0][0];
         const double c1 = 0.5 * (lo1 + hi1), c2 = 0.5 * (lo2 + hi2);
         const double r = 0.5 * (hi1 - lo1) * std::abs(n1) + 0.5 * (hi2 - lo2) * std::abs(n2);
-        return std::abs(n1 * (c1 - p[0][0]) + n2 * (c2 - p[0][1])) <= r;
+        return inRect & (std::abs(n1 * (c1 - p[0][0]) + n2 * (c2 - p[0][1])) <= r);
     }
 
     bool overlaps(uint32_t t, const glm::dvec3& centre, const glm::dvec3& half) const {
