@@ -1281,18 +1281,23 @@ void splitVoxels(SplitTree& t, const Splitter& sp, const TriangleSet& ts, const 
     };
     Fitted last{double(fits), 1.0, double(t.root.count)}, before = last;
     bool failed = false;
+    constexpr int kPredictedRun = 6;
     int predictedRun = 0;  // trials in a row at a predicted threshold
     while (fits - fails > 1) {
         // Halve the threshold until a tree passes a budget, then bisect (geometrically); where
         // the last two trees predict the budgets' threshold inside that step, try 10 % above it
-        // (a failed trial is lost work; at most three times in a row, so the halving and the
-        // bisection bound the trials), or, once nearly full, one below the last.
+        // (a failed trial is lost work; at most kPredictedRun times in a row, so the halving and
+        // the bisection bound the trials), or, once nearly full, one below the last.
         double mid = failed ? std::sqrt(double(fails) * double(fits)) : 0.5 * double(fits);
         bool predictedStep = false;
-        if (predictedRun < 3 && before.w > last.w) {
+        if (predictedRun < kPredictedRun && before.w > last.w) {
+            // Below 70 % of both budgets, aim at 85 %: a long extrapolation errs most, and a
+            // trial that passes a budget is lost where one that stops short only costs the next.
+            const double used = std::max(last.voxels / double(budgets.voxels), last.refs / double(budgets.refs));
+            const double aim = used < 0.7 ? 0.85 : 1.0;
             const double predicted =
-                std::max(predictedThreshold(before.w, before.voxels, last.w, last.voxels, double(budgets.voxels)),
-                         predictedThreshold(before.w, before.refs, last.w, last.refs, double(budgets.refs)));
+                std::max(predictedThreshold(before.w, before.voxels, last.w, last.voxels, aim * double(budgets.voxels)),
+                         predictedThreshold(before.w, before.refs, last.w, last.refs, aim * double(budgets.refs)));
             if (1.1 * predicted > mid) {
                 mid = std::ceil(1.1 * predicted);
                 predictedStep = true;
