@@ -68,7 +68,7 @@ struct alignas(64) TriangleBox {
 struct TriangleSet {
     HugeVector<TriangleBox> box;                   // by split-phase number
     HugeVector<std::array<glm::vec3, 3>> corners;  // the vertices, together (the SAT reads them)
-    std::vector<uint32_t> sceneIndex;              // split-phase number -> scene triangle index
+    HugeVector<uint32_t> sceneIndex;               // split-phase number -> scene triangle index
     std::vector<uint32_t> listed;   // what the grid lists, ascending: all but those with a repeated vertex
     size_t size() const { return box.size(); }
     uint64_t bytes() const { return box.size() * (sizeof(TriangleBox) + 3 * sizeof(glm::vec3) + 1 + 4) + listed.size() * 4; }
@@ -76,9 +76,9 @@ struct TriangleSet {
 
 // Scene indices in the Z order of the triangles' box centres within sceneBox (LSD radix sort of
 // 30-bit Morton codes, stable: ties keep scene order).
-std::vector<uint32_t> zOrder(const Scene& scene, const Bounds& sceneBox, unsigned threads) {
+HugeVector<uint32_t> zOrder(const Scene& scene, const Bounds& sceneBox, unsigned threads) {
     const size_t n = scene.triangleCount();
-    std::vector<uint64_t> keyed(n), tmp(n);
+    HugeVector<uint64_t> keyed(n), tmp(n);  // huge pages: a fresh 4 KiB page faults at ~9 us on the VM measured
     const glm::vec3 lo = sceneBox.lo, ext = glm::max(sceneBox.hi - sceneBox.lo, glm::vec3(1e-30f));
     auto spread = [](uint32_t x) {  // 10 bits to every third bit
         uint64_t r = x & 0x3FF;
@@ -104,7 +104,7 @@ std::vector<uint32_t> zOrder(const Scene& scene, const Bounds& sceneBox, unsigne
         for (uint64_t k : keyed) tmp[at[(k >> shift) & 0x3FF]++] = k;
         keyed.swap(tmp);
     }
-    std::vector<uint32_t> order(n);
+    HugeVector<uint32_t> order(n);
     for (size_t i = 0; i < n; ++i) order[i] = uint32_t(keyed[i]);
     return order;
 }
@@ -1106,7 +1106,7 @@ void layLattice(AdaptiveGrid& g, const Bounds& sceneBox, const TriangleSet& ts, 
 // The split tree while it is built: the root and the nodes below it.
 struct SplitTree {
     BuildNode root;
-    std::vector<uint32_t> sceneIndex;  // the lists' split-phase numbers -> scene indices (TriangleSet)
+    HugeVector<uint32_t> sceneIndex;  // the lists' split-phase numbers -> scene indices (TriangleSet)
     std::vector<NodeStore> store;
     uint64_t bytes = 0;          // held at the end of the phase (SplitBudget)
     uint64_t peakBytes = 0;      // held at most during the phase
