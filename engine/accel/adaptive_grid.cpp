@@ -1156,8 +1156,13 @@ public:
             budget_.restore(before);
             return false;
         }
-        // Kept: the start leaves that split give their lists up; the leaves below them join (in
-        // depth-first leaf order, which fill() follows).
+        refreshLeaves();
+        return true;
+    }
+
+    // The start leaves that split give their lists up (if they still hold them); the leaves
+    // below them join (in depth-first leaf order, which fill() follows).
+    void refreshLeaves() {
         below_.clear();
         for (BuildNode* n : leaves_) {
             if (!n->left) {
@@ -1178,13 +1183,12 @@ public:
             }
         }
         leaves_.swap(below_);
-        return true;
     }
 
     // The budget's rest to voxels of weight w and more, in depth-first leaf order (their
     // children of that weight right after them), one split at a time up to the first that would
-    // pass a budget.
-    void fill(uint32_t w) {
+    // pass a budget. Returns true if none did: the tree is then S(w), its leaves collected.
+    bool fill(uint32_t w) {
         SplitScratch scratch;
         NodeStore& st = t_.store[0];
         stack_.clear();
@@ -1201,7 +1205,7 @@ public:
                 st.removeLast();
                 if (!kept) continue;  // refinement rejected: n stays a leaf
                 Splitter::undo(*n);
-                return;
+                return false;
             }
             t_.peakBytes = std::max(t_.peakBytes, budget_.bytes());
             throwIfOverBytes_(budget_);
@@ -1211,6 +1215,8 @@ public:
             stack_.push_back(r);
             stack_.push_back(l);
         }
+        refreshLeaves();
+        return true;
     }
 
 private:
@@ -1237,7 +1243,9 @@ double predictedThreshold(double w1, double y1, double w2, double y2, double lim
 // by search (halving W from the root's weight until a tree passes a budget, then bisection),
 // each trial extending the last tree that fitted from its leaves (in parallel) and discarding
 // the extension if it passes a budget. Then voxels of weight W - 1 are split in leaf order up to
-// the budget. The result never depends on the threads or the trials.
+// the budget (within 2 % of a budget that fill is itself the trial at W - 1: one that stops at
+// the budget shows that S(W - 1) does not fit). The result never depends on the threads or the
+// trials.
 void splitVoxels(SplitTree& t, const Splitter& sp, const TriangleSet& ts, const AdaptiveGrid& g,
                  const AdaptiveBuildOptions& options, uint64_t heldBytes, unsigned threads) {
     const AdaptiveBudgets budgets = adaptiveBudgets(ts.size(), options);
@@ -1283,13 +1291,14 @@ void splitVoxels(SplitTree& t, const Splitter& sp, const TriangleSet& ts, const 
     bool failed = false;
     constexpr int kPredictedRun = 6;
     int predictedRun = 0;  // trials in a row at a predicted threshold
+    bool filled = false;   // the final fill ran as the last trial
     while (fits - fails > 1) {
         // Halve the threshold until a tree passes a budget, then bisect (geometrically); where
         // the last two trees predict the budgets' threshold inside that step, try 10 % above it
         // (a failed trial is lost work; at most kPredictedRun times in a row, so the halving and
         // the bisection bound the trials), or, once nearly full, one below the last.
         double mid = failed ? std::sqrt(double(fails) * double(fits)) : 0.5 * double(fits);
-        bool predictedStep = false;
+        bool predictedStep = false, nearlyFull = false;
         if (predictedRun < kPredictedRun && before.w > last.w) {
             // Below 70 % of both budgets, aim at 85 %: a long extrapolation errs most, and a
             // trial that passes a budget is lost where one that stops short only costs the next.
@@ -1305,7 +1314,7 @@ void splitVoxels(SplitTree& t, const Splitter& sp, const TriangleSet& ts, const 
             // Within 2 % of a budget, the next threshold down is all that may still fit.
             if (last.refs >= 0.98 * double(budgets.refs) || last.voxels >= 0.98 * double(budgets.voxels)) {
                 mid = double(fits - 1);
-                predictedStep = true;
+                predictedStep = nearlyFull = true;
             }
         }
         const uint32_t w = std::clamp(uint32_t(mid), fails + 1, fits - 1);
@@ -1315,6 +1324,19 @@ void splitVoxels(SplitTree& t, const Splitter& sp, const TriangleSet& ts, const 
             continue;
         }
         predictedRun = predictedStep ? predictedRun + 1 : 0;
+        if (nearlyFull && w == fits - 1) {
+            // The fill at w is the trial: where it stops at a budget, S(w) does not fit (its
+            // splits include those made), so the tree is the final one; else it is S(w).
+            if (!search.fill(w)) {
+                fails = w;
+                filled = true;
+                break;
+            }
+            fits = w;
+            before = last;
+            last = {double(w), double(budget.voxels()), double(budget.refs())};
+            continue;
+        }
         if (!search.extend(w)) {
             fails = w;
             failed = true;
@@ -1324,7 +1346,7 @@ void splitVoxels(SplitTree& t, const Splitter& sp, const TriangleSet& ts, const 
         before = last;
         last = {double(w), double(budget.voxels()), double(budget.refs())};
     }
-    search.fill(fits - 1);
+    if (!filled) search.fill(fits - 1);
     t.bytes = budget.bytes();
     t.budgetLimited = fails >= sp.splitFloor();
 }
