@@ -94,7 +94,7 @@ HugeVector<uint32_t> zOrder(const Scene& scene, const Bounds& sceneBox, unsigned
             const glm::vec3 centre = 0.5f * (glm::min(a, glm::min(b, c)) + glm::max(a, glm::max(b, c)));
             const glm::vec3 u = glm::clamp((centre - lo) / ext, 0.0f, 1.0f) * 1023.0f;
             const uint64_t code = spread(uint32_t(u.x)) | spread(uint32_t(u.y)) << 1 | spread(uint32_t(u.z)) << 2;
-            keyed[i] = code << 32 | i;  // NaN centres (non-finite scenes are refused first) would clamp
+            keyed[i] = code << 32 | i;  // (scenes with non-finite vertices are refused before the build)
         }
     });
     for (int shift = 32; shift < 62; shift += 10) {  // three stable passes of 10 bits
@@ -1236,6 +1236,74 @@ double predictedThreshold(double w1, double y1, double w2, double y2, double lim
     return k > 1e-3 && y2 < limit ? w2 * std::pow(y2 / limit, 1.0 / k) : 0.0;
 }
 
+// The thresholds the search tries (splitVoxels): S(fails) passes a budget (or, after a
+// forecast, is the unlimited tree); S(fits) fits. Halve the threshold until a tree passes a
+// budget, then bisect (geometrically); where the last two trees predict the budgets' threshold
+// inside that step, try 10 % above it (a failed trial is lost work; at most kPredictedRun times
+// in a row, so the halving and the bisection bound the trials), or, once nearly full, one below
+// the last.
+class ThresholdSteps {
+public:
+    struct Step {
+        uint32_t w;
+        bool predicted, nearlyFull;
+    };
+    ThresholdSteps(const AdaptiveBudgets& budgets, uint32_t fails, uint32_t fits, uint32_t rootRefs)
+        : budgets_(budgets), fails_(fails), fits_(fits), last_{double(fits), 1.0, double(rootRefs)}, before_(last_) {}
+
+    bool done() const { return fits_ - fails_ <= 1; }
+    uint32_t fits() const { return fits_; }
+    uint32_t fails() const { return fails_; }
+
+    Step next() const {
+        double mid = failed_ ? std::sqrt(double(fails_) * double(fits_)) : 0.5 * double(fits_);
+        Step step{0, false, false};
+        if (predictedRun_ < kPredictedRun && before_.w > last_.w) {
+            // Below 70 % of both budgets, aim at 85 %: a long extrapolation errs most, and a
+            // trial that passes a budget is lost where one that stops short only costs the next.
+            const double vb = double(budgets_.voxels), rb = double(budgets_.refs);
+            const double used = std::max(last_.voxels / vb, last_.refs / rb);
+            const double aim = used < 0.7 ? 0.85 : 1.0;
+            const double predicted = std::max(predictedThreshold(before_.w, before_.voxels, last_.w, last_.voxels, aim * vb),
+                                              predictedThreshold(before_.w, before_.refs, last_.w, last_.refs, aim * rb));
+            if (1.1 * predicted > mid) {
+                mid = std::ceil(1.1 * predicted);
+                step.predicted = true;
+            }
+            // Within 2 % of a budget, the next threshold down is all that may still fit.
+            if (last_.refs >= 0.98 * rb || last_.voxels >= 0.98 * vb) {
+                mid = double(fits_ - 1);
+                step.predicted = step.nearlyFull = true;
+            }
+        }
+        step.w = std::clamp(uint32_t(mid), fails_ + 1, fits_ - 1);
+        return step;
+    }
+    // No leaf below S(fits) weighs more than `heaviest`: S(v) is S(fits) for every v above it.
+    void noneAbove(uint32_t heaviest) { fits_ = std::max(fails_ + 1, heaviest + 1); }
+    void taken(const Step& step) { predictedRun_ = step.predicted ? predictedRun_ + 1 : 0; }
+    void passed(uint32_t w) {
+        fails_ = w;
+        failed_ = true;
+    }
+    void fitted(uint32_t w, double voxels, double refs) {
+        fits_ = w;
+        before_ = last_;
+        last_ = {double(w), voxels, refs};
+    }
+
+private:
+    static constexpr int kPredictedRun = 6;
+    struct Fitted {  // a tree that fitted: threshold, voxels, references
+        double w, voxels, refs;
+    };
+    AdaptiveBudgets budgets_;
+    uint32_t fails_, fits_;
+    Fitted last_, before_;  // the last two trees that fitted
+    bool failed_ = false;
+    int predictedRun_ = 0;  // trials in a row at a predicted threshold
+};
+
 // Step 3: splits. Every voxel that wants a split is split, depth first on the threads. If a
 // budget would be passed on the way, the tree is built again as S(W) for the smallest weight
 // threshold W whose tree fits the budgets (S(W): every voxel weighing at least W that wants a
@@ -1281,71 +1349,31 @@ void splitVoxels(SplitTree& t, const Splitter& sp, const TriangleSet& ts, const 
     makeRoot();
     SplitBudget budget(budgets.voxels, budgets.refs, options.maxBuildBytes, heldBytes + rootBytes, t.root.count);
     ThresholdSearch search(t, sp, budget, threads, throwIfOverBytes);
-    // S(fails) passes a budget (or, after a forecast, is the unlimited tree); S(fits) fits.
-    uint32_t fails = sp.splitFloor() - (forecastOnly ? 1 : 0), fits = t.root.weight + 1;
-    // The last two trees that fitted: threshold, voxels, references.
-    struct Fitted {
-        double w, voxels, refs;
-    };
-    Fitted last{double(fits), 1.0, double(t.root.count)}, before = last;
-    bool failed = false;
-    constexpr int kPredictedRun = 6;
-    int predictedRun = 0;  // trials in a row at a predicted threshold
-    bool filled = false;   // the final fill ran as the last trial
-    while (fits - fails > 1) {
-        // Halve the threshold until a tree passes a budget, then bisect (geometrically); where
-        // the last two trees predict the budgets' threshold inside that step, try 10 % above it
-        // (a failed trial is lost work; at most kPredictedRun times in a row, so the halving and
-        // the bisection bound the trials), or, once nearly full, one below the last.
-        double mid = failed ? std::sqrt(double(fails) * double(fits)) : 0.5 * double(fits);
-        bool predictedStep = false, nearlyFull = false;
-        if (predictedRun < kPredictedRun && before.w > last.w) {
-            // Below 70 % of both budgets, aim at 85 %: a long extrapolation errs most, and a
-            // trial that passes a budget is lost where one that stops short only costs the next.
-            const double used = std::max(last.voxels / double(budgets.voxels), last.refs / double(budgets.refs));
-            const double aim = used < 0.7 ? 0.85 : 1.0;
-            const double predicted =
-                std::max(predictedThreshold(before.w, before.voxels, last.w, last.voxels, aim * double(budgets.voxels)),
-                         predictedThreshold(before.w, before.refs, last.w, last.refs, aim * double(budgets.refs)));
-            if (1.1 * predicted > mid) {
-                mid = std::ceil(1.1 * predicted);
-                predictedStep = true;
-            }
-            // Within 2 % of a budget, the next threshold down is all that may still fit.
-            if (last.refs >= 0.98 * double(budgets.refs) || last.voxels >= 0.98 * double(budgets.voxels)) {
-                mid = double(fits - 1);
-                predictedStep = nearlyFull = true;
-            }
-        }
-        const uint32_t w = std::clamp(uint32_t(mid), fails + 1, fits - 1);
-        const uint32_t heaviestBelow = search.collectStarts(w);
+    ThresholdSteps steps(budgets, sp.splitFloor() - (forecastOnly ? 1 : 0), t.root.weight + 1, t.root.count);
+    bool filled = false;  // the final fill ran as the last trial
+    while (!steps.done()) {
+        const ThresholdSteps::Step step = steps.next();
+        const uint32_t heaviestBelow = search.collectStarts(step.w);
         if (search.noStarts()) {  // S(v) is S(fits) for every v above the heaviest leaf left
-            fits = std::max(fails + 1, heaviestBelow + 1);
+            steps.noneAbove(heaviestBelow);
             continue;
         }
-        predictedRun = predictedStep ? predictedRun + 1 : 0;
-        if (nearlyFull && w == fits - 1) {
+        steps.taken(step);
+        if (step.nearlyFull && step.w == steps.fits() - 1) {
             // The fill at w is the trial: where it stops at a budget, S(w) does not fit (its
             // splits include those made), so the tree is the final one; else it is S(w).
-            if (!search.fill(w)) {
-                fails = w;
+            if (!search.fill(step.w)) {
+                steps.passed(step.w);
                 filled = true;
                 break;
             }
-            fits = w;
-            before = last;
-            last = {double(w), double(budget.voxels()), double(budget.refs())};
+        } else if (!search.extend(step.w)) {
+            steps.passed(step.w);
             continue;
         }
-        if (!search.extend(w)) {
-            fails = w;
-            failed = true;
-            continue;
-        }
-        fits = w;
-        before = last;
-        last = {double(w), double(budget.voxels()), double(budget.refs())};
+        steps.fitted(step.w, double(budget.voxels()), double(budget.refs()));
     }
+    const uint32_t fits = steps.fits(), fails = steps.fails();
     if (!filled) search.fill(fits - 1);
     t.bytes = budget.bytes();
     t.budgetLimited = fails >= sp.splitFloor();
