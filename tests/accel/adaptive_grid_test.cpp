@@ -6,6 +6,7 @@
 #include "support/rng.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <set>
 #include <vector>
@@ -694,6 +695,61 @@ TEST(AdaptiveGrid, BudgetSearchBuildsTheRulesTree) {
             SCOPED_TRACE("forecast " + std::to_string(forecast) + ", threads " + std::to_string(threads));
             expectSameGrid(limited, buildAdaptiveGrid(s, o));
         }
+    }
+}
+
+// The split nodes of a grid's tree, as their lattice boxes (unique in a k-d tree).
+std::set<std::array<uint32_t, 6>> splitBoxes(const AdaptiveGrid& g) {
+    std::set<std::array<uint32_t, 6>> boxes;
+    struct Item {
+        uint32_t node;
+        uvec3 lo, hi;
+    };
+    std::vector<Item> stack{{0, uvec3(0), g.lattice}};
+    while (!stack.empty()) {
+        const Item it = stack.back();
+        stack.pop_back();
+        const AdaptiveNode nd = g.tree[it.node];
+        const uint32_t axis = nd.axisPlane & 3u, plane = nd.axisPlane >> 2;
+        if (axis == 3) continue;
+        boxes.insert({it.lo.x, it.lo.y, it.lo.z, it.hi.x, it.hi.y, it.hi.z});
+        Item l = it, r = it;
+        l.node = it.node + 1;
+        l.hi[axis] = plane;
+        r.node = nd.right;
+        r.lo[axis] = plane;
+        stack.push_back(l);
+        stack.push_back(r);
+    }
+    return boxes;
+}
+
+// The budget-limited rule (S(W), then W - 1 in leaf order) makes splits one at a time in a fixed
+// order, so one more voxel of budget is the same tree and one more split: every threshold the
+// search tries, and its shortcuts (predicted steps, the fill as the last trial near a budget),
+// must land on it. Budgets across the range where the search runs, on one thread and two; on
+// this scene (738 voxels unlimited) 36 and 78 end with a fill that stops at the budget, 57, 64,
+// 71 and 108 with one that completes a threshold first (at 108 with budget left over for the
+// next).
+TEST(AdaptiveGrid, BudgetLimitedTreesGrowOneSplitAtATime) {
+    const Scene s = stadiumScene(2000, 8);
+    const uint32_t unlimited = uint32_t(buildAdaptiveGrid(s).voxels.size());
+    ASSERT_EQ(unlimited, 738u);  // the budgets below were picked on this tree
+    for (uint32_t budget : {36u, 57u, 64u, 71u, 78u, 108u, unlimited / 3, unlimited / 2, unlimited - 2}) {
+        AdaptiveBuildOptions a;
+        a.maxVoxels = budget;
+        a.threads = 2;
+        AdaptiveBuildOptions b = a;
+        b.maxVoxels = budget + 1;
+        b.threads = 1;
+        const AdaptiveGrid ga = buildAdaptiveGrid(s, a), gb = buildAdaptiveGrid(s, b);
+        SCOPED_TRACE("budget " + std::to_string(budget));
+        ASSERT_TRUE(ga.stats.budgetLimited);
+        ASSERT_EQ(ga.voxels.size(), budget);  // the fill goes split by split up to the budget
+        ASSERT_EQ(gb.voxels.size(), budget + 1);
+        const auto sa = splitBoxes(ga), sb = splitBoxes(gb);
+        EXPECT_EQ(sa.size() + 1, sb.size());
+        EXPECT_TRUE(std::includes(sb.begin(), sb.end(), sa.begin(), sa.end()));
     }
 }
 
