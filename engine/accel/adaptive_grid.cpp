@@ -239,13 +239,15 @@ private:
     size_t size_ = 0;
 };
 
-// The build's memory, as it accounts it (adaptiveBuildByteBound): per triangle the boxes, class
-// and index lists (and the root's list); per voxel two split nodes, then the output voxel, two
+// The build's memory, as it accounts it (adaptiveBuildByteBound): per triangle the box, the
+// vertices, the listed flag and index, the root's list entry and the Z order's scene index (its
+// sort's keys, 16 bytes a triangle, are freed before the boxes are made); per voxel two split nodes, then the output voxel, two
 // tree nodes and the flattening's leaf pointer; per reference its list entry and its output
 // entry (lists are sized exactly; while a threshold extension runs, the lists of its start
 // leaves are held beside their children's, which the output entries' share covers).
 struct BuildBytes {
-    static constexpr uint64_t kPerTriangle = sizeof(TriangleBox) + 3 * sizeof(glm::vec3) + 1 + 4 + 4 + 4;
+    static constexpr uint64_t kPerTriangle =
+        sizeof(TriangleBox) + 3 * sizeof(glm::vec3) + sizeof(uint8_t) + 3 * sizeof(uint32_t);
     static constexpr uint64_t kPerSplit = 2 * sizeof(BuildNode);
     static constexpr uint64_t kPerOutputVoxel = sizeof(AdaptiveVoxel) + 2 * sizeof(AdaptiveNode) + sizeof(void*);
     static constexpr uint64_t kPerVoxel = kPerSplit + kPerOutputVoxel;
