@@ -14,7 +14,9 @@
 #include <iterator>
 #include <mutex>
 #include <numeric>
+#include <span>
 #include <thread>
+#include <type_traits>
 
 #include "accel/grid_common.h"
 #include "accel/tri_box.h"
@@ -166,12 +168,144 @@ void assignLatticePlanes(TriangleSet& ts, const AdaptiveGrid& g, unsigned thread
     });
 }
 
-// A voxel while the build runs: its lattice box, its triangle list (ascending) and, once split,
-// its plane and children. Lists of split voxels are released.
+// The triangle lists of the split phase (BuildNode::tris) come from a pool per thread: a list
+// of n entries takes a chunk of n entries rounded up to 4 (chunkBytes), cut from the front of a
+// free chunk at least that long (the rest stays free) or else from the pool's current block (a
+// list larger than a quarter of 4 MiB gets a block of its own). Free chunks wait in lists by
+// size class, four a doubling; blocks go back when the pool is cleared. The build accounts the
+// lists' chunks (SplitBudget); the pools' free chunks it does not count stayed below what
+// malloc's own overhead and fragmentation had been (peak resident memory, docs/build-time.md).
+// A malloc and a free for every list were a tenth of the split phase's time on triangle soups,
+// and freeing the leaves' lists a quarter of the flattening's.
+class ListPool {
+public:
+    static uint64_t chunkBytes(uint64_t n) { return 4 * std::max<uint64_t>(4, (n + 3) & ~uint64_t(3)); }
+
+    ListPool() = default;
+    ListPool(const ListPool&) = delete;
+    ListPool& operator=(const ListPool&) = delete;
+    ListPool(ListPool&& o) noexcept { *this = std::move(o); }
+    ListPool& operator=(ListPool&& o) noexcept {
+        if (this != &o) {
+            clear();
+            free_ = o.free_;
+            nonEmpty_ = o.nonEmpty_;
+            blocks_ = std::move(o.blocks_);
+            next_ = o.next_;
+            left_ = o.left_;
+            blockBytes_ = o.blockBytes_;
+            o.free_.fill(nullptr);
+            o.nonEmpty_ = {0, 0};
+            o.blocks_.clear();
+            o.next_ = nullptr;
+            o.left_ = 0;
+            o.blockBytes_ = kFirstBlockBytes;
+        }
+        return *this;
+    }
+    ~ListPool() { clear(); }
+
+    // A chunk for n entries (chunkBytes(n)).
+    uint32_t* allocate(uint64_t n) {
+        const uint64_t bytes = chunkBytes(n);
+        // A chunk of the smallest class whose chunks all hold `bytes`, or of a larger class.
+        if (const uint32_t c = nextNonEmpty(classAtLeast(bytes)); c < kClasses) {
+            Free* f = free_[c];
+            pop(c);
+            if (f->bytes > bytes) push(reinterpret_cast<char*>(f) + bytes, f->bytes - bytes);
+            return reinterpret_cast<uint32_t*>(f);
+        }
+        if (bytes > kBlockBytes / 4) return static_cast<uint32_t*>(newBlock(bytes));
+        if (bytes > left_) {
+            if (left_ != 0) push(next_, left_);
+            while (bytes > blockBytes_) blockBytes_ *= 2;
+            next_ = static_cast<char*>(newBlock(blockBytes_));
+            left_ = blockBytes_;
+            blockBytes_ = std::min(2 * blockBytes_, kBlockBytes);
+        }
+        char* p = next_;
+        next_ += bytes;
+        left_ -= bytes;
+        return reinterpret_cast<uint32_t*>(p);
+    }
+    // The chunk of a list of n entries, from any pool of the same tree (whose pools are all
+    // cleared together).
+    void release(uint32_t* p, uint64_t n) {
+        if (p != nullptr) push(p, chunkBytes(n));
+    }
+    void clear() {
+        for (void* b : blocks_) std::free(b);
+        blocks_.clear();
+        free_.fill(nullptr);
+        nonEmpty_ = {0, 0};
+        next_ = nullptr;
+        left_ = 0;
+        blockBytes_ = kFirstBlockBytes;
+    }
+
+private:
+    struct Free {
+        Free* next;
+        uint64_t bytes;
+    };
+    static_assert(sizeof(Free) == 16);  // the smallest chunk, 4 entries
+    // Blocks double from 64 KiB (a small scene holds little) to 4 MiB.
+    static constexpr size_t kFirstBlockBytes = size_t(64) << 10, kBlockBytes = size_t(4) << 20;
+    // Classes: chunks of 16, 32 and 48 bytes, then four a doubling: class c holds chunks of
+    // [lower(c), lower(c + 1)) bytes, lower(3 + 4e + k) = (4 + k) 2^(e + 4) (64, 80, 96, 112, 128,
+    // 160, ...).
+    static constexpr uint32_t kClasses = 3 + 4 * 58;
+    static uint64_t lower(uint32_t c) {
+        return c < 3 ? 16 * uint64_t(c + 1) : uint64_t(4 + (c - 3) % 4) << ((c - 3) / 4 + 4);
+    }
+    static uint32_t classOf(uint64_t bytes) {  // the class of a chunk of `bytes` (a multiple of 16)
+        if (bytes < 64) return uint32_t(bytes / 16 - 1);
+        const uint32_t e = 63 - uint32_t(__builtin_clzll(bytes));  // 2^e <= bytes < 2^(e+1), e >= 6
+        return 3 + 4 * (e - 6) + uint32_t((bytes >> (e - 2)) - 4);
+    }
+    static uint32_t classAtLeast(uint64_t bytes) {  // the first class none of whose chunks is shorter
+        const uint32_t c = classOf(bytes);
+        return lower(c) == bytes ? c : c + 1;
+    }
+    uint32_t nextNonEmpty(uint32_t c) const {
+        for (uint32_t w = c / 64; w < 4; ++w) {
+            const uint64_t bits = nonEmpty_[w] & (w == c / 64 ? ~uint64_t(0) << (c % 64) : ~uint64_t(0));
+            if (bits != 0) return 64 * w + uint32_t(__builtin_ctzll(bits));
+        }
+        return kClasses;
+    }
+    void push(void* p, uint64_t bytes) {
+        const uint32_t c = classOf(bytes);
+        Free* f = static_cast<Free*>(p);
+        f->next = free_[c];
+        f->bytes = bytes;
+        free_[c] = f;
+        nonEmpty_[c / 64] |= uint64_t(1) << (c % 64);
+    }
+    void pop(uint32_t c) {
+        free_[c] = free_[c]->next;
+        if (free_[c] == nullptr) nonEmpty_[c / 64] &= ~(uint64_t(1) << (c % 64));
+    }
+    void* newBlock(size_t bytes) {
+        void* p = allocateHuge(bytes, 64);
+        blocks_.push_back(p);
+        return p;
+    }
+    std::array<Free*, kClasses> free_{};
+    std::array<uint64_t, 4> nonEmpty_{};
+    std::vector<void*> blocks_;
+    char* next_ = nullptr;
+    size_t left_ = 0;
+    size_t blockBytes_ = kFirstBlockBytes;  // the next block's
+};
+
+// A voxel while the build runs: its lattice box, its triangle list (ascending, `count` entries
+// in a ListPool chunk) and, once split, its plane and children. Lists of split voxels are
+// released.
 struct BuildNode {
     glm::uvec3 lo, hi;
-    std::vector<uint32_t> tris;
-    uint32_t count = 0;   // tris.size(), kept after the list moves to the output
+    uint32_t* tris = nullptr;  // null once released
+    uint32_t count = 0;   // the list's entries, kept after the list is released
     uint32_t weight = 0;  // triangles of the list that have area: what K, the cost and the threshold count
     uint32_t plane = 0;
     float share = 1.0f;   // the root's list's share below this voxel (SplitBudget::forecast)
@@ -183,24 +317,42 @@ struct BuildNode {
     BuildNode* right = nullptr;
 };
 
-// The split nodes of one thread: stable addresses (children point at them), in blocks of a few
-// MiB advised for huge pages (as small heap blocks, the nodes' first touches were the largest
-// cost of the split phase on the VM measured, docs/build-time.md).
+static_assert(std::is_trivially_destructible_v<BuildNode>);
+
+std::span<const uint32_t> list(const BuildNode& n) { return {n.tris, n.tris ? n.count : 0}; }
+
+// The split nodes of one thread and its list pool: stable addresses (children point at them),
+// in blocks of a few MiB advised for huge pages (as small heap blocks, the nodes' first touches
+// were the largest cost of the split phase on the VM measured, docs/build-time.md). A tree's
+// stores are cleared together: a list may live in any of their pools.
 class NodeStore {
 public:
     static constexpr size_t kBlock = (size_t(4) << 20) / sizeof(BuildNode);
     NodeStore() = default;
     NodeStore(const NodeStore&) = delete;
     NodeStore& operator=(const NodeStore&) = delete;
-    NodeStore(NodeStore&& o) noexcept : blocks_(std::move(o.blocks_)), size_(o.size_) { o.size_ = 0; }
+    NodeStore(NodeStore&& o) noexcept : lists(std::move(o.lists)), blocks_(std::move(o.blocks_)), size_(o.size_) {
+        o.size_ = 0;
+    }
     NodeStore& operator=(NodeStore&& o) noexcept {
         clear();
+        lists = std::move(o.lists);
         blocks_ = std::move(o.blocks_);
         size_ = o.size_;
         o.size_ = 0;
         return *this;
     }
     ~NodeStore() { clear(); }
+
+    ListPool lists;
+
+    // n's list, of `count` entries, from this store's pool.
+    void allocateList(BuildNode& n) { n.tris = lists.allocate(n.count); }
+    // n's list back to this store's pool (n keeps its count).
+    void releaseList(BuildNode& n) {
+        lists.release(n.tris, n.count);
+        n.tris = nullptr;
+    }
 
     BuildNode* add() {
         if (size_ == blocks_.size() * kBlock) {
@@ -216,9 +368,9 @@ public:
         ++size_;
         return n;
     }
-    void removeLast() {  // the last node added
+    void removeLast() {  // the last node added, its list released
         --size_;
-        (blocks_[size_ / kBlock] + size_ % kBlock)->~BuildNode();
+        releaseList(blocks_[size_ / kBlock][size_ % kBlock]);
     }
     void truncate(size_t size) {  // the nodes added since size() was size
         while (size_ > size) removeLast();
@@ -229,9 +381,10 @@ public:
         for (size_t i = 0; i < size_; ++i) f(blocks_[i / kBlock][i % kBlock]);
     }
     void clear() {
-        while (size_ != 0) removeLast();
+        size_ = 0;
         for (BuildNode* b : blocks_) std::free(b);
         blocks_.clear();
+        lists.clear();
     }
 
 private:
@@ -242,15 +395,16 @@ private:
 // The build's memory, as it accounts it (adaptiveBuildByteBound): per triangle the box, the
 // vertices, the listed flag and index, the root's list entry and the Z order's scene index (its
 // sort's keys, 16 bytes a triangle, are freed before the boxes are made); per voxel two split nodes, then the output voxel, two
-// tree nodes and the flattening's leaf pointer; per reference its list entry and its output
-// entry (lists are sized exactly; while a threshold extension runs, the lists of its start
-// leaves are held beside their children's, which the output entries' share covers).
+// tree nodes and the flattening's leaf pointer, and up to 3 entries by which its list's chunk
+// rounds up (ListPool); per reference its list entry and its output entry (while a threshold
+// extension runs, the lists of its start leaves are held beside their children's, which the
+// output entries' share covers).
 struct BuildBytes {
     static constexpr uint64_t kPerTriangle =
         sizeof(TriangleBox) + 3 * sizeof(glm::vec3) + sizeof(uint8_t) + 3 * sizeof(uint32_t);
     static constexpr uint64_t kPerSplit = 2 * sizeof(BuildNode);
     static constexpr uint64_t kPerOutputVoxel = sizeof(AdaptiveVoxel) + 2 * sizeof(AdaptiveNode) + sizeof(void*);
-    static constexpr uint64_t kPerVoxel = kPerSplit + kPerOutputVoxel;
+    static constexpr uint64_t kPerVoxel = kPerSplit + kPerOutputVoxel + 3 * sizeof(uint32_t);
     static constexpr uint64_t kPerRef = 8;
     // Voxel merging: a pass's merged lists, rebuilt references and list scratch (each at most the
     // references there are, two lists of scratch) and its per-voxel scratch and rebuilt voxels,
@@ -260,8 +414,8 @@ struct BuildBytes {
 };
 
 // What the split phase may hold (header: "Bounded builds"): voxels, references in the lists of
-// unsplit voxels, and bytes. Shared by the threads; a split is accounted once its children's
-// lists exist and before it is kept.
+// unsplit voxels, and bytes (the nodes of the splits and the list pools' blocks). Shared by the
+// threads; a split is accounted once its children's lists exist and before it is kept.
 class SplitBudget {
 public:
     SplitBudget(uint64_t maxVoxels, uint64_t maxRefs, uint64_t byteLimit, uint64_t bytes, uint64_t rootRefs)
@@ -363,12 +517,12 @@ public:
 
 private:
     // What a split adds: references (>= 0: every listed triangle goes to a side) and bytes (the
-    // two nodes and their lists).
+    // two nodes and their lists' chunks).
     static uint64_t refsAdded(const BuildNode& n, const BuildNode& l, const BuildNode& r) {
         return uint64_t(l.count) + r.count - n.count;
     }
     static uint64_t bytesAdded(const BuildNode& l, const BuildNode& r) {
-        return BuildBytes::kPerSplit + 4 * (uint64_t(l.tris.capacity()) + r.tris.capacity());
+        return BuildBytes::kPerSplit + ListPool::chunkBytes(l.count) + ListPool::chunkBytes(r.count);
     }
 
     static constexpr double kShareUnit = 1099511627776.0;  // 2^40: the shares' fixed point
@@ -422,7 +576,7 @@ public:
     // axis and plane. A refinement split (n weighs <= K) that does not lower the surface-area
     // cost is undone: n stays a leaf (final), and false is returned. n keeps its list until
     // commit() (the caller may still undo() the split for a budget).
-    bool split(BuildNode& n, BuildNode& l, BuildNode& r, SplitScratch& s) const {
+    bool split(BuildNode& n, BuildNode& l, BuildNode& r, SplitScratch& s, NodeStore& store) const {
         const int axis = splitAxis(n.lo, n.hi);
         const uint32_t plane = choosePlane(n, axis, s);
         n.axis = uint8_t(axis);
@@ -446,14 +600,14 @@ public:
         const double lo1 = lc[b1] - lh[b1], hi1 = lc[b1] + lh[b1], lo2 = lc[b2] - lh[b2], hi2 = lc[b2] + lh[b2];
         // The lists are written branch-free (each triangle's sides are data-dependent, and
         // mispredicted branches were most of this loop's time on triangle soups).
-        if (s.left.size() < n.tris.size()) {
-            s.left.resize(n.tris.size());
-            s.right.resize(n.tris.size());
+        if (s.left.size() < n.count) {
+            s.left.resize(n.count);
+            s.right.resize(n.count);
         }
         uint32_t* outL = s.left.data();
         uint32_t* outR = s.right.data();
         uint32_t nl = 0, nr = 0, wl = 0, wr = 0;
-        for (uint32_t t : n.tris) {
+        for (const uint32_t t : list(n)) {
             const TriangleBox& tb = ts_.box[t];
             const double tlo = tb.lo[axis], thi = tb.hi[axis];
             // t overlaps n's enlarged box; wholly on one side of the band's far edge, it overlaps
@@ -495,18 +649,20 @@ public:
             n.final = true;
             return false;
         }
-        l.tris.assign(outL, outL + nl);
-        r.tris.assign(outR, outR + nr);
+        store.allocateList(l);
+        store.allocateList(r);
+        std::copy(outL, outL + nl, l.tris);
+        std::copy(outR, outR + nr, r.tris);
         return true;
     }
     static void undo(BuildNode& n) {
         n.axis = kLeafAxis;
         n.plane = 0;
     }
-    // The split is kept: n's list is released; returns its bytes.
-    static uint64_t commit(BuildNode& n) {
-        const uint64_t bytes = 4 * uint64_t(n.tris.capacity());
-        std::vector<uint32_t>().swap(n.tris);
+    // The split is kept: n's list goes back to `store`'s pool; returns its chunk's bytes.
+    static uint64_t commit(BuildNode& n, NodeStore& store) {
+        const uint64_t bytes = n.tris ? ListPool::chunkBytes(n.count) : 0;
+        store.releaseList(n);
         return bytes;
     }
 
@@ -586,7 +742,7 @@ private:
             if (all) return uint32_t(std::min<uint64_t>(k, m));
             return uint32_t(std::min<uint64_t>(m, ((kSplitCandidates + 1) * (k + 1) - 1) / width));
         };
-        for (uint32_t t : n.tris) {
+        for (const uint32_t t : list(n)) {
             const TriangleBox& tb = ts_.box[t];
             if (!tb.weight) continue;
             ++s.loHist[planesUpTo(tb.loPlane[axis])];
@@ -642,7 +798,7 @@ bool buildParallel(const Splitter& sp, std::vector<BuildNode*> shared, uint32_t 
             }
             BuildNode* l = mine.add();
             BuildNode* r = mine.add();
-            const bool kept = sp.split(*n, *l, *r, scratch);
+            const bool kept = sp.split(*n, *l, *r, scratch, mine);
             if (!kept || !budget.addSplit(pending, *n, *l, *r)) {
                 if (kept) {  // a budget is passed: the caller discards what this call added
                     Splitter::undo(*n);
@@ -654,7 +810,7 @@ bool buildParallel(const Splitter& sp, std::vector<BuildNode*> shared, uint32_t 
                 mine.removeLast();
                 return;
             }
-            if (!n->keepList) SplitBudget::release(pending, Splitter::commit(*n));
+            if (!n->keepList) SplitBudget::release(pending, Splitter::commit(*n, mine));
             n->left = l;
             n->right = r;
             if (waitingHint.load(std::memory_order_relaxed) != 0) {
@@ -1171,7 +1327,7 @@ public:
                 below_.push_back(n);
                 continue;
             }
-            budget_.released(Splitter::commit(*n));
+            budget_.released(Splitter::commit(*n, t_.store[0]));
             stack_.assign(1, n);
             while (!stack_.empty()) {
                 BuildNode* m = stack_.back();
@@ -1201,7 +1357,7 @@ public:
             if (n->weight < w || !sp_.wantsSplit(*n)) continue;
             BuildNode* l = st.add();
             BuildNode* r = st.add();
-            const bool kept = sp_.split(*n, *l, *r, scratch);
+            const bool kept = sp_.split(*n, *l, *r, scratch, st);
             if (!kept || !budget_.tryAdd(*n, *l, *r)) {
                 st.removeLast();
                 st.removeLast();
@@ -1211,7 +1367,7 @@ public:
             }
             t_.peakBytes = std::max(t_.peakBytes, budget_.bytes());
             throwIfOverBytes_(budget_);
-            budget_.released(Splitter::commit(*n));
+            budget_.released(Splitter::commit(*n, st));
             n->left = l;
             n->right = r;
             stack_.push_back(r);
@@ -1319,24 +1475,29 @@ private:
 void splitVoxels(SplitTree& t, const Splitter& sp, const TriangleSet& ts, const AdaptiveGrid& g,
                  const AdaptiveBuildOptions& options, uint64_t heldBytes, unsigned threads) {
     const AdaptiveBudgets budgets = adaptiveBudgets(ts.size(), options);
-    auto makeRoot = [&] {
+    // One store a thread from the start (a trial's marks then cover every node it adds); the
+    // root's list in the first one's pool. Returns the list's bytes.
+    auto makeRoot = [&]() -> uint64_t {
+        t.store.clear();
+        t.store.resize(std::max(threads, 1u));
         t.root = BuildNode{};
         t.root.lo = glm::uvec3(0);
         t.root.hi = g.lattice;
-        t.root.tris = ts.listed;
         t.root.count = uint32_t(ts.listed.size());
+        t.store[0].allocateList(t.root);
+        std::copy(ts.listed.begin(), ts.listed.end(), t.root.tris);
         for (uint32_t i : ts.listed) t.root.weight += ts.box[i].weight;
+        return ListPool::chunkBytes(t.root.count);
     };
-    const uint64_t rootBytes = 4 * uint64_t(ts.listed.size());
     const std::function<void(const SplitBudget&)> throwIfOverBytes = [&](const SplitBudget& budget) {
         if (budget.overBytes() && !budget.overCounts())
             throwBuildLimit("adaptive grid build", options.maxBuildBytes,
                             "splitting voxels (" + std::to_string(budget.voxels()) + " voxels, " +
                                 std::to_string(budget.refs()) + " references so far)");
     };
-    makeRoot();
     bool forecastOnly = false;  // the first attempt was given up on its forecast, not a budget
     {
+        const uint64_t rootBytes = makeRoot();
         SplitBudget budget(budgets.voxels, budgets.refs, options.maxBuildBytes, heldBytes + rootBytes, t.root.count);
         budget.forecast(options.budgetForecast);
         const bool fits = buildParallel(sp, {&t.root}, 0, threads, budget, t.store);
@@ -1345,10 +1506,7 @@ void splitVoxels(SplitTree& t, const Splitter& sp, const TriangleSet& ts, const 
         throwIfOverBytes(budget);
         forecastOnly = budget.forecastFailed() && !budget.overCounts();
     }
-    // One store a thread from the start, so that a trial's marks cover every node it adds.
-    t.store.clear();
-    t.store.resize(threads);
-    makeRoot();
+    const uint64_t rootBytes = makeRoot();
     SplitBudget budget(budgets.voxels, budgets.refs, options.maxBuildBytes, heldBytes + rootBytes, t.root.count);
     ThresholdSearch search(t, sp, budget, threads, throwIfOverBytes);
     ThresholdSteps steps(budgets, sp.splitFloor() - (forecastOnly ? 1 : 0), t.root.weight + 1, t.root.count);
@@ -1386,7 +1544,7 @@ void splitVoxels(SplitTree& t, const Splitter& sp, const TriangleSet& ts, const 
 uint64_t checkOutputFits(const SplitTree& t, uint64_t limit) {
     uint64_t voxels = 0, refs = 0;
     auto leaf = [&](const BuildNode& n) {
-        if (n.left == nullptr) ++voxels, refs += n.tris.size();
+        if (n.left == nullptr) ++voxels, refs += n.count;
     };
     leaf(t.root);
     for (const NodeStore& d : t.store) d.forEach(leaf);
@@ -1427,7 +1585,7 @@ uint32_t flattenTree(AdaptiveGrid& g, SplitTree& t, unsigned threads) {
             g.tree.push_back({kLeafAxis, uint32_t(leaves.size())});
             leaves.push_back(&v);
             leafStart.push_back(totalRefs);
-            totalRefs += v.tris.size();
+            totalRefs += v.count;
             depth = std::max(depth, p.depth);
         } else {
             g.tree.push_back({v.axis | (v.plane << 2), 0});
@@ -1449,10 +1607,10 @@ uint32_t flattenTree(AdaptiveGrid& g, SplitTree& t, unsigned threads) {
             v.lo = v.walkLo = b.lo;
             v.hi = v.walkHi = b.hi;
             v.refStart = uint32_t(leafStart[vi]);
-            v.refCount = uint32_t(b.tris.size());
+            v.refCount = b.count;
             uint32_t* out = g.refs.data() + leafStart[vi];
-            for (size_t i = 0; i < b.tris.size(); ++i) out[i] = t.sceneIndex[b.tris[i]];
-            std::sort(out, out + b.tris.size());
+            for (size_t i = 0; i < b.count; ++i) out[i] = t.sceneIndex[b.tris[i]];
+            std::sort(out, out + b.count);
         }
     });
     t.store.clear();
