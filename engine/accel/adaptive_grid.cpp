@@ -300,8 +300,8 @@ private:
 };
 
 // A voxel while the build runs: its lattice box, its triangle list (ascending, `count` entries
-// in a ListPool chunk) and, once split, its plane and children. Lists of split voxels are
-// released.
+// in a ListPool chunk) and, once split, its plane and children (a pair: right = left + 1).
+// Lists of split voxels are released.
 struct BuildNode {
     glm::uvec3 lo, hi;
     uint32_t* tris = nullptr;  // null once released
@@ -314,10 +314,11 @@ struct BuildNode {
     bool final = false;   // a refinement split was tried and rejected: stays a leaf
     bool keepList = false;  // an extension's start leaf: its list stays until the extension is kept
     BuildNode* left = nullptr;
-    BuildNode* right = nullptr;
+    BuildNode* right() const { return left + 1; }
 };
 
 static_assert(std::is_trivially_destructible_v<BuildNode>);
+static_assert(sizeof(BuildNode) == 64);  // a cache line (NodeStore's blocks are 2 MiB aligned)
 
 std::span<const uint32_t> list(const BuildNode& n) { return {n.tris, n.tris ? n.count : 0}; }
 
@@ -327,7 +328,7 @@ std::span<const uint32_t> list(const BuildNode& n) { return {n.tris, n.tris ? n.
 // stores are cleared together: a list may live in any of their pools.
 class NodeStore {
 public:
-    static constexpr size_t kBlock = (size_t(4) << 20) / sizeof(BuildNode);
+    static constexpr size_t kBlock = ((size_t(4) << 20) / sizeof(BuildNode)) & ~size_t(1);
     NodeStore() = default;
     NodeStore(const NodeStore&) = delete;
     NodeStore& operator=(const NodeStore&) = delete;
@@ -354,23 +355,15 @@ public:
         n.tris = nullptr;
     }
 
-    BuildNode* add() {
-        if (size_ == blocks_.size() * kBlock) {
-            // aligned_alloc needs a size that is a multiple of the alignment (2 MiB, a huge page).
-            constexpr size_t kAlign = size_t(2) << 20;
-            constexpr size_t kBytes = (kBlock * sizeof(BuildNode) + kAlign - 1) / kAlign * kAlign;
-            void* p = std::aligned_alloc(kAlign, kBytes);
-            if (p == nullptr) throw std::bad_alloc();
-            adviseHugePages(p, kBytes);
-            blocks_.push_back(static_cast<BuildNode*>(p));
-        }
-        BuildNode* n = new (blocks_[size_ / kBlock] + size_ % kBlock) BuildNode();
-        ++size_;
-        return n;
+    // Two nodes, adjacent (blocks hold an even number of nodes, and nodes come and go in pairs).
+    BuildNode* addPair() {
+        BuildNode* l = add();
+        add();
+        return l;
     }
-    void removeLast() {  // the last node added, its list released
-        --size_;
-        releaseList(blocks_[size_ / kBlock][size_ % kBlock]);
+    void removePair() {  // the last pair added, their lists released
+        removeLast();
+        removeLast();
     }
     void truncate(size_t size) {  // the nodes added since size() was size
         while (size_ > size) removeLast();
@@ -388,6 +381,26 @@ public:
     }
 
 private:
+    static_assert(kBlock % 2 == 0);
+    BuildNode* add() {
+        if (size_ == blocks_.size() * kBlock) {
+            // aligned_alloc needs a size that is a multiple of the alignment (2 MiB, a huge page).
+            constexpr size_t kAlign = size_t(2) << 20;
+            constexpr size_t kBytes = (kBlock * sizeof(BuildNode) + kAlign - 1) / kAlign * kAlign;
+            void* p = std::aligned_alloc(kAlign, kBytes);
+            if (p == nullptr) throw std::bad_alloc();
+            adviseHugePages(p, kBytes);
+            blocks_.push_back(static_cast<BuildNode*>(p));
+        }
+        BuildNode* n = new (blocks_[size_ / kBlock] + size_ % kBlock) BuildNode();
+        ++size_;
+        return n;
+    }
+    void removeLast() {
+        --size_;
+        releaseList(blocks_[size_ / kBlock][size_ % kBlock]);
+    }
+
     std::vector<BuildNode*> blocks_;
     size_t size_ = 0;
 };
@@ -796,8 +809,8 @@ bool buildParallel(const Splitter& sp, std::vector<BuildNode*> shared, uint32_t 
                 SplitBudget::leafDone(pending, *n);
                 return;
             }
-            BuildNode* l = mine.add();
-            BuildNode* r = mine.add();
+            BuildNode* l = mine.addPair();
+            BuildNode* r = l + 1;
             const bool kept = sp.split(*n, *l, *r, scratch, mine);
             if (!kept || !budget.addSplit(pending, *n, *l, *r)) {
                 if (kept) {  // a budget is passed: the caller discards what this call added
@@ -806,13 +819,11 @@ bool buildParallel(const Splitter& sp, std::vector<BuildNode*> shared, uint32_t 
                 } else {
                     SplitBudget::leafDone(pending, *n);
                 }
-                mine.removeLast();
-                mine.removeLast();
+                mine.removePair();
                 return;
             }
             if (!n->keepList) SplitBudget::release(pending, Splitter::commit(*n, mine));
             n->left = l;
-            n->right = r;
             if (waitingHint.load(std::memory_order_relaxed) != 0) {
                 std::lock_guard<std::mutex> lock(mutex);
                 shared.push_back(r);
@@ -1278,24 +1289,74 @@ class ThresholdSearch {
 public:
     ThresholdSearch(SplitTree& t, const Splitter& sp, SplitBudget& budget, unsigned threads,
                     const std::function<void(const SplitBudget&)>& throwIfOverBytes)
-        : t_(t), sp_(sp), budget_(budget), threads_(threads), throwIfOverBytes_(throwIfOverBytes), leaves_{&t.root} {}
+        : t_(t), sp_(sp), budget_(budget), threads_(threads), throwIfOverBytes_(throwIfOverBytes) {
+        if (sp_.wantsSplit(t.root)) leaves_.push_back({&t.root, t.root.weight});
+    }
 
-    // The leaves that want a split and weigh at least w (starts()), and the heaviest of the
-    // others that want one (0 if none).
+    // The leaves that want a split and weigh at least w, in depth-first order (the starts of
+    // the next trial), and the heaviest of the others that want one (0 if none). After a trial
+    // that was kept, the leaves are brought up to date on the way, on the threads: the leaves
+    // that split give their lists up, the leaves below them take their places, and those that
+    // want no split leave for good (nothing changes their weight or box). Only the last kept
+    // trial's starts can have split, those of weight `splitFrom_` and more: the others are
+    // passed on by their weights without a visit to their nodes (which, scattered over the
+    // stores, cost a cache miss each).
     uint32_t collectStarts(uint32_t w) {
+        const unsigned parts = leaves_.size() < 4096 ? 1 : threads_;
+        parts_.resize(parts);
+        parallelRanges(leaves_.size(), parts, [&](unsigned t, size_t begin, size_t end) {
+            Part& part = parts_[t];
+            part.leaves.clear();
+            part.starts.clear();
+            part.heaviestBelow = 0;
+            auto keep = [&](const Leaf& m) {
+                part.leaves.push_back(m);
+                if (m.weight >= w) part.starts.push_back(m.node);
+                else part.heaviestBelow = std::max(part.heaviestBelow, m.weight);
+            };
+            auto visit = [&](BuildNode* m) {
+                if (sp_.wantsSplit(*m)) keep({m, m->weight});
+            };
+            std::vector<BuildNode*>& stack = part.stack;
+            for (size_t i = begin; i < end; ++i) {
+                if (leaves_[i].weight < splitFrom_) {
+                    keep(leaves_[i]);
+                    continue;
+                }
+                BuildNode* n = leaves_[i].node;
+                if (!n->left) {
+                    visit(n);
+                    continue;
+                }
+                budget_.released(Splitter::commit(*n, t_.store[t]));
+                stack.assign(1, n);
+                while (!stack.empty()) {
+                    BuildNode* m = stack.back();
+                    stack.pop_back();
+                    if (m->left) {
+                        stack.push_back(m->right());
+                        stack.push_back(m->left);
+                    } else {
+                        visit(m);
+                    }
+                }
+            }
+        });
+        leaves_.clear();
         starts_.clear();
         uint32_t heaviestBelow = 0;
-        for (BuildNode* n : leaves_) {
-            if (!sp_.wantsSplit(*n)) continue;
-            if (n->weight >= w) starts_.push_back(n);
-            else heaviestBelow = std::max(heaviestBelow, n->weight);
+        for (const Part& part : parts_) {
+            leaves_.insert(leaves_.end(), part.leaves.begin(), part.leaves.end());
+            starts_.insert(starts_.end(), part.starts.begin(), part.starts.end());
+            heaviestBelow = std::max(heaviestBelow, part.heaviestBelow);
         }
+        splitFrom_ = kNone;
         return heaviestBelow;
     }
     bool noStarts() const { return starts_.empty(); }
 
     // Extends the tree from the collected starts to S(w); false (and the tree as it was) if that
-    // passes a budget. The starts keep their lists until the extension is kept.
+    // passes a budget. The starts keep their lists until the next collectStarts.
     bool extend(uint32_t w) {
         const SplitBudget::Counts before = budget_.counts();
         marks_.clear();
@@ -1308,59 +1369,33 @@ public:
             throwIfOverBytes_(budget_);
             for (BuildNode* n : starts_) {
                 if (n->left) Splitter::undo(*n);
-                n->left = n->right = nullptr;
+                n->left = nullptr;
             }
             for (size_t i = 0; i < marks_.size(); ++i) t_.store[i].truncate(marks_[i]);
             budget_.restore(before);
             return false;
         }
-        refreshLeaves();
+        splitFrom_ = w;
         return true;
     }
 
-    // The start leaves that split give their lists up (if they still hold them); the leaves
-    // below them join (in depth-first leaf order, which fill() follows).
-    void refreshLeaves() {
-        below_.clear();
-        for (BuildNode* n : leaves_) {
-            if (!n->left) {
-                below_.push_back(n);
-                continue;
-            }
-            budget_.released(Splitter::commit(*n, t_.store[0]));
-            stack_.assign(1, n);
-            while (!stack_.empty()) {
-                BuildNode* m = stack_.back();
-                stack_.pop_back();
-                if (m->left) {
-                    stack_.push_back(m->right);
-                    stack_.push_back(m->left);
-                } else {
-                    below_.push_back(m);
-                }
-            }
-        }
-        leaves_.swap(below_);
-    }
-
-    // The budget's rest to voxels of weight w and more, in depth-first leaf order (their
-    // children of that weight right after them), one split at a time up to the first that would
-    // pass a budget. Returns true if none did: the tree is then S(w), its leaves collected.
+    // The budget's rest to the collected starts (the leaves of weight w and more, w the last
+    // collected for), in depth-first leaf order (their children of that weight right after
+    // them), one split at a time up to the first that would pass a budget. Returns true if none
+    // did: the tree is then S(w).
     bool fill(uint32_t w) {
         SplitScratch scratch;
         NodeStore& st = t_.store[0];
-        stack_.clear();
-        for (size_t i = leaves_.size(); i-- > 0;) stack_.push_back(leaves_[i]);
+        stack_.assign(starts_.rbegin(), starts_.rend());
         while (!stack_.empty()) {
             BuildNode* n = stack_.back();
             stack_.pop_back();
             if (n->weight < w || !sp_.wantsSplit(*n)) continue;
-            BuildNode* l = st.add();
-            BuildNode* r = st.add();
+            BuildNode* l = st.addPair();
+            BuildNode* r = l + 1;
             const bool kept = sp_.split(*n, *l, *r, scratch, st);
             if (!kept || !budget_.tryAdd(*n, *l, *r)) {
-                st.removeLast();
-                st.removeLast();
+                st.removePair();
                 if (!kept) continue;  // refinement rejected: n stays a leaf
                 Splitter::undo(*n);
                 return false;
@@ -1369,21 +1404,33 @@ public:
             throwIfOverBytes_(budget_);
             budget_.released(Splitter::commit(*n, st));
             n->left = l;
-            n->right = r;
             stack_.push_back(r);
             stack_.push_back(l);
         }
-        refreshLeaves();
+        splitFrom_ = w;
         return true;
     }
 
 private:
+    struct Leaf {
+        BuildNode* node;
+        uint32_t weight;
+    };
+    struct Part {  // one thread's share of collectStarts
+        std::vector<Leaf> leaves;
+        std::vector<BuildNode*> starts, stack;
+        uint32_t heaviestBelow = 0;
+    };
+    static constexpr uint32_t kNone = ~0u;
     SplitTree& t_;
     const Splitter& sp_;
     SplitBudget& budget_;
     unsigned threads_;
     const std::function<void(const SplitBudget&)>& throwIfOverBytes_;
-    std::vector<BuildNode*> leaves_, starts_, below_, stack_;
+    std::vector<Leaf> leaves_;  // those that want a split, depth first
+    std::vector<BuildNode*> starts_, stack_;
+    std::vector<Part> parts_;
+    uint32_t splitFrom_ = kNone;  // the last kept trial's threshold, until the leaves are brought up to date
     std::vector<size_t> marks_;
 };
 
@@ -1534,7 +1581,10 @@ void splitVoxels(SplitTree& t, const Splitter& sp, const TriangleSet& ts, const 
         steps.fitted(step.w, double(budget.voxels()), double(budget.refs()));
     }
     const uint32_t fits = steps.fits(), fails = steps.fails();
-    if (!filled) search.fill(fits - 1);
+    if (!filled) {
+        search.collectStarts(fits - 1);
+        search.fill(fits - 1);
+    }
     t.bytes = budget.bytes();
     t.budgetLimited = fails >= sp.splitFloor();
 }
@@ -1589,7 +1639,7 @@ uint32_t flattenTree(AdaptiveGrid& g, SplitTree& t, unsigned threads) {
             depth = std::max(depth, p.depth);
         } else {
             g.tree.push_back({v.axis | (v.plane << 2), 0});
-            stack.push_back({v.right, index, p.depth + 1});
+            stack.push_back({v.right(), index, p.depth + 1});
             stack.push_back({v.left, ~0u, p.depth + 1});
         }
     }
