@@ -1606,6 +1606,10 @@ uint64_t checkOutputFits(const SplitTree& t, uint64_t limit) {
     return bytes;
 }
 
+// Lists up to this long are sorted by rank in flattenTree (measured best of 0, 16 and 32).
+constexpr uint32_t kRankSortMax = 32;
+constexpr size_t kAhead = 8;  // flattenTree's prefetch distance, in leaves
+
 // Step 4: flatten the tree depth first (left subtree right after its parent, the right child's
 // index patched in once it is emitted); leaves become voxels in that order, taking their lists
 // as scene indices, ascending. Returns the tree depth.
@@ -1652,6 +1656,10 @@ uint32_t flattenTree(AdaptiveGrid& g, SplitTree& t, unsigned threads) {
     g.refs.resize(totalRefs);
     parallelChunks(leaves.size(), 1024, threads, [&](size_t begin, size_t end) {
         for (size_t vi = begin; vi < end; ++vi) {
+            // The leaves and their lists lie scattered over the stores and pools: each was a
+            // cache miss, most of this loop's time, until fetched a few leaves ahead.
+            if (vi + 2 * kAhead < end) __builtin_prefetch(leaves[vi + 2 * kAhead]);
+            if (vi + kAhead < end) __builtin_prefetch(leaves[vi + kAhead]->tris);
             const BuildNode& b = *leaves[vi];
             AdaptiveVoxel& v = g.voxels[vi];
             v.lo = v.walkLo = b.lo;
@@ -1659,8 +1667,20 @@ uint32_t flattenTree(AdaptiveGrid& g, SplitTree& t, unsigned threads) {
             v.refStart = uint32_t(leafStart[vi]);
             v.refCount = b.count;
             uint32_t* out = g.refs.data() + leafStart[vi];
-            for (size_t i = 0; i < b.count; ++i) out[i] = t.sceneIndex[b.tris[i]];
-            std::sort(out, out + b.count);
+            if (b.count <= kRankSortMax) {
+                // Short lists by rank (their entries differ): branch-free, where a comparison
+                // sort's branches on scattered indices mispredicted about half the time.
+                uint32_t in[kRankSortMax];
+                for (uint32_t i = 0; i < b.count; ++i) in[i] = t.sceneIndex[b.tris[i]];
+                for (uint32_t i = 0; i < b.count; ++i) {
+                    uint32_t rank = 0;
+                    for (uint32_t j = 0; j < b.count; ++j) rank += in[j] < in[i];
+                    out[rank] = in[i];
+                }
+            } else {
+                for (size_t i = 0; i < b.count; ++i) out[i] = t.sceneIndex[b.tris[i]];
+                std::sort(out, out + b.count);
+            }
         }
     });
     t.store.clear();
