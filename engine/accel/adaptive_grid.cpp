@@ -480,7 +480,7 @@ public:
     // far is given up early instead of at the budget. Each voxel carries its share of the
     // root's list (split in proportion to the children's lists); once the finished leaves hold
     // kForecastShare of it, a flush fails if they extrapolate to more than `factor` times a
-    // budget (AdaptiveBuildOptions::budgetForecast). A mistaken forecast costs time, not the
+    // budget (AdaptiveBuildOptions::budgetForecast, narrowing as the share grows). A mistaken forecast costs time, not the
     // result: the budget-limited search then starts without assuming that the unlimited tree
     // passes a budget (splitVoxels). Random triangles extrapolate to within a few per cent.
     static constexpr double kForecastShare = 1.0 / 32;
@@ -500,8 +500,11 @@ public:
             const double share = double(doneShare_.fetch_add(add, std::memory_order_relaxed) + add) / kShareUnit;
             const double refs = double(doneRefs_.fetch_add(p.doneRefs, std::memory_order_relaxed) + p.doneRefs);
             const double leaves = double(doneLeaves_.fetch_add(p.doneLeaves, std::memory_order_relaxed) + p.doneLeaves);
-            // From half the list on the extrapolation can overshoot by 2x at most: a closer margin.
-            const double factor = share >= 0.5 ? 1.0 + 0.2 * (forecastFactor_ - 1.0) : forecastFactor_;
+            // The margin narrows in proportion to the finished share: on random triangles the
+            // extrapolation overshoots by 10-15 % at 1/32 and is within 1-2 % of the end from
+            // 1/8 on (docs/build-time.md), so a build a few per cent over a budget is given up at
+            // an eighth or so of its leaves instead of a half.
+            const double factor = 1.0 + (forecastFactor_ - 1.0) * kForecastShare / std::max(share, kForecastShare);
             if (share >= kForecastShare && (refs > factor * share * double(maxRefs_) ||
                                             leaves > factor * share * double(maxVoxels_))) {
                 forecastFailed_.store(true);

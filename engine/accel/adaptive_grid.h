@@ -176,9 +176,10 @@ struct AdaptiveBuildOptions {
     uint64_t maxMapSubVoxels = 1u << 22;    // build voxelMap (4 bytes a sub-voxel) only up to this many
     uint32_t maxVoxels = 1u << 22;     // budget: stop splitting beyond this many voxels (and 8·N + 2^16)
     uint32_t maxTreeDepth = 63;        // voxels at this depth are not split: a descent reads <= 64 nodes (at most 63)
-    // The first (unlimited) attempt is given up once its finished voxels, holding 1/32 of the
-    // root's list or more, extrapolate to more than this many times the voxel or reference
-    // budget (0 = never: it runs into the budget). Only the build time depends on it.
+    // The first (unlimited) attempt is given up once its finished voxels, holding a share s >=
+    // 1/32 of the root's list, extrapolate to more than 1 + (F − 1)/(32 s) times the voxel or
+    // reference budget, F this value (0 = never: it runs into the budget). Only the build time
+    // depends on it.
     double budgetForecast = 1.25;
     // Voxel expansion (hagrid's cell expansion, Perard-Gayot et al. 2017), 0 = off: up to this many
     // rounds, each growing every voxel's walk box by one lattice layer on each of its six faces
