@@ -864,6 +864,11 @@ bool buildParallel(const Splitter& sp, std::vector<BuildNode*> shared, uint32_t 
             while (!local.empty() && !abort.load(std::memory_order_relaxed)) {
                 BuildNode* n = local.back();
                 local.pop_back();
+                // The next node and its list, fetched while this one splits: a trial's starts
+                // come cold, their lists written in an earlier trial.
+                const size_t k = local.size();
+                if (k >= 2) __builtin_prefetch(local[k - 2]);
+                if (k >= 1) __builtin_prefetch(local[k - 1]->tris);
                 descend(n, store[t], local, scratch, pending);
             }
             local.clear();
