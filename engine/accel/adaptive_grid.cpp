@@ -179,7 +179,8 @@ void assignLatticePlanes(TriangleSet& ts, const AdaptiveGrid& g, unsigned thread
 // and freeing the leaves' lists a quarter of the flattening's.
 class ListPool {
 public:
-    static uint64_t chunkBytes(uint64_t n) { return 4 * std::max<uint64_t>(4, (n + 3) & ~uint64_t(3)); }
+    // An empty list takes no chunk.
+    static uint64_t chunkBytes(uint64_t n) { return n == 0 ? 0 : 4 * std::max<uint64_t>(4, (n + 3) & ~uint64_t(3)); }
 
     ListPool() = default;
     ListPool(const ListPool&) = delete;
@@ -195,7 +196,7 @@ public:
             left_ = o.left_;
             blockBytes_ = o.blockBytes_;
             o.free_.fill(nullptr);
-            o.nonEmpty_ = {0, 0};
+            o.nonEmpty_ = {};
             o.blocks_.clear();
             o.next_ = nullptr;
             o.left_ = 0;
@@ -205,8 +206,9 @@ public:
     }
     ~ListPool() { clear(); }
 
-    // A chunk for n entries (chunkBytes(n)).
+    // A chunk for n entries (chunkBytes(n)); null for none.
     uint32_t* allocate(uint64_t n) {
+        if (n == 0) return nullptr;
         const uint64_t bytes = chunkBytes(n);
         // A chunk of the smallest class whose chunks all hold `bytes`, or of a larger class.
         if (const uint32_t c = nextNonEmpty(classAtLeast(bytes)); c < kClasses) {
@@ -231,13 +233,13 @@ public:
     // The chunk of a list of n entries, from any pool of the same tree (whose pools are all
     // cleared together).
     void release(uint32_t* p, uint64_t n) {
-        if (p != nullptr) push(p, chunkBytes(n));
+        if (p != nullptr && n != 0) push(p, chunkBytes(n));
     }
     void clear() {
         for (void* b : blocks_) std::free(b);
         blocks_.clear();
         free_.fill(nullptr);
-        nonEmpty_ = {0, 0};
+        nonEmpty_ = {};
         next_ = nullptr;
         left_ = 0;
         blockBytes_ = kFirstBlockBytes;
@@ -407,11 +409,11 @@ private:
 
 // The build's memory, as it accounts it (adaptiveBuildByteBound): per triangle the box, the
 // vertices, the listed flag and index, the root's list entry and the Z order's scene index (its
-// sort's keys, 16 bytes a triangle, are freed before the boxes are made); per voxel two split nodes, then the output voxel, two
-// tree nodes and the flattening's leaf pointer, and up to 3 entries by which its list's chunk
-// rounds up (ListPool); per reference its list entry and its output entry (while a threshold
-// extension runs, the lists of its start leaves are held beside their children's, which the
-// output entries' share covers).
+// sort's keys, 16 bytes a triangle, are freed before the boxes are made); per voxel two split
+// nodes, then the output voxel, two tree nodes and the flattening's leaf pointer, and up to 3
+// entries by which its list's chunk rounds up (ListPool); per reference its list entry and its
+// output entry (while a threshold extension runs, the lists of its start leaves are held beside
+// their children's, which the output entries' share covers).
 struct BuildBytes {
     static constexpr uint64_t kPerTriangle =
         sizeof(TriangleBox) + 3 * sizeof(glm::vec3) + sizeof(uint8_t) + 3 * sizeof(uint32_t);
@@ -427,8 +429,8 @@ struct BuildBytes {
 };
 
 // What the split phase may hold (header: "Bounded builds"): voxels, references in the lists of
-// unsplit voxels, and bytes (the nodes of the splits and the list pools' blocks). Shared by the
-// threads; a split is accounted once its children's lists exist and before it is kept.
+// unsplit voxels, and bytes (the splits' nodes and their lists' chunks). Shared by the threads;
+// a split is accounted once its children's lists exist and before it is kept.
 class SplitBudget {
 public:
     SplitBudget(uint64_t maxVoxels, uint64_t maxRefs, uint64_t byteLimit, uint64_t bytes, uint64_t rootRefs)
@@ -480,9 +482,9 @@ public:
     // far is given up early instead of at the budget. Each voxel carries its share of the
     // root's list (split in proportion to the children's lists); once the finished leaves hold
     // kForecastShare of it, a flush fails if they extrapolate to more than `factor` times a
-    // budget (AdaptiveBuildOptions::budgetForecast, narrowing as the share grows). A mistaken forecast costs time, not the
-    // result: the budget-limited search then starts without assuming that the unlimited tree
-    // passes a budget (splitVoxels). Random triangles extrapolate to within a few per cent.
+    // budget (AdaptiveBuildOptions::budgetForecast, narrowing as the share grows). A mistaken
+    // forecast costs time, not the result: the budget-limited search then starts without
+    // assuming that the unlimited tree passes a budget (splitVoxels).
     static constexpr double kForecastShare = 1.0 / 32;
     void forecast(double factor) {
         forecast_ = factor > 0.0;

@@ -87,7 +87,7 @@
 // accounts the bytes it holds (stats.peakBuildBytes; per triangle its box, class and lists, per
 // voxel two split nodes and the output voxel and tree nodes, per reference its list and output
 // entry, plus map and occupancy bits), which stays under adaptiveBuildByteBound(N): about
-// 2.4 KB a triangle + 24 MiB + the map and bits at the budgets, measured 0.35-0.75 KB a
+// 2.2 KB a triangle + 22 MiB + the map and bits at the budgets, measured 0.35-0.75 KB a
 // triangle on the shared assets. With
 // maxBuildBytes set, a build that would pass it throws gt::Error naming the limit and what it
 // was building; the optional map and occupancy bits are left out instead where they alone
