@@ -1124,7 +1124,16 @@ struct NodeBox {
 // The checks stop at the first voxel that lists another triangle.
 class WalkBoxGrower {
 public:
-    WalkBoxGrower(const AdaptiveGrid& g, const OccupiedBits* bits) : g_(g), bits_(bits) {}
+    // What the growth reads of a neighbouring voxel, in an array of their own (expandWalkBoxes):
+    // 20 bytes where a voxel has 56. Read from the voxels, the first read of each neighbour was
+    // a third of the expansion's time.
+    struct Neighbour {
+        glm::uvec3 hi;
+        uint32_t refStart, refCount;
+    };
+    static_assert(sizeof(Neighbour) == 20);
+    WalkBoxGrower(const AdaptiveGrid& g, const OccupiedBits* bits, const Neighbour* neighbours)
+        : g_(g), bits_(bits), nb_(neighbours) {}
 
     // Voxel v's walk box after `rounds` rounds (the rule above).
     void grow(uint32_t v, uint32_t rounds, glm::uvec3& lo, glm::uvec3& hi) {
@@ -1164,8 +1173,8 @@ public:
 private:
     // Voxel w lists only triangles v lists.
     bool listed(uint32_t w) const {
-        const AdaptiveVoxel& a = g_.voxels[w];
-        const AdaptiveVoxel& b = g_.voxels[v_];
+        const Neighbour& a = nb_[w];
+        const Neighbour& b = nb_[v_];
         if (a.refCount == 0) return true;
         if (a.refCount > b.refCount) return false;
         const auto ab = g_.refs.begin() + a.refStart, bb = g_.refs.begin() + b.refStart;
@@ -1189,7 +1198,7 @@ private:
             const uint32_t w = g_.lookupMap(c);
             if (w != lastListed_ && !listed(w)) return OccupiedBits::kStop;
             lastListed_ = w;
-            return g_.voxels[w].hi[along];
+            return nb_[w].hi[along];
         });
     }
 
@@ -1245,6 +1254,7 @@ private:
 
     const AdaptiveGrid& g_;
     const OccupiedBits* bits_;
+    const Neighbour* nb_;
     uint32_t v_ = 0;
     bool empty_ = false;
     uint32_t depth_ = ~0u;       // of path_, ~0u until found (on first use)
@@ -1253,10 +1263,17 @@ private:
 };
 
 void expandWalkBoxes(AdaptiveGrid& g, uint32_t rounds, unsigned threads, const OccupiedBits* bits) {
+    HugeVector<WalkBoxGrower::Neighbour> neighbours(g.voxels.size());
+    parallelChunks(g.voxels.size(), 4096, threads, [&](size_t begin, size_t end) {
+        for (size_t v = begin; v < end; ++v) {
+            const AdaptiveVoxel& x = g.voxels[v];
+            neighbours[v] = {x.hi, x.refStart, x.refCount};
+        }
+    });
     // Chunks are taken in turn (big empty voxels cost far more than small ones); each voxel's
     // walk box is written in place, as growth reads only the voxels' own boxes and lists.
     parallelChunks(g.voxels.size(), 64, threads, [&](size_t begin, size_t end) {
-        WalkBoxGrower grower(g, bits);
+        WalkBoxGrower grower(g, bits, neighbours.data());
         for (size_t v = begin; v < end; ++v) {
             glm::uvec3 lo, hi;
             grower.grow(uint32_t(v), rounds, lo, hi);
@@ -2006,9 +2023,11 @@ AdaptiveGrid buildAdaptiveGrid(const Scene& scene, const AdaptiveBuildOptions& o
     uint64_t held = g.voxels.size() * sizeof(AdaptiveVoxel) + g.tree.size() * sizeof(AdaptiveNode) + 4 * g.refs.size();
     clock.mark("flatten");
 
-    // 5. Per-sub-voxel map, where the lattice is small enough and it fits the byte limit (else
-    //    lookups descend the tree).
-    if (g.latticeCount() <= options.maxMapSubVoxels && !overBuildLimit(held + 4 * g.latticeCount(), limit)) {
+    // 5. Per-sub-voxel map, where the lattice is small enough and it fits the byte limit beside
+    //    the expansion's neighbour records (else lookups descend the tree).
+    const uint64_t neighbourBytes = options.expandLayers > 0 ? sizeof(WalkBoxGrower::Neighbour) * g.voxels.size() : 0;
+    if (g.latticeCount() <= options.maxMapSubVoxels &&
+        !overBuildLimit(held + neighbourBytes + 4 * g.latticeCount(), limit)) {
         buildVoxelMap(g, threads);
         held += 4 * g.latticeCount();
         peak = std::max(peak, held);
@@ -2024,15 +2043,21 @@ AdaptiveGrid buildAdaptiveGrid(const Scene& scene, const AdaptiveBuildOptions& o
         clock.mark("merge");
     }
 
-    // 6. Voxel expansion, with the occupancy bits where they are small enough and fit.
+    // 6. Voxel expansion, with the occupancy bits where they are small enough and fit. Its
+    //    neighbour records (20 bytes a voxel) fit wherever the split phase did, which held two
+    //    split nodes a voxel, and merging only frees voxels.
     if (options.expandLayers > 0) {
+        const uint64_t records = sizeof(WalkBoxGrower::Neighbour) * g.voxels.size();
+        if (overBuildLimit(held + records, limit))
+            throwBuildLimit("adaptive grid build", limit, "expanding " + std::to_string(g.voxels.size()) + " voxels");
         const uint64_t bitsBytes = OccupiedBits::bytesFor(g.lattice);
         std::unique_ptr<OccupiedBits> bits;
         if (bitsBytes <= std::max(kExpandBitsMinBytes, kExpandBitsBytesPerTriangle * numTris) &&
-            !overBuildLimit(held + bitsBytes, limit)) {
+            !overBuildLimit(held + records + bitsBytes, limit)) {
             bits = std::make_unique<OccupiedBits>(g);
-            peak = std::max(peak, held + bitsBytes);
+            held += bitsBytes;
         }
+        peak = std::max(peak, held + records);
         clock.mark("occupancy bits");
         expandWalkBoxes(g, options.expandLayers, threads, bits.get());
     }

@@ -86,12 +86,11 @@
 // so lists were copied down to single sub-voxels: past 20 GB for 70k triangles). The build
 // accounts the bytes it holds (stats.peakBuildBytes; per triangle its box, class and lists, per
 // voxel two split nodes and the output voxel and tree nodes, per reference its list and output
-// entry, plus map and occupancy bits), which stays under adaptiveBuildByteBound(N): about
-// 2.2 KB a triangle + 22 MiB + the map and bits at the budgets, measured 0.35-0.75 KB a
-// triangle on the shared assets. With
-// maxBuildBytes set, a build that would pass it throws gt::Error naming the limit and what it
-// was building; the optional map and occupancy bits are left out instead where they alone
-// would not fit.
+// entry, plus map, occupancy bits and the expansion's 20-byte neighbour records), which stays
+// under adaptiveBuildByteBound(N): about 2.2 KB a triangle + 22 MiB + the map and bits at the
+// budgets, measured 0.35-0.75 KB a triangle on the shared assets. With maxBuildBytes set, a
+// build that would pass it throws gt::Error naming the limit and what it was building; the
+// optional map and occupancy bits are left out instead where they alone would not fit.
 //
 // Determinism and threads: without a budget binding, every voxel whose triangles with area
 // number more than K (more than one sub-voxel, depth below maxTreeDepth) is split, and a split
