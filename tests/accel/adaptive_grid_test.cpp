@@ -247,34 +247,40 @@ void checkStructure(const AdaptiveGrid& g) {
     EXPECT_NE(s.summary().find("[0]"), std::string::npos);
 }
 
-// Voxels whose lattice box meets the inclusive lattice range [lo, hi], by a descent of the tree.
-void voxelsInRange(const AdaptiveGrid& g, const uvec3& lo, const uvec3& hi, std::vector<uint32_t>& out) {
+// Every node of a built tree with its lattice box [lo, hi), depth first, left child first;
+// visit(node, tree entry, lo, hi) returns whether to descend below a split node. (The structure
+// check in checkGrid walks on its own: it checks each index before it follows it.)
+template <typename Visit>
+void forEachNodeBox(const AdaptiveGrid& g, Visit&& visit) {
     struct Item {
         uint32_t node;
-        uvec3 blo, bhi;  // node box [blo, bhi)
+        uvec3 lo, hi;
     };
-    out.clear();
     std::vector<Item> stack{{0, uvec3(0), g.lattice}};
     while (!stack.empty()) {
         const Item it = stack.back();
         stack.pop_back();
         const AdaptiveNode nd = g.tree[it.node];
         const uint32_t axis = nd.axisPlane & 3u, plane = nd.axisPlane >> 2;
-        if (axis == 3) {
-            out.push_back(nd.right);
-            continue;
-        }
-        if (lo[axis] < plane) {
-            Item l{it.node + 1, it.blo, it.bhi};
-            l.bhi[axis] = plane;
-            stack.push_back(l);
-        }
-        if (hi[axis] >= plane) {
-            Item r{nd.right, it.blo, it.bhi};
-            r.blo[axis] = plane;
-            stack.push_back(r);
-        }
+        if (!visit(it.node, nd, it.lo, it.hi) || axis == 3) continue;
+        Item l = it, r = it;
+        l.node = it.node + 1;
+        l.hi[axis] = plane;
+        r.node = nd.right;
+        r.lo[axis] = plane;
+        stack.push_back(r);
+        stack.push_back(l);
     }
+}
+
+// Voxels whose lattice box meets the inclusive lattice range [lo, hi], by a descent of the tree.
+void voxelsInRange(const AdaptiveGrid& g, const uvec3& lo, const uvec3& hi, std::vector<uint32_t>& out) {
+    out.clear();
+    forEachNodeBox(g, [&](uint32_t, const AdaptiveNode& nd, const uvec3& blo, const uvec3& bhi) {
+        if (!glm::all(glm::lessThan(lo, bhi)) || !glm::all(glm::greaterThanEqual(hi, blo))) return false;
+        if ((nd.axisPlane & 3u) == 3u) out.push_back(nd.right);
+        return true;
+    });
 }
 
 // Each triangle is listed in every voxel it overlaps (SAT on the plain voxel box), and a voxel
@@ -701,26 +707,10 @@ TEST(AdaptiveGrid, BudgetSearchBuildsTheRulesTree) {
 // The split nodes of a grid's tree, as their lattice boxes (unique in a k-d tree).
 std::set<std::array<uint32_t, 6>> splitBoxes(const AdaptiveGrid& g) {
     std::set<std::array<uint32_t, 6>> boxes;
-    struct Item {
-        uint32_t node;
-        uvec3 lo, hi;
-    };
-    std::vector<Item> stack{{0, uvec3(0), g.lattice}};
-    while (!stack.empty()) {
-        const Item it = stack.back();
-        stack.pop_back();
-        const AdaptiveNode nd = g.tree[it.node];
-        const uint32_t axis = nd.axisPlane & 3u, plane = nd.axisPlane >> 2;
-        if (axis == 3) continue;
-        boxes.insert({it.lo.x, it.lo.y, it.lo.z, it.hi.x, it.hi.y, it.hi.z});
-        Item l = it, r = it;
-        l.node = it.node + 1;
-        l.hi[axis] = plane;
-        r.node = nd.right;
-        r.lo[axis] = plane;
-        stack.push_back(l);
-        stack.push_back(r);
-    }
+    forEachNodeBox(g, [&](uint32_t, const AdaptiveNode& nd, const uvec3& lo, const uvec3& hi) {
+        if ((nd.axisPlane & 3u) != 3u) boxes.insert({lo.x, lo.y, lo.z, hi.x, hi.y, hi.z});
+        return true;
+    });
     return boxes;
 }
 
