@@ -371,10 +371,6 @@ public:
         while (size_ > size) removeLast();
     }
     size_t size() const { return size_; }
-    template <typename F>
-    void forEach(F&& f) const {
-        for (size_t i = 0; i < size_; ++i) f(blocks_[i / kBlock][i % kBlock]);
-    }
     void clear() {
         size_ = 0;
         for (BuildNode* b : blocks_) std::free(b);
@@ -1305,6 +1301,7 @@ struct SplitTree {
     HugeVector<uint32_t> sceneIndex;  // the lists' split-phase numbers -> scene indices (TriangleSet)
     std::vector<NodeStore> store;
     uint64_t bytes = 0;          // held at the end of the phase (SplitBudget)
+    uint64_t voxels = 0, refs = 0;  // its leaves and their lists' references (SplitBudget's counts)
     uint64_t peakBytes = 0;      // held at most during the phase
     bool budgetLimited = false;  // a voxel or reference budget stopped splitting
 };
@@ -1576,6 +1573,8 @@ void splitVoxels(SplitTree& t, const Splitter& sp, const TriangleSet& ts, const 
         budget.forecast(options.budgetForecast);
         const bool fits = buildParallel(sp, {&t.root}, 0, threads, budget, t.store);
         t.bytes = t.peakBytes = budget.bytes();
+        t.voxels = budget.voxels();
+        t.refs = budget.refs();
         if (fits) return;
         throwIfOverBytes(budget);
         forecastOnly = budget.forecastFailed() && !budget.overCounts();
@@ -1613,22 +1612,18 @@ void splitVoxels(SplitTree& t, const Splitter& sp, const TriangleSet& ts, const 
         search.fill(fits - 1);
     }
     t.bytes = budget.bytes();
+    t.voxels = budget.voxels();
+    t.refs = budget.refs();
     t.budgetLimited = fails >= sp.splitFloor();
 }
 
 // Before step 4: what the split tree and the output arrays hold together (the leaves' voxels,
 // tree nodes and references), against the byte limit. Returns it.
 uint64_t checkOutputFits(const SplitTree& t, uint64_t limit) {
-    uint64_t voxels = 0, refs = 0;
-    auto leaf = [&](const BuildNode& n) {
-        if (n.left == nullptr) ++voxels, refs += n.count;
-    };
-    leaf(t.root);
-    for (const NodeStore& d : t.store) d.forEach(leaf);
-    const uint64_t bytes = t.bytes + BuildBytes::kPerOutputVoxel * voxels + 4 * refs;
+    const uint64_t bytes = t.bytes + BuildBytes::kPerOutputVoxel * t.voxels + 4 * t.refs;
     if (overBuildLimit(bytes, limit))
         throwBuildLimit("adaptive grid build", limit,
-                        std::to_string(voxels) + " voxels and " + std::to_string(refs) + " references (" +
+                        std::to_string(t.voxels) + " voxels and " + std::to_string(t.refs) + " references (" +
                             mebibytes(bytes) + ")");
     return bytes;
 }
