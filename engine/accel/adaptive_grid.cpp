@@ -381,15 +381,8 @@ public:
 private:
     static_assert(kBlock % 2 == 0);
     BuildNode* add() {
-        if (size_ == blocks_.size() * kBlock) {
-            // aligned_alloc needs a size that is a multiple of the alignment (2 MiB, a huge page).
-            constexpr size_t kAlign = size_t(2) << 20;
-            constexpr size_t kBytes = (kBlock * sizeof(BuildNode) + kAlign - 1) / kAlign * kAlign;
-            void* p = std::aligned_alloc(kAlign, kBytes);
-            if (p == nullptr) throw std::bad_alloc();
-            adviseHugePages(p, kBytes);
-            blocks_.push_back(static_cast<BuildNode*>(p));
-        }
+        if (size_ == blocks_.size() * kBlock)
+            blocks_.push_back(static_cast<BuildNode*>(allocateHuge(kBlock * sizeof(BuildNode), alignof(BuildNode))));
         BuildNode* n = new (blocks_[size_ / kBlock] + size_ % kBlock) BuildNode();
         ++size_;
         return n;
